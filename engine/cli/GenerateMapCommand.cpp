@@ -1,0 +1,126 @@
+// taws generate-map: a synthetic factory or house as a ROS map (OUT.yaml +
+// OUT.pgm) and its semantic features (OUT.features.yaml), with a JSON summary.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+
+#include "cli/Commands.h"
+#include "core/AtomicFile.h"
+#include "core/Error.h"
+#include "core/Format.h"
+#include "core/Log.h"
+#include "core/Stopwatch.h"
+#include "map/MapGenerator.h"
+#include "map/MapIO.h"
+
+namespace taws::cli {
+
+namespace {
+
+struct GenerateMapOptions {
+  std::string style = "factory", size, out;
+  double resolution = 0.05, wall_thickness = 0.2, door_width = 0.0;
+  std::uint64_t seed = 1;
+  std::int64_t machines = 0;
+  bool unknown_border = false;
+};
+
+// "WxH" in metres, e.g. 20x15 or 12.5X8.
+void parse_size(const std::string& text, double& width, double& height) {
+  const std::size_t cut = text.find_first_of("xX");
+  const auto number = [](const std::string& part, double& v) {
+    char* end = nullptr;
+    v = std::strtod(part.c_str(), &end);
+    return !part.empty() && end == part.c_str() + part.size() && std::isfinite(v) && v > 0.0;
+  };
+  if (cut == std::string::npos || !number(text.substr(0, cut), width) || !number(text.substr(cut + 1), height)) {
+    throw Error("--size: expected WxH in metres (e.g. 20x15), got '" + text + "'");
+  }
+}
+
+bool has_yaml_extension(const std::filesystem::path& p) {
+  const std::string ext = p.extension().string();
+  return ext == ".yaml" || ext == ".yml";
+}
+
+int run_generate_map(const GenerateMapOptions& o, const CLI::App& sub) {
+  MapGeneratorParams p;
+  p.style = parse_map_style(o.style, "--style");
+  parse_size(o.size, p.width_m, p.height_m);
+  p.resolution = o.resolution;
+  p.seed = o.seed;
+  p.wall_thickness = o.wall_thickness;
+  p.unknown_border = o.unknown_border;
+  if (sub.count("--machines")) {
+    if (o.machines < 0) throw Error("--machines: expected a count of 0 or more, got " + std::to_string(o.machines));
+    p.machines = static_cast<std::size_t>(o.machines);
+  }
+  if (sub.count("--door-width")) p.door_width = o.door_width;
+
+  const std::filesystem::path yaml_path = o.out;
+  if (!has_yaml_extension(yaml_path)) throw Error("-o: expected a .yaml file name, got '" + o.out + "'");
+  require_output_dir(o.out, "-o");
+  std::filesystem::path image_path = yaml_path, features_path = yaml_path;
+  image_path.replace_extension(".pgm");
+  features_path.replace_extension(".features.yaml");
+
+  const Stopwatch clock;
+  const GeneratedMap map = generate_map(p);
+  const double generate_seconds = clock.seconds();
+  if (map.repairs > 0) {
+    log_info("connectivity check made " + std::to_string(map.repairs) + " repair(s)");
+  }
+  // Everything is computed; only now write files.
+  const std::string features = map_features_yaml(map);
+  save_ros_map(map.grid, yaml_path);
+  write_file_atomic(features_path, features);
+
+  nlohmann::json summary = {
+      {"map", yaml_path.string()},
+      {"image", image_path.string()},
+      {"features", features_path.string()},
+      {"style", to_string(p.style)},
+      {"seed", p.seed},
+      {"width_cells", map.grid.width()},
+      {"height_cells", map.grid.height()},
+      {"resolution", p.resolution},
+      {"width_m", map.grid.width() * p.resolution},
+      {"height_m", map.grid.height() * p.resolution},
+      {"unknown_border", p.unknown_border},
+      {"free_fraction", map.free_fraction()},
+      {"rooms", map.rooms.size()},
+      {"doors", map.doors.size()},
+      {"machines", map.machines.size()},
+      {"first_aid", map.first_aid.size()},
+      {"furniture", map.furniture.size()},
+      {"walls", map.walls.size()},
+      {"repairs", map.repairs},
+      {"generate_seconds", generate_seconds},
+      {"seconds", clock.seconds()},
+  };
+  std::cout << summary.dump() << std::endl;
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_generate_map_command(CLI::App& app) {
+  auto o = std::make_shared<GenerateMapOptions>();
+  CLI::App* sub = app.add_subcommand("generate-map", "Generate a factory- or house-like ROS map and its features");
+  sub->add_option("--style", o->style, "factory (halls, machines, first-aid spots) or house (rooms, furniture)")
+      ->capture_default_str();
+  sub->add_option("--size", o->size, "Map size WxH in metres, e.g. 20x15")->required();
+  sub->add_option("--resolution", o->resolution, "Metres per cell")->capture_default_str();
+  sub->add_option("--seed", o->seed, "Random seed; the same seed gives the same map")->capture_default_str();
+  sub->add_option("--machines", o->machines, "Factory: number of machines (default: one per 20 m^2 of floor)");
+  sub->add_option("--wall-thickness", o->wall_thickness, "Wall thickness in metres")->capture_default_str();
+  sub->add_option("--door-width", o->door_width, "Door width in metres (default: 2 m gates, 0.9-1.2 m house doors)");
+  sub->add_flag("--unknown-border", o->unknown_border, "Mark cells outside the outer wall unknown, as in a SLAM map");
+  sub->add_option("-o,--out", o->out, "Output map YAML; OUT.pgm and OUT.features.yaml are written beside it")
+      ->required();
+  return {sub, [o, sub] { return run_generate_map(*o, *sub); }};
+}
+
+}  // namespace taws::cli

@@ -1,0 +1,39 @@
+#include "collision/CollisionChecker.h"
+
+#include <cmath>
+
+namespace taws {
+
+bool Bounds::contains(const double* q) const {
+  for (std::size_t d = 0; d < lower.size(); ++d) {
+    if (!(q[d] >= lower[d] && q[d] <= upper[d])) return false;
+  }
+  return true;
+}
+
+double euclidean_distance(const double* a, const double* b, std::size_t dim) {
+  double s = 0.0;
+  for (std::size_t d = 0; d < dim; ++d) {
+    const double t = a[d] - b[d];
+    s += t * t;
+  }
+  return std::sqrt(s);
+}
+
+double CollisionChecker::distance(const double* a, const double* b) const {
+  return euclidean_distance(a, b, dimension());
+}
+
+bool CollisionChecker::point_valid(const double* q) const {
+  std::uint8_t ok = 0;
+  check_points({q, dimension()}, {&ok, 1});
+  return ok != 0;
+}
+
+bool CollisionChecker::motion_valid(const double* a, const double* b) const {
+  std::uint8_t ok = 0;
+  check_motions({a, dimension()}, {b, dimension()}, {&ok, 1});
+  return ok != 0;
+}
+
+}  // namespace taws

@@ -1,0 +1,48 @@
+#pragma once
+// The one collision interface: validity of batches of configurations and of
+// straight motions between them, in any dimension. The roadmap builders only
+// ever see this interface; Embree 2-D / 3-D scenes, plugins and the OMPL bridge
+// implement it.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace taws {
+
+struct Bounds {
+  std::vector<double> lower;
+  std::vector<double> upper;
+  std::size_t dimension() const { return lower.size(); }
+  bool contains(const double* q) const;
+};
+
+class CollisionChecker {
+ public:
+  virtual ~CollisionChecker() = default;
+
+  virtual std::size_t dimension() const = 0;
+  // Box from which configurations are sampled.
+  virtual const Bounds& bounds() const = 0;
+
+  // Configurations are stored configuration-major: configs[i * dimension() + d].
+  // valid.size() is the batch size. Implementations are thread-safe and may
+  // parallelise large batches internally.
+  virtual void check_points(std::span<const double> configs, std::span<std::uint8_t> valid) const = 0;
+  // A motion is valid when the straight path from `from[i]` to `to[i]`,
+  // endpoints included, is valid.
+  virtual void check_motions(std::span<const double> from, std::span<const double> to,
+                             std::span<std::uint8_t> valid) const = 0;
+
+  // Cost of the straight motion (Euclidean unless a back end says otherwise).
+  virtual double distance(const double* a, const double* b) const;
+
+  virtual std::string describe() const = 0;
+
+  bool point_valid(const double* q) const;
+  bool motion_valid(const double* a, const double* b) const;
+};
+
+double euclidean_distance(const double* a, const double* b, std::size_t dim);
+
+}  // namespace taws

@@ -1,0 +1,162 @@
+#include "collision/GridCollisionChecker.h"
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+#include "core/Checksum.h"
+#include "core/Error.h"
+#include "core/Format.h"
+#include "map/Inflation.h"
+
+namespace taws {
+
+namespace {
+// Batches smaller than this run on the calling thread.
+constexpr std::size_t kParallelGrain = 1024;
+}  // namespace
+
+GridCollisionChecker::GridCollisionChecker(const OccupancyGrid& grid, GridCollisionOptions options)
+    : grid_(grid), options_(options) {
+  if (!(options.robot_radius >= 0.0) || !std::isfinite(options.robot_radius)) {
+    throw Error("robot_radius: expected a non-negative number of metres");
+  }
+  bounds_.lower.resize(2);
+  bounds_.upper.resize(2);
+  grid_.world_bounds(bounds_.lower.data(), bounds_.upper.data());
+  inflated_ = inflate(grid_.blocked_mask(options.unknown_is_free), grid_.width(), grid_.height(),
+                      options.robot_radius / grid_.resolution());
+  boxes_ = merge_cells_into_boxes(inflated_, grid_.width(), grid_.height());
+  build_scene();
+}
+
+void GridCollisionChecker::build_scene() {
+  // A valid motion starts and ends in free cells inside the map, so it can only
+  // meet an obstacle by crossing a cell edge between a blocked and a free cell.
+  // The scene holds exactly those edges, merged into maximal straight runs, as
+  // vertical quads through the z = 0 plane.
+  const std::uint32_t W = grid_.width(), H = grid_.height();
+  const auto blocked = [&](std::uint32_t x, std::uint32_t y) { return inflated_[std::size_t(y) * W + x] != 0; };
+  std::vector<float> vertices;
+  std::vector<unsigned> quads;
+  const auto add_wall = [&](float ax, float ay, float bx, float by) {
+    const auto base = static_cast<unsigned>(vertices.size() / 3);
+    const float v[12] = {ax, ay, -1.0f, bx, by, -1.0f, bx, by, 1.0f, ax, ay, 1.0f};
+    vertices.insert(vertices.end(), v, v + 12);
+    for (unsigned k = 0; k < 4; ++k) quads.push_back(base + k);
+  };
+  for (std::uint32_t y = 1; y < H; ++y) {  // horizontal edges on the line y
+    std::uint32_t x = 0;
+    while (x < W) {
+      if (blocked(x, y - 1) == blocked(x, y)) {
+        ++x;
+        continue;
+      }
+      const std::uint32_t x0 = x;
+      while (x < W && blocked(x, y - 1) != blocked(x, y)) ++x;
+      add_wall(float(x0), float(y), float(x), float(y));
+    }
+  }
+  for (std::uint32_t x = 1; x < W; ++x) {  // vertical edges on the line x
+    std::uint32_t y = 0;
+    while (y < H) {
+      if (blocked(x - 1, y) == blocked(x, y)) {
+        ++y;
+        continue;
+      }
+      const std::uint32_t y0 = y;
+      while (y < H && blocked(x - 1, y) != blocked(x, y)) ++y;
+      add_wall(float(x), float(y0), float(x), float(y));
+    }
+  }
+  wall_count_ = quads.size() / 4;
+  scene_ = std::make_unique<EmbreeScene>();
+  if (wall_count_ > 0) {
+    RTCGeometry geom = rtcNewGeometry(scene_->device(), RTC_GEOMETRY_TYPE_QUAD);
+    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                           3 * sizeof(float), vertices.size() / 3));
+    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
+                                                              4 * sizeof(unsigned), wall_count_));
+    if (!vb || !ib) throw Error("embree: cannot allocate the wall buffers");
+    std::copy(vertices.begin(), vertices.end(), vb);
+    std::copy(quads.begin(), quads.end(), ib);
+    scene_->attach(geom);
+  }
+  scene_->commit();
+}
+
+bool GridCollisionChecker::point_free(double x, double y) const {
+  std::uint32_t cx, cy;
+  if (!grid_.world_to_cell(x, y, cx, cy)) return false;
+  return inflated_[grid_.index(cx, cy)] == 0;
+}
+
+bool GridCollisionChecker::segment_free(double x0, double y0, double x1, double y1) const {
+  if (!point_free(x0, y0) || !point_free(x1, y1)) return false;
+  double gx0, gy0, gx1, gy1;
+  grid_.world_to_grid(x0, y0, gx0, gy0);
+  grid_.world_to_grid(x1, y1, gx1, gy1);
+  const float dx = float(gx1 - gx0), dy = float(gy1 - gy0);
+  if (dx == 0.0f && dy == 0.0f) return true;
+  return embree_segment_clear(scene_->scene(), float(gx0), float(gy0), 0.0f, dx, dy, 0.0f);
+}
+
+void GridCollisionChecker::check_points(std::span<const double> configs, std::span<std::uint8_t> valid) const {
+  const std::size_t n = valid.size();
+  if (configs.size() != 2 * n) throw Error("check_points: expected 2 coordinates per configuration");
+  for (std::size_t i = 0; i < n; ++i) valid[i] = point_free(configs[2 * i], configs[2 * i + 1]);
+}
+
+void GridCollisionChecker::check_motions(std::span<const double> from, std::span<const double> to,
+                                         std::span<std::uint8_t> valid) const {
+  const std::size_t n = valid.size();
+  if (from.size() != 2 * n || to.size() != 2 * n) throw Error("check_motions: expected 2 coordinates per configuration");
+  const auto run = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      valid[i] = segment_free(from[2 * i], from[2 * i + 1], to[2 * i], to[2 * i + 1]);
+    }
+  };
+  if (n < kParallelGrain) {
+    run(0, n);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kParallelGrain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
+}
+
+bool GridCollisionChecker::nearest_free_point(double x, double y, double& fx, double& fy) const {
+  double gx, gy;
+  grid_.world_to_grid(x, y, gx, gy);
+  double best = 1e300;
+  bool found = false;
+  for (std::uint32_t cy = 0; cy < grid_.height(); ++cy) {
+    for (std::uint32_t cx = 0; cx < grid_.width(); ++cx) {
+      if (inflated_[grid_.index(cx, cy)]) continue;
+      const double dx = cx + 0.5 - gx, dy = cy + 0.5 - gy;
+      const double d2 = dx * dx + dy * dy;
+      if (d2 < best) {
+        best = d2;
+        grid_.grid_to_world(cx + 0.5, cy + 0.5, fx, fy);
+        found = true;
+      }
+    }
+  }
+  return found;
+}
+
+std::string GridCollisionChecker::source_key() const {
+  const std::uint32_t crc = crc32(grid_.states().data(), grid_.states().size());
+  return "grid " + std::to_string(grid_.width()) + "x" + std::to_string(grid_.height()) + " res " +
+         format_double(grid_.resolution()) + " origin " + format_double(grid_.origin().x) + "," +
+         format_double(grid_.origin().y) + "," + format_double(grid_.origin().yaw) + " cells-crc " +
+         std::to_string(crc) + " robot-radius " + format_double(options_.robot_radius) + " unknown-free " +
+         (options_.unknown_is_free ? "1" : "0");
+}
+
+std::string GridCollisionChecker::describe() const {
+  return "occupancy grid " + std::to_string(grid_.width()) + "x" + std::to_string(grid_.height()) + " at " +
+         format_double(grid_.resolution()) + " m, robot radius " + format_double(options_.robot_radius) + " m, " +
+         std::to_string(wall_count_) + " wall primitives";
+}
+
+}  // namespace taws

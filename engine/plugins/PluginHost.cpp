@@ -1,0 +1,673 @@
+#include "plugins/PluginHost.h"
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <set>
+
+#include "collision/GridCollisionChecker.h"
+#include "collision/GridTraversal.h"
+#include "core/Error.h"
+#include "core/Format.h"
+#include "core/Log.h"
+#include "core/Stopwatch.h"
+#include "map/MapIO.h"
+
+namespace taws {
+
+struct PluginHost::LoadedGrid {
+  std::string path;
+  taws_grid grid{};
+  std::vector<float> values;
+};
+
+namespace {
+
+std::string str(const char* s) { return s ? std::string(s) : std::string(); }
+
+// Copies `full` into a caller's struct of possibly smaller (older) size.
+template <class T>
+void copy_versioned(const T& full, T* out) {
+  const std::uint32_t size = out->struct_size;
+  std::memcpy(static_cast<void*>(out), &full, std::min<std::size_t>(size, sizeof(T)));
+  out->struct_size = size;
+}
+
+const OptionValue* option_of(const taws_options* options, const char* name, taws_option_type type) {
+  if (!options || !name) return nullptr;
+  const OptionValue* v = PluginOptions::from_handle(options)->find(name);
+  return v && v->type == type ? v : nullptr;
+}
+
+const OptionScalar* field_of(const taws_options* options, const char* name, std::uint64_t index, const char* field) {
+  const OptionValue* v = option_of(options, name, TAWS_OPTION_RECORDS);
+  if (!v || index >= v->records.size() || !field) return nullptr;
+  const auto it = v->records[index].fields.find(field);
+  return it == v->records[index].fields.end() ? nullptr : &it->second;
+}
+
+}  // namespace
+
+struct HostApiImpl {
+  static void set_error(taws_error* error, const char* format, ...) {
+    if (!error || !format) return;
+    va_list args;
+    va_start(args, format);
+    va_list copy;
+    va_copy(copy, args);
+    const int n = std::vsnprintf(nullptr, 0, format, copy);
+    va_end(copy);
+    std::string msg(n > 0 ? std::size_t(n) : 0, '\0');
+    if (n > 0) std::vsnprintf(msg.data(), msg.size() + 1, format, args);
+    va_end(args);
+    PluginError::from_handle(error)->set(std::move(msg));
+  }
+
+  static void log(const taws_host*, taws_log_level level, const char* message) {
+    const std::string m = "plugin: " + str(message);
+    if (level >= TAWS_LOG_WARNING) log_warning(m);
+    else if (level == TAWS_LOG_INFO) log_info(m);
+    else log_debug(m);
+  }
+
+  static taws_status option_bool(const taws_options* o, const char* name, std::int32_t* out) {
+    const OptionValue* v = option_of(o, name, TAWS_OPTION_BOOL);
+    if (!v || !out) return TAWS_STATUS_INVALID_ARGUMENT;
+    *out = std::get<bool>(v->scalar) ? 1 : 0;
+    return TAWS_STATUS_OK;
+  }
+  static taws_status option_int(const taws_options* o, const char* name, std::int64_t* out) {
+    const OptionValue* v = option_of(o, name, TAWS_OPTION_INT);
+    if (!v || !out) return TAWS_STATUS_INVALID_ARGUMENT;
+    *out = std::get<std::int64_t>(v->scalar);
+    return TAWS_STATUS_OK;
+  }
+  static taws_status option_real(const taws_options* o, const char* name, double* out) {
+    const OptionValue* v = option_of(o, name, TAWS_OPTION_REAL);
+    if (!v || !out) return TAWS_STATUS_INVALID_ARGUMENT;
+    *out = std::get<double>(v->scalar);
+    return TAWS_STATUS_OK;
+  }
+  static taws_status option_string(const taws_options* o, const char* name, const char** out) {
+    const OptionValue* v = option_of(o, name, TAWS_OPTION_STRING);
+    if (!v) v = option_of(o, name, TAWS_OPTION_PATH);
+    if (!v || !out) return TAWS_STATUS_INVALID_ARGUMENT;
+    *out = std::get<std::string>(v->scalar).c_str();
+    return TAWS_STATUS_OK;
+  }
+  static taws_status option_real_list(const taws_options* o, const char* name, const double** values,
+                                      std::uint64_t* count) {
+    const OptionValue* v = option_of(o, name, TAWS_OPTION_REAL_LIST);
+    if (!v || !values || !count) return TAWS_STATUS_INVALID_ARGUMENT;
+    const auto& list = std::get<std::vector<double>>(v->scalar);
+    *values = list.data();
+    *count = list.size();
+    return TAWS_STATUS_OK;
+  }
+  static taws_status record_count(const taws_options* o, const char* name, std::uint64_t* count) {
+    const OptionValue* v = option_of(o, name, TAWS_OPTION_RECORDS);
+    if (!v || !count) return TAWS_STATUS_INVALID_ARGUMENT;
+    *count = v->records.size();
+    return TAWS_STATUS_OK;
+  }
+  template <class T, class Out>
+  static taws_status record_get(const taws_options* o, const char* name, std::uint64_t i, const char* field, Out* out) {
+    const OptionScalar* f = field_of(o, name, i, field);
+    if (!f || !out || !std::holds_alternative<T>(*f)) return TAWS_STATUS_INVALID_ARGUMENT;
+    if constexpr (std::is_same_v<T, std::string>) *out = std::get<T>(*f).c_str();
+    else if constexpr (std::is_same_v<T, bool>) *out = std::get<T>(*f) ? 1 : 0;
+    else *out = std::get<T>(*f);
+    return TAWS_STATUS_OK;
+  }
+  static taws_status record_bool(const taws_options* o, const char* n, std::uint64_t i, const char* f, std::int32_t* out) {
+    return record_get<bool>(o, n, i, f, out);
+  }
+  static taws_status record_int(const taws_options* o, const char* n, std::uint64_t i, const char* f, std::int64_t* out) {
+    return record_get<std::int64_t>(o, n, i, f, out);
+  }
+  static taws_status record_real(const taws_options* o, const char* n, std::uint64_t i, const char* f, double* out) {
+    return record_get<double>(o, n, i, f, out);
+  }
+  static taws_status record_string(const taws_options* o, const char* n, std::uint64_t i, const char* f,
+                                   const char** out) {
+    return record_get<std::string>(o, n, i, f, out);
+  }
+  static taws_status record_real_list(const taws_options* o, const char* n, std::uint64_t i, const char* f,
+                                      const double** values, std::uint64_t* count) {
+    const OptionScalar* s = field_of(o, n, i, f);
+    if (!s || !values || !count || !std::holds_alternative<std::vector<double>>(*s)) return TAWS_STATUS_INVALID_ARGUMENT;
+    const auto& list = std::get<std::vector<double>>(*s);
+    *values = list.data();
+    *count = list.size();
+    return TAWS_STATUS_OK;
+  }
+
+  static taws_status map_info(const taws_host* h, taws_map_info* out) {
+    if (!h || !out || out->struct_size < offsetof(taws_map_info, lower)) return TAWS_STATUS_INVALID_ARGUMENT;
+    const PluginHost* host = PluginHost::from_handle(h);
+    taws_map_info full{};
+    full.struct_size = sizeof full;
+    full.dimension = static_cast<std::uint32_t>(host->lower_.size());
+    full.lower = host->lower_.data();
+    full.upper = host->upper_.data();
+    if (const GridCollisionChecker* g = host->grid_) {
+      full.has_grid = 1;
+      full.width = g->grid().width();
+      full.height = g->grid().height();
+      full.resolution = g->grid().resolution();
+      full.origin_x = g->grid().origin().x;
+      full.origin_y = g->grid().origin().y;
+      full.origin_yaw = g->grid().origin().yaw;
+      full.robot_radius = g->options().robot_radius;
+    }
+    copy_versioned(full, out);
+    return TAWS_STATUS_OK;
+  }
+
+  static taws_status segments_clear(const taws_host* h, const taws_segment_query* q, taws_error* error) {
+    if (!h || !q || q->struct_size < sizeof(taws_segment_query) || !q->from || !q->to || !q->clear) {
+      set_error(error, "segments_clear: incomplete query");
+      return TAWS_STATUS_INVALID_ARGUMENT;
+    }
+    const PluginHost* host = PluginHost::from_handle(h);
+    const taws_batch& a = *q->from;
+    const taws_batch& b = *q->to;
+    if (a.count != b.count || a.dimension != b.dimension || (a.count && (!a.axes || !b.axes))) {
+      set_error(error, "segments_clear: `from` and `to` differ in size or dimension");
+      return TAWS_STATUS_INVALID_ARGUMENT;
+    }
+    const GridCollisionChecker* g = host->grid_;
+    if (q->layer == TAWS_LAYER_SIGHT) {
+      if (!g || a.dimension != 2) {
+        set_error(error, "segments_clear: line of sight needs a 2-D map scene");
+        return TAWS_STATUS_UNSUPPORTED;
+      }
+      const OccupancyGrid& grid = g->grid();
+      const GridView view{host->sight_.data(), grid.width(), grid.height()};
+      const bool exempt = (q->flags & TAWS_SEGMENT_EXEMPT_TARGET_CELL) != 0;
+      for (std::uint64_t i = 0; i < a.count; ++i) {
+        double x0, y0, x1, y1;
+        grid.world_to_grid(a.axes[0][i], a.axes[1][i], x0, y0);
+        grid.world_to_grid(b.axes[0][i], b.axes[1][i], x1, y1);
+        q->clear[i] = segment_clear(view, x0, y0, x1, y1, exempt) ? 1 : 0;
+      }
+      return TAWS_STATUS_OK;
+    }
+    if (q->layer != TAWS_LAYER_COLLISION) {
+      set_error(error, "segments_clear: unknown layer %u", q->layer);
+      return TAWS_STATUS_INVALID_ARGUMENT;
+    }
+    const CollisionChecker* cc = g ? static_cast<const CollisionChecker*>(g) : host->space_;
+    if (!cc || cc->dimension() != a.dimension) {
+      set_error(error, "segments_clear: no %u-D collision scene", a.dimension);
+      return TAWS_STATUS_UNSUPPORTED;
+    }
+    const std::size_t dim = a.dimension;
+    std::vector<double> from(a.count * dim), to(a.count * dim);
+    for (std::uint64_t i = 0; i < a.count; ++i)
+      for (std::size_t d = 0; d < dim; ++d) {
+        from[i * dim + d] = a.axes[d][i];
+        to[i * dim + d] = b.axes[d][i];
+      }
+    cc->check_motions(from, to, {q->clear, a.count});
+    return TAWS_STATUS_OK;
+  }
+
+  static taws_status read_grid(const taws_host* h, const char* path, taws_grid* out, taws_error* error) {
+    if (!h || !path || !out || out->struct_size < offsetof(taws_grid, values)) {
+      set_error(error, "read_grid: bad arguments");
+      return TAWS_STATUS_INVALID_ARGUMENT;
+    }
+    const PluginHost* host = PluginHost::from_handle(h);
+    std::filesystem::path p = path;
+    if (p.is_relative()) p = host->base_dir_ / p;
+    try {
+      const RosMap map = load_ros_map(p);
+      auto loaded = std::make_unique<PluginHost::LoadedGrid>();
+      loaded->path = p.string();
+      const OccupancyGrid& g = map.grid;
+      loaded->values.resize(g.cell_count());
+      for (std::size_t i = 0; i < g.cell_count(); ++i) {
+        const std::int8_t v = g.values()[i];
+        loaded->values[i] = v < 0 ? -1.0f : float(v) / 100.0f;
+      }
+      taws_grid& t = loaded->grid;
+      t.struct_size = sizeof t;
+      t.width = g.width();
+      t.height = g.height();
+      t.resolution = g.resolution();
+      t.origin_x = g.origin().x;
+      t.origin_y = g.origin().y;
+      t.origin_yaw = g.origin().yaw;
+      t.values = loaded->values.data();
+      const PluginHost::LoadedGrid& kept = host->keep_grid(std::move(loaded));
+      copy_versioned(kept.grid, out);
+      return TAWS_STATUS_OK;
+    } catch (const Error& e) {
+      set_error(error, "%s", e.what());
+      return TAWS_STATUS_ERROR;
+    }
+  }
+};
+
+const taws_host_api* PluginHost::api() {
+  static const taws_host_api table = [] {
+    taws_host_api t{};
+    t.struct_size = sizeof t;
+    t.abi_version = TAWS_ABI_VERSION;
+    t.set_error = &HostApiImpl::set_error;
+    t.log = &HostApiImpl::log;
+    t.option_bool = &HostApiImpl::option_bool;
+    t.option_int = &HostApiImpl::option_int;
+    t.option_real = &HostApiImpl::option_real;
+    t.option_string = &HostApiImpl::option_string;
+    t.option_real_list = &HostApiImpl::option_real_list;
+    t.record_count = &HostApiImpl::record_count;
+    t.record_bool = &HostApiImpl::record_bool;
+    t.record_int = &HostApiImpl::record_int;
+    t.record_real = &HostApiImpl::record_real;
+    t.record_string = &HostApiImpl::record_string;
+    t.record_real_list = &HostApiImpl::record_real_list;
+    t.map_info = &HostApiImpl::map_info;
+    t.segments_clear = &HostApiImpl::segments_clear;
+    t.read_grid = &HostApiImpl::read_grid;
+    return t;
+  }();
+  return &table;
+}
+
+PluginHost::PluginHost(const GridCollisionChecker* grid_scene, std::filesystem::path base_dir)
+    : grid_(grid_scene), space_(grid_scene), base_dir_(std::move(base_dir)) {
+  if (grid_) {
+    sight_ = grid_->grid().occupied_mask();
+    lower_ = grid_->bounds().lower;
+    upper_ = grid_->bounds().upper;
+  }
+}
+
+PluginHost::PluginHost(const CollisionChecker* space, std::filesystem::path base_dir)
+    : space_(space), base_dir_(std::move(base_dir)) {
+  grid_ = dynamic_cast<const GridCollisionChecker*>(space);
+  if (grid_) sight_ = grid_->grid().occupied_mask();
+  if (space_) {
+    lower_ = space_->bounds().lower;
+    upper_ = space_->bounds().upper;
+  }
+}
+
+PluginHost::~PluginHost() = default;
+
+const PluginHost::LoadedGrid& PluginHost::keep_grid(std::unique_ptr<LoadedGrid> grid) const {
+  std::lock_guard lock(grids_mutex_);
+  grids_.push_back(std::move(grid));
+  return *grids_.back();
+}
+
+// ------------------------------------------------------------------ instances
+
+namespace {
+
+// Struct-of-arrays view of a configuration-major block, in per-thread scratch.
+struct SoaBatch {
+  std::vector<double> storage;
+  std::vector<const double*> axes;
+  taws_batch batch{};
+  void fill(std::span<const double> configs, std::size_t dim) {
+    const std::size_t n = dim ? configs.size() / dim : 0;
+    storage.resize(n * dim);
+    axes.resize(dim);
+    for (std::size_t d = 0; d < dim; ++d) {
+      double* a = storage.data() + d * n;
+      for (std::size_t i = 0; i < n; ++i) a[i] = configs[i * dim + d];
+      axes[d] = a;
+    }
+    batch.struct_size = sizeof batch;
+    batch.dimension = static_cast<std::uint32_t>(dim);
+    batch.count = n;
+    batch.axes = axes.data();
+  }
+};
+
+std::string config_text(std::span<const double> configs, std::size_t dim, std::size_t i) {
+  std::string s = "(";
+  for (std::size_t d = 0; d < dim; ++d) s += (d ? ", " : "") + format_double(configs[i * dim + d]);
+  return s + ")";
+}
+
+}  // namespace
+
+ScoringPlugin::ScoringPlugin(PluginTemplateRef ref, std::string instance_name, PluginOptions options)
+    : ref_(std::move(ref)), instance_name_(std::move(instance_name)), template_name_(ref_.name()),
+      options_(std::move(options)) {}
+
+ScoringPlugin::~ScoringPlugin() = default;
+
+std::string ScoringPlugin::context() const {
+  return std::string(to_string(ref_.kind)) + " plugin '" + template_name_ + "' (instance '" + instance_name_ + "', " +
+         ref_.library->path().string() + ")";
+}
+
+void ScoringPlugin::create(const PluginHost& host) {
+  PluginError error;
+  taws_create_args args{};
+  args.struct_size = sizeof args;
+  args.api = PluginHost::api();
+  args.host = host.handle();
+  args.options = options_.handle();
+  args.instance_name = instance_name_.c_str();
+  args.error = error.handle();
+  taws_status status = TAWS_STATUS_ERROR;
+  try {
+    if (activity_) status = static_cast<const taws_activity_template*>(ref_.table)->create(&args, &instance_);
+    else status = static_cast<const taws_preference_template*>(ref_.table)->create(&args, &instance_);
+  } catch (...) {
+    throw Error(context() + ": create threw an exception across the C boundary");
+  }
+  if (status != TAWS_STATUS_OK || !instance_) {
+    instance_ = nullptr;
+    throw Error(context() + ": " + (error.message().empty() ? std::string("create failed") : error.message()));
+  }
+}
+
+void ScoringPlugin::evaluate(std::span<const double> configs, std::size_t dim, std::size_t first, std::size_t count,
+                             float* out, std::size_t stride) const {
+  if (count == 0 || configs.empty()) return;
+  thread_local SoaBatch soa;
+  soa.fill(configs, dim);
+  const std::size_t n = soa.batch.count;
+  // Poison the output so that values the plugin failed to write are caught.
+  for (std::size_t j = 0; j < count; ++j)
+    for (std::size_t i = 0; i < n; ++i) out[j * stride + i] = std::numeric_limits<float>::quiet_NaN();
+  PluginError error;
+  taws_evaluate_args args{};
+  args.struct_size = sizeof args;
+  args.instance = instance_;
+  args.batch = &soa.batch;
+  args.first = first;
+  args.count = count;
+  args.out = out;
+  args.out_stride = stride;
+  args.error = error.handle();
+  taws_status status = TAWS_STATUS_ERROR;
+  Stopwatch clock;
+  {
+    std::unique_lock lock(serial_, std::defer_lock);
+    if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
+    try {
+      if (activity_) status = static_cast<const taws_activity_template*>(ref_.table)->evaluate(&args);
+      else status = static_cast<const taws_preference_template*>(ref_.table)->evaluate(&args);
+    } catch (...) {
+      throw Error(context() + ": evaluate threw an exception across the C boundary");
+    }
+  }
+  evaluate_ns_ += static_cast<std::uint64_t>(clock.seconds() * 1e9);
+  if (status != TAWS_STATUS_OK) {
+    throw Error(context() + ": evaluate failed" + (error.message().empty() ? "" : ": " + error.message()));
+  }
+  for (std::size_t j = 0; j < count; ++j) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const float v = out[j * stride + i];
+      const bool ok = activity_ ? (v >= 0.0f && v <= 1.0f) : (v >= 0.0f && std::isfinite(v));
+      if (!ok) {
+        const std::string what = activity_ ? "activity '" + static_cast<const ActivityPlugin*>(this)->activities()[first + j].id + "'"
+                                           : "preference '" + static_cast<const PreferencePlugin*>(this)->preferences()[first + j].id + "'";
+        const std::string value = std::isnan(v) ? std::string("NaN (or no value)") : format_double(v);
+        throw Error(context() + ": returned " + value + " for " + what + " at " + config_text(configs, dim, i) +
+                    (activity_ ? ", expected a value in [0, 1]" : ", expected a finite value >= 0"));
+      }
+    }
+  }
+}
+
+double ScoringPlugin::evaluate_seconds() const { return double(evaluate_ns_.load()) * 1e-9; }
+
+namespace {
+void check_text(const char* s, const std::string& what, const std::string& context) {
+  if (!s || !*s) throw Error(context + ": " + what + " is empty");
+}
+}  // namespace
+
+ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
+                               const PluginHost& host, const std::string& where)
+    : ScoringPlugin(ref, instance_name,
+                    PluginOptions::parse(ref.options(), ref.option_count(), options, ref.name(), where, host.base_dir())) {
+  if (ref_.kind != PluginKind::activity) throw Error(context() + ": not an activity template");
+  activity_ = true;
+  create(host);
+  const auto* t = static_cast<const taws_activity_template*>(ref_.table);
+  PluginError error;
+  std::uint64_t n = 0;
+  if (t->activity_count(instance_, &n, error.handle()) != TAWS_STATUS_OK) {
+    t->destroy(instance_);
+    throw Error(context() + ": activity_count failed: " + error.message());
+  }
+  std::set<std::string> ids;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    taws_activity_info info{};
+    info.struct_size = sizeof info;
+    if (t->activity_info(instance_, i, &info, error.handle()) != TAWS_STATUS_OK) {
+      t->destroy(instance_);
+      throw Error(context() + ": activity_info(" + std::to_string(i) + ") failed: " + error.message());
+    }
+    try {
+      check_text(info.id, "activity " + std::to_string(i) + " id", context());
+      check_text(info.name, "activity " + std::to_string(i) + " name", context());
+      if (!std::isfinite(info.duration) || info.duration < 0) {
+        throw Error(context() + ": activity '" + std::string(info.id) + "' has duration " +
+                    format_double(info.duration) + ", expected a finite number >= 0");
+      }
+      if (!ids.insert(info.id).second) throw Error(context() + ": two activities with id '" + std::string(info.id) + "'");
+    } catch (...) {
+      t->destroy(instance_);
+      throw;
+    }
+    activities_.push_back({info.id, info.name, info.duration});
+  }
+  functions_ = activities_.size();
+}
+
+ActivityPlugin::~ActivityPlugin() {
+  if (instance_) static_cast<const taws_activity_template*>(ref_.table)->destroy(instance_);
+}
+
+PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
+                                   const PluginHost& host, const std::string& where)
+    : ScoringPlugin(ref, instance_name,
+                    PluginOptions::parse(ref.options(), ref.option_count(), options, ref.name(), where, host.base_dir())) {
+  if (ref_.kind != PluginKind::preference) throw Error(context() + ": not a preference template");
+  activity_ = false;
+  create(host);
+  const auto* t = static_cast<const taws_preference_template*>(ref_.table);
+  PluginError error;
+  std::uint64_t n = 0;
+  if (t->preference_count(instance_, &n, error.handle()) != TAWS_STATUS_OK) {
+    t->destroy(instance_);
+    throw Error(context() + ": preference_count failed: " + error.message());
+  }
+  std::set<std::string> ids;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    taws_preference_info info{};
+    info.struct_size = sizeof info;
+    if (t->preference_info(instance_, i, &info, error.handle()) != TAWS_STATUS_OK) {
+      t->destroy(instance_);
+      throw Error(context() + ": preference_info(" + std::to_string(i) + ") failed: " + error.message());
+    }
+    try {
+      check_text(info.id, "preference " + std::to_string(i) + " id", context());
+      check_text(info.name, "preference " + std::to_string(i) + " name", context());
+      if (info.kind != TAWS_PREFERENCE_HARD && info.kind != TAWS_PREFERENCE_SOFT) {
+        throw Error(context() + ": preference '" + std::string(info.id) + "' is neither hard nor soft");
+      }
+      if (!ids.insert(info.id).second) throw Error(context() + ": two preferences with id '" + std::string(info.id) + "'");
+    } catch (...) {
+      t->destroy(instance_);
+      throw;
+    }
+    preferences_.push_back({info.id, info.name, info.kind == TAWS_PREFERENCE_HARD});
+  }
+  functions_ = preferences_.size();
+}
+
+PreferencePlugin::~PreferencePlugin() {
+  if (instance_) static_cast<const taws_preference_template*>(ref_.table)->destroy(instance_);
+}
+
+// ----------------------------------------------------------- collision plugin
+
+namespace {
+constexpr std::size_t kCollisionGrain = 256;  // configurations per parallel task
+}
+
+PluginCollisionChecker::PluginCollisionChecker(PluginTemplateRef ref, const std::string& instance_name,
+                                               const YAML::Node& options, const std::filesystem::path& base_dir,
+                                               const std::string& where)
+    : ref_(std::move(ref)), instance_name_(instance_name),
+      options_(PluginOptions::parse(ref_.options(), ref_.option_count(), options, ref_.name(), where, base_dir)),
+      host_(std::make_unique<PluginHost>(static_cast<const CollisionChecker*>(nullptr), base_dir)) {
+  if (ref_.kind != PluginKind::collision) throw Error(context() + ": not a collision back end");
+  const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
+  PluginError error;
+  taws_create_args args{};
+  args.struct_size = sizeof args;
+  args.api = PluginHost::api();
+  args.host = host_->handle();
+  args.options = options_.handle();
+  args.instance_name = instance_name_.c_str();
+  args.error = error.handle();
+  taws_status status = TAWS_STATUS_ERROR;
+  try {
+    status = t->create(&args, &instance_);
+  } catch (...) {
+    throw Error(context() + ": create threw an exception across the C boundary");
+  }
+  if (status != TAWS_STATUS_OK || !instance_) {
+    instance_ = nullptr;
+    throw Error(context() + ": " + (error.message().empty() ? std::string("create failed") : error.message()));
+  }
+  taws_space_info info{};
+  info.struct_size = sizeof info;
+  if (t->space_info(instance_, &info, error.handle()) != TAWS_STATUS_OK || info.dimension == 0 || !info.lower ||
+      !info.upper) {
+    t->destroy(instance_);
+    throw Error(context() + ": space_info failed" + (error.message().empty() ? "" : ": " + error.message()));
+  }
+  bounds_.lower.assign(info.lower, info.lower + info.dimension);
+  bounds_.upper.assign(info.upper, info.upper + info.dimension);
+  for (std::size_t d = 0; d < info.dimension; ++d) {
+    if (!std::isfinite(bounds_.lower[d]) || !std::isfinite(bounds_.upper[d]) || bounds_.lower[d] > bounds_.upper[d]) {
+      t->destroy(instance_);
+      throw Error(context() + ": space_info gave invalid bounds on axis " + std::to_string(d));
+    }
+  }
+}
+
+PluginCollisionChecker::~PluginCollisionChecker() {
+  if (instance_) static_cast<const taws_collision_backend*>(ref_.table)->destroy(instance_);
+}
+
+std::string PluginCollisionChecker::context() const {
+  return "collision plugin '" + ref_.name() + "' (instance '" + instance_name_ + "', " +
+         ref_.library->path().string() + ")";
+}
+
+std::string PluginCollisionChecker::describe() const {
+  return ref_.name() + " (" + std::to_string(dimension()) + "-D, " + ref_.library->path().filename().string() + ")";
+}
+
+void PluginCollisionChecker::check_points(std::span<const double> configs, std::span<std::uint8_t> valid) const {
+  const std::size_t dim = dimension(), n = valid.size();
+  if (configs.size() != n * dim) throw Error(context() + ": check_points: batch has the wrong size");
+  const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
+  const auto run = [&](std::size_t b, std::size_t e) {
+    thread_local SoaBatch soa;
+    soa.fill(configs.subspan(b * dim, (e - b) * dim), dim);
+    PluginError error;
+    taws_validity_args args{};
+    args.struct_size = sizeof args;
+    args.instance = instance_;
+    args.configs = &soa.batch;
+    args.valid = valid.data() + b;
+    args.error = error.handle();
+    std::fill(valid.begin() + std::ptrdiff_t(b), valid.begin() + std::ptrdiff_t(e), std::uint8_t(2));
+    taws_status status;
+    {
+      std::unique_lock lock(serial_, std::defer_lock);
+      if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
+      try {
+        status = t->check_points(&args);
+      } catch (...) {
+        throw Error(context() + ": check_points threw an exception across the C boundary");
+      }
+    }
+    if (status != TAWS_STATUS_OK) throw Error(context() + ": check_points failed: " + error.message());
+    for (std::size_t i = b; i < e; ++i)
+      if (valid[i] > 1) throw Error(context() + ": check_points returned a value other than 0 or 1");
+  };
+  if (n <= kCollisionGrain || (ref_.flags() & TAWS_FLAG_SERIAL)) return run(0, n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kCollisionGrain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
+}
+
+void PluginCollisionChecker::check_motions(std::span<const double> from, std::span<const double> to,
+                                           std::span<std::uint8_t> valid) const {
+  const std::size_t dim = dimension(), n = valid.size();
+  if (from.size() != n * dim || to.size() != n * dim) throw Error(context() + ": check_motions: batch has the wrong size");
+  const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
+  const auto run = [&](std::size_t b, std::size_t e) {
+    thread_local SoaBatch sa, sb;
+    sa.fill(from.subspan(b * dim, (e - b) * dim), dim);
+    sb.fill(to.subspan(b * dim, (e - b) * dim), dim);
+    PluginError error;
+    taws_motion_args args{};
+    args.struct_size = sizeof args;
+    args.instance = instance_;
+    args.from = &sa.batch;
+    args.to = &sb.batch;
+    args.valid = valid.data() + b;
+    args.error = error.handle();
+    std::fill(valid.begin() + std::ptrdiff_t(b), valid.begin() + std::ptrdiff_t(e), std::uint8_t(2));
+    taws_status status;
+    {
+      std::unique_lock lock(serial_, std::defer_lock);
+      if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
+      try {
+        status = t->check_motions(&args);
+      } catch (...) {
+        throw Error(context() + ": check_motions threw an exception across the C boundary");
+      }
+    }
+    if (status != TAWS_STATUS_OK) throw Error(context() + ": check_motions failed: " + error.message());
+    for (std::size_t i = b; i < e; ++i)
+      if (valid[i] > 1) throw Error(context() + ": check_motions returned a value other than 0 or 1");
+  };
+  if (n <= kCollisionGrain || (ref_.flags() & TAWS_FLAG_SERIAL)) return run(0, n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kCollisionGrain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
+}
+
+double PluginCollisionChecker::distance(const double* a, const double* b) const {
+  const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
+  if (!t->distances) return euclidean_distance(a, b, dimension());
+  const std::size_t dim = dimension();
+  std::vector<const double*> pa(dim), pb(dim);
+  for (std::size_t d = 0; d < dim; ++d) {
+    pa[d] = a + d;  // a single configuration: axis d has one element
+    pb[d] = b + d;
+  }
+  taws_batch ba{sizeof(taws_batch), static_cast<std::uint32_t>(dim), 1, pa.data()};
+  taws_batch bb{sizeof(taws_batch), static_cast<std::uint32_t>(dim), 1, pb.data()};
+  double out = 0.0;
+  PluginError error;
+  std::unique_lock lock(serial_, std::defer_lock);
+  if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
+  if (t->distances(instance_, &ba, &bb, &out, error.handle()) != TAWS_STATUS_OK) {
+    throw Error(context() + ": distances failed: " + error.message());
+  }
+  if (!std::isfinite(out) || out < 0) throw Error(context() + ": distances returned " + format_double(out));
+  return out;
+}
+
+}  // namespace taws

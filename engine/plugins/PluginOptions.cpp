@@ -1,0 +1,283 @@
+#include "plugins/PluginOptions.h"
+
+#include <cerrno>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "core/Error.h"
+#include "core/Format.h"
+
+namespace taws {
+
+namespace {
+
+std::string str(const char* s) { return s ? std::string(s) : std::string(); }
+bool bounded(double lo, double hi) { return !(lo == 0.0 && hi == 0.0); }
+
+// Prefix for messages: "WHERE: plugin 'NAME': option 'OPT'[: record I (ID)][: field 'F']".
+struct Context {
+  std::string where, plugin, option, record, field;
+  [[noreturn]] void fail(const std::string& message) const {
+    std::string s = "plugin '" + plugin + "'";
+    if (!option.empty()) s += ": option '" + option + "'";
+    if (!record.empty()) s += ": " + record;
+    if (!field.empty()) s += ": field '" + field + "'";
+    throw Error(format_location(where, "", s + ": " + message));
+  }
+};
+
+std::string describe_node(const YAML::Node& n) {
+  if (!n || n.IsNull()) return "nothing";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  return "a mapping";
+}
+
+bool parse_bool(const YAML::Node& n, const Context& c) {
+  if (n.IsScalar()) {
+    const std::string s = n.Scalar();
+    if (s == "true" || s == "True" || s == "yes" || s == "on" || s == "1") return true;
+    if (s == "false" || s == "False" || s == "no" || s == "off" || s == "0") return false;
+  }
+  c.fail("expected true or false, got " + describe_node(n));
+}
+
+double parse_real(const YAML::Node& n, const Context& c) {
+  if (!n.IsScalar()) c.fail("expected a number, got " + describe_node(n));
+  const std::string s = n.Scalar();
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size()) c.fail("expected a number, got '" + s + "'");
+  if (!std::isfinite(v)) c.fail("expected a finite number, got '" + s + "'");
+  return v;
+}
+
+std::int64_t parse_int(const YAML::Node& n, const Context& c) {
+  if (!n.IsScalar()) c.fail("expected an integer, got " + describe_node(n));
+  const std::string s = n.Scalar();
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(s.c_str(), &end, 10);
+  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE) c.fail("expected an integer, got '" + s + "'");
+  return v;
+}
+
+void check_range(double v, double lo, double hi, const Context& c) {
+  if (bounded(lo, hi) && (v < lo || v > hi)) {
+    c.fail("value " + format_double(v) + " is outside [" + format_double(lo) + ", " + format_double(hi) + "]");
+  }
+}
+
+void flatten(const YAML::Node& n, std::vector<double>& out, const Context& c) {
+  if (n.IsSequence()) {
+    for (const auto& e : n) flatten(e, out, c);
+  } else {
+    out.push_back(parse_real(n, c));
+  }
+}
+
+OptionScalar parse_scalar(taws_option_type type, const YAML::Node& n, double lo, double hi, const char* choices,
+                          const std::filesystem::path& base_dir, const Context& c) {
+  switch (type) {
+    case TAWS_OPTION_BOOL: return parse_bool(n, c);
+    case TAWS_OPTION_INT: {
+      const std::int64_t v = parse_int(n, c);
+      check_range(double(v), lo, hi, c);
+      return v;
+    }
+    case TAWS_OPTION_REAL: {
+      const double v = parse_real(n, c);
+      check_range(v, lo, hi, c);
+      return v;
+    }
+    case TAWS_OPTION_STRING: {
+      if (!n.IsScalar()) c.fail("expected text, got " + describe_node(n));
+      const std::string s = n.Scalar();
+      if (choices) {
+        std::string all = choices;
+        std::set<std::string> allowed;
+        std::stringstream ss(all);
+        for (std::string item; std::getline(ss, item, '|');) allowed.insert(item);
+        if (!allowed.count(s)) c.fail("expected one of " + all + ", got '" + s + "'");
+      }
+      return s;
+    }
+    case TAWS_OPTION_PATH: {
+      if (!n.IsScalar() || n.Scalar().empty()) c.fail("expected a file name, got " + describe_node(n));
+      std::filesystem::path p = n.Scalar();
+      if (p.is_relative()) p = base_dir / p;
+      std::error_code ec;
+      if (!std::filesystem::exists(p, ec)) c.fail("file not found: " + p.string());
+      return p.lexically_normal().string();
+    }
+    case TAWS_OPTION_REAL_LIST: {
+      if (!n.IsSequence()) c.fail("expected a list of numbers, got " + describe_node(n));
+      std::vector<double> v;
+      flatten(n, v, c);
+      if (bounded(lo, hi) && (double(v.size()) < lo || double(v.size()) > hi)) {
+        c.fail("expected " + format_double(lo) + " to " + format_double(hi) + " numbers, got " +
+               std::to_string(v.size()));
+      }
+      return v;
+    }
+    case TAWS_OPTION_RECORDS: break;
+  }
+  c.fail("unsupported option type");
+}
+
+std::vector<OptionRecord> parse_records(const taws_option_decl& d, const YAML::Node& value,
+                                        const std::filesystem::path& base_dir, Context c) {
+  YAML::Node list = value;
+  if (value.IsMap()) {
+    // {file: PATH, key: KEY}
+    const YAML::Node file = value["file"];
+    if (!file || !file.IsScalar()) c.fail("expected a list of records or {file: PATH, key: KEY}");
+    for (const auto& kv : value) {
+      const std::string k = kv.first.Scalar();
+      if (k != "file" && k != "key") c.fail("unknown key '" + k + "' (expected file and key)");
+    }
+    std::filesystem::path path = file.Scalar();
+    if (path.is_relative()) path = base_dir / path;
+    const std::string key = value["key"] ? value["key"].Scalar() : str(d.default_key);
+    if (key.empty()) c.fail("no key given for the records in " + path.string());
+    YAML::Node doc;
+    try {
+      doc = YAML::LoadFile(path.string());
+    } catch (const YAML::BadFile&) {
+      c.fail("cannot read records file " + path.string());
+    } catch (const YAML::Exception& e) {
+      c.fail(path.string() + ": invalid YAML: " + e.msg);
+    }
+    if (!doc.IsMap() || !doc[key]) c.fail(path.string() + " has no key '" + key + "'");
+    list = doc[key];
+    c.where = path.string();
+  }
+  if (list.IsNull()) return {};
+  if (!list.IsSequence()) c.fail("expected a list of records, got " + describe_node(list));
+  if (bounded(d.min_value, d.max_value) &&
+      (double(list.size()) < d.min_value || double(list.size()) > d.max_value)) {
+    c.fail("expected " + format_double(d.min_value) + " to " + format_double(d.max_value) + " records, got " +
+           std::to_string(list.size()));
+  }
+  std::vector<OptionRecord> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node rec = list[i];
+    Context rc = c;
+    rc.record = "record " + std::to_string(i);
+    if (rec.IsMap() && rec["name"] && rec["name"].IsScalar()) rc.record += " (" + rec["name"].Scalar() + ")";
+    if (!rec.IsMap()) rc.fail("expected a mapping of fields, got " + describe_node(rec));
+    for (const auto& kv : rec) {
+      const std::string k = kv.first.Scalar();
+      bool known = false;
+      for (std::uint32_t f = 0; f < d.field_count; ++f) known = known || k == str(d.fields[f].name);
+      if (!known) {
+        std::string names;
+        for (std::uint32_t f = 0; f < d.field_count; ++f) names += (f ? ", " : "") + str(d.fields[f].name);
+        rc.fail("unknown field '" + k + "' (known: " + names + ")");
+      }
+    }
+    OptionRecord r;
+    for (std::uint32_t f = 0; f < d.field_count; ++f) {
+      const taws_field_decl& fd = d.fields[f];
+      Context fc = rc;
+      fc.field = str(fd.name);
+      YAML::Node v = rec[fd.name];
+      if (!v || v.IsNull()) {
+        if (!fd.default_value) fc.fail("missing (required)");
+        v = YAML::Load(fd.default_value);
+      }
+      r.fields[fd.name] = parse_scalar(fd.type, v, fd.min_value, fd.max_value, nullptr, base_dir, fc);
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* to_string(taws_option_type type) {
+  switch (type) {
+    case TAWS_OPTION_BOOL: return "bool";
+    case TAWS_OPTION_INT: return "int";
+    case TAWS_OPTION_REAL: return "real";
+    case TAWS_OPTION_STRING: return "string";
+    case TAWS_OPTION_PATH: return "path";
+    case TAWS_OPTION_REAL_LIST: return "real list";
+    case TAWS_OPTION_RECORDS: return "records";
+  }
+  return "?";
+}
+
+PluginOptions PluginOptions::parse(const taws_option_decl* decls, std::uint32_t count, const YAML::Node& values,
+                                   const std::string& plugin, const std::string& where,
+                                   const std::filesystem::path& base_dir) {
+  Context c{where, plugin, "", "", ""};
+  if (values && !values.IsNull() && !values.IsMap()) c.fail("options must be a mapping of name: value");
+  if (values && values.IsMap()) {
+    for (const auto& kv : values) {
+      const std::string k = kv.first.Scalar();
+      bool known = false;
+      for (std::uint32_t i = 0; i < count; ++i) known = known || k == str(decls[i].name);
+      if (!known) {
+        std::string names;
+        for (std::uint32_t i = 0; i < count; ++i) names += (i ? ", " : "") + str(decls[i].name);
+        c.fail("unknown option '" + k + "'" + (names.empty() ? " (it takes none)" : " (known: " + names + ")"));
+      }
+    }
+  }
+  PluginOptions out;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const taws_option_decl& d = decls[i];
+    Context oc = c;
+    oc.option = str(d.name);
+    YAML::Node v = values && values.IsMap() ? values[d.name] : YAML::Node();
+    if (!v || v.IsNull()) {
+      if (!d.default_value) oc.fail("missing (required)");
+      try {
+        v = YAML::Load(d.default_value);
+      } catch (const YAML::Exception&) {
+        oc.fail("the plugin declares an invalid default '" + str(d.default_value) + "'");
+      }
+    }
+    OptionValue value;
+    value.type = d.type;
+    if (d.type == TAWS_OPTION_RECORDS) {
+      value.records = parse_records(d, v, base_dir, oc);
+    } else {
+      value.scalar = parse_scalar(d.type, v, d.min_value, d.max_value, d.choices, base_dir, oc);
+    }
+    out.values_[d.name] = std::move(value);
+  }
+  return out;
+}
+
+const OptionValue* PluginOptions::find(const std::string& name) const {
+  const auto it = values_.find(name);
+  return it == values_.end() ? nullptr : &it->second;
+}
+
+std::string describe_option(const taws_option_decl& d) {
+  std::string s = str(d.name) + " (" + to_string(d.type);
+  if (d.default_value) s += ", default " + str(d.default_value);
+  else s += ", required";
+  if (bounded(d.min_value, d.max_value)) {
+    s += std::string(d.type == TAWS_OPTION_REAL_LIST || d.type == TAWS_OPTION_RECORDS ? ", length " : ", range ") +
+         "[" + format_double(d.min_value) + ", " + format_double(d.max_value) + "]";
+  }
+  if (d.choices) s += ", one of " + str(d.choices);
+  s += ")";
+  if (d.help) s += ": " + str(d.help);
+  if (d.type == TAWS_OPTION_RECORDS) {
+    s += " — fields:";
+    for (std::uint32_t f = 0; f < d.field_count; ++f) {
+      const taws_field_decl& fd = d.fields[f];
+      s += std::string(f ? ", " : " ") + str(fd.name) + " (" + to_string(fd.type) +
+           (fd.default_value ? ", default " + str(fd.default_value) : std::string(", required")) + ")";
+    }
+    if (d.default_key) s += "; from a file: {file: PATH, key: " + str(d.default_key) + "}";
+  }
+  return s;
+}
+
+}  // namespace taws

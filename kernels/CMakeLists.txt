@@ -1,0 +1,13 @@
+# Hot batch loops behind plain functions: shortest paths and min-plus kernels.
+# One ISA per translation unit, each with its own flags, chosen at run time.
+add_library(taws_kernels STATIC
+  cpu/Dijkstra.cpp
+  cpu/MinPlus.cpp
+  cpu/MinPlusScalar.cpp
+  cpu/MinPlusAvx2.cpp
+  cpu/MinPlusAvx512.cpp)
+add_library(taws::kernels ALIAS taws_kernels)
+target_include_directories(taws_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(taws_kernels PUBLIC TBB::tbb PRIVATE taws_warnings)
+set_source_files_properties(cpu/MinPlusAvx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(cpu/MinPlusAvx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512vl;-mavx512bw;-mavx512dq;-mfma")

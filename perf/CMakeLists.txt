@@ -1,0 +1,20 @@
+# Benchmarks: Google Benchmark programs, each measuring the engine side by side
+# with the library a user would pick instead, plus a runner that prints ratios.
+find_package(benchmark REQUIRED)
+
+find_package(ompl REQUIRED)
+find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
+
+function(taws_add_benchmark name)
+  add_executable(${name} ${ARGN} PerfSupport.cpp)
+  target_link_libraries(${name} PRIVATE taws::engine benchmark::benchmark taws_warnings)
+  target_compile_definitions(${name} PRIVATE TAWS_DATASET_DIR="${TAWS_DATASET_DIR}")
+endfunction()
+
+taws_add_benchmark(bench_minplus bench_minplus.cpp)
+taws_add_benchmark(bench_segments bench_segments.cpp)
+taws_add_benchmark(bench_apsp bench_apsp.cpp)
+taws_add_benchmark(bench_roadmap bench_roadmap.cpp)
+# OMPL's PRM is the anchor for roadmap construction.
+target_include_directories(bench_roadmap SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(bench_roadmap PRIVATE ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system)

@@ -1,0 +1,120 @@
+// All-pairs travel costs over batch roadmaps of the reference house: the
+// engine against Boost Graph (Johnson, and one Dijkstra per source).
+#include <benchmark/benchmark.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/dijkstra_shortest_paths.hpp>
+#include <boost/graph/johnson_all_pairs_shortest.hpp>
+#include <map>
+
+#include "PerfSupport.h"
+#include "collision/GridCollisionChecker.h"
+#include "map/MapIO.h"
+#include "paths/TravelCosts.h"
+#include "roadmap/RoadmapBuilder.h"
+
+namespace {
+
+using namespace taws;
+using BoostGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
+                                         boost::property<boost::edge_weight_t, float>>;
+
+// The roadmaps the anchors were measured on: k = 10 nearest, like OMPL's PRM.
+const Roadmap* roadmap(std::size_t nodes) {
+  static std::map<std::size_t, std::unique_ptr<Roadmap>> cache;
+  auto& slot = cache[nodes];
+  if (!slot) {
+    const auto path = perf::house_map_path();
+    if (path.empty()) return nullptr;
+    const RosMap map = load_ros_map(path);
+    GridCollisionChecker checker(map.grid);
+    BatchParams p;
+    p.nodes = nodes;
+    p.k = 10;
+    slot = std::make_unique<Roadmap>(build_batch_roadmap(checker, perf::kHouseStart, p));
+  }
+  return slot.get();
+}
+
+BoostGraph to_boost(const Roadmap& r) {
+  BoostGraph g(r.size());
+  for (const Edge& e : r.edges()) boost::add_edge(e.a, e.b, e.weight, g);
+  return g;
+}
+
+void set_counters(benchmark::State& state, const Roadmap& r) {
+  state.counters["nodes"] = double(r.size());
+  state.counters["edges"] = double(r.edge_count());
+}
+
+void BM_TawsAllPairs(benchmark::State& state) {
+  const Roadmap* r = roadmap(std::size_t(state.range(0)));
+  if (!r) return state.SkipWithError("reference dataset absent: ../shared/data/robis not found");
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
+  TravelCostOptions o;
+  o.method = ApspMethod::dijkstra;
+  for (auto _ : state) {
+    TravelCosts costs(*r, o);
+    benchmark::DoNotOptimize(costs.cost(0, NodeId(r->size() - 1)));
+  }
+  set_counters(state, *r);
+}
+
+void BM_TawsFloydWarshall(benchmark::State& state) {
+  const Roadmap* r = roadmap(std::size_t(state.range(0)));
+  if (!r) return state.SkipWithError("reference dataset absent: ../shared/data/robis not found");
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
+  TravelCostOptions o;
+  o.method = ApspMethod::floyd_warshall;
+  for (auto _ : state) {
+    TravelCosts costs(*r, o);
+    benchmark::DoNotOptimize(costs.cost(0, NodeId(r->size() - 1)));
+  }
+  set_counters(state, *r);
+}
+
+void BM_BoostDijkstraAllSources(benchmark::State& state) {
+  const Roadmap* r = roadmap(std::size_t(state.range(0)));
+  if (!r) return state.SkipWithError("reference dataset absent: ../shared/data/robis not found");
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
+  const BoostGraph g = to_boost(*r);
+  const std::size_t n = r->size();
+  std::vector<float> matrix(n * n);
+  for (auto _ : state) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t s = range.begin(); s < range.end(); ++s) {
+        boost::dijkstra_shortest_paths(g, boost::vertex(s, g), boost::distance_map(matrix.data() + s * n));
+      }
+    });
+    benchmark::DoNotOptimize(matrix.data());
+  }
+  set_counters(state, *r);
+}
+
+void BM_BoostJohnson(benchmark::State& state) {
+  const Roadmap* r = roadmap(std::size_t(state.range(0)));
+  if (!r) return state.SkipWithError("reference dataset absent: ../shared/data/robis not found");
+  const BoostGraph g = to_boost(*r);
+  const std::size_t n = r->size();
+  std::vector<std::vector<float>> d(n, std::vector<float>(n));
+  for (auto _ : state) {
+    boost::johnson_all_pairs_shortest_paths(g, d);
+    benchmark::DoNotOptimize(d.data());
+  }
+  set_counters(state, *r);
+}
+
+BENCHMARK(BM_TawsAllPairs)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})->Args({5000, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TawsFloydWarshall)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BoostDijkstraAllSources)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BoostJohnson)->ArgNames({"nodes"})->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

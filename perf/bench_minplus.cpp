@@ -1,0 +1,233 @@
+// Min-plus kernels against the core's own ceiling, measured in the same run:
+//   RegisterPeak/<isa>     independent add+min on registers only: what one core can do at best
+//   MinPlusUpdate/<isa>    C = min(C, A (x) B) for 2048 x 2048 x 2048, single-threaded,
+//                          with the fraction of that ISA's register peak it reaches
+//   FloydWarshall/<isa>/<threads>  all-pairs shortest paths on a 2048-node sparse graph
+// One min-plus is one add and one min on one float lane. Counters (JSON too):
+// Gminplus_per_s, and peak_fraction for MinPlusUpdate.
+#include <benchmark/benchmark.h>
+// GCC 12 warns inside its own _mm512_min_ps (PR 105593, _mm512_undefined_ps); not our code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstddef>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "kernels/MinPlus.h"
+
+namespace {
+
+using taws::kernels::Isa;
+
+constexpr std::size_t kMatrixSize = 2048;
+constexpr std::size_t kGraphNodes = 2048;
+constexpr double kGraphDegree = 8.0;  // mean out-edges per node of the Floyd–Warshall input
+// Trips of the register loop per benchmark iteration (each does kPeakRows x kPeakVecs vector min-plus).
+constexpr long kPeakTrips = 1L << 20;
+// 16 independent accumulators: far more than the min latency times its issue rate.
+constexpr int kPeakRows = 4;
+constexpr int kPeakVecs = 4;
+constexpr int kAvx2PeakRows = 4;  // 8 accumulators + 6 operands fit AVX2's 16 registers
+constexpr int kAvx2PeakVecs = 2;
+
+// The register loop: acc[i][j] = min(b[j] + a[i], acc[i][j]). The empty asm makes b
+// opaque on every trip, so nothing can be hoisted or folded; the final asm keeps
+// the accumulators alive. Returns the min-plus count.
+__attribute__((target("avx512f"))) double register_loop_avx512(long trips) {
+  __m512 a[kPeakRows], b[kPeakVecs], acc[kPeakRows][kPeakVecs];
+  for (int i = 0; i < kPeakRows; ++i) {
+    a[i] = _mm512_set1_ps(1.0f + float(i));
+    asm volatile("" : "+v"(a[i]));
+  }
+  for (int j = 0; j < kPeakVecs; ++j) b[j] = _mm512_set1_ps(2.0f + float(j));
+  for (int i = 0; i < kPeakRows; ++i)
+    for (int j = 0; j < kPeakVecs; ++j) acc[i][j] = _mm512_set1_ps(1e30f);
+  for (long t = 0; t < trips; ++t) {
+#pragma GCC unroll 16
+    for (int j = 0; j < kPeakVecs; ++j) asm volatile("" : "+v"(b[j]));
+#pragma GCC unroll 16
+    for (int i = 0; i < kPeakRows; ++i)
+#pragma GCC unroll 16
+      for (int j = 0; j < kPeakVecs; ++j) acc[i][j] = _mm512_min_ps(_mm512_add_ps(b[j], a[i]), acc[i][j]);
+  }
+  for (int i = 0; i < kPeakRows; ++i)
+    for (int j = 0; j < kPeakVecs; ++j) asm volatile("" : : "v"(acc[i][j]));
+  return double(trips) * kPeakRows * kPeakVecs * 16;
+}
+
+__attribute__((target("avx2"))) double register_loop_avx2(long trips) {
+  __m256 a[kAvx2PeakRows], b[kAvx2PeakVecs], acc[kAvx2PeakRows][kAvx2PeakVecs];
+  for (int i = 0; i < kAvx2PeakRows; ++i) {
+    a[i] = _mm256_set1_ps(1.0f + float(i));
+    asm volatile("" : "+x"(a[i]));
+  }
+  for (int j = 0; j < kAvx2PeakVecs; ++j) b[j] = _mm256_set1_ps(2.0f + float(j));
+  for (int i = 0; i < kAvx2PeakRows; ++i)
+    for (int j = 0; j < kAvx2PeakVecs; ++j) acc[i][j] = _mm256_set1_ps(1e30f);
+  for (long t = 0; t < trips; ++t) {
+#pragma GCC unroll 16
+    for (int j = 0; j < kAvx2PeakVecs; ++j) asm volatile("" : "+x"(b[j]));
+#pragma GCC unroll 16
+    for (int i = 0; i < kAvx2PeakRows; ++i)
+#pragma GCC unroll 16
+      for (int j = 0; j < kAvx2PeakVecs; ++j) acc[i][j] = _mm256_min_ps(_mm256_add_ps(b[j], a[i]), acc[i][j]);
+  }
+  for (int i = 0; i < kAvx2PeakRows; ++i)
+    for (int j = 0; j < kAvx2PeakVecs; ++j) asm volatile("" : : "x"(acc[i][j]));
+  return double(trips) * kAvx2PeakRows * kAvx2PeakVecs * 8;
+}
+
+double register_loop(Isa isa, long trips) {
+  return isa == Isa::avx512 ? register_loop_avx512(trips) : register_loop_avx2(trips);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Register peak per ISA in G min-plus/s, as the RegisterPeak benchmark last measured it
+// (measured here, best of a few short runs, when that benchmark was filtered out).
+double g_peak[3] = {0, 0, 0};
+
+double peak_gps(Isa isa) {
+  double& peak = g_peak[static_cast<int>(isa)];
+  if (peak == 0) {
+    for (int rep = 0; rep < 5; ++rep) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const double ops = register_loop(isa, kPeakTrips * 8);
+      peak = std::max(peak, ops / seconds_since(t0) / 1e9);
+    }
+  }
+  return peak;
+}
+
+bool skip_unsupported(benchmark::State& state, Isa isa) {
+  if (taws::kernels::isa_supported(isa)) return false;
+  state.SkipWithError("ISA not supported by this CPU");
+  return true;
+}
+
+void BM_RegisterPeak(benchmark::State& state, Isa isa) {
+  if (skip_unsupported(state, isa)) return;
+  double ops = 0, best = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double done = register_loop(isa, kPeakTrips);
+    best = std::max(best, done / seconds_since(t0) / 1e9);
+    ops += done;
+  }
+  const double seconds = seconds_since(start);
+  g_peak[static_cast<int>(isa)] = best;  // the kernels are compared against the best trip
+  state.counters["Gminplus_per_s"] = ops / seconds / 1e9;
+  state.counters["best_Gminplus_per_s"] = best;
+}
+
+std::vector<float> random_matrix(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> value(0.0f, 100.0f);
+  std::vector<float> m(n * n);
+  for (auto& x : m) x = value(rng);
+  return m;
+}
+
+void BM_MinPlusUpdate(benchmark::State& state, Isa isa) {
+  if (skip_unsupported(state, isa)) return;
+  const std::size_t n = kMatrixSize;
+  const auto A = random_matrix(n, 1), B = random_matrix(n, 2);
+  std::vector<float> C(n * n, std::numeric_limits<float>::infinity());
+  const auto start = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    taws::kernels::minplus_update(C.data(), n, A.data(), n, B.data(), n, n, n, n, isa);
+    benchmark::DoNotOptimize(C.data());
+    benchmark::ClobberMemory();
+  }
+  const double gps = double(n) * n * n * double(state.iterations()) / seconds_since(start) / 1e9;
+  state.counters["Gminplus_per_s"] = gps;
+  if (isa != Isa::scalar) {
+    state.counters["peak_Gminplus_per_s"] = peak_gps(isa);
+    state.counters["peak_fraction"] = gps / peak_gps(isa);
+  }
+}
+
+// 0 on the diagonal, about kGraphDegree out-edges per node with weights in [1, 100), +inf elsewhere.
+std::vector<float> random_graph(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::uniform_real_distribution<float> w(1.0f, 100.0f);
+  const double p = kGraphDegree / double(n - 1);
+  std::vector<float> D(n * n, std::numeric_limits<float>::infinity());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      if (i == j) D[i * n + j] = 0.0f;
+      else if (u(rng) < p) D[i * n + j] = w(rng);
+  return D;
+}
+
+void BM_FloydWarshall(benchmark::State& state, Isa isa, std::size_t threads) {
+  if (skip_unsupported(state, isa)) return;
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  const std::size_t n = kGraphNodes;
+  const auto D0 = random_graph(n, 3);
+  std::vector<float> D;
+  double seconds = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    D = D0;
+    state.ResumeTiming();
+    const auto t0 = std::chrono::steady_clock::now();
+    taws::kernels::floyd_warshall(D.data(), n, n, isa);
+    benchmark::DoNotOptimize(D.data());
+    benchmark::ClobberMemory();
+    seconds += seconds_since(t0);
+  }
+  state.counters["Gminplus_per_s"] = double(n) * n * n * double(state.iterations()) / seconds / 1e9;
+  state.counters["threads"] = double(threads);
+}
+
+}  // namespace
+
+// Registration order is run order: the peaks come first so the kernels can be compared with them.
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  const Isa simd[] = {Isa::avx2, Isa::avx512};
+  for (Isa isa : simd)
+    benchmark::RegisterBenchmark((std::string("RegisterPeak/") + taws::kernels::to_string(isa)).c_str(),
+                                 BM_RegisterPeak, isa)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+  for (Isa isa : simd)
+    benchmark::RegisterBenchmark((std::string("MinPlusUpdate/") + taws::kernels::to_string(isa)).c_str(),
+                                 BM_MinPlusUpdate, isa)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+  // The portable reference, for scale; one pass is enough.
+  benchmark::RegisterBenchmark("MinPlusUpdate/scalar", BM_MinPlusUpdate, Isa::scalar)
+      ->Iterations(1)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+  const std::size_t all = static_cast<std::size_t>(tbb::info::default_concurrency());
+  for (Isa isa : simd)
+    for (std::size_t threads : {std::size_t(1), all}) {
+      if (threads == all && all == 1) continue;
+      const std::string name = std::string("FloydWarshall/") + taws::kernels::to_string(isa) +
+                               "/threads:" + std::to_string(threads);
+      benchmark::RegisterBenchmark(name.c_str(), BM_FloydWarshall, isa, threads)
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond);
+    }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
+
+#pragma GCC diagnostic pop

@@ -1,0 +1,4 @@
+# Built-in plugins: each its own shared module, built only against taws::sdk
+# with taws_add_plugin(), exactly as a third party builds one.
+set(TAWS_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/plugins CACHE INTERNAL "Where the built-in plugins are built")
+set(TAWS_PLUGIN_INSTALL_SUBDIR ${CMAKE_INSTALL_LIBDIR}/taws/plugins CACHE INTERNAL "Where they are installed")

@@ -1,0 +1,30 @@
+# taws_add_plugin(<target> SOURCES <files...> [OUTPUT_DIRECTORY <dir>] [INSTALL_DESTINATION <dir>])
+#
+# Builds a taws plugin: a shared module compiled against the SDK headers only,
+# with hidden visibility so that it exports nothing but taws_plugin_entry.
+# The built-in plugins use this exactly as a third party does after
+# find_package(taws).
+function(taws_add_plugin target)
+  cmake_parse_arguments(ARG "" "OUTPUT_DIRECTORY;INSTALL_DESTINATION" "SOURCES" ${ARGN})
+  if(NOT ARG_SOURCES)
+    message(FATAL_ERROR "taws_add_plugin(${target}): SOURCES is required")
+  endif()
+  add_library(${target} MODULE ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE taws::sdk)
+  set_target_properties(${target} PROPERTIES
+    PREFIX ""
+    C_VISIBILITY_PRESET hidden
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON
+    POSITION_INDEPENDENT_CODE ON)
+  if(ARG_OUTPUT_DIRECTORY)
+    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY})
+  endif()
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    # Refuse undefined symbols at link time: a plugin may only use the host API table.
+    target_link_options(${target} PRIVATE "LINKER:--no-undefined")
+  endif()
+  if(ARG_INSTALL_DESTINATION)
+    install(TARGETS ${target} LIBRARY DESTINATION ${ARG_INSTALL_DESTINATION})
+  endif()
+endfunction()

@@ -1,0 +1,111 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/Random.h"
+#include "roadmap/NearestNeighbors.h"
+
+namespace taws {
+namespace {
+
+std::vector<NodeId> brute_nearest(const std::vector<double>& c, std::size_t dim, NodeId i, std::size_t k) {
+  std::vector<std::pair<double, NodeId>> all;
+  const std::size_t n = c.size() / dim;
+  for (NodeId j = 0; j < n; ++j) {
+    if (j == i) continue;
+    double s = 0;
+    for (std::size_t d = 0; d < dim; ++d) s += (c[i * dim + d] - c[j * dim + d]) * (c[i * dim + d] - c[j * dim + d]);
+    all.emplace_back(s, j);
+  }
+  std::sort(all.begin(), all.end());
+  std::vector<NodeId> out;
+  for (std::size_t j = 0; j < std::min(k, all.size()); ++j) out.push_back(all[j].second);
+  return out;
+}
+
+// Distances of the returned neighbours must equal the brute-force k smallest
+// (the ids may differ only between exactly equidistant points).
+void expect_same_distances(const std::vector<double>& c, std::size_t dim, NodeId i, const std::vector<NodeId>& got,
+                           const std::vector<NodeId>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  const auto d = [&](NodeId j) {
+    double s = 0;
+    for (std::size_t a = 0; a < dim; ++a) s += (c[i * dim + a] - c[j * dim + a]) * (c[i * dim + a] - c[j * dim + a]);
+    return s;
+  };
+  for (std::size_t j = 0; j < got.size(); ++j) EXPECT_NEAR(d(got[j]), d(want[j]), 1e-6 * std::max(1.0, d(want[j])));
+}
+
+TEST(StaticNeighbors, KNearestEqualBruteForceInOneToFiveDimensions) {
+  Rng rng(42);
+  for (std::size_t dim = 1; dim <= 5; ++dim) {
+    for (std::size_t n : {1, 2, 15, 400, 3000}) {
+      std::vector<double> c(n * dim);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t d = 0; d < dim; ++d) {
+          // Clustered points stress the grid's ring search.
+          c[i * dim + d] = (i % 3 == 0) ? rng.uniform(0, 0.1) : rng.uniform(-5, 20);
+        }
+      for (std::size_t k : {1, 4, 10, 25}) {
+        StaticNeighbors nn(dim, c, k);
+        std::vector<NodeId> got;
+        for (NodeId i = 0; i < n; i += std::max<std::size_t>(1, n / 97)) {
+          nn.nearest(i, k, got);
+          expect_same_distances(c, dim, i, got, brute_nearest(c, dim, i, k));
+        }
+      }
+    }
+  }
+}
+
+TEST(StaticNeighbors, RadiusQueriesEqualBruteForce) {
+  Rng rng(4);
+  for (std::size_t dim = 2; dim <= 4; ++dim) {
+    const std::size_t n = 2000;
+    std::vector<double> c(n * dim);
+    for (double& v : c) v = rng.uniform(0, 10);
+    StaticNeighbors nn(dim, c);
+    std::vector<NodeId> got;
+    for (NodeId i = 0; i < n; i += 37) {
+      nn.within(i, 1.3, got);
+      std::vector<NodeId> want;
+      for (NodeId j = 0; j < n; ++j) {
+        double s = 0;
+        for (std::size_t d = 0; d < dim; ++d) s += (c[i * dim + d] - c[j * dim + d]) * (c[i * dim + d] - c[j * dim + d]);
+        if (j != i && s <= 1.3 * 1.3) want.push_back(j);
+      }
+      EXPECT_EQ(got, want);
+    }
+  }
+}
+
+TEST(IncrementalNeighbors, AnswersEqualBruteForceWhilePointsAreAdded) {
+  Rng rng(8);
+  for (std::size_t dim : {2, 3, 6}) {
+    Bounds b{std::vector<double>(dim, 0.0), std::vector<double>(dim, 10.0)};
+    std::vector<double> coords;
+    IncrementalNeighbors nn(dim, b, 0.7, coords);
+    std::vector<NodeId> got;
+    for (NodeId id = 0; id < 800; ++id) {
+      std::vector<double> q(dim);
+      for (double& v : q) v = rng.uniform(0, 10);
+      std::vector<NodeId> want;
+      bool any = false;
+      for (NodeId j = 0; j < id; ++j) {
+        double s = 0;
+        for (std::size_t d = 0; d < dim; ++d) s += (q[d] - coords[j * dim + d]) * (q[d] - coords[j * dim + d]);
+        if (s <= 1.5 * 1.5) want.push_back(j);
+        any = any || s < 0.7 * 0.7;
+      }
+      nn.within(q.data(), 1.5, got);
+      ASSERT_EQ(got, want);
+      ASSERT_EQ(nn.any_within(q.data(), 0.7), any);
+      coords.insert(coords.end(), q.begin(), q.end());
+      nn.add(id);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace taws
