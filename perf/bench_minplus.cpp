@@ -4,7 +4,8 @@
 //                          with the fraction of that ISA's register peak it reaches
 //   FloydWarshall/<isa>/<threads>  all-pairs shortest paths on a 2048-node sparse graph
 // One min-plus is one add and one min on one float lane. Counters (JSON too):
-// Gminplus_per_s, and peak_fraction for MinPlusUpdate.
+// Gminplus_per_s, and peak_fraction for MinPlusUpdate. Single-threaded rates are on
+// thread CPU time, Floyd–Warshall's on wall time.
 #include <benchmark/benchmark.h>
 // GCC 12 warns inside its own _mm512_min_ps (PR 105593, _mm512_undefined_ps); not our code.
 #pragma GCC diagnostic push
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
+#include <ctime>
 #include <limits>
 #include <random>
 #include <string>
@@ -31,63 +33,68 @@ using taws::kernels::Isa;
 constexpr std::size_t kMatrixSize = 2048;
 constexpr std::size_t kGraphNodes = 2048;
 constexpr double kGraphDegree = 8.0;  // mean out-edges per node of the Floyd–Warshall input
-// Trips of the register loop per benchmark iteration (each does kPeakRows x kPeakVecs vector min-plus).
+// Trips of the register loop per benchmark iteration. Its 16 (AVX2: 8) independent
+// accumulators are far more than the min latency times its issue rate.
 constexpr long kPeakTrips = 1L << 20;
-// 16 independent accumulators: far more than the min latency times its issue rate.
-constexpr int kPeakRows = 4;
-constexpr int kPeakVecs = 4;
-constexpr int kAvx2PeakRows = 4;  // 8 accumulators + 6 operands fit AVX2's 16 registers
-constexpr int kAvx2PeakVecs = 2;
 
-// The register loop: acc[i][j] = min(b[j] + a[i], acc[i][j]). The empty asm makes b
-// opaque on every trip, so nothing can be hoisted or folded; the final asm keeps
-// the accumulators alive. Returns the min-plus count.
+// The register loop: c_ij = min(b_j + a_i, c_ij) with every c_ij its own variable (an
+// array may stay in memory below -O3). The empty asm makes each b opaque on every trip,
+// so nothing can be hoisted or folded; the final asm keeps the accumulators alive.
+// Returns the min-plus count.
+#define TAWS_PEAK_STEP(c, a, b, min, add) c = min(add(b, a), c)
+
 __attribute__((target("avx512f"))) double register_loop_avx512(long trips) {
-  __m512 a[kPeakRows], b[kPeakVecs], acc[kPeakRows][kPeakVecs];
-  for (int i = 0; i < kPeakRows; ++i) {
-    a[i] = _mm512_set1_ps(1.0f + float(i));
-    asm volatile("" : "+v"(a[i]));
-  }
-  for (int j = 0; j < kPeakVecs; ++j) b[j] = _mm512_set1_ps(2.0f + float(j));
-  for (int i = 0; i < kPeakRows; ++i)
-    for (int j = 0; j < kPeakVecs; ++j) acc[i][j] = _mm512_set1_ps(1e30f);
+  __m512 a0 = _mm512_set1_ps(1.0f), a1 = _mm512_set1_ps(2.0f), a2 = _mm512_set1_ps(3.0f), a3 = _mm512_set1_ps(4.0f);
+  asm volatile("" : "+v"(a0), "+v"(a1), "+v"(a2), "+v"(a3));
+  __m512 b0 = _mm512_set1_ps(5.0f), b1 = _mm512_set1_ps(6.0f), b2 = _mm512_set1_ps(7.0f), b3 = _mm512_set1_ps(8.0f);
+  __m512 c00, c01, c02, c03, c10, c11, c12, c13, c20, c21, c22, c23, c30, c31, c32, c33;
+  c00 = c01 = c02 = c03 = c10 = c11 = c12 = c13 = c20 = c21 = c22 = c23 = c30 = c31 = c32 = c33 = _mm512_set1_ps(1e30f);
   for (long t = 0; t < trips; ++t) {
-#pragma GCC unroll 16
-    for (int j = 0; j < kPeakVecs; ++j) asm volatile("" : "+v"(b[j]));
-#pragma GCC unroll 16
-    for (int i = 0; i < kPeakRows; ++i)
-#pragma GCC unroll 16
-      for (int j = 0; j < kPeakVecs; ++j) acc[i][j] = _mm512_min_ps(_mm512_add_ps(b[j], a[i]), acc[i][j]);
+    asm volatile("" : "+v"(b0), "+v"(b1), "+v"(b2), "+v"(b3));
+#define S(c, a, b) TAWS_PEAK_STEP(c, a, b, _mm512_min_ps, _mm512_add_ps)
+    S(c00, a0, b0); S(c01, a0, b1); S(c02, a0, b2); S(c03, a0, b3);
+    S(c10, a1, b0); S(c11, a1, b1); S(c12, a1, b2); S(c13, a1, b3);
+    S(c20, a2, b0); S(c21, a2, b1); S(c22, a2, b2); S(c23, a2, b3);
+    S(c30, a3, b0); S(c31, a3, b1); S(c32, a3, b2); S(c33, a3, b3);
+#undef S
   }
-  for (int i = 0; i < kPeakRows; ++i)
-    for (int j = 0; j < kPeakVecs; ++j) asm volatile("" : : "v"(acc[i][j]));
-  return double(trips) * kPeakRows * kPeakVecs * 16;
+  asm volatile("" : : "v"(c00), "v"(c01), "v"(c02), "v"(c03), "v"(c10), "v"(c11), "v"(c12), "v"(c13));
+  asm volatile("" : : "v"(c20), "v"(c21), "v"(c22), "v"(c23), "v"(c30), "v"(c31), "v"(c32), "v"(c33));
+  constexpr int kAccumulators = 16, kLanes = 16;
+  return double(trips) * kAccumulators * kLanes;
 }
 
+// 8 accumulators + 6 operands: AVX2 has 16 registers.
 __attribute__((target("avx2"))) double register_loop_avx2(long trips) {
-  __m256 a[kAvx2PeakRows], b[kAvx2PeakVecs], acc[kAvx2PeakRows][kAvx2PeakVecs];
-  for (int i = 0; i < kAvx2PeakRows; ++i) {
-    a[i] = _mm256_set1_ps(1.0f + float(i));
-    asm volatile("" : "+x"(a[i]));
-  }
-  for (int j = 0; j < kAvx2PeakVecs; ++j) b[j] = _mm256_set1_ps(2.0f + float(j));
-  for (int i = 0; i < kAvx2PeakRows; ++i)
-    for (int j = 0; j < kAvx2PeakVecs; ++j) acc[i][j] = _mm256_set1_ps(1e30f);
+  __m256 a0 = _mm256_set1_ps(1.0f), a1 = _mm256_set1_ps(2.0f), a2 = _mm256_set1_ps(3.0f), a3 = _mm256_set1_ps(4.0f);
+  asm volatile("" : "+x"(a0), "+x"(a1), "+x"(a2), "+x"(a3));
+  __m256 b0 = _mm256_set1_ps(5.0f), b1 = _mm256_set1_ps(6.0f);
+  __m256 c00, c01, c10, c11, c20, c21, c30, c31;
+  c00 = c01 = c10 = c11 = c20 = c21 = c30 = c31 = _mm256_set1_ps(1e30f);
   for (long t = 0; t < trips; ++t) {
-#pragma GCC unroll 16
-    for (int j = 0; j < kAvx2PeakVecs; ++j) asm volatile("" : "+x"(b[j]));
-#pragma GCC unroll 16
-    for (int i = 0; i < kAvx2PeakRows; ++i)
-#pragma GCC unroll 16
-      for (int j = 0; j < kAvx2PeakVecs; ++j) acc[i][j] = _mm256_min_ps(_mm256_add_ps(b[j], a[i]), acc[i][j]);
+    asm volatile("" : "+x"(b0), "+x"(b1));
+#define S(c, a, b) TAWS_PEAK_STEP(c, a, b, _mm256_min_ps, _mm256_add_ps)
+    S(c00, a0, b0); S(c01, a0, b1); S(c10, a1, b0); S(c11, a1, b1);
+    S(c20, a2, b0); S(c21, a2, b1); S(c30, a3, b0); S(c31, a3, b1);
+#undef S
   }
-  for (int i = 0; i < kAvx2PeakRows; ++i)
-    for (int j = 0; j < kAvx2PeakVecs; ++j) asm volatile("" : : "x"(acc[i][j]));
-  return double(trips) * kAvx2PeakRows * kAvx2PeakVecs * 8;
+  asm volatile("" : : "x"(c00), "x"(c01), "x"(c10), "x"(c11), "x"(c20), "x"(c21), "x"(c30), "x"(c31));
+  constexpr int kAccumulators = 8, kLanes = 8;
+  return double(trips) * kAccumulators * kLanes;
 }
+
+#undef TAWS_PEAK_STEP
 
 double register_loop(Isa isa, long trips) {
   return isa == Isa::avx512 ? register_loop_avx512(trips) : register_loop_avx2(trips);
+}
+
+// CPU time of the calling thread: the single-threaded rates use it, so other work on a
+// shared machine (descheduling) does not deflate them. Floyd–Warshall uses wall time.
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -102,9 +109,9 @@ double peak_gps(Isa isa) {
   double& peak = g_peak[static_cast<int>(isa)];
   if (peak == 0) {
     for (int rep = 0; rep < 5; ++rep) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const double t0 = thread_seconds();
       const double ops = register_loop(isa, kPeakTrips * 8);
-      peak = std::max(peak, ops / seconds_since(t0) / 1e9);
+      peak = std::max(peak, ops / (thread_seconds() - t0) / 1e9);
     }
   }
   return peak;
@@ -119,14 +126,14 @@ bool skip_unsupported(benchmark::State& state, Isa isa) {
 void BM_RegisterPeak(benchmark::State& state, Isa isa) {
   if (skip_unsupported(state, isa)) return;
   double ops = 0, best = 0;
-  const auto start = std::chrono::steady_clock::now();
+  const double start = thread_seconds();
   for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = thread_seconds();
     const double done = register_loop(isa, kPeakTrips);
-    best = std::max(best, done / seconds_since(t0) / 1e9);
+    best = std::max(best, done / (thread_seconds() - t0) / 1e9);
     ops += done;
   }
-  const double seconds = seconds_since(start);
+  const double seconds = thread_seconds() - start;
   g_peak[static_cast<int>(isa)] = best;  // the kernels are compared against the best trip
   state.counters["Gminplus_per_s"] = ops / seconds / 1e9;
   state.counters["best_Gminplus_per_s"] = best;
@@ -145,13 +152,13 @@ void BM_MinPlusUpdate(benchmark::State& state, Isa isa) {
   const std::size_t n = kMatrixSize;
   const auto A = random_matrix(n, 1), B = random_matrix(n, 2);
   std::vector<float> C(n * n, std::numeric_limits<float>::infinity());
-  const auto start = std::chrono::steady_clock::now();
+  const double start = thread_seconds();
   for (auto _ : state) {
     taws::kernels::minplus_update(C.data(), n, A.data(), n, B.data(), n, n, n, n, isa);
     benchmark::DoNotOptimize(C.data());
     benchmark::ClobberMemory();
   }
-  const double gps = double(n) * n * n * double(state.iterations()) / seconds_since(start) / 1e9;
+  const double gps = double(n) * n * n * double(state.iterations()) / (thread_seconds() - start) / 1e9;
   state.counters["Gminplus_per_s"] = gps;
   if (isa != Isa::scalar) {
     state.counters["peak_Gminplus_per_s"] = peak_gps(isa);
@@ -191,7 +198,7 @@ void BM_FloydWarshall(benchmark::State& state, Isa isa, std::size_t threads) {
     seconds += seconds_since(t0);
   }
   state.counters["Gminplus_per_s"] = double(n) * n * n * double(state.iterations()) / seconds / 1e9;
-  state.counters["threads"] = double(threads);
+  state.counters["tbb_threads"] = double(threads);  // "threads" is a field of the JSON already
 }
 
 }  // namespace
@@ -203,17 +210,14 @@ int main(int argc, char** argv) {
   for (Isa isa : simd)
     benchmark::RegisterBenchmark((std::string("RegisterPeak/") + taws::kernels::to_string(isa)).c_str(),
                                  BM_RegisterPeak, isa)
-        ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
   for (Isa isa : simd)
     benchmark::RegisterBenchmark((std::string("MinPlusUpdate/") + taws::kernels::to_string(isa)).c_str(),
                                  BM_MinPlusUpdate, isa)
-        ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
   // The portable reference, for scale; one pass is enough.
   benchmark::RegisterBenchmark("MinPlusUpdate/scalar", BM_MinPlusUpdate, Isa::scalar)
       ->Iterations(1)
-      ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
   const std::size_t all = static_cast<std::size_t>(tbb::info::default_concurrency());
   for (Isa isa : simd)

@@ -85,7 +85,8 @@ struct Kernel {
 
   static void tile(std::size_t rows, std::size_t cols, std::size_t depth, const float* Ap, const float* Bp,
                    float* C, std::size_t ldc) {
-    if (rows == kMr && cols == kNr) return tile_kernel<kTileRows, kTileVecs>(depth, Ap, Bp, C, ldc, lane_mask(kLanes));
+    if (rows == kMr && cols == kNr)
+      return tile_kernel<kTileRows, kTileVecs>(depth, Ap, Bp, C, ldc, lane_mask(kLanes));
     const std::size_t vecs = (cols + kLanes - 1) / kLanes;
     kTiles[rows - 1][vecs - 1](depth, Ap, Bp, C, ldc, lane_mask(cols - (vecs - 1) * kLanes));
   }
@@ -97,7 +98,8 @@ struct Kernel {
       _mm512_storeu_ps(dst + j, relax(_mm512_loadu_ps(dst + j), av, _mm512_loadu_ps(src + j)));
     if (j < cols) {
       const __mmask16 m = lane_mask(cols - j);
-      _mm512_mask_storeu_ps(dst + j, m, relax(_mm512_maskz_loadu_ps(m, dst + j), av, _mm512_maskz_loadu_ps(m, src + j)));
+      const __m512 d = _mm512_maskz_loadu_ps(m, dst + j), b = _mm512_maskz_loadu_ps(m, src + j);
+      _mm512_mask_storeu_ps(dst + j, m, relax(d, av, b));
     }
   }
 };

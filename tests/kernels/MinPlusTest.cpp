@@ -31,6 +31,8 @@ constexpr float kSentinel = -12345.0f;
 // Shapes around the micro-kernel tiles (8 x 48, 6 x 16), the cache blocks (128 rows, 256 deep) and the vector chunk.
 const std::size_t kSizes[] = {1, 7, 31, 33, 100, 257};
 const std::size_t kDepths[] = {1, 7, 33, 257};
+// Share of +0 and of -0 entries: ties between signed zeros expose min operand order.
+constexpr double kZeroShare = 0.01;
 // Leading dimensions exceed the width by this much, so rows are never contiguous or aligned.
 constexpr std::size_t kLdPad = 5;
 
@@ -56,7 +58,10 @@ std::vector<float> random_matrix(std::mt19937& rng, std::size_t rows, std::size_
   for (std::size_t i = 0; i < rows; ++i)
     for (std::size_t j = 0; j < cols; ++j) {
       const double r = u(rng);
-      m[i * ld + j] = r < inf_share ? kInf : r < inf_share + 0.02 ? (r < inf_share + 0.01 ? 0.0f : -0.0f) : value(rng);
+      if (r < inf_share) m[i * ld + j] = kInf;
+      else if (r < inf_share + kZeroShare) m[i * ld + j] = 0.0f;
+      else if (r < inf_share + 2 * kZeroShare) m[i * ld + j] = -0.0f;
+      else m[i * ld + j] = value(rng);
     }
   return m;
 }
