@@ -2,3 +2,9 @@
 # with taws_add_plugin(), exactly as a third party builds one.
 set(TAWS_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/plugins CACHE INTERNAL "Where the built-in plugins are built")
 set(TAWS_PLUGIN_INSTALL_SUBDIR ${CMAKE_INSTALL_LIBDIR}/taws/plugins CACHE INTERNAL "Where they are installed")
+add_subdirectory(grid_layer)
+add_subdirectory(rcll_machine)
+add_subdirectory(planar_arm)
+add_subdirectory(ring)
+add_subdirectory(sector)
+add_subdirectory(zone)

@@ -8,5 +8,5 @@ target_include_directories(taws_sdk INTERFACE
 set_target_properties(taws_sdk PROPERTIES EXPORT_NAME sdk)
 install(TARGETS taws_sdk EXPORT tawsTargets)
 install(DIRECTORY include/taws DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES cmake/TawsPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taws)
+install(FILES cmake/TawsPlugin.cmake cmake/taws-plugin-exports.map DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taws)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/TawsPlugin.cmake)

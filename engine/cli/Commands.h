@@ -16,9 +16,12 @@ struct Command {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;    // the run worked but found no answer (no plan, ...)
 inline constexpr int kExitBadInput = 2;   // bad input or usage; nothing was written
+inline constexpr int kExitInterrupted = 130;  // SIGINT / SIGTERM; the best result so far was kept
 
 Command add_roadmap_command(CLI::App& app);
 Command add_generate_map_command(CLI::App& app);
+Command add_plan_command(CLI::App& app);
+Command add_convert_command(CLI::App& app);
 
 // Parses "X,Y[,...]" into numbers; throws Error naming `field`.
 std::vector<double> parse_point(const std::string& text, const std::string& field);

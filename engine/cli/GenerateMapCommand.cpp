@@ -13,6 +13,8 @@
 #include "core/Log.h"
 #include "core/Stopwatch.h"
 #include "map/MapGenerator.h"
+#include "scenario/ExampleScenario.h"
+#include "scenario/Scenario.h"
 #include "map/MapIO.h"
 
 namespace taws::cli {
@@ -20,7 +22,8 @@ namespace taws::cli {
 namespace {
 
 struct GenerateMapOptions {
-  std::string style = "factory", size, out;
+  std::string style = "factory", size, out, scenario;
+  double robot_radius = 0.2;
   double resolution = 0.05, wall_thickness = 0.2, door_width = 0.0;
   std::uint64_t seed = 1;
   std::int64_t machines = 0;
@@ -66,21 +69,38 @@ int run_generate_map(const GenerateMapOptions& o, const CLI::App& sub) {
   image_path.replace_extension(".pgm");
   features_path.replace_extension(".features.yaml");
 
+  if (!o.scenario.empty()) {
+    require_output_dir(o.scenario, "--scenario");
+    if (!has_yaml_extension(o.scenario)) throw Error("--scenario: expected a .yaml file name, got '" + o.scenario + "'");
+  }
+
   const Stopwatch clock;
   const GeneratedMap map = generate_map(p);
   const double generate_seconds = clock.seconds();
   if (map.repairs > 0) {
     log_info("connectivity check made " + std::to_string(map.repairs) + " repair(s)");
   }
+  std::string scenario;
+  if (!o.scenario.empty()) {
+    const std::filesystem::path sp = o.scenario;
+    const auto dir = std::filesystem::absolute(sp).parent_path();
+    const auto rel = [&](const std::filesystem::path& f) {
+      return std::filesystem::relative(std::filesystem::absolute(f), dir).string();
+    };
+    scenario = example_scenario_yaml(map, {rel(yaml_path), rel(features_path), ""}, o.robot_radius);
+    parse_scenario(scenario, sp);  // what we write must read back
+  }
   // Everything is computed; only now write files.
   const std::string features = map_features_yaml(map);
   save_ros_map(map.grid, yaml_path);
   write_file_atomic(features_path, features);
+  if (!scenario.empty()) write_file_atomic(o.scenario, scenario);
 
   nlohmann::json summary = {
       {"map", yaml_path.string()},
       {"image", image_path.string()},
       {"features", features_path.string()},
+      {"scenario", o.scenario},
       {"style", to_string(p.style)},
       {"seed", p.seed},
       {"width_cells", map.grid.width()},
@@ -118,6 +138,9 @@ Command add_generate_map_command(CLI::App& app) {
   sub->add_option("--wall-thickness", o->wall_thickness, "Wall thickness in metres")->capture_default_str();
   sub->add_option("--door-width", o->door_width, "Door width in metres (default: 2 m gates, 0.9-1.2 m house doors)");
   sub->add_flag("--unknown-border", o->unknown_border, "Mark cells outside the outer wall unknown, as in a SLAM map");
+  sub->add_option("--scenario", o->scenario, "Factory: also write a ready-to-run scenario (a delivery through three machines, "
+                                             "doorways hard, first-aid spots soft)");
+  sub->add_option("--robot-radius", o->robot_radius, "Robot radius for --scenario")->capture_default_str();
   sub->add_option("-o,--out", o->out, "Output map YAML; OUT.pgm and OUT.features.yaml are written beside it")
       ->required();
   return {sub, [o, sub] { return run_generate_map(*o, *sub); }};

@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "Print progress notes on stderr");
   app.add_flag("-q,--quiet", quiet, "Print only errors on stderr");
   const std::vector<cli::Command> commands = {
+      cli::add_plan_command(app),
+      cli::add_convert_command(app),
       cli::add_roadmap_command(app),
       cli::add_generate_map_command(app),
   };

@@ -25,7 +25,8 @@ GridCollisionChecker::GridCollisionChecker(const OccupancyGrid& grid, GridCollis
   bounds_.upper.resize(2);
   grid_.world_bounds(bounds_.lower.data(), bounds_.upper.data());
   inflated_ = inflate(grid_.blocked_mask(options.unknown_is_free), grid_.width(), grid_.height(),
-                      options.robot_radius / grid_.resolution());
+                      options.robot_radius / grid_.resolution(), clearance_);
+  for (float& c : clearance_) c *= static_cast<float>(grid_.resolution());
   boxes_ = merge_cells_into_boxes(inflated_, grid_.width(), grid_.height());
   build_scene();
 }
@@ -91,14 +92,32 @@ bool GridCollisionChecker::point_free(double x, double y) const {
   return inflated_[grid_.index(cx, cy)] == 0;
 }
 
+double GridCollisionChecker::clearance(double x, double y) const {
+  std::uint32_t cx, cy;
+  if (!grid_.world_to_cell(x, y, cx, cy)) return 0.0;
+  return clearance_[grid_.index(cx, cy)];
+}
+
 bool GridCollisionChecker::segment_free(double x0, double y0, double x1, double y1) const {
-  if (!point_free(x0, y0) || !point_free(x1, y1)) return false;
   double gx0, gy0, gx1, gy1;
   grid_.world_to_grid(x0, y0, gx0, gy0);
   grid_.world_to_grid(x1, y1, gx1, gy1);
-  const float dx = float(gx1 - gx0), dy = float(gy1 - gy0);
-  if (dx == 0.0f && dy == 0.0f) return true;
-  return embree_segment_clear(scene_->scene(), float(gx0), float(gy0), 0.0f, dx, dy, 0.0f);
+  const double W = grid_.width(), H = grid_.height();
+  if (!(gx0 >= 0.0 && gy0 >= 0.0 && gx0 < W && gy0 < H && gx1 >= 0.0 && gy1 >= 0.0 && gx1 < W && gy1 < H)) {
+    return false;
+  }
+  const std::size_t a = grid_.index(std::uint32_t(gx0), std::uint32_t(gy0));
+  const std::size_t b = grid_.index(std::uint32_t(gx1), std::uint32_t(gy1));
+  if (inflated_[a] || inflated_[b]) return false;
+  // Two free balls around the endpoints whose radii add up to more than the
+  // length cover the whole segment: no ray needed. Most roadmap edges in open
+  // space are decided here.
+  const double dx = x1 - x0, dy = y1 - y0;
+  const double reach = double(clearance_[a]) + double(clearance_[b]);
+  if (reach * reach > dx * dx + dy * dy) return true;
+  const float rx = float(gx1 - gx0), ry = float(gy1 - gy0);
+  if (rx == 0.0f && ry == 0.0f) return true;
+  return embree_segment_clear(scene_->scene(), float(gx0), float(gy0), 0.0f, rx, ry, 0.0f);
 }
 
 void GridCollisionChecker::check_points(std::span<const double> configs, std::span<std::uint8_t> valid) const {

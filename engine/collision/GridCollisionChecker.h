@@ -41,6 +41,9 @@ class GridCollisionChecker final : public CollisionChecker {
   // A short text identifying the map content and options (for roadmap caches).
   std::string source_key() const;
 
+  // A lower bound on the distance from (x, y) to the nearest blocked cell (0 when blocked or outside).
+  double clearance(double x, double y) const;
+
   // Single queries, world frame, without the batch machinery.
   bool point_free(double x, double y) const;
   bool segment_free(double x0, double y0, double x1, double y1) const;
@@ -52,6 +55,8 @@ class GridCollisionChecker final : public CollisionChecker {
   GridCollisionOptions options_;
   Bounds bounds_;
   std::vector<std::uint8_t> inflated_;
+  // Per cell, metres of guaranteed free space around any point of the cell.
+  std::vector<float> clearance_;
   std::vector<CellBox> boxes_;
   std::size_t wall_count_ = 0;
   std::unique_ptr<EmbreeScene> scene_;

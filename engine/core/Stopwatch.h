@@ -1,5 +1,6 @@
 #pragma once
 // Monotonic time in seconds, the only clock the engine uses.
+#include <atomic>
 #include <chrono>
 
 namespace taws {
@@ -33,22 +34,31 @@ class Deadline {
     d.at_ = t;
     return d;
   }
+  // A deadline that also expires as soon as `*flag` becomes true (e.g. on SIGINT).
+  Deadline with_interrupt(const std::atomic<bool>* flag) const {
+    Deadline d = *this;
+    d.interrupt_ = flag;
+    return d;
+  }
+  bool interrupted() const { return interrupt_ && interrupt_->load(std::memory_order_relaxed); }
   bool finite() const { return finite_; }
-  bool expired() const { return finite_ && Stopwatch::Clock::now() >= at_; }
+  bool expired() const { return interrupted() || (finite_ && Stopwatch::Clock::now() >= at_); }
   double remaining() const {
+    if (interrupted()) return 0.0;
     if (!finite_) return 1e300;
     return std::chrono::duration<double>(at_ - Stopwatch::Clock::now()).count();
   }
   Stopwatch::Clock::time_point time_point() const { return at_; }
   Deadline earlier(const Deadline& other) const {
-    if (!finite_) return other;
-    if (!other.finite_) return *this;
-    return at_ <= other.at_ ? *this : other;
+    Deadline d = !finite_ ? other : !other.finite_ ? *this : (at_ <= other.at_ ? *this : other);
+    d.interrupt_ = interrupt_ ? interrupt_ : other.interrupt_;
+    return d;
   }
 
  private:
   bool finite_ = false;
   Stopwatch::Clock::time_point at_{};
+  const std::atomic<bool>* interrupt_ = nullptr;
 };
 
 }  // namespace taws

@@ -83,6 +83,25 @@ std::vector<float> squared_distance_transform(const std::vector<std::uint8_t>& m
 }
 
 std::vector<std::uint8_t> inflate(const std::vector<std::uint8_t>& mask, std::uint32_t width, std::uint32_t height,
+                                  double radius_cells, std::vector<float>& clearance_cells) {
+  const std::vector<float> d2 = squared_distance_transform(mask, width, height);
+  const double r = radius_cells > 0.0 ? radius_cells : 0.0;
+  // A point lies within sqrt(2)/2 of its cell's centre and a blocked cell
+  // extends sqrt(2)/2 around its own; an inflated cell b has D(b) <= r, so by
+  // the triangle inequality the gap is at least D - r - sqrt(2).
+  constexpr double kCellDiagonal = 1.4142135623730951;
+  clearance_cells.resize(mask.size());
+  std::vector<std::uint8_t> out(mask.size());
+  const double r2 = r * r;
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    const double d = std::sqrt(double(d2[i]));
+    out[i] = mask[i] || (r > 0.0 && double(d2[i]) <= r2 + 1e-9);
+    clearance_cells[i] = out[i] ? 0.0f : static_cast<float>(std::max(0.0, d - r - kCellDiagonal));
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> inflate(const std::vector<std::uint8_t>& mask, std::uint32_t width, std::uint32_t height,
                                   double radius_cells) {
   if (!(radius_cells > 0.0)) return mask;
   const std::vector<float> d2 = squared_distance_transform(mask, width, height);

@@ -16,4 +16,10 @@ std::vector<float> squared_distance_transform(const std::vector<std::uint8_t>& m
 std::vector<std::uint8_t> inflate(const std::vector<std::uint8_t>& mask, std::uint32_t width,
                                   std::uint32_t height, double radius_cells);
 
+// The same, also returning for every cell a lower bound on the distance (in
+// cells) from any point of that cell to any cell blocked after inflation:
+// max(0, D - radius - sqrt(2)) with D the centre distance to a blocked cell.
+std::vector<std::uint8_t> inflate(const std::vector<std::uint8_t>& mask, std::uint32_t width,
+                                  std::uint32_t height, double radius_cells, std::vector<float>& clearance_cells);
+
 }  // namespace taws

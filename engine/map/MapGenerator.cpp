@@ -946,39 +946,38 @@ std::string map_features_yaml(const GeneratedMap& map) {
   }
   out << YAML::EndSeq;
 
+  // Doors, machines and first-aid spots are flat records, readable as plugin
+  // options ({file: FEATURES.yaml, key: machines} for rcll_machine).
   out << YAML::Key << "doors" << YAML::Value << YAML::BeginSeq;
-  for (const Door& d : map.doors) {
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "x" << YAML::Value << tidy(d.centre.x) << YAML::Key << "y"
-        << YAML::Value << tidy(d.centre.y) << YAML::Key << "width" << YAML::Value << tidy(d.width) << YAML::Key
-        << "yaw" << YAML::Value << d.yaw << YAML::EndMap;
+  for (std::size_t i = 0; i < map.doors.size(); ++i) {
+    const Door& d = map.doors[i];
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << ("door_" + std::to_string(i + 1))
+        << YAML::Key << "x" << YAML::Value << tidy(d.centre.x) << YAML::Key << "y" << YAML::Value << tidy(d.centre.y)
+        << YAML::Key << "width" << YAML::Value << tidy(d.width) << YAML::Key << "yaw" << YAML::Value << d.yaw
+        << YAML::EndMap;
   }
   out << YAML::EndSeq;
 
+  // Machines in the rcll_machine plugin's form: centre, yaw, long side
+  // (width), short side (depth), and which side of the machine frame (+y or
+  // -y) is the input; the output is the opposite side.
   out << YAML::Key << "machines" << YAML::Value << YAML::BeginSeq;
   for (const Machine& m : map.machines) {
-    out << YAML::BeginMap;
-    out << YAML::Key << "name" << YAML::Value << m.name;
-    out << YAML::Key << "type" << YAML::Value << m.type;
-    out << YAML::Key << "centre" << YAML::Value;
-    emit_point(out, m.centre);
-    out << YAML::Key << "size" << YAML::Value;
-    emit_point(out, m.size);
-    out << YAML::Key << "yaw" << YAML::Value << m.yaw;
-    for (const auto& [key, normal, point] : {std::tuple{"input", m.input_normal, m.input_point},
-                                             std::tuple{"output", m.output_normal, m.output_point}}) {
-      out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "normal"
-          << YAML::Value;
-      emit_point(out, normal);
-      out << YAML::Key << "point" << YAML::Value;
-      emit_point(out, point);
-      out << YAML::EndMap;
-    }
-    out << YAML::EndMap;
+    const double ny = -std::sin(m.yaw) * m.input_normal.x + std::cos(m.yaw) * m.input_normal.y;
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << m.name << YAML::Key << "type"
+        << YAML::Value << m.type << YAML::Key << "x" << YAML::Value << tidy(m.centre.x) << YAML::Key << "y"
+        << YAML::Value << tidy(m.centre.y) << YAML::Key << "yaw" << YAML::Value << m.yaw << YAML::Key << "width"
+        << YAML::Value << m.size.x << YAML::Key << "depth" << YAML::Value << m.size.y << YAML::Key << "input"
+        << YAML::Value << (ny > 0.0 ? "+y" : "-y") << YAML::EndMap;
   }
   out << YAML::EndSeq;
 
   out << YAML::Key << "first_aid" << YAML::Value << YAML::BeginSeq;
-  for (const Point2& q : map.first_aid) emit_point(out, q);
+  for (std::size_t i = 0; i < map.first_aid.size(); ++i) {
+    const Point2& q = map.first_aid[i];
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << ("first_aid_" + std::to_string(i + 1))
+        << YAML::Key << "x" << YAML::Value << tidy(q.x) << YAML::Key << "y" << YAML::Value << tidy(q.y) << YAML::EndMap;
+  }
   out << YAML::EndSeq;
 
   out << YAML::Key << "walls" << YAML::Value << YAML::BeginSeq;

@@ -10,6 +10,7 @@
 #include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "core/Format.h"
+#include "core/Yaml.h"
 
 namespace taws {
 
@@ -136,33 +137,33 @@ RosMap load_ros_map(const std::filesystem::path& yaml_path) {
 
   RosMap map;
   map.yaml_path = yaml_path;
-  const YAML::Node image = root["image"];
+  const YAML::Node image = yaml_child(root, "image");
   if (!image || !image.IsScalar() || image.Scalar().empty()) fail(file, "image", "missing, expected a file name");
   std::filesystem::path image_path = image.Scalar();
   if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
   map.image_path = image_path;
 
-  const double resolution = yaml_number(root["resolution"], file, "resolution");
+  const double resolution = yaml_number(yaml_child(root, "resolution"), file, "resolution");
   if (!(resolution > 0.0)) fail(file, "resolution", "expected a positive number of metres per cell");
 
-  const YAML::Node origin = root["origin"];
+  const YAML::Node origin = yaml_child(root, "origin");
   if (!origin || !origin.IsSequence() || origin.size() != 3) fail(file, "origin", "expected [x, y, yaw]");
   Pose2 pose{yaml_number(origin[0], file, "origin[0]"), yaml_number(origin[1], file, "origin[1]"),
              yaml_number(origin[2], file, "origin[2]")};
 
-  map.occupied_thresh = yaml_number(root["occupied_thresh"], file, "occupied_thresh");
-  map.free_thresh = yaml_number(root["free_thresh"], file, "free_thresh");
+  map.occupied_thresh = yaml_number(yaml_child(root, "occupied_thresh"), file, "occupied_thresh");
+  map.free_thresh = yaml_number(yaml_child(root, "free_thresh"), file, "free_thresh");
   if (map.occupied_thresh < 0.0 || map.occupied_thresh > 1.0) fail(file, "occupied_thresh", "expected 0..1");
   if (map.free_thresh < 0.0 || map.free_thresh > 1.0) fail(file, "free_thresh", "expected 0..1");
   if (map.free_thresh > map.occupied_thresh) fail(file, "free_thresh", "must not exceed occupied_thresh");
 
-  if (const YAML::Node negate = root["negate"]) {
+  if (const YAML::Node negate = yaml_child(root, "negate")) {
     const std::string s = negate.IsScalar() ? negate.Scalar() : "";
     if (s == "0" || s == "false" || s == "False") map.negate = false;
     else if (s == "1" || s == "true" || s == "True") map.negate = true;
     else fail(file, "negate", "expected 0 or 1, got '" + s + "'");
   }
-  if (const YAML::Node mode = root["mode"]) {
+  if (const YAML::Node mode = yaml_child(root, "mode")) {
     const std::string s = mode.IsScalar() ? mode.Scalar() : "";
     if (s == "trinary") map.mode = MapMode::trinary;
     else if (s == "scale") map.mode = MapMode::scale;

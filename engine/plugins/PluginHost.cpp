@@ -14,6 +14,7 @@
 #include "core/Format.h"
 #include "core/Log.h"
 #include "core/Stopwatch.h"
+#include "map/Inflation.h"
 #include "map/MapIO.h"
 
 namespace taws {
@@ -185,14 +186,9 @@ struct HostApiImpl {
         set_error(error, "segments_clear: line of sight needs a 2-D map scene");
         return TAWS_STATUS_UNSUPPORTED;
       }
-      const OccupancyGrid& grid = g->grid();
-      const GridView view{host->sight_.data(), grid.width(), grid.height()};
       const bool exempt = (q->flags & TAWS_SEGMENT_EXEMPT_TARGET_CELL) != 0;
       for (std::uint64_t i = 0; i < a.count; ++i) {
-        double x0, y0, x1, y1;
-        grid.world_to_grid(a.axes[0][i], a.axes[1][i], x0, y0);
-        grid.world_to_grid(b.axes[0][i], b.axes[1][i], x1, y1);
-        q->clear[i] = segment_clear(view, x0, y0, x1, y1, exempt) ? 1 : 0;
+        q->clear[i] = host->sight_clear(a.axes[0][i], a.axes[1][i], b.axes[0][i], b.axes[1][i], exempt) ? 1 : 0;
       }
       return TAWS_STATUS_OK;
     }
@@ -280,21 +276,49 @@ const taws_host_api* PluginHost::api() {
 }
 
 PluginHost::PluginHost(const GridCollisionChecker* grid_scene, std::filesystem::path base_dir)
-    : grid_(grid_scene), space_(grid_scene), base_dir_(std::move(base_dir)) {
-  if (grid_) {
-    sight_ = grid_->grid().occupied_mask();
-    lower_ = grid_->bounds().lower;
-    upper_ = grid_->bounds().upper;
-  }
-}
+    : PluginHost(static_cast<const CollisionChecker*>(grid_scene), std::move(base_dir)) {}
 
 PluginHost::PluginHost(const CollisionChecker* space, std::filesystem::path base_dir)
     : space_(space), base_dir_(std::move(base_dir)) {
   grid_ = dynamic_cast<const GridCollisionChecker*>(space);
-  if (grid_) sight_ = grid_->grid().occupied_mask();
+  if (grid_) {
+    const OccupancyGrid& g = grid_->grid();
+    sight_ = g.occupied_mask();
+    // No inflation: the clearance is of the occupied cells themselves.
+    inflate(sight_, g.width(), g.height(), 0.0, sight_clearance_);
+  }
   if (space_) {
     lower_ = space_->bounds().lower;
     upper_ = space_->bounds().upper;
+  }
+}
+
+bool PluginHost::sight_clear(double wx0, double wy0, double wx1, double wy1, bool exempt_target) const {
+  const OccupancyGrid& grid = grid_->grid();
+  double x0, y0, x1, y1;
+  grid.world_to_grid(wx0, wy0, x0, y0);
+  grid.world_to_grid(wx1, wy1, x1, y1);
+  const GridView view{sight_.data(), grid.width(), grid.height()};
+  const double W = grid.width(), H = grid.height();
+  if (!(x0 >= 0 && y0 >= 0 && x0 < W && y0 < H && x1 >= 0 && y1 >= 0 && x1 < W && y1 < H)) {
+    return segment_clear(view, x0, y0, x1, y1, exempt_target);
+  }
+  // Sphere tracing: the ball of radius clearance(q) around q holds no occupied
+  // cell, so the segment is clear up to that far. When the balls reach the end
+  // the answer is "clear"; when the free space gets narrower than a cell, the
+  // exact traversal decides, over the whole segment. (Restarting it midway
+  // would change how it breaks ties at lattice corners, and the reference
+  // dataset puts object centres exactly on them.)
+  const double dx = x1 - x0, dy = y1 - y0;
+  const double length = std::sqrt(dx * dx + dy * dy);
+  constexpr double kMinStep = 1.0;  // cells
+  double t = 0.0;
+  while (true) {
+    const double qx = x0 + dx * (length > 0 ? t / length : 0.0), qy = y0 + dy * (length > 0 ? t / length : 0.0);
+    const double r = sight_clearance_[grid.index(std::uint32_t(qx), std::uint32_t(qy))];
+    if (t + r >= length) return true;
+    if (r < kMinStep) return segment_clear(view, x0, y0, x1, y1, exempt_target);
+    t += r;
   }
 }
 
@@ -464,7 +488,14 @@ ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instanc
       t->destroy(instance_);
       throw;
     }
-    activities_.push_back({info.id, info.name, info.duration});
+    ActivityInstance a{info.id, info.name, info.duration, {}};
+    if (TAWS_HAS_FIELD(&info, taws_activity_info, anchor) && info.anchor) {
+      taws_map_info map{};
+      map.struct_size = sizeof map;
+      PluginHost::api()->map_info(host.handle(), &map);
+      a.anchor.assign(info.anchor, info.anchor + map.dimension);
+    }
+    activities_.push_back(std::move(a));
   }
   functions_ = activities_.size();
 }

@@ -39,6 +39,11 @@ class PluginHost {
   const CollisionChecker* space() const { return space_; }
   // The occupied-cells mask used for line of sight (2-D scenes).
   const std::vector<std::uint8_t>& sight_mask() const { return sight_; }
+  // Line of sight between two world points: no occupied cell on the segment
+  // (unknown cells do not block); with `exempt_target`, the cell holding `to`
+  // does not count. Exact grid traversal, sped up by stepping through free
+  // space with the distance field where it is open.
+  bool sight_clear(double x0, double y0, double x1, double y1, bool exempt_target) const;
 
   // Grids read for plugins (read_grid) live as long as the host.
   struct LoadedGrid;
@@ -49,6 +54,7 @@ class PluginHost {
   const CollisionChecker* space_ = nullptr;
   std::filesystem::path base_dir_;
   std::vector<std::uint8_t> sight_;
+  std::vector<float> sight_clearance_;  // per cell, cells of free space around any point of it
   std::vector<double> lower_, upper_;
   mutable std::mutex grids_mutex_;
   mutable std::vector<std::unique_ptr<LoadedGrid>> grids_;
@@ -71,6 +77,7 @@ struct ActivityInstance {
   std::string id;
   std::string name;
   double duration = 0.0;
+  std::vector<double> anchor;  // empty when the plugin gives none
 };
 
 struct PreferenceInstance {

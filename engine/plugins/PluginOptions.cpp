@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/Error.h"
+#include "core/Yaml.h"
 #include "core/Format.h"
 
 namespace taws {
@@ -131,7 +132,7 @@ std::vector<OptionRecord> parse_records(const taws_option_decl& d, const YAML::N
   YAML::Node list = value;
   if (value.IsMap()) {
     // {file: PATH, key: KEY}
-    const YAML::Node file = value["file"];
+    const YAML::Node file = yaml_child(value, "file");
     if (!file || !file.IsScalar()) c.fail("expected a list of records or {file: PATH, key: KEY}");
     for (const auto& kv : value) {
       const std::string k = kv.first.Scalar();
@@ -139,7 +140,8 @@ std::vector<OptionRecord> parse_records(const taws_option_decl& d, const YAML::N
     }
     std::filesystem::path path = file.Scalar();
     if (path.is_relative()) path = base_dir / path;
-    const std::string key = value["key"] ? value["key"].Scalar() : str(d.default_key);
+    const YAML::Node key_node = yaml_child(value, "key");
+    const std::string key = key_node ? key_node.Scalar() : str(d.default_key);
     if (key.empty()) c.fail("no key given for the records in " + path.string());
     YAML::Node doc;
     try {
@@ -149,8 +151,8 @@ std::vector<OptionRecord> parse_records(const taws_option_decl& d, const YAML::N
     } catch (const YAML::Exception& e) {
       c.fail(path.string() + ": invalid YAML: " + e.msg);
     }
-    if (!doc.IsMap() || !doc[key]) c.fail(path.string() + " has no key '" + key + "'");
-    list = doc[key];
+    list = yaml_child(doc, key);
+    if (!list) c.fail(path.string() + " has no key '" + key + "'");
     c.where = path.string();
   }
   if (list.IsNull()) return {};
@@ -165,7 +167,7 @@ std::vector<OptionRecord> parse_records(const taws_option_decl& d, const YAML::N
     const YAML::Node rec = list[i];
     Context rc = c;
     rc.record = "record " + std::to_string(i);
-    if (rec.IsMap() && rec["name"] && rec["name"].IsScalar()) rc.record += " (" + rec["name"].Scalar() + ")";
+    if (const YAML::Node n = yaml_child(rec, "name"); n && n.IsScalar()) rc.record += " (" + n.Scalar() + ")";
     if (!rec.IsMap()) rc.fail("expected a mapping of fields, got " + describe_node(rec));
     for (const auto& kv : rec) {
       const std::string k = kv.first.Scalar();
@@ -182,7 +184,7 @@ std::vector<OptionRecord> parse_records(const taws_option_decl& d, const YAML::N
       const taws_field_decl& fd = d.fields[f];
       Context fc = rc;
       fc.field = str(fd.name);
-      YAML::Node v = rec[fd.name];
+      YAML::Node v = yaml_child(rec, fd.name);
       if (!v || v.IsNull()) {
         if (!fd.default_value) fc.fail("missing (required)");
         v = YAML::Load(fd.default_value);
@@ -231,7 +233,7 @@ PluginOptions PluginOptions::parse(const taws_option_decl* decls, std::uint32_t 
     const taws_option_decl& d = decls[i];
     Context oc = c;
     oc.option = str(d.name);
-    YAML::Node v = values && values.IsMap() ? values[d.name] : YAML::Node();
+    YAML::Node v = yaml_child(values, d.name);
     if (!v || v.IsNull()) {
       if (!d.default_value) oc.fail("missing (required)");
       try {

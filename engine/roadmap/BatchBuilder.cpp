@@ -19,9 +19,11 @@ namespace {
 
 // Candidates drawn and tested per block; each block has its own random stream,
 // so the samples do not depend on how blocks are spread over threads.
-constexpr std::size_t kSampleBlock = 4096;
+constexpr std::size_t kSampleBlock = 1024;
 // Motions tested per parallel task.
-constexpr std::size_t kMotionBlock = 2048;
+constexpr std::size_t kMotionBlock = 1024;
+// Below this many nodes the neighbour queries run on the calling thread.
+constexpr std::size_t kSerialNodes = 512;
 
 constexpr std::array<unsigned, 32> kPrimes = {2,  3,  5,  7,  11, 13, 17, 19, 23,  29,  31,  37,  41,  43,  47,  53,
                                               59, 61, 67, 71, 73, 79, 83, 89, 97, 101, 103, 107, 109, 113, 127, 131};
@@ -35,6 +37,21 @@ double radical_inverse(std::uint64_t i, unsigned base) {
     f *= inv;
   }
   return r;
+}
+
+// Counting sort by the first node, then each (short) bucket by the second.
+void sort_pairs(std::vector<std::pair<NodeId, NodeId>>& pairs, std::size_t n) {
+  std::vector<std::uint32_t> start(n + 1, 0);
+  for (const auto& p : pairs) ++start[p.first + 1];
+  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<std::pair<NodeId, NodeId>> out(pairs.size());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (const auto& p : pairs) out[fill[p.first]++] = p;
+  for (std::size_t i = 0; i < n; ++i) {
+    auto b = out.begin() + start[i], e = out.begin() + start[i + 1];
+    if (!std::is_sorted(b, e)) std::sort(b, e);
+  }
+  pairs.swap(out);
 }
 
 }  // namespace
@@ -82,7 +99,8 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   while (have < p.nodes && drawn < max_draws) {
     // Draw several blocks per round so that large requests use all threads.
     const std::size_t need = p.nodes - have;
-    const std::size_t blocks = std::clamp<std::size_t>(need / kSampleBlock + 1, 1, 64);
+    // About twice what is needed: most maps are at least half free.
+    const std::size_t blocks = std::clamp<std::size_t>(2 * need / kSampleBlock + 1, 1, 256);
     const std::size_t count = blocks * kSampleBlock;
     block.resize(count * dim);
     ok.resize(count);
@@ -118,30 +136,42 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
 
   // 2. Candidate edges: k nearest (symmetrised, each pair once) or all within a radius.
   StaticNeighbors index(dim, coords, p.connect == ConnectRule::k_nearest ? p.k : 10);
-  std::vector<std::vector<NodeId>> near(n);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      if (p.connect == ConnectRule::k_nearest) index.nearest(NodeId(i), p.k, near[i]);
-      else index.within(NodeId(i), p.radius, near[i]);
-      std::sort(near[i].begin(), near[i].end());
-    }
-  });
   std::vector<std::pair<NodeId, NodeId>> pairs;
-  for (NodeId i = 0; i < n; ++i) {
-    for (NodeId j : near[i]) {
-      // Emit {i, j} once: from the smaller end when both list each other.
-      const bool mutual = std::binary_search(near[j].begin(), near[j].end(), i);
-      if (j > i || !mutual) pairs.emplace_back(std::min(i, j), std::max(i, j));
+  const auto for_blocks = [&](auto&& body) {
+    if (n < kSerialNodes) return body(std::size_t(0), n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
+                      [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+  };
+  if (p.connect == ConnectRule::k_nearest) {
+    const std::size_t k = p.k;
+    std::vector<NodeId> near(n * k);
+    std::vector<std::uint32_t> count(n);
+    index.all_nearest(k, near.data(), count.data());
+    pairs.reserve(n * k);
+    for (NodeId i = 0; i < n; ++i) {
+      for (std::uint32_t t = 0; t < count[i]; ++t) {
+        const NodeId j = near[std::size_t(i) * k + t];
+        // Emit {i, j} once: from the smaller end when both list each other.
+        const NodeId* rj = near.data() + std::size_t(j) * k;
+        const bool mutual = std::binary_search(rj, rj + count[j], i);
+        if (j > i || !mutual) pairs.emplace_back(std::min(i, j), std::max(i, j));
+      }
     }
+  } else {
+    std::vector<std::vector<NodeId>> near(n);
+    for_blocks([&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) index.within(NodeId(i), p.radius, near[i]);
+    });
+    for (NodeId i = 0; i < n; ++i)
+      for (NodeId j : near[i])
+        if (j > i) pairs.emplace_back(i, j);
   }
-  near.clear();
-  near.shrink_to_fit();
-  std::sort(pairs.begin(), pairs.end());  // (a, b) order lets the CSR skip per-node sorting
+  sort_pairs(pairs, n);  // (a, b) order lets the CSR skip per-node sorting
 
   // 3. Motion checks in parallel blocks.
   std::vector<std::uint8_t> valid(pairs.size());
   const std::size_t motion_blocks = (pairs.size() + kMotionBlock - 1) / kMotionBlock;
-  tbb::parallel_for(std::size_t(0), motion_blocks, [&](std::size_t b) {
+  const auto check_block = [&](std::size_t b) {
     const std::size_t begin = b * kMotionBlock, end = std::min(pairs.size(), begin + kMotionBlock);
     std::vector<double> from((end - begin) * dim), to((end - begin) * dim);
     for (std::size_t e = begin; e < end; ++e) {
@@ -149,7 +179,12 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
       std::copy_n(coords.data() + std::size_t(pairs[e].second) * dim, dim, to.data() + (e - begin) * dim);
     }
     checker.check_motions(from, to, {valid.data() + begin, end - begin});
-  });
+  };
+  if (motion_blocks <= 1) {
+    for (std::size_t b = 0; b < motion_blocks; ++b) check_block(b);
+  } else {
+    tbb::parallel_for(std::size_t(0), motion_blocks, check_block);
+  }
   std::vector<Edge> edges;
   edges.reserve(pairs.size());
   for (std::size_t e = 0; e < pairs.size(); ++e) {

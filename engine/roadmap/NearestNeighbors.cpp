@@ -6,6 +6,8 @@
 #include <limits>
 #include <nanoflann.hpp>
 
+#include <tbb/parallel_for.h>
+
 #include "core/Error.h"
 
 namespace taws {
@@ -198,8 +200,11 @@ class StaticNeighbors::Impl {
 
   // k nearest of q by (squared distance, id), skipping `exclude`.
   void nearest(const double* q, std::size_t k, NodeId exclude, std::vector<NodeId>& out) const {
-    out.clear();
-    if (k == 0 || n_ == 0) return;
+    out.resize(k);
+    out.resize(nearest(q, k, exclude, out.data()));
+  }
+  std::size_t nearest(const double* q, std::size_t k, NodeId exclude, NodeId* out) const {
+    if (k == 0 || n_ == 0) return 0;
     thread_local std::vector<std::pair<double, NodeId>> best;
     best.clear();
     if (tree_) {
@@ -209,7 +214,8 @@ class StaticNeighbors::Impl {
       else if (dim_ == 2) grid_nearest<2>(q, k, exclude, best);
       else grid_nearest<3>(q, k, exclude, best);
     }
-    for (const auto& b : best) out.push_back(b.second);
+    for (std::size_t i = 0; i < best.size(); ++i) out[i] = best[i].second;
+    return best.size();
   }
 
   void within(NodeId i, double r, std::vector<NodeId>& out) const {
@@ -245,8 +251,10 @@ class StaticNeighbors::Impl {
   std::size_t dim_;
   const std::vector<double>& coords_;
 
- private:
+ public:  // internal class; everything is reachable from StaticNeighbors only
   static constexpr double kMinPointsPerCell = 2.0;
+  // Below this many points all_nearest runs on the calling thread.
+  static constexpr std::size_t kSerialPoints = 512;
   double points_per_cell_ = kMinPointsPerCell;
 
   void build_grid() {
@@ -369,6 +377,118 @@ class StaticNeighbors::Impl {
     }
   }
 
+  // All-points k nearest. For each grid cell the candidates of its 3^D block
+  // are gathered once; each point of the cell takes its k nearest among them
+  // when the k-th lies closer than the block's boundary, and otherwise falls
+  // back to the ring search.
+  template <int D>
+  void grid_all_nearest(std::size_t k, NodeId* out, std::uint32_t* count, std::size_t cell_begin,
+                        std::size_t cell_end) const {
+    std::vector<double> cand_coords;
+    std::vector<NodeId> cand_ids;
+    std::vector<std::uint64_t> keys;
+    std::vector<std::pair<double, NodeId>> fallback;
+    for (std::size_t cell = cell_begin; cell < cell_end; ++cell) {
+      const std::uint32_t first = cell_start_[cell], last = cell_start_[cell + 1];
+      if (first == last) continue;
+      std::int64_t c[3] = {0, 0, 0};
+      std::size_t rest = cell;
+      for (int d = 0; d < D; ++d) {
+        c[d] = static_cast<std::int64_t>(rest % static_cast<std::size_t>(cells_[d]));
+        rest /= static_cast<std::size_t>(cells_[d]);
+      }
+      cand_coords.clear();
+      cand_ids.clear();
+      const std::int64_t zlo = D > 2 ? std::max<std::int64_t>(0, c[2] - 1) : 0, zhi = D > 2 ? std::min(cells_[2] - 1, c[2] + 1) : 0;
+      const std::int64_t ylo = D > 1 ? std::max<std::int64_t>(0, c[1] - 1) : 0, yhi = D > 1 ? std::min(cells_[1] - 1, c[1] + 1) : 0;
+      const std::int64_t xlo = std::max<std::int64_t>(0, c[0] - 1), xhi = std::min(cells_[0] - 1, c[0] + 1);
+      for (std::int64_t z = zlo; z <= zhi; ++z)
+        for (std::int64_t y = ylo; y <= yhi; ++y) {
+          const std::uint32_t b = cell_start_[cell_of(xlo, y, z)], e = cell_start_[cell_of(xhi, y, z) + 1];
+          cand_coords.insert(cand_coords.end(), sorted_coords_.begin() + std::ptrdiff_t(b) * D,
+                             sorted_coords_.begin() + std::ptrdiff_t(e) * D);
+          cand_ids.insert(cand_ids.end(), sorted_ids_.begin() + b, sorted_ids_.begin() + e);
+        }
+      const std::size_t m = cand_ids.size();
+      keys.resize(2 * m + 1);
+      for (std::uint32_t s = first; s < last; ++s) {
+        const double* q = sorted_coords_.data() + std::size_t(s) * D;
+        const NodeId self = sorted_ids_[s];
+        NodeId* row = out + std::size_t(self) * k;
+        for (std::size_t j = 0; j < m; ++j) {
+          double d2 = 0.0;
+          for (int d = 0; d < D; ++d) d2 += (q[d] - cand_coords[j * D + d]) * (q[d] - cand_coords[j * D + d]);
+          keys[j] = key(cand_ids[j] == self ? std::numeric_limits<double>::infinity() : d2, cand_ids[j]);
+        }
+        // Keep the candidates within an estimated radius holding about 1.5 k
+        // points, sort those, and accept when at least k are inside and the
+        // k-th is closer than the block boundary; otherwise widen, and in the
+        // end fall back to the ring search.
+        double margin = 1e300;  // distance from q to the block's boundary
+        for (int d = 0; d < D; ++d) {
+          if (c[d] - 1 > 0) margin = std::min(margin, q[d] - (lo_[d] + double(c[d] - 1) * cell_));
+          if (c[d] + 2 < cells_[d]) margin = std::min(margin, lo_[d] + double(c[d] + 2) * cell_ - q[d]);
+        }
+        bool done = false;
+        if (m > k) {
+          double block_volume = 1.0;
+          for (int d = 0; d < D; ++d) block_volume *= 3.0 * cell_;
+          // Radius of a D-ball expected to hold 1.5 k of the block's m - 1 others.
+          const double unit_ball = D == 1 ? 2.0 : D == 2 ? 3.141592653589793 : 4.1887902047863905;
+          double r2 = std::pow(1.5 * double(k) * block_volume / (unit_ball * double(m - 1)), 2.0 / D);
+          r2 = std::min(r2, margin * margin);
+          for (int attempt = 0; attempt < 2 && !done; ++attempt, r2 = margin * margin) {
+            const auto limit = static_cast<float>(r2);
+            std::uint64_t* inside = keys.data() + m;
+            std::size_t in = 0;
+            for (std::size_t j = 0; j < m; ++j) {
+              if (std::bit_cast<float>(static_cast<std::uint32_t>(keys[j] >> 32)) <= limit) inside[in++] = keys[j];
+            }
+            if (in < k) continue;
+            std::sort(inside, inside + in);
+            const double worst = std::bit_cast<float>(static_cast<std::uint32_t>(inside[k - 1] >> 32));
+            if (margin >= 1e300 || worst * (1.0 + 1e-6) <= margin * margin) {
+              for (std::size_t t = 0; t < k; ++t) row[t] = static_cast<NodeId>(inside[t]);
+              count[self] = static_cast<std::uint32_t>(k);
+              done = true;
+            }
+          }
+        }
+        if (!done) {
+          fallback.clear();
+          grid_nearest<D>(q, k, self, fallback);
+          for (std::size_t t = 0; t < fallback.size(); ++t) row[t] = fallback[t].second;
+          count[self] = static_cast<std::uint32_t>(fallback.size());
+        }
+        std::sort(row, row + count[self]);
+      }
+    }
+  }
+
+  void all_nearest(std::size_t k, NodeId* out, std::uint32_t* count) const {
+    if (tree_ || dim_ > 3) {
+      const auto run = [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+          count[i] = static_cast<std::uint32_t>(nearest(coords_.data() + i * dim_, k, NodeId(i), out + i * k));
+          std::sort(out + i * k, out + i * k + count[i]);
+        }
+      };
+      if (n_ < kSerialPoints) return run(0, n_);
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, 256),
+                        [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
+      return;
+    }
+    const std::size_t cells = cell_start_.size() - 1;
+    const auto run = [&](std::size_t b, std::size_t e) {
+      if (dim_ == 1) grid_all_nearest<1>(k, out, count, b, e);
+      else if (dim_ == 2) grid_all_nearest<2>(k, out, count, b, e);
+      else grid_all_nearest<3>(k, out, count, b, e);
+    };
+    if (n_ < kSerialPoints) return run(0, cells);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, std::max<std::size_t>(1, cells / 64)),
+                      [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
+  }
+
   void tree_nearest(const double* q, std::size_t k, NodeId exclude, std::vector<std::pair<double, NodeId>>& best) const {
     const std::size_t want = std::min(n_, k + (exclude != kNone ? 1 : 0));
     thread_local std::vector<NodeId> idx;
@@ -402,6 +522,12 @@ StaticNeighbors::StaticNeighbors(std::size_t dimension, const std::vector<double
 StaticNeighbors::~StaticNeighbors() = default;
 void StaticNeighbors::nearest(NodeId i, std::size_t k, std::vector<NodeId>& out) const {
   impl_->nearest(impl_->coords_.data() + std::size_t(i) * impl_->dim_, k, i, out);
+}
+void StaticNeighbors::all_nearest(std::size_t k, NodeId* out, std::uint32_t* count) const {
+  impl_->all_nearest(k, out, count);
+}
+std::size_t StaticNeighbors::nearest(NodeId i, std::size_t k, NodeId* out) const {
+  return impl_->nearest(impl_->coords_.data() + std::size_t(i) * impl_->dim_, k, i, out);
 }
 void StaticNeighbors::nearest(const double* q, std::size_t k, std::vector<NodeId>& out) const {
   impl_->nearest(q, k, Impl::kNone, out);

@@ -98,43 +98,41 @@ std::size_t Roadmap::memory_bytes() const {
 Roadmap keep_component(std::size_t dimension, const std::vector<double>& coords, const std::vector<Edge>& edges,
                        NodeId start, std::vector<NodeId>* old_to_new) {
   const std::size_t n = coords.size() / dimension;
-  // Union-find over the edge list.
-  std::vector<NodeId> parent(n);
-  std::iota(parent.begin(), parent.end(), NodeId(0));
-  const auto find = [&](NodeId x) {
-    while (parent[x] != x) {
-      parent[x] = parent[parent[x]];
-      x = parent[x];
+  // Usually everything is reachable: build once and check by a search.
+  Roadmap whole(dimension, coords, edges, start);
+  std::vector<std::uint8_t> seen(n, 0);
+  std::vector<NodeId> stack{start};
+  seen[start] = 1;
+  while (!stack.empty()) {
+    const NodeId u = stack.back();
+    stack.pop_back();
+    for (NodeId v : whole.neighbors(u)) {
+      if (!seen[v]) {
+        seen[v] = 1;
+        stack.push_back(v);
+      }
     }
-    return x;
-  };
-  for (const Edge& e : edges) {
-    const NodeId ra = find(e.a), rb = find(e.b);
-    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
-  }
-  const NodeId root = find(start);
-  std::size_t members = 0;
-  for (NodeId i = 0; i < n; ++i) members += find(i) == root;
-  if (members == n) {  // one component: no renumbering
-    if (old_to_new) {
-      old_to_new->resize(n);
-      std::iota(old_to_new->begin(), old_to_new->end(), NodeId(0));
-    }
-    return Roadmap(dimension, coords, edges, start);
   }
   std::vector<NodeId> remap(n, std::numeric_limits<NodeId>::max());
-  std::vector<double> kept;
   NodeId next = 0;
+  for (NodeId i = 0; i < n; ++i)
+    if (seen[i]) remap[i] = next++;
+  if (next == n) {
+    if (old_to_new) *old_to_new = std::move(remap);
+    return whole;
+  }
+  std::vector<double> kept;
+  kept.reserve(std::size_t(next) * dimension);
   for (NodeId i = 0; i < n; ++i) {
-    if (find(i) != root) continue;
-    remap[i] = next++;
-    kept.insert(kept.end(), coords.begin() + std::ptrdiff_t(i * dimension),
-                coords.begin() + std::ptrdiff_t((i + 1) * dimension));
+    if (seen[i]) {
+      kept.insert(kept.end(), coords.begin() + std::ptrdiff_t(i * dimension),
+                  coords.begin() + std::ptrdiff_t((i + 1) * dimension));
+    }
   }
   std::vector<Edge> kept_edges;
   kept_edges.reserve(edges.size());
   for (const Edge& e : edges) {
-    if (remap[e.a] != std::numeric_limits<NodeId>::max()) kept_edges.push_back({remap[e.a], remap[e.b], e.weight});
+    if (seen[e.a]) kept_edges.push_back({remap[e.a], remap[e.b], e.weight});
   }
   Roadmap r(dimension, std::move(kept), kept_edges, remap[start]);
   if (old_to_new) *old_to_new = std::move(remap);

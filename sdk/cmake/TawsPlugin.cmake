@@ -4,6 +4,8 @@
 # with hidden visibility so that it exports nothing but taws_plugin_entry.
 # The built-in plugins use this exactly as a third party does after
 # find_package(taws).
+set(_TAWS_PLUGIN_CMAKE_DIR "${CMAKE_CURRENT_LIST_DIR}" CACHE INTERNAL "Where TawsPlugin.cmake and its export map live")
+
 function(taws_add_plugin target)
   cmake_parse_arguments(ARG "" "OUTPUT_DIRECTORY;INSTALL_DESTINATION" "SOURCES" ${ARGN})
   if(NOT ARG_SOURCES)
@@ -21,9 +23,13 @@ function(taws_add_plugin target)
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY})
   endif()
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    # Refuse undefined symbols at link time: a plugin may only use the host API table.
-    target_link_options(${target} PRIVATE "LINKER:--no-undefined")
+    # Refuse undefined symbols at link time (a plugin may only use the host API
+    # table), and export taws_plugin_entry alone.
+    set(map "${_TAWS_PLUGIN_CMAKE_DIR}/taws-plugin-exports.map")
+    target_link_options(${target} PRIVATE "LINKER:--no-undefined" "LINKER:--version-script=${map}")
+    set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${map})
   endif()
+  target_compile_features(${target} PRIVATE cxx_std_20)
   if(ARG_INSTALL_DESTINATION)
     install(TARGETS ${target} LIBRARY DESTINATION ${ARG_INSTALL_DESTINATION})
   endif()

@@ -318,8 +318,17 @@ TEST(MapGenerator, FeaturesYamlListsWhatWasPlaced) {
   ASSERT_EQ(root["machines"].size(), m.machines.size());
   const YAML::Node first = root["machines"][0];
   EXPECT_EQ(first["name"].as<std::string>(), m.machines[0].name);
-  EXPECT_NEAR(first["centre"][0].as<double>(), m.machines[0].centre.x, 1e-6);
-  EXPECT_NEAR(first["input"]["point"][1].as<double>(), m.machines[0].input_point.y, 1e-6);
+  EXPECT_NEAR(first["x"].as<double>(), m.machines[0].centre.x, 1e-6);
+  EXPECT_NEAR(first["y"].as<double>(), m.machines[0].centre.y, 1e-6);
+  // The input side in the machine frame, as rcll_machine reads it.
+  for (std::size_t i = 0; i < m.machines.size(); ++i) {
+    const Machine& mc = m.machines[i];
+    const double sign = root["machines"][i]["input"].as<std::string>() == "+y" ? 1.0 : -1.0;
+    EXPECT_NEAR(mc.input_normal.x, -sign * std::sin(mc.yaw), 1e-9) << mc.name;
+    EXPECT_NEAR(mc.input_normal.y, sign * std::cos(mc.yaw), 1e-9) << mc.name;
+  }
+  EXPECT_EQ(root["doors"][0]["name"].as<std::string>(), "door_1");
+  EXPECT_EQ(root["first_aid"][0]["name"].as<std::string>(), "first_aid_1");
   EXPECT_NEAR(root["doors"][0]["width"].as<double>(), m.doors[0].width, 1e-6);
 }
 

@@ -59,6 +59,30 @@ TEST(StaticNeighbors, KNearestEqualBruteForceInOneToFiveDimensions) {
   }
 }
 
+TEST(StaticNeighbors, AllNearestEqualsOneQueryPerPoint) {
+  Rng rng(17);
+  for (std::size_t dim = 1; dim <= 4; ++dim) {
+    for (std::size_t n : {1, 3, 50, 2500, 6000}) {
+      std::vector<double> c(n * dim);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t d = 0; d < dim; ++d) c[i * dim + d] = (i % 5 == 0) ? rng.uniform(2, 2.3) : rng.uniform(0, 9);
+      for (std::size_t k : {1, 10, 16}) {
+        StaticNeighbors nn(dim, c, k);
+        std::vector<NodeId> all(n * k);
+        std::vector<std::uint32_t> count(n);
+        nn.all_nearest(k, all.data(), count.data());
+        std::vector<NodeId> one;
+        for (NodeId i = 0; i < n; ++i) {
+          nn.nearest(i, k, one);
+          std::sort(one.begin(), one.end());
+          ASSERT_EQ(std::vector<NodeId>(all.begin() + std::ptrdiff_t(i * k), all.begin() + std::ptrdiff_t(i * k + count[i])), one)
+              << "dim " << dim << " n " << n << " k " << k << " point " << i;
+        }
+      }
+    }
+  }
+}
+
 TEST(StaticNeighbors, RadiusQueriesEqualBruteForce) {
   Rng rng(4);
   for (std::size_t dim = 2; dim <= 4; ++dim) {

@@ -261,6 +261,9 @@ typedef struct taws_activity_info {
   const char* id;   /* unique within the instance, e.g. "dougnut_3" */
   const char* name; /* what a plan calls it, e.g. "inspect dougnut_3" */
   double duration;  /* seconds, >= 0 */
+  /* Optional: a representative point of the activity (`dimension` values, e.g.
+   * the object inspected), used for drawing; NULL when there is none. */
+  const double* anchor;
 } taws_activity_info;
 
 typedef struct taws_evaluate_args {

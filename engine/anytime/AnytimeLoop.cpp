@@ -1,0 +1,166 @@
+#include "anytime/AnytimeLoop.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sampling/WaypointSampler.h"
+
+namespace taws {
+
+namespace {
+// Penalties closer than this count as equal when ordering solutions.
+constexpr double kPenaltyTie = 1e-9;
+}  // namespace
+
+bool better_solution(const Plan& a, const Plan& b, bool preferences) {
+  if (preferences) {
+    const double scale = std::max({1.0, std::abs(a.penalty), std::abs(b.penalty)});
+    if (a.penalty < b.penalty - kPenaltyTie * scale) return true;
+    if (b.penalty < a.penalty - kPenaltyTie * scale) return false;
+  }
+  return a.duration < b.duration;
+}
+
+namespace {
+
+void record(AnytimeResult& result, Solution s, bool preferences, const AnytimeOptions& options) {
+  result.solutions.push_back(std::move(s));
+  const auto idx = static_cast<std::ptrdiff_t>(result.solutions.size() - 1);
+  if (result.best < 0 || better_solution(result.solutions.back().plan, result.best_solution()->plan, preferences)) {
+    result.best = idx;
+    if (options.on_improvement) options.on_improvement(result);
+  }
+}
+
+}  // namespace
+
+AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions& options) {
+  AnytimeResult result;
+  const AnytimeSettings& set = options.settings;
+  const Stopwatch& clock = ws.clock();
+  if (const std::string why = ws.infeasibility(); !why.empty()) {
+    result.status = PlanStatus::unsolvable;
+    result.message = why;
+    result.stop_reason = "infeasible";
+    return result;
+  }
+  Stopwatch phase;
+  SamplerOptions so;
+  so.separation_radius = options.sampler.separation_radius;
+  so.suppression = options.sampler.suppression;
+  so.uniform_fallback = options.sampler.uniform_fallback;
+  WaypointSampler sampler(ws.roadmap(), ws.combined_score(), so);
+  ws.phases().sampling += phase.seconds();
+  if (sampler.positive_count() == 0) {
+    result.status = PlanStatus::unsolvable;
+    result.message = "no roadmap node has a positive combined score (every node is forbidden or enables no task "
+                     "activity); set sampler.uniform_fallback to sample uniformly anyway";
+    result.stop_reason = "infeasible";
+    return result;
+  }
+  // With no suppression radius, a draw of every positive node is the whole candidate set.
+  const bool full_draw_possible = options.sampler.separation_radius == 0.0 || options.sampler.suppression > 0.0;
+  const bool preferences = ws.has_preferences();
+  Rng rng(options.sampler.seed);
+  std::size_t k = set.initial_size;
+  std::size_t unsolvable_at_full = 0;
+  std::size_t since_improvement = 0;
+  result.stop_reason = "time limit";
+  while (true) {
+    const double now = clock.seconds();
+    const double left = set.time_limit - now;
+    if (left <= 0.0) break;
+    if (options.interrupt && options.interrupt->load()) {
+      result.stop_reason = "interrupted";
+      break;
+    }
+    phase.restart();
+    const std::vector<NodeId> nodes = sampler.draw(k, rng);
+    const TaskModel model = ws.build_model(nodes);
+    ws.phases().sampling += phase.seconds();
+    phase.restart();
+    const double limit = std::min(set.call_limit, left);
+    PlannerResult r = planner.solve(model, Deadline::after(limit).with_interrupt(options.interrupt));
+    ws.phases().planning += phase.seconds();
+    const bool covers_all = full_draw_possible && nodes.size() == sampler.positive_count() + 1;
+    const bool exhausted = nodes.size() < k + 1;  // the draw ran out of drawable nodes
+    const std::ptrdiff_t best_before = result.best;
+    result.calls.push_back({clock.seconds(), k, nodes.size(), r.status, r.seconds});
+    if (r.status == PlanStatus::solved) {
+      record(result, Solution{clock.seconds(), std::move(r.plan), nodes, result.calls.size() - 1, r.optimal},
+             preferences, options);
+      if (set.stop_when_optimal && covers_all && r.optimal) {
+        result.proven_optimal = true;
+        result.stop_reason = "optimal";
+        break;
+      }
+      k += set.step;
+    } else if (r.status == PlanStatus::timeout) {
+      if (options.interrupt && options.interrupt->load()) {
+        result.stop_reason = "interrupted";
+        break;
+      }
+      k = k > set.step ? k - set.step : 1;
+    } else if (r.status == PlanStatus::unsolvable) {
+      // Unsolvable on every candidate at once cannot happen after the
+      // feasibility check unless the planner disagrees; stop rather than spin.
+      if (covers_all && ++unsolvable_at_full >= 2) {
+        result.stop_reason = "unsolvable on every candidate";
+        break;
+      }
+      k += set.step;
+    } else {
+      result.status = PlanStatus::error;
+      result.message = r.message;
+      result.stop_reason = "error";
+      return result;
+    }
+    // k beyond the roadmap: every draw is already the whole candidate set.
+    k = std::min(k, std::max<std::size_t>(1, sampler.positive_count()));
+    since_improvement = result.best != best_before ? 0 : since_improvement + 1;
+    if (set.stagnation_calls > 0 && exhausted && result.best >= 0 && since_improvement >= set.stagnation_calls) {
+      result.stop_reason = "stagnated";
+      break;
+    }
+  }
+  if (result.best >= 0) {
+    result.status = PlanStatus::solved;
+  } else {
+    result.status = PlanStatus::timeout;
+    result.message = "no plan found within " + std::to_string(set.time_limit) + " s (" +
+                     std::to_string(result.calls.size()) + " planner calls)";
+  }
+  return result;
+}
+
+AnytimeResult run_reference(Workspace& ws, Planner& planner, double time_limit) {
+  AnytimeResult result;
+  if (const std::string why = ws.infeasibility(); !why.empty()) {
+    result.status = PlanStatus::unsolvable;
+    result.message = why;
+    result.stop_reason = "infeasible";
+    return result;
+  }
+  Stopwatch phase;
+  const std::vector<NodeId> nodes = ws.candidate_nodes();
+  const TaskModel model = ws.build_model(nodes);
+  ws.phases().sampling += phase.seconds();
+  phase.restart();
+  const double left = std::max(0.0, time_limit - ws.clock().seconds());
+  PlannerResult r = planner.solve(model, Deadline::after(left));
+  ws.phases().planning += phase.seconds();
+  result.calls.push_back({ws.clock().seconds(), nodes.size() - 1, nodes.size(), r.status, r.seconds});
+  result.status = r.status;
+  result.message = r.message;
+  if (r.status == PlanStatus::solved) {
+    result.solutions.push_back({ws.clock().seconds(), std::move(r.plan), nodes, 0, r.optimal});
+    result.best = 0;
+    result.proven_optimal = r.optimal;
+    result.stop_reason = r.optimal ? "optimal" : "time limit";
+  } else {
+    result.stop_reason = to_string(r.status);
+  }
+  return result;
+}
+
+}  // namespace taws

@@ -1,0 +1,91 @@
+#include "plugins/RoadmapScores.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+#include "core/Stopwatch.h"
+
+namespace taws {
+
+namespace {
+// Nodes per evaluate call: large enough to amortise the call and the host's
+// checks, small enough that blocks spread over threads.
+constexpr std::size_t kScoreBlock = 1024;
+}  // namespace
+
+float RoadmapScores::omega(std::size_t a, NodeId node) const {
+  const auto& list = activity_nodes_[a];
+  const auto it = std::lower_bound(list.begin(), list.end(), node, [](const NodeValue& v, NodeId n) { return v.node < n; });
+  return it != list.end() && it->node == node ? it->value : 0.0f;
+}
+
+RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const ActivityPlugin* const> activities,
+                                     std::span<const PreferencePlugin* const> preferences) {
+  Stopwatch clock;
+  RoadmapScores s;
+  const std::size_t n = roadmap.size(), dim = roadmap.dimension();
+  s.nodes_ = n;
+  for (std::size_t p = 0; p < activities.size(); ++p)
+    for (const auto& a : activities[p]->activities()) s.activities_.push_back({a, p, activities[p]->instance_name()});
+  for (std::size_t p = 0; p < preferences.size(); ++p)
+    for (const auto& f : preferences[p]->preferences()) s.preferences_.push_back({f, p});
+  const std::size_t A = s.activities_.size(), P = s.preferences_.size();
+  s.preference_values_.assign(P * n, 1.0f);
+
+  const std::size_t blocks = (n + kScoreBlock - 1) / kScoreBlock;
+  // Per block and activity, the nonzero (node, omega); merged in block order so
+  // that the result does not depend on scheduling.
+  std::vector<std::vector<std::vector<NodeValue>>> sparse(blocks, std::vector<std::vector<NodeValue>>(A));
+  tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
+    const std::size_t begin = b * kScoreBlock, end = std::min(n, begin + kScoreBlock), m = end - begin;
+    const std::span<const double> configs(roadmap.coords().data() + begin * dim, m * dim);
+    std::vector<float> buffer;
+    std::size_t first_activity = 0;
+    for (const ActivityPlugin* plugin : activities) {
+      const std::size_t count = plugin->function_count();
+      buffer.resize(count * m);
+      plugin->evaluate(configs, dim, 0, count, buffer.data(), m);
+      for (std::size_t j = 0; j < count; ++j) {
+        auto& out = sparse[b][first_activity + j];
+        for (std::size_t i = 0; i < m; ++i) {
+          const float v = buffer[j * m + i];
+          if (v > 0.0f) out.push_back({static_cast<NodeId>(begin + i), v});
+        }
+      }
+      first_activity += count;
+    }
+    std::size_t first_preference = 0;
+    for (const PreferencePlugin* plugin : preferences) {
+      const std::size_t count = plugin->function_count();
+      buffer.resize(count * m);
+      plugin->evaluate(configs, dim, 0, count, buffer.data(), m);
+      for (std::size_t j = 0; j < count; ++j) {
+        std::copy_n(buffer.data() + j * m, m, s.preference_values_.data() + (first_preference + j) * n + begin);
+      }
+      first_preference += count;
+    }
+  });
+  s.activity_nodes_.resize(A);
+  for (std::size_t a = 0; a < A; ++a)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      auto& src = sparse[b][a];
+      s.activity_nodes_[a].insert(s.activity_nodes_[a].end(), src.begin(), src.end());
+    }
+  s.product_.assign(n, 1.0f);
+  s.penalty_rate_.assign(n, 0.0f);
+  s.dwell_.assign(n, 1);
+  for (std::size_t p = 0; p < P; ++p) {
+    const bool hard = s.preferences_[p].info.hard;
+    const float* f = s.preference_values_.data() + p * n;
+    for (std::size_t i = 0; i < n; ++i) {
+      s.product_[i] *= f[i];
+      s.penalty_rate_[i] += 1.0f - f[i];
+      if (hard && f[i] <= 0.0f) s.dwell_[i] = 0;
+    }
+  }
+  s.seconds_ = clock.seconds();
+  return s;
+}
+
+}  // namespace taws

@@ -1,0 +1,208 @@
+#include "report/PlanReport.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "collision/GridCollisionChecker.h"
+#include "report/MapDrawing.h"
+
+namespace taws {
+
+namespace {
+
+std::string wp(std::size_t i) { return "wp" + std::to_string(i); }
+
+std::string fixed3(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
+}
+
+// The PDDL action and arguments of an activity step (ROSPlan style).
+std::string action_text(const Workspace& ws, std::size_t relevant_index, std::size_t waypoint) {
+  const std::size_t a = ws.task().relevant[relevant_index];
+  const ScoredActivity& act = ws.scores().activities()[a];
+  const PluginUse& use = ws.scenario().activities[act.plugin];
+  std::string group;
+  for (const auto& g : ws.task().groups)
+    if (std::find(g.activities.begin(), g.activities.end(), a) != g.activities.end()) group = " " + g.name;
+  return "(" + use.pddl_action + " " + ws.scenario().robot_name + " " + wp(waypoint) + " " + act.info.id + group + ")";
+}
+
+double coord(const Workspace& ws, NodeId n, std::size_t d) {
+  return d < ws.roadmap().dimension() ? ws.roadmap().coord(n, d) : 0.0;
+}
+
+}  // namespace
+
+double plan_distance(const Workspace& ws, const Solution& s) {
+  double total = 0.0;
+  for (const PlanStep& step : s.plan.steps) {
+    if (step.kind == PlanStep::Kind::go) total += ws.costs().cost(s.nodes[step.from], s.nodes[step.to]);
+  }
+  return total;
+}
+
+nlohmann::json plan_steps_json(const Workspace& ws, const Solution& s) {
+  nlohmann::json steps = nlohmann::json::array();
+  const Roadmap& r = ws.roadmap();
+  for (const PlanStep& step : s.plan.steps) {
+    nlohmann::json j = {{"start", step.start}, {"duration", step.duration}};
+    if (step.kind == PlanStep::Kind::go) {
+      nlohmann::json route = nlohmann::json::array();
+      for (NodeId n : ws.costs().path(s.nodes[step.from], s.nodes[step.to])) {
+        nlohmann::json p = nlohmann::json::array();
+        for (std::size_t d = 0; d < r.dimension(); ++d) p.push_back(r.coord(n, d));
+        route.push_back(std::move(p));
+      }
+      j["action"] = "goto";
+      j["from"] = wp(step.from);
+      j["to"] = wp(step.to);
+      j["route"] = std::move(route);
+    } else {
+      const NodeId n = s.nodes[step.to];
+      const std::size_t a = ws.task().relevant[step.activity];
+      j["action"] = "do";
+      j["waypoint"] = wp(step.to);
+      j["activity"] = ws.scores().activities()[a].info.name;
+      j["activity_id"] = ws.scores().activities()[a].info.id;
+      j["x"] = coord(ws, n, 0);
+      j["y"] = coord(ws, n, 1);
+    }
+    steps.push_back(std::move(j));
+  }
+  return steps;
+}
+
+nlohmann::json run_json(const Workspace& ws, const AnytimeResult& r, const std::string& mode) {
+  nlohmann::json out;
+  out["status"] = to_string(r.status);
+  out["mode"] = mode;
+  if (!r.message.empty()) out["message"] = r.message;
+  const Solution* best = r.best_solution();
+  out["duration"] = best ? nlohmann::json(best->plan.duration) : nlohmann::json(nullptr);
+  out["distance"] = best ? nlohmann::json(plan_distance(ws, *best)) : nlohmann::json(nullptr);
+  out["penalty"] = best ? nlohmann::json(best->plan.penalty) : nlohmann::json(nullptr);
+  out["first_solution_seconds"] = r.solutions.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.solutions.front().seconds);
+  out["best_solution_seconds"] = best ? nlohmann::json(best->seconds) : nlohmann::json(nullptr);
+  out["planner_calls"] = r.calls.size();
+  double waypoints = 0.0;
+  for (const auto& c : r.calls) waypoints += double(c.waypoints);
+  out["mean_waypoints_per_call"] = r.calls.empty() ? 0.0 : waypoints / double(r.calls.size());
+  out["proven_optimal"] = r.proven_optimal;
+  out["stop_reason"] = r.stop_reason;
+  nlohmann::json sols = nlohmann::json::array();
+  for (const Solution& s : r.solutions) {
+    sols.push_back({{"seconds", s.seconds}, {"duration", s.plan.duration}, {"penalty", s.plan.penalty},
+                    {"waypoints", s.nodes.size()}});
+  }
+  out["solutions"] = std::move(sols);
+  const PhaseTimes& p = ws.phases();
+  out["phases"] = {{"roadmap", p.roadmap}, {"apsp", p.apsp}, {"scoring", p.scoring}, {"sampling", p.sampling},
+                   {"planning", p.planning}};
+  out["roadmap"] = {{"nodes", ws.roadmap().size()},
+                    {"edges", ws.roadmap().edge_count()},
+                    {"strategy", ws.roadmap().provenance.strategy},
+                    {"from_cache", ws.roadmap_from_cache()},
+                    {"densified_nodes", ws.densified_nodes()},
+                    {"apsp_method", to_string(ws.costs().method())}};
+  out["plan"] = best ? plan_steps_json(ws, *best) : nlohmann::json::array();
+  return out;
+}
+
+std::string plan_popf_text(const Workspace& ws, const Solution& s) {
+  std::string out = "; taws plan: duration " + fixed3(s.plan.duration) + " s, penalty " + fixed3(s.plan.penalty) + "\n";
+  for (const PlanStep& step : s.plan.steps) {
+    std::string action = step.kind == PlanStep::Kind::go
+                             ? "(goto_waypoint " + ws.scenario().robot_name + " " + wp(step.from) + " " + wp(step.to) + ")"
+                             : action_text(ws, step.activity, step.to);
+    out += fixed3(step.start) + ": " + action + "  [" + fixed3(step.duration) + "]\n";
+  }
+  return out;
+}
+
+std::string plan_svg(const Workspace& ws, const AnytimeResult& r) {
+  const Roadmap& rm = ws.roadmap();
+  double lo[2] = {0, 0}, hi[2] = {1, 1};
+  if (ws.map()) {
+    ws.map()->grid.world_bounds(lo, hi);
+  } else {
+    for (int d = 0; d < 2 && d < int(rm.dimension()); ++d) {
+      lo[d] = ws.checker().bounds().lower[std::size_t(d)];
+      hi[d] = ws.checker().bounds().upper[std::size_t(d)];
+    }
+  }
+  const double longest = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+  Svg svg(lo[0], lo[1], hi[0], hi[1], 1200.0 / std::max(longest, 1e-9));
+  if (ws.map()) {
+    const auto* grid = dynamic_cast<const GridCollisionChecker*>(&ws.checker());
+    draw_map(svg, ws.map()->grid, grid ? &grid->inflated_mask() : nullptr);
+  }
+  const auto x = [&](NodeId n) { return coord(ws, n, 0); };
+  const auto y = [&](NodeId n) { return coord(ws, n, 1); };
+  svg.begin_group("roadmap");
+  for (const Edge& e : rm.edges()) svg.line(x(e.a), y(e.a), x(e.b), y(e.b), "#8090b0", 0.5, 0.35);
+  svg.end_group();
+  // Score heat map: white (low) to red (high); forbidden nodes as small crosses.
+  const auto& cs = ws.combined_score();
+  const double top = cs.empty() ? 1.0 : std::max(1e-12, *std::max_element(cs.begin(), cs.end()));
+  svg.begin_group("scores");
+  for (NodeId i = 0; i < rm.size(); ++i) {
+    if (!ws.scores().may_dwell(i)) {
+      svg.line(x(i) - 0.06, y(i) - 0.06, x(i) + 0.06, y(i) + 0.06, "#202020", 1.0);
+      svg.line(x(i) - 0.06, y(i) + 0.06, x(i) + 0.06, y(i) - 0.06, "#202020", 1.0);
+      continue;
+    }
+    const double t = cs[i] / top;
+    if (t <= 0.0) {
+      svg.circle(x(i), y(i), 1.5, "#b0b0b0");
+      continue;
+    }
+    const int g = static_cast<int>(std::lround(230 * (1.0 - t)));
+    char fill[16];
+    std::snprintf(fill, sizeof fill, "#ff%02x%02x", g, g);
+    svg.circle(x(i), y(i), 3.5, fill, "#a04040", 0.5);
+  }
+  svg.end_group();
+  // Activity anchors (e.g. the objects to inspect).
+  svg.begin_group("activities");
+  for (std::size_t a : ws.task().relevant) {
+    const auto& act = ws.scores().activities()[a];
+    if (act.info.anchor.size() >= 2) {
+      svg.circle(act.info.anchor[0], act.info.anchor[1], 4.0, "#20a040", "white", 1.0);
+      svg.text(act.info.anchor[0] + 0.08, act.info.anchor[1] + 0.08, act.info.id, 10.0, "#106020");
+    }
+  }
+  svg.end_group();
+  if (const Solution* best = r.best_solution()) {
+    svg.begin_group("waypoints");
+    for (std::size_t w = 0; w < best->nodes.size(); ++w) {
+      const NodeId n = best->nodes[w];
+      for (std::uint32_t rel : ws.enabled_at(n)) {
+        const auto& anchor = ws.scores().activities()[ws.task().relevant[rel]].info.anchor;
+        if (anchor.size() >= 2) svg.line(x(n), y(n), anchor[0], anchor[1], "#30a050", 0.8, 0.6);
+      }
+      const double h = 0.09;
+      svg.polygon({{x(n) - h, y(n) - h}, {x(n) + h, y(n) - h}, {x(n) + h, y(n) + h}, {x(n) - h, y(n) + h}}, "#d02020");
+      svg.text(x(n) + 0.1, y(n) - 0.1, wp(w), 9.0, "#801010");
+    }
+    svg.end_group();
+    svg.begin_group("route");
+    std::vector<std::pair<double, double>> pts;
+    for (const PlanStep& step : best->plan.steps) {
+      if (step.kind != PlanStep::Kind::go) continue;
+      for (NodeId n : ws.costs().path(best->nodes[step.from], best->nodes[step.to])) pts.emplace_back(x(n), y(n));
+    }
+    if (pts.size() >= 2) svg.polyline(pts, "#1040e0", 3.0, 0.85);
+    svg.end_group();
+    char caption[160];
+    std::snprintf(caption, sizeof caption, "duration %.2f s  penalty %.3f  waypoints %zu", best->plan.duration,
+                  best->plan.penalty, best->nodes.size());
+    svg.text(lo[0] + 0.4, hi[1] - 0.4, caption, 16.0, "#101010");
+  }
+  svg.circle(x(rm.start()), y(rm.start()), 6.0, "#20a040", "white", 1.5);
+  return svg.str();
+}
+
+}  // namespace taws

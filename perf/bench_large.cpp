@@ -1,0 +1,68 @@
+// The path to very large roadmaps: a batch roadmap of 100 000 nodes on a large
+// generated factory (200 m x 200 m at 0.05 m, 16 M cells) with 2 threads.
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include "PerfSupport.h"
+#include "collision/GridCollisionChecker.h"
+#include "map/MapGenerator.h"
+#include "roadmap/RoadmapBuilder.h"
+
+namespace {
+
+using namespace taws;
+
+constexpr double kSide = 200.0;
+
+struct Large {
+  GeneratedMap map;
+  std::unique_ptr<GridCollisionChecker> checker;
+  double start[2];
+};
+
+const Large& large() {
+  static const Large* l = [] {
+    MapGeneratorParams p;
+    p.style = MapStyle::factory;
+    p.width_m = kSide;
+    p.height_m = kSide;
+    p.seed = 3;
+    auto* out = new Large{generate_map(p), nullptr, {0, 0}};
+    out->checker = std::make_unique<GridCollisionChecker>(out->map.grid, GridCollisionOptions{0.2, false});
+    if (!out->checker->nearest_free_point(kSide / 2, kSide / 2, out->start[0], out->start[1])) std::abort();
+    return out;
+  }();
+  return *l;
+}
+
+void BM_LargeBatchRoadmap(benchmark::State& state) {
+  const Large& l = large();
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+  BatchParams p;
+  p.nodes = std::size_t(state.range(0));
+  p.k = 10;
+  std::size_t nodes = 0, edges = 0, checks = 0;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    const Roadmap r = build_batch_roadmap(*l.checker, l.start, p);
+    nodes = r.size();
+    edges = r.edge_count();
+    checks = r.provenance.motion_checks;
+    seconds = r.provenance.build_seconds;
+    benchmark::DoNotOptimize(r.targets().data());
+  }
+  state.counters["nodes"] = double(nodes);
+  state.counters["edges"] = double(edges);
+  state.counters["nodes_per_s"] = double(nodes) / seconds;
+  state.counters["segment_checks_per_s"] = double(checks) / seconds;
+  state.counters["peak_rss_mib"] = double(perf::peak_rss_bytes()) / (1024.0 * 1024.0);
+  state.counters["map_cells"] = double(l.map.grid.cell_count());
+  state.counters["wall_primitives"] = double(l.checker->wall_count());
+}
+
+BENCHMARK(BM_LargeBatchRoadmap)->ArgName("nodes")->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)
+    ->UseRealTime()->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,19 @@
+# taws_ring: the activity template `ring`, the ROB-IS doughnut (a ring around an
+# item, seen along a clear line of sight).
+# Built only against the SDK (plugin.h and its C++ helpers plugin.hpp), as a
+# third party would; the ring geometry shared with the other built-in plugins
+# lives in plugins/common/ (header-only).
+taws_add_plugin(taws_ring
+  SOURCES
+    RingPlugin.cpp
+  OUTPUT_DIRECTORY ${TAWS_PLUGIN_BUILD_DIR}
+  INSTALL_DESTINATION ${TAWS_PLUGIN_INSTALL_SUBDIR})
+target_include_directories(taws_ring PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # The batch loops vectorise only when sqrt need not set errno and compares
+  # may be speculated; neither flag changes a value (unlike -ffast-math).
+  target_compile_options(taws_ring PRIVATE -fno-math-errno -fno-trapping-math)
+endif()
+if(TARGET taws_warnings)  # the project's warning flags when built in-tree
+  target_link_libraries(taws_ring PRIVATE taws_warnings)
+endif()

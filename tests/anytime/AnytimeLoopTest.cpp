@@ -1,0 +1,194 @@
+#include <gtest/gtest.h>
+
+#include <deque>
+
+#include "anytime/AnytimeLoop.h"
+#include "map/MapIO.h"
+#include "planners/EmbeddedPlanner.h"
+#include "report/PlanReport.h"
+#include "scenario/Scenario.h"
+#include "support/TestSupport.h"
+
+namespace taws {
+namespace {
+
+// A 10 m x 6 m room with three doughnuts to inspect and a hard zone.
+class AnytimeFixture : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    save_ros_map(test::make_grid(200, 120, 0.05, {{0, 0, 200, 2}, {0, 118, 200, 120}, {0, 0, 2, 120}, {198, 0, 200, 120}}),
+                 dir_ / "room.yaml");
+  }
+  Scenario scenario(const std::string& extra = "", bool preferences = false) const {
+    std::string text =
+        "map: room.yaml\nrobot: {start: [1.0, 1.0]}\n"
+        "roadmap: {strategy: batch, nodes: 800, k: 10, seed: 3}\n"
+        "activities:\n  - plugin: ring\n    name: d\n    options:\n      line_of_sight: false\n"
+        "      instances: [{name: a, x: 3, y: 3}, {name: b, x: 7, y: 2}, {name: c, x: 8, y: 4.5}]\n"
+        "task: {groups: [{name: all, activities: [a, b, c]}]}\n"
+        "sampler: {separation_radius: 0.0}\n";
+    if (preferences) {
+      text += "preferences:\n  - plugin: zone\n    options:\n      regions:\n"
+              "        - {name: keep_out, kind: hard, shape: disc, x: 3, y: 4.3, radius: 0.6}\n"
+              "        - {name: quiet, kind: soft, shape: disc, x: 7, y: 0.8, radius: 0.5, profile: epsilon, epsilon: 0.4}\n";
+    }
+    return parse_scenario(text + extra, dir_ / "s.yaml");
+  }
+  test::TempDir dir_;
+};
+
+// A planner that returns scripted statuses and records the model sizes it saw.
+class ScriptedPlanner final : public Planner {
+ public:
+  explicit ScriptedPlanner(std::deque<PlanStatus> script) : script_(std::move(script)) {}
+  std::string name() const override { return "scripted"; }
+  PlannerResult solve(const TaskModel& model, const Deadline& deadline) override {
+    sizes.push_back(model.waypoint_count());
+    PlannerResult r;
+    r.status = script_.empty() ? PlanStatus::timeout : script_.front();
+    if (!script_.empty()) script_.pop_front();
+    if (r.status == PlanStatus::solved) {
+      // Any valid plan will do: let the real planner make one.
+      r = EmbeddedPlanner().solve(model, deadline);
+      if (r.status != PlanStatus::solved) r.status = PlanStatus::unsolvable;
+      r.optimal = false;
+    }
+    return r;
+  }
+  std::vector<std::size_t> sizes;
+
+ private:
+  std::deque<PlanStatus> script_;
+};
+
+TEST_F(AnytimeFixture, SizeGrowsAfterPlansAndUnsolvableAndShrinksAfterTimeouts) {
+  Workspace ws(scenario("anytime: {initial_size: 9, step: 4, time_limit: 30}\n"));
+  ScriptedPlanner planner({PlanStatus::unsolvable, PlanStatus::solved, PlanStatus::timeout, PlanStatus::timeout,
+                           PlanStatus::timeout, PlanStatus::timeout, PlanStatus::solved, PlanStatus::error});
+  AnytimeOptions o;
+  o.settings = ws.scenario().anytime;
+  o.sampler = ws.scenario().sampler;
+  const AnytimeResult r = run_anytime(ws, planner, o);
+  // Requested k: 9 -> (unsolvable) 13 -> (solved) 17 -> (timeout) 13 -> 9 -> 5 -> 1 -> (solved) 5 -> error.
+  std::vector<std::size_t> requested;
+  for (const auto& c : r.calls) requested.push_back(c.requested);
+  EXPECT_EQ(requested, (std::vector<std::size_t>{9, 13, 17, 13, 9, 5, 1, 5}));
+  // Each model holds the start plus the drawn nodes.
+  for (std::size_t i = 0; i < r.calls.size(); ++i) EXPECT_EQ(planner.sizes[i], r.calls[i].waypoints);
+  EXPECT_EQ(r.status, PlanStatus::error);
+}
+
+TEST_F(AnytimeFixture, TimeoutsNeverShrinkBelowOne) {
+  Workspace ws(scenario("anytime: {initial_size: 2, step: 4, time_limit: 30}\n"));
+  ScriptedPlanner planner({PlanStatus::timeout, PlanStatus::timeout, PlanStatus::timeout, PlanStatus::error});
+  AnytimeOptions o;
+  o.settings = ws.scenario().anytime;
+  o.sampler = ws.scenario().sampler;
+  const AnytimeResult r = run_anytime(ws, planner, o);
+  std::vector<std::size_t> requested;
+  for (const auto& c : r.calls) requested.push_back(c.requested);
+  EXPECT_EQ(requested, (std::vector<std::size_t>{2, 1, 1, 1}));
+}
+
+TEST_F(AnytimeFixture, SolutionsAreTimeStampedFromTheStartRoadmapIncluded) {
+  Workspace ws(scenario("anytime: {time_limit: 5}\n"));
+  EmbeddedPlanner planner;
+  AnytimeOptions o;
+  o.settings = ws.scenario().anytime;
+  o.sampler = ws.scenario().sampler;
+  const AnytimeResult r = run_anytime(ws, planner, o);
+  ASSERT_EQ(r.status, PlanStatus::solved);
+  EXPECT_EQ(r.stop_reason, "optimal");
+  EXPECT_TRUE(r.proven_optimal);
+  const double build = ws.phases().roadmap + ws.phases().apsp + ws.phases().scoring;
+  double last = 0.0;
+  for (const Solution& s : r.solutions) {
+    EXPECT_GE(s.seconds, build);
+    EXPECT_GE(s.seconds, last);
+    last = s.seconds;
+  }
+  // Proven optimal on the whole candidate set: the reference can do no better.
+  const AnytimeResult ref = run_reference(ws, planner, ws.clock().seconds() + 10);
+  ASSERT_EQ(ref.status, PlanStatus::solved);
+  EXPECT_NEAR(r.best_solution()->plan.duration, ref.best_solution()->plan.duration, 1e-6);
+}
+
+TEST_F(AnytimeFixture, HardConstraintsAreNeverViolatedAndPenaltiesCount) {
+  Workspace ws(scenario("anytime: {time_limit: 5}\n", true));
+  EmbeddedPlanner planner;
+  AnytimeOptions o;
+  o.settings = ws.scenario().anytime;
+  o.sampler = ws.scenario().sampler;
+  const AnytimeResult r = run_anytime(ws, planner, o);
+  ASSERT_EQ(r.status, PlanStatus::solved);
+  for (const Solution& s : r.solutions) {
+    for (const PlanStep& step : s.plan.steps) {
+      if (step.kind != PlanStep::Kind::act) continue;
+      const NodeId node = s.nodes[step.to];
+      EXPECT_TRUE(ws.scores().may_dwell(node));
+      const double dx = ws.roadmap().coord(node, 0) - 3.0, dy = ws.roadmap().coord(node, 1) - 4.3;
+      EXPECT_GT(dx * dx + dy * dy, 0.6 * 0.6) << "stopped inside the keep-out disc";
+    }
+    // The penalty is Eq. 2: seconds spent at each stop times the sum of (1 - f).
+    double expected = 0.0;
+    for (const PlanStep& step : s.plan.steps)
+      if (step.kind == PlanStep::Kind::act) expected += step.duration * ws.scores().penalty_rate(s.nodes[step.to]);
+    EXPECT_NEAR(s.plan.penalty, expected, 1e-6);
+  }
+}
+
+TEST(AnytimeMetrics, BestIsLeastPenaltyThenShortestWithPreferencesAndShortestWithout) {
+  Plan a, b;
+  a.duration = 10;
+  a.penalty = 1;
+  b.duration = 20;
+  b.penalty = 0;
+  EXPECT_TRUE(better_solution(b, a, true));
+  EXPECT_FALSE(better_solution(a, b, true));
+  EXPECT_TRUE(better_solution(a, b, false));
+  Plan c = a;
+  c.duration = 9;
+  EXPECT_TRUE(better_solution(c, a, true));  // equal penalty: the shorter wins
+}
+
+TEST(AnytimeMetrics, DurationAndPenaltyOfAHandMadePlan) {
+  // wp0 -> wp1 (4 s), do x (5 s) at wp1 (rate 0.25), do y (3 s) at wp1, -> wp2 (2 s), do z (1 s) at wp2 (rate 0).
+  TaskModel m;
+  m.travel = {0, 4, 6, 4, 0, 2, 6, 2, 0};
+  m.activities = {{"x", "x", 5}, {"y", "y", 3}, {"z", "z", 1}};
+  m.enabled = {{}, {0, 1}, {2}};
+  m.may_dwell = {1, 1, 1};
+  m.penalty_rate = {0, 0.25, 0};
+  m.goal = {{"g", {0, 1, 2}, 3}};
+  std::vector<PlanStep> steps = {{PlanStep::Kind::go, 0, 0, 0, 1, 0}, {PlanStep::Kind::act, 0, 0, 1, 1, 0},
+                                 {PlanStep::Kind::act, 0, 0, 1, 1, 1}, {PlanStep::Kind::go, 0, 0, 1, 2, 0},
+                                 {PlanStep::Kind::act, 0, 0, 2, 2, 2}};
+  const Plan p = evaluate_plan(m, steps);
+  EXPECT_DOUBLE_EQ(p.duration, 4 + 5 + 3 + 2 + 1);
+  EXPECT_DOUBLE_EQ(p.penalty, (5 + 3) * 0.25);
+  EXPECT_DOUBLE_EQ(p.steps[3].start, 12.0);
+}
+
+TEST_F(AnytimeFixture, AnInterruptStopsTheLoopAndKeepsTheBest) {
+  Workspace ws(scenario("anytime: {time_limit: 30, stop_when_optimal: false, stagnation_calls: 0}\n"));
+  EmbeddedPlanner planner;
+  std::atomic<bool> stop{false};
+  AnytimeOptions o;
+  o.settings = ws.scenario().anytime;
+  o.sampler = ws.scenario().sampler;
+  o.interrupt = &stop;
+  std::size_t improvements = 0;
+  o.on_improvement = [&](const AnytimeResult&) {
+    ++improvements;
+    stop = true;
+  };
+  Stopwatch clock;
+  const AnytimeResult r = run_anytime(ws, planner, o);
+  EXPECT_LT(clock.seconds(), 5.0);
+  EXPECT_EQ(r.stop_reason, "interrupted");
+  EXPECT_EQ(r.status, PlanStatus::solved);
+  EXPECT_EQ(improvements, 1u);
+}
+
+}  // namespace
+}  // namespace taws

@@ -1,0 +1,186 @@
+#include <gtest/gtest.h>
+
+#include "core/Error.h"
+#include "scenario/RobisConverter.h"
+#include "scenario/Scenario.h"
+#include "support/TestSupport.h"
+
+namespace taws {
+namespace {
+
+const char* kFull = R"(
+map: maps/house.yaml
+robot: {name: tb3, start: [1.5, 2.0], radius: 0.2, speed: 0.5, unknown_is_free: true}
+roadmap: {strategy: batch, nodes: 3000, k: 12, connect: knn, sampler: halton, seed: 4, cache: cache/house.taws}
+plugins: {paths: [../my-plugins]}
+activities:
+  - plugin: ring
+    name: doughnuts
+    pddl_action: inspect_doughnut
+    options: {instances: [{name: d1, x: 1, y: 2}]}
+preferences:
+  - {plugin: zone, name: doors, options: {hard_regions: {file: prefs.yaml}}}
+task:
+  groups:
+    - {name: order_0, activities: [d1], at_least: 1}
+  precedence: [[d1, d1]]
+  durations: {d1: 7}
+sampler: {separation_radius: 0.3, suppression: 0.25, score_activities: all, enable_threshold: 0.5, seed: 9}
+anytime: {initial_size: 2, step: 3, call_limit: 5, time_limit: 60, stop_when_optimal: false}
+output: {json: out/run.json, svg: out/run.svg, plan: out/run.plan}
+)";
+
+TEST(Scenario, ReadsEveryField) {
+  const Scenario s = parse_scenario(kFull, "/data/s/scenario.yaml");
+  EXPECT_EQ(s.map, std::filesystem::path("/data/s/maps/house.yaml"));
+  EXPECT_EQ(s.robot_name, "tb3");
+  EXPECT_EQ(s.start, (std::vector<double>{1.5, 2.0}));
+  EXPECT_DOUBLE_EQ(s.robot_radius, 0.2);
+  EXPECT_DOUBLE_EQ(s.speed, 0.5);
+  EXPECT_TRUE(s.unknown_is_free);
+  EXPECT_EQ(s.strategy, "batch");
+  EXPECT_EQ(s.batch.nodes, 3000u);
+  EXPECT_EQ(s.batch.k, 12u);
+  EXPECT_EQ(s.batch.sampler, SampleSequence::halton);
+  EXPECT_EQ(s.batch.seed, 4u);
+  EXPECT_EQ(s.roadmap_cache, std::filesystem::path("/data/s/cache/house.taws"));
+  EXPECT_EQ(s.plugin_paths[0], std::filesystem::path("/data/my-plugins"));
+  ASSERT_EQ(s.activities.size(), 1u);
+  EXPECT_EQ(s.activities[0].plugin, "ring");
+  EXPECT_EQ(s.activities[0].pddl_action, "inspect_doughnut");
+  EXPECT_TRUE(s.activities[0].options["instances"].IsSequence());
+  EXPECT_EQ(s.preferences[0].pddl_action, "do_zone");
+  ASSERT_EQ(s.task.groups.size(), 1u);
+  EXPECT_EQ(*s.task.groups[0].at_least, 1u);
+  EXPECT_EQ(s.task.precedence.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.task.durations[0].second, 7.0);
+  EXPECT_DOUBLE_EQ(s.sampler.separation_radius, 0.3);
+  EXPECT_DOUBLE_EQ(s.sampler.suppression, 0.25);
+  EXPECT_TRUE(s.sampler.score_all_activities);
+  EXPECT_EQ(s.sampler.seed, 9u);
+  EXPECT_EQ(s.anytime.initial_size, 2u);
+  EXPECT_EQ(s.anytime.step, 3u);
+  EXPECT_DOUBLE_EQ(s.anytime.call_limit, 5.0);
+  EXPECT_DOUBLE_EQ(s.anytime.time_limit, 60.0);
+  EXPECT_FALSE(s.anytime.stop_when_optimal);
+  EXPECT_EQ(s.output.plan, std::filesystem::path("/data/s/out/run.plan"));
+}
+
+TEST(Scenario, DefaultsAreThePapersSettings) {
+  const Scenario s = parse_scenario(
+      "map: m.yaml\nrobot: {start: [0, 0]}\nactivities: [{plugin: ring}]\ntask: {groups: [{activities: [a]}]}\n", "s.yaml");
+  EXPECT_EQ(s.strategy, "expansion");
+  EXPECT_EQ(s.expansion.nodes, 1000u);
+  EXPECT_DOUBLE_EQ(s.expansion.min_separation, 0.8);
+  EXPECT_DOUBLE_EQ(s.speed, 1.0);
+  EXPECT_EQ(s.anytime.initial_size, 1u);
+  EXPECT_EQ(s.anytime.step, 4u);
+  EXPECT_DOUBLE_EQ(s.anytime.call_limit, 10.0);
+  EXPECT_DOUBLE_EQ(s.anytime.time_limit, 600.0);
+  EXPECT_EQ(s.activities[0].name, "ring");
+  EXPECT_FALSE(s.task.groups[0].at_least.has_value());
+}
+
+void expect_error(const std::string& text, const std::string& needle) {
+  try {
+    parse_scenario(text, "bad.yaml");
+    FAIL() << "expected an error mentioning: " << needle;
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(needle), std::string::npos) << what;
+    EXPECT_EQ(what.rfind("bad.yaml: ", 0), 0u) << what;
+  }
+}
+
+TEST(Scenario, EveryFieldIsValidatedWithItsName) {
+  const std::string ok_tail = "activities: [{plugin: ring}]\ntask: {groups: [{activities: [a]}]}\n";
+  const std::string head = "map: m.yaml\nrobot: {start: [0, 0]}\n";
+  expect_error("map: m.yaml\n" + ok_tail, "robot: missing");
+  expect_error("map: m.yaml\nrobot: {radius: 1}\n" + ok_tail, "robot.start: missing");
+  expect_error("map: m.yaml\nrobot: {start: [0, x]}\n" + ok_tail, "robot.start[1]: expected a number");
+  expect_error("map: m.yaml\nrobot: {start: [0, 0], speed: 0}\n" + ok_tail, "robot.speed: expected a positive number");
+  expect_error("map: m.yaml\nrobot: {start: [0, 0], radius: -1}\n" + ok_tail, "robot.radius");
+  expect_error("map: m.yaml\nrobot: {start: [0, 0], colour: red}\n" + ok_tail, "robot.colour: unknown field");
+  expect_error(head + "roadmap: {strategy: spiral}\n" + ok_tail, "roadmap.strategy: expected one of expansion, batch");
+  expect_error(head + "roadmap: {nodes: 0}\n" + ok_tail, "roadmap.nodes: expected at least 1");
+  expect_error(head + "roadmap: {nodes: -5}\n" + ok_tail, "roadmap.nodes");
+  expect_error(head + "task: {groups: [{activities: [a]}]}\n", "activities: missing");
+  expect_error(head + "activities: [{name: x}]\ntask: {groups: [{activities: [a]}]}\n", "activities[0].plugin: missing");
+  expect_error(head + "activities: [{plugin: ring}]\n", "task: missing");
+  expect_error(head + "activities: [{plugin: ring}]\ntask: {groups: []}\n", "task.groups: expected a non-empty list");
+  expect_error(head + "activities: [{plugin: ring}]\ntask: {groups: [{activities: [a], at_least: 2}]}\n",
+               "task.groups[0].at_least: is 2 but the group lists only 1");
+  expect_error(head + "activities: [{plugin: ring}]\ntask: {groups: [{activities: [a]}], precedence: [[a]]}\n",
+               "task.precedence[0]: expected [before, after]");
+  expect_error(head + ok_tail + "sampler: {suppression: 2}\n", "sampler.suppression: expected a factor in [0, 1]");
+  expect_error(head + ok_tail + "anytime: {call_limit: -1}\n", "anytime.call_limit: expected a positive number");
+  expect_error(head + ok_tail + "anytime: {initial_size: 0}\n", "anytime.initial_size: expected at least 1");
+  expect_error(head + ok_tail + "planner: {external: popf}\n", "planner.command: missing");
+  expect_error(head + ok_tail + "planner: {external: sgplan, command: x}\n", "planner.external: expected one of");
+  expect_error("robot: {start: [0, 0]}\n" + ok_tail, "map: missing");
+  expect_error(head + ok_tail + "colour: red\n", "colour: unknown field");
+  expect_error("[1, 2", "invalid YAML");
+  expect_error(head + "activities: [{plugin: ring, pddl_action: 'bad action'}]\ntask: {groups: [{activities: [a]}]}\n",
+               "activities[0].pddl_action: expected a PDDL name");
+}
+
+TEST(ConvertRobis, TurnsReferenceProblemsIntoScenarios) {
+  TAWS_REQUIRE_DATASET();
+  const auto dir = test::robis_dir();
+  test::TempDir out;
+  struct Case {
+    std::string objects, problem;
+    std::size_t members, at_least;
+  };
+  for (const Case& c : std::vector<Case>{{"simple_house_01doughnuts_variant00.yaml", "problem_1goal_simple_house_01doughnuts_variant00.yaml.pddl", 1, 1},
+                                          {"simple_house_03doughnuts_variant04.yaml", "problem_1goal_simple_house_03doughnuts_variant04.yaml.pddl", 3, 3},
+                                          {"simple_house_05doughnuts_variant00.yaml", "problem_1goal_simple_house_05doughnuts_variant00.yaml.pddl", 1, 1},
+                                          {"simple_house_40doughnuts_variant09.yaml", "problem_1goal_simple_house_40doughnuts_variant09.yaml.pddl", 10, 10}}) {
+    RobisInputs in;
+    in.map = dir / "maps" / "simple_house.yaml";
+    in.objects = dir / "object_config" / c.objects;
+    in.problem = dir / "pddl_problems" / c.problem;
+    in.prefs = dir / "prefs" / "prefs_doors.yaml";
+    const std::string text = convert_robis(in, out.path());
+    const Scenario s = parse_scenario(text, out / "s.yaml");
+    ASSERT_EQ(s.task.groups.size(), 1u) << c.problem;
+    EXPECT_EQ(s.task.groups[0].name, "order_0");
+    EXPECT_EQ(s.task.groups[0].activities.size(), c.members) << c.problem;
+    EXPECT_EQ(*s.task.groups[0].at_least, c.at_least) << c.problem;
+    EXPECT_EQ(s.activities[0].plugin, "ring");
+    EXPECT_EQ(s.activities[0].pddl_action, "inspect_doughnut");
+    ASSERT_EQ(s.preferences.size(), 1u);
+    EXPECT_EQ(s.preferences[0].plugin, "zone");
+    EXPECT_TRUE(std::filesystem::exists(s.map)) << s.map;
+    EXPECT_EQ(s.start, (std::vector<double>{6.61, 5.41}));
+  }
+}
+
+TEST(ConvertRobis, RefusesInconsistentInputs) {
+  TAWS_REQUIRE_DATASET();
+  const auto dir = test::robis_dir();
+  test::TempDir tmp;
+  RobisInputs in;
+  in.map = dir / "maps" / "simple_house.yaml";
+  // Objects of a 1-doughnut problem with the problem of a 5-doughnut one.
+  in.objects = dir / "object_config" / "simple_house_01doughnuts_variant00.yaml";
+  in.problem = dir / "pddl_problems" / "problem_1goal_simple_house_05doughnuts_variant00.yaml.pddl";
+  try {
+    convert_robis(in, tmp.path());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is not in"), std::string::npos) << e.what();
+  }
+  test::write_text(tmp / "goal.pddl", "(define (problem t) (:domain d) (:init (part_of dougnut_1 order_0)) (:goal (visited wp1)))");
+  in.objects = dir / "object_config" / "simple_house_01doughnuts_variant00.yaml";
+  in.problem = tmp / "goal.pddl";
+  try {
+    convert_robis(in, tmp.path());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("unsupported goal"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace taws
