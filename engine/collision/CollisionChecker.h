@@ -34,6 +34,11 @@ class CollisionChecker {
   virtual void check_motions(std::span<const double> from, std::span<const double> to,
                              std::span<std::uint8_t> valid) const = 0;
 
+  // Motions per check_motions call this back end handles best; 0: any (the
+  // caller picks). A GPU back end asks for large batches: every call pays a
+  // transfer and a launch.
+  virtual std::size_t preferred_motion_batch() const { return 0; }
+
   // Cost of the straight motion (Euclidean unless a back end says otherwise).
   virtual double distance(const double* a, const double* b) const;
 

@@ -7,6 +7,7 @@
 #include "core/Checksum.h"
 #include "core/Error.h"
 #include "core/Format.h"
+#include "core/Log.h"
 #include "map/Inflation.h"
 
 namespace taws {
@@ -14,7 +15,16 @@ namespace taws {
 namespace {
 // Batches smaller than this run on the calling thread.
 constexpr std::size_t kParallelGrain = 1024;
+// Batches at least this large go to the GPU when there is one: below, the
+// transfer and launch latency outweigh the work.
+constexpr std::size_t kDeviceMinBatch = 4096;
+// What a GPU call handles best: enough segments to fill the device, 32 MiB of coordinates.
+constexpr std::size_t kDevicePreferredBatch = std::size_t(1) << 20;
 }  // namespace
+
+std::size_t GridCollisionChecker::preferred_motion_batch() const {
+  return device_grid_ ? kDevicePreferredBatch : 0;
+}
 
 GridCollisionChecker::GridCollisionChecker(const OccupancyGrid& grid, GridCollisionOptions options)
     : grid_(grid), options_(options) {
@@ -29,6 +39,15 @@ GridCollisionChecker::GridCollisionChecker(const OccupancyGrid& grid, GridCollis
   for (float& c : clearance_) c *= static_cast<float>(grid_.resolution());
   boxes_ = merge_cells_into_boxes(inflated_, grid_.width(), grid_.height());
   build_scene();
+  if (options_.device == kernels::DeviceKind::cuda) {
+    std::string error;
+    device_grid_ = std::make_unique<kernels::CudaGrid>(kernels::GridMask{inflated_.data(), grid_.width(), grid_.height()},
+                                                       &error);
+    if (!device_grid_->valid()) {
+      log_warning("segment checks stay on the CPU: " + error);
+      device_grid_.reset();
+    }
+  }
 }
 
 void GridCollisionChecker::build_scene() {
@@ -130,6 +149,21 @@ void GridCollisionChecker::check_motions(std::span<const double> from, std::span
                                          std::span<std::uint8_t> valid) const {
   const std::size_t n = valid.size();
   if (from.size() != 2 * n || to.size() != 2 * n) throw Error("check_motions: expected 2 coordinates per configuration");
+  if (device_grid_ && n >= kDeviceMinBatch) {
+    // The GPU walks the exact traversal, whose answers equal segment_free's. Its
+    // endpoint test is made here too: a walk cut short by rounding skips the end cell.
+    constexpr double kOutside = -1.0;
+    std::vector<double> segments(4 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      double* s = segments.data() + 4 * i;
+      grid_.world_to_grid(from[2 * i], from[2 * i + 1], s[0], s[1]);
+      grid_.world_to_grid(to[2 * i], to[2 * i + 1], s[2], s[3]);
+      if (!point_free(to[2 * i], to[2 * i + 1])) s[0] = kOutside;
+    }
+    std::string error;
+    if (kernels::segments_clear_cuda(*device_grid_, segments.data(), n, valid.data(), false, &error)) return;
+    log_warning("segment checks on the GPU failed (" + error + "); checking on the CPU");
+  }
   const auto run = [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       valid[i] = segment_free(from[2 * i], from[2 * i + 1], to[2 * i], to[2 * i + 1]);

@@ -6,6 +6,7 @@
 
 #include "collision/CollisionChecker.h"
 #include "collision/EmbreeScene.h"
+#include "kernels/Device.h"
 #include "map/BoxDecomposition.h"
 #include "map/OccupancyGrid.h"
 
@@ -14,6 +15,9 @@ namespace taws {
 struct GridCollisionOptions {
   double robot_radius = 0.0;     // metres; inflates obstacles (exact distance transform)
   bool unknown_is_free = false;  // unknown cells are obstacles unless this is set
+  // cuda: large check_motions batches run the exact grid traversal on the GPU
+  // (the same answers; the CPU path is the fallback).
+  kernels::DeviceKind device = kernels::DeviceKind::cpu;
 };
 
 class GridCollisionChecker final : public CollisionChecker {
@@ -26,6 +30,8 @@ class GridCollisionChecker final : public CollisionChecker {
   void check_motions(std::span<const double> from, std::span<const double> to,
                      std::span<std::uint8_t> valid) const override;
   std::string describe() const override;
+  // Large batches when the segment checks run on the GPU.
+  std::size_t preferred_motion_batch() const override;
 
   const OccupancyGrid& grid() const { return grid_; }
   const GridCollisionOptions& options() const { return options_; }
@@ -60,6 +66,7 @@ class GridCollisionChecker final : public CollisionChecker {
   std::vector<CellBox> boxes_;
   std::size_t wall_count_ = 0;
   std::unique_ptr<EmbreeScene> scene_;
+  std::unique_ptr<kernels::CudaGrid> device_grid_;  // the inflated mask on the GPU (device cuda only)
 };
 
 }  // namespace taws

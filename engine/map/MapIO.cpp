@@ -17,7 +17,7 @@ namespace taws {
 namespace {
 
 // The 16k x 16k limit keeps one map under 256 M cells (two bytes each).
-constexpr std::uint64_t kMaxMapCells = 1ULL << 28;
+constexpr std::uint64_t kMaxMapCells = kMaxGridCells;
 
 struct PgmCursor {
   const std::string& data;
@@ -73,9 +73,9 @@ const char* to_string(MapMode mode) {
   return "?";
 }
 
-GrayImage read_pgm(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const std::string data = read_file(path);
+GrayImage read_pgm(const std::filesystem::path& path) { return parse_pgm(read_file(path), path.string()); }
+
+GrayImage parse_pgm(const std::string& data, const std::string& file) {
   if (data.size() < 2 || data[0] != 'P' || (data[1] != '5' && data[1] != '2')) {
     fail(file, "", "not a PGM image (expected magic P5 or P2)");
   }
@@ -90,24 +90,32 @@ GrayImage read_pgm(const std::filesystem::path& path) {
                            std::to_string(kMaxMapCells) + " cells");
   }
   if (maxval == 0 || maxval > 65535) fail(file, "maxval", "expected 1..65535");
-  GrayImage img;
-  img.width = static_cast<std::uint32_t>(width);
-  img.height = static_cast<std::uint32_t>(height);
+  // The raster must be there before its pixels are allocated: a short file
+  // must not claim gigabytes. Text pixels take at least two bytes each (a
+  // digit and a separator; the last one may end the file).
   const std::size_t count = static_cast<std::size_t>(width * height);
-  img.pixels.resize(count);
-  const double scale = 255.0 / static_cast<double>(maxval);
+  const std::size_t bytes_per = maxval > 255 ? 2 : 1;
   if (binary) {
     // Exactly one whitespace byte separates the header from the raster.
     if (cur.pos >= data.size() || !std::isspace(static_cast<unsigned char>(data[cur.pos]))) {
       fail(file, "", "truncated PGM: no pixel data");
     }
     ++cur.pos;
-    const std::size_t bytes_per = maxval > 255 ? 2 : 1;
     const std::size_t need = count * bytes_per;
     if (data.size() - cur.pos < need) {
       fail(file, "", "truncated PGM: expected " + std::to_string(need) + " bytes of pixels, found " +
                          std::to_string(data.size() - cur.pos));
     }
+  } else if (count > (data.size() - cur.pos + 1) / 2) {
+    fail(file, "", "truncated PGM: " + std::to_string(width) + "x" + std::to_string(height) +
+                       " pixels cannot fit in the " + std::to_string(data.size() - cur.pos) + " bytes left");
+  }
+  GrayImage img;
+  img.width = static_cast<std::uint32_t>(width);
+  img.height = static_cast<std::uint32_t>(height);
+  img.pixels.resize(count);
+  const double scale = 255.0 / static_cast<double>(maxval);
+  if (binary) {
     const auto* p = reinterpret_cast<const unsigned char*>(data.data() + cur.pos);
     for (std::size_t i = 0; i < count; ++i) {
       unsigned v = bytes_per == 2 ? (unsigned(p[2 * i]) << 8) | p[2 * i + 1] : p[i];
@@ -125,8 +133,13 @@ GrayImage read_pgm(const std::filesystem::path& path) {
 }
 
 RosMap load_ros_map(const std::filesystem::path& yaml_path) {
+  RosMap map = parse_ros_map_yaml(read_file(yaml_path), yaml_path);
+  apply_map_image(map, read_pgm(map.image_path));
+  return map;
+}
+
+RosMap parse_ros_map_yaml(const std::string& text, const std::filesystem::path& yaml_path) {
   const std::string file = yaml_path.string();
-  const std::string text = read_file(yaml_path);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -171,8 +184,13 @@ RosMap load_ros_map(const std::filesystem::path& yaml_path) {
     else fail(file, "mode", "expected trinary, scale or raw, got '" + s + "'");
   }
 
-  const GrayImage img = read_pgm(image_path);
-  map.grid = OccupancyGrid(img.width, img.height, resolution, pose);
+  map.resolution = resolution;
+  map.origin = pose;
+  return map;
+}
+
+void apply_map_image(RosMap& map, const GrayImage& img) {
+  map.grid = OccupancyGrid(img.width, img.height, map.resolution, map.origin);
   for (std::uint32_t row = 0; row < img.height; ++row) {
     const std::uint32_t y = img.height - row - 1;  // image row 0 is the top of the map
     for (std::uint32_t x = 0; x < img.width; ++x) {
@@ -201,7 +219,6 @@ RosMap load_ros_map(const std::filesystem::path& yaml_path) {
       }
     }
   }
-  return map;
 }
 
 void save_ros_map(const OccupancyGrid& grid, const std::filesystem::path& yaml_path) {

@@ -13,6 +13,8 @@ struct RosMap {
   OccupancyGrid grid;
   std::filesystem::path yaml_path;
   std::filesystem::path image_path;
+  double resolution = 0.0;  // metres per cell
+  Pose2 origin;             // of the lower-left cell's outer corner
   double occupied_thresh = 0.65;
   double free_thresh = 0.196;
   bool negate = false;
@@ -33,6 +35,14 @@ struct GrayImage {
   std::vector<double> pixels;  // row-major, row 0 = top
 };
 GrayImage read_pgm(const std::filesystem::path& path);
+// The same from bytes in memory (`name` appears in messages). The cell limit
+// and the raster size are checked before anything is allocated.
+GrayImage parse_pgm(const std::string& bytes, const std::string& name);
+
+// load_ros_map in two in-memory steps: the YAML metadata (everything but the
+// grid; `image_path` resolved against `yaml_path`), then the grid from an image.
+RosMap parse_ros_map_yaml(const std::string& text, const std::filesystem::path& yaml_path);
+void apply_map_image(RosMap& map, const GrayImage& image);
 
 // Writes `<stem>.yaml` and `<stem>.pgm` the way map_saver does (free 254,
 // occupied 0, unknown 205; trinary thresholds 0.65 / 0.196). Both files are

@@ -7,6 +7,17 @@
 
 namespace taws {
 
+namespace {
+std::size_t checked_cells(std::uint32_t width, std::uint32_t height) {
+  const std::uint64_t cells = std::uint64_t(width) * height;
+  if (cells > kMaxGridCells) {
+    throw Error("occupancy grid: " + std::to_string(width) + "x" + std::to_string(height) + " exceeds the limit of " +
+                std::to_string(kMaxGridCells) + " cells");
+  }
+  return static_cast<std::size_t>(cells);
+}
+}  // namespace
+
 OccupancyGrid::OccupancyGrid(std::uint32_t width, std::uint32_t height, double resolution, Pose2 origin)
     : width_(width),
       height_(height),
@@ -14,8 +25,8 @@ OccupancyGrid::OccupancyGrid(std::uint32_t width, std::uint32_t height, double r
       origin_(origin),
       cos_yaw_(std::cos(origin.yaw)),
       sin_yaw_(std::sin(origin.yaw)),
-      states_(std::size_t(width) * height, CellState::unknown),
-      values_(std::size_t(width) * height, std::int8_t(-1)) {
+      states_(checked_cells(width, height), CellState::unknown),
+      values_(states_.size(), std::int8_t(-1)) {
   if (!(resolution > 0.0) || !std::isfinite(resolution)) {
     throw Error("occupancy grid: resolution must be a positive number");
   }

@@ -8,6 +8,10 @@
 
 namespace taws {
 
+// Largest grid held (two bytes a cell): the map reader and the generator refuse
+// bigger maps, and every grid checks it before allocating.
+inline constexpr std::uint64_t kMaxGridCells = 1ULL << 28;
+
 enum class CellState : std::uint8_t { free = 0, occupied = 1, unknown = 2 };
 
 struct Pose2 {

@@ -7,6 +7,8 @@
 #include <limits>
 
 #include "core/Error.h"
+#include "core/Interrupt.h"
+#include "core/Log.h"
 #include "core/Random.h"
 #include "core/Stopwatch.h"
 #include "kernels/MinPlus.h"
@@ -21,19 +23,51 @@ namespace {
 constexpr double kDenseGraphFraction = 0.25;
 // Sources per round of the row-reusing Dijkstra. Rows finished in earlier
 // rounds are reused; the round size is fixed (not tied to the thread count) so
-// that the costs are bit-identical whatever the number of threads.
+// that the costs are bit-identical whatever the number of threads. A multiple
+// of kSourcesPerTask.
 constexpr std::size_t kSourcesPerRound = 32;
+// Sources one task runs back to back (neighbours in space, see source_order).
+constexpr std::size_t kSourcesPerTask = 4;
 
-// A fixed pseudo-random permutation of 0..n-1 (deterministic).
-std::vector<NodeId> scattered_order(std::size_t n) {
+// The order in which sources run: groups of kSourcesPerTask nodes that are
+// neighbours in space (consecutive along a Morton curve of the first two or
+// three coordinates), the groups in a fixed pseudo-random order. Scattered
+// groups leave finished rows around every later source; within a group the
+// sources pop mostly the same finished nodes, so their rows are read from
+// cache rather than memory. Deterministic.
+std::vector<NodeId> source_order(const Roadmap& r) {
+  const std::size_t n = r.size(), dim = std::min<std::size_t>(r.dimension(), 3);
   std::vector<std::pair<std::uint64_t, NodeId>> keys(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t state = i;
-    keys[i] = {splitmix64(state), static_cast<NodeId>(i)};
+  std::vector<double> lo(dim, 1e300), hi(dim, -1e300);
+  for (NodeId i = 0; i < n; ++i)
+    for (std::size_t d = 0; d < dim; ++d) {
+      lo[d] = std::min(lo[d], r.coord(i, d));
+      hi[d] = std::max(hi[d], r.coord(i, d));
+    }
+  const unsigned bits = dim == 3 ? 21 : dim == 2 ? 31 : 62;
+  for (NodeId i = 0; i < n; ++i) {
+    std::uint64_t key = 0;
+    std::uint64_t q[3] = {0, 0, 0};
+    for (std::size_t d = 0; d < dim; ++d) {
+      const double t = hi[d] > lo[d] ? (r.coord(i, d) - lo[d]) / (hi[d] - lo[d]) : 0.0;
+      q[d] = static_cast<std::uint64_t>(t * double((std::uint64_t(1) << bits) - 1));
+    }
+    for (unsigned b = 0; b < bits; ++b)
+      for (std::size_t d = 0; d < dim; ++d) key |= ((q[d] >> b) & 1u) << (b * dim + d);
+    keys[i] = {key, i};
   }
   std::sort(keys.begin(), keys.end());
-  std::vector<NodeId> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = keys[i].second;
+  const std::size_t groups = (n + kSourcesPerTask - 1) / kSourcesPerTask;
+  std::vector<std::pair<std::uint64_t, std::size_t>> shuffled(groups);
+  for (std::size_t g = 0; g < groups; ++g) {
+    std::uint64_t state = g;
+    shuffled[g] = {splitmix64(state), g};
+  }
+  std::sort(shuffled.begin(), shuffled.end());
+  std::vector<NodeId> order;
+  order.reserve(n);
+  for (const auto& [_, g] : shuffled)
+    for (std::size_t k = g * kSourcesPerTask; k < std::min(n, (g + 1) * kSourcesPerTask); ++k) order.push_back(keys[k].second);
   return order;
 }
 
@@ -81,6 +115,17 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     return;
   }
   matrix_.assign(n_ * n_, std::numeric_limits<float>::infinity());
+  // Runs `gpu` when the device is cuda; false (CPU to do the work) otherwise or when it fails.
+  const auto on_device = [&](kernels::DeviceKind device, auto&& gpu) {
+    if (device != kernels::DeviceKind::cuda) return false;
+    std::string error;
+    if (gpu(&error)) {
+      device_ = kernels::DeviceKind::cuda;
+      return true;
+    }
+    log_warning("apsp on the GPU failed (" + error + "); computing on the CPU");
+    return false;
+  };
   if (method_ == ApspMethod::floyd_warshall) {
     for (NodeId i = 0; i < n_; ++i) {
       float* row = matrix_.data() + std::size_t(i) * n_;
@@ -89,8 +134,19 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
       const auto w = roadmap.neighbor_weights(i);
       for (std::size_t k = 0; k < nb.size(); ++k) row[nb[k]] = std::min(row[nb[k]], w[k]);
     }
-    kernels::floyd_warshall(matrix_.data(), n_, n_);
-  } else {
+    if (!on_device(options.device, [&](std::string* error) {
+          return kernels::floyd_warshall_cuda(matrix_.data(), n_, n_, error);
+        })) {
+      // Minutes on a big dense graph: stop on an interrupt like the Dijkstra rounds below.
+      if (!kernels::floyd_warshall(matrix_.data(), n_, n_, kernels::best_isa(), &interrupt_flag())) throw Interrupted();
+    }
+  } else if (!on_device(options.device, [&](std::string* error) {
+               // Every source in one batched call; the rows equal plain Dijkstra's.
+               std::vector<std::uint32_t> sources(n_);
+               for (std::size_t i = 0; i < n_; ++i) sources[i] = std::uint32_t(i);
+               return kernels::multi_source_shortest_paths_cuda(csr_view(roadmap), sources.data(), n_,
+                                                                matrix_.data(), n_, error);
+             })) {
     // Why reusing rows is exact: take any shortest path from s to v and its
     // first node u whose row is complete. The nodes before u are expanded as in
     // plain Dijkstra, so u is popped with its exact cost and the row pass sets
@@ -98,18 +154,21 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     // expanded as in plain Dijkstra. A node lowered by a row pass but not pushed
     // lies on a shortest path through a complete node, which covers its successors.
     //
-    // Sources run in a scattered order: finished rows then surround every
-    // later source. (Following the node numbering would leave them on one side
-    // for roadmaps numbered in growth order, and cost several times more.)
+    // Sources run in scattered groups (source_order): finished rows then
+    // surround every later source. (Following the node numbering would leave
+    // them on one side for roadmaps numbered in growth order, several times slower.)
     const kernels::CsrView g = csr_view(roadmap);
     std::vector<std::uint8_t> complete(n_, 0);
-    const std::vector<NodeId> order = scattered_order(n_);
+    const std::vector<NodeId> order = source_order(roadmap);
     tbb::enumerable_thread_specific<kernels::DijkstraWorkspace> workspaces;
     for (std::size_t begin = 0; begin < n_; begin += kSourcesPerRound) {
+      throw_if_interrupted();
       const std::size_t end = std::min(n_, begin + kSourcesPerRound);
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      const std::size_t tasks = (end - begin + kSourcesPerTask - 1) / kSourcesPerTask;
+      tbb::parallel_for(std::size_t(0), tasks, [&](std::size_t t) {
         auto& ws = workspaces.local();
-        for (std::size_t k = r.begin(); k < r.end(); ++k) {
+        const std::size_t first = begin + t * kSourcesPerTask, last = std::min(end, first + kSourcesPerTask);
+        for (std::size_t k = first; k < last; ++k) {
           const NodeId s = order[k];
           kernels::dijkstra_reusing_rows(g, s, matrix_.data() + std::size_t(s) * n_, ws, complete.data(),
                                          matrix_.data(), n_);

@@ -11,6 +11,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "kernels/Device.h"
 #include "roadmap/Roadmap.h"
 
 namespace taws {
@@ -23,6 +24,9 @@ struct TravelCostOptions {
   ApspMethod method = ApspMethod::automatic;
   // Largest dense matrix held in memory; above it rows are computed on demand.
   std::size_t memory_budget_bytes = std::size_t(4) << 30;
+  // Where the dense matrix is computed: cuda runs Floyd–Warshall or the
+  // batched rows on the GPU (CPU fallback with a warning if it fails).
+  kernels::DeviceKind device = kernels::DeviceKind::cpu;
 };
 
 // A row of costs from one node; keeps an on-demand row alive while held.
@@ -49,6 +53,8 @@ class TravelCosts {
   bool dense() const { return !matrix_.empty() || n_ == 0; }
   ApspMethod method() const { return method_; }
   double seconds() const { return seconds_; }
+  // Where the matrix was computed (cpu also after a GPU failure, and for on-demand rows).
+  kernels::DeviceKind device() const { return device_; }
 
   // Cost from a to b (+inf when unreachable). Thread-safe.
   float cost(NodeId a, NodeId b) const;
@@ -68,6 +74,7 @@ class TravelCosts {
   std::size_t n_ = 0;
   ApspMethod method_ = ApspMethod::dijkstra;
   double seconds_ = 0.0;
+  kernels::DeviceKind device_ = kernels::DeviceKind::cpu;
   std::vector<float> matrix_;  // n x n when dense
   // On-demand rows.
   std::size_t cache_capacity_ = 0;

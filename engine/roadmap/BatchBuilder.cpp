@@ -7,6 +7,8 @@
 
 #include "core/Error.h"
 #include "core/Format.h"
+#include "core/Interrupt.h"
+#include "core/MemoryBudget.h"
 #include "core/Random.h"
 #include "core/Stopwatch.h"
 #include "roadmap/NearestNeighbors.h"
@@ -72,6 +74,9 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   Stopwatch clock;
   const std::size_t dim = checker.dimension();
   if (p.nodes == 0) throw Error("nodes: expected at least 1");
+  if (const std::string why = roadmap_size_problem(p.nodes, dim, p.connect == ConnectRule::k_nearest ? p.k : kRadiusDegreeEstimate); !why.empty()) {
+    throw Error("nodes: " + why);
+  }
   if (p.connect == ConnectRule::k_nearest && p.k == 0) throw Error("k: expected at least 1");
   if (p.connect == ConnectRule::radius && (!(p.radius > 0.0) || !std::isfinite(p.radius))) {
     throw Error("connect_radius: expected a positive number");
@@ -97,6 +102,7 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   std::vector<double> block;
   std::vector<std::uint8_t> ok;
   while (have < p.nodes && drawn < max_draws) {
+    throw_if_interrupted();
     // Draw several blocks per round so that large requests use all threads.
     const std::size_t need = p.nodes - have;
     // About twice what is needed: most maps are at least half free.
@@ -170,9 +176,12 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
 
   // 3. Motion checks in parallel blocks.
   std::vector<std::uint8_t> valid(pairs.size());
-  const std::size_t motion_blocks = (pairs.size() + kMotionBlock - 1) / kMotionBlock;
+  // A back end may want larger batches (the GPU): then fewer, larger blocks.
+  const std::size_t motion_block = std::max(kMotionBlock, checker.preferred_motion_batch());
+  const std::size_t motion_blocks = (pairs.size() + motion_block - 1) / motion_block;
   const auto check_block = [&](std::size_t b) {
-    const std::size_t begin = b * kMotionBlock, end = std::min(pairs.size(), begin + kMotionBlock);
+    if (interrupt_requested()) return;  // the builder throws below
+    const std::size_t begin = b * motion_block, end = std::min(pairs.size(), begin + motion_block);
     std::vector<double> from((end - begin) * dim), to((end - begin) * dim);
     for (std::size_t e = begin; e < end; ++e) {
       std::copy_n(coords.data() + std::size_t(pairs[e].first) * dim, dim, from.data() + (e - begin) * dim);
@@ -185,6 +194,7 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   } else {
     tbb::parallel_for(std::size_t(0), motion_blocks, check_block);
   }
+  throw_if_interrupted();
   std::vector<Edge> edges;
   edges.reserve(pairs.size());
   for (std::size_t e = 0; e < pairs.size(); ++e) {

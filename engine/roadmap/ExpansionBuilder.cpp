@@ -3,6 +3,8 @@
 
 #include "core/Error.h"
 #include "core/Format.h"
+#include "core/Interrupt.h"
+#include "core/MemoryBudget.h"
 #include "core/Random.h"
 #include "core/Stopwatch.h"
 #include "roadmap/NearestNeighbors.h"
@@ -24,6 +26,9 @@ Roadmap build_expansion_roadmap(const CollisionChecker& checker, std::span<const
   Stopwatch clock;
   const std::size_t dim = checker.dimension();
   if (p.nodes == 0) throw Error("nodes: expected at least 1");
+  if (const std::string why = roadmap_size_problem(p.nodes, dim, kRadiusDegreeEstimate); !why.empty()) {
+    throw Error("nodes: " + why);
+  }
   if (!(p.casting_distance > 0.0) || !std::isfinite(p.casting_distance)) {
     throw Error("casting_distance: expected a positive number");
   }
@@ -48,8 +53,10 @@ Roadmap build_expansion_roadmap(const CollisionChecker& checker, std::span<const
   std::vector<std::uint8_t> ok;
   std::uint64_t attempts = 0, point_checks = 0, motion_checks = 0;
   std::size_t n = 1;
+  // Attempts between checks for an interrupt.
+  constexpr std::uint64_t kInterruptStride = 4096;
   while (n < p.nodes && attempts < p.attempts) {
-    ++attempts;
+    if (++attempts % kInterruptStride == 0) throw_if_interrupted();
     const auto parent = static_cast<NodeId>(rng.below(n));
     const double* base = coords.data() + std::size_t(parent) * dim;
     // Steer from the parent towards a uniform point, at most casting_distance.

@@ -384,10 +384,16 @@ class StaticNeighbors::Impl {
   template <int D>
   void grid_all_nearest(std::size_t k, NodeId* out, std::uint32_t* count, std::size_t cell_begin,
                         std::size_t cell_end) const {
-    std::vector<double> cand_coords;
+    // Candidates in struct-of-arrays floats relative to the block's corner:
+    // short distances keep their precision, and the loops stay simple.
+    std::vector<float> cand[D];
     std::vector<NodeId> cand_ids;
-    std::vector<std::uint64_t> keys;
+    std::vector<std::uint64_t> inside;
+    std::vector<float> dist2;
     std::vector<std::pair<double, NodeId>> fallback;
+    const double unit_ball = D == 1 ? 2.0 : D == 2 ? 3.141592653589793 : 4.1887902047863905;
+    double block_volume = 1.0;
+    for (int d = 0; d < D; ++d) block_volume *= 3.0 * cell_;
     for (std::size_t cell = cell_begin; cell < cell_end; ++cell) {
       const std::uint32_t first = cell_start_[cell], last = cell_start_[cell + 1];
       if (first == last) continue;
@@ -397,57 +403,78 @@ class StaticNeighbors::Impl {
         c[d] = static_cast<std::int64_t>(rest % static_cast<std::size_t>(cells_[d]));
         rest /= static_cast<std::size_t>(cells_[d]);
       }
-      cand_coords.clear();
+      double base[3] = {0, 0, 0};
+      for (int d = 0; d < D; ++d) base[d] = lo_[d] + double(c[d] - 1) * cell_;
+      for (int d = 0; d < D; ++d) cand[d].clear();
       cand_ids.clear();
       const std::int64_t zlo = D > 2 ? std::max<std::int64_t>(0, c[2] - 1) : 0, zhi = D > 2 ? std::min(cells_[2] - 1, c[2] + 1) : 0;
       const std::int64_t ylo = D > 1 ? std::max<std::int64_t>(0, c[1] - 1) : 0, yhi = D > 1 ? std::min(cells_[1] - 1, c[1] + 1) : 0;
       const std::int64_t xlo = std::max<std::int64_t>(0, c[0] - 1), xhi = std::min(cells_[0] - 1, c[0] + 1);
+      std::size_t m = 0;
       for (std::int64_t z = zlo; z <= zhi; ++z)
         for (std::int64_t y = ylo; y <= yhi; ++y) {
           const std::uint32_t b = cell_start_[cell_of(xlo, y, z)], e = cell_start_[cell_of(xhi, y, z) + 1];
-          cand_coords.insert(cand_coords.end(), sorted_coords_.begin() + std::ptrdiff_t(b) * D,
-                             sorted_coords_.begin() + std::ptrdiff_t(e) * D);
-          cand_ids.insert(cand_ids.end(), sorted_ids_.begin() + b, sorted_ids_.begin() + e);
+          const std::size_t at = m;
+          m += e - b;
+          for (int d = 0; d < D; ++d) cand[d].resize(m);
+          cand_ids.resize(m);
+          for (std::uint32_t t = b; t < e; ++t) {
+            for (int d = 0; d < D; ++d) cand[d][at + t - b] = static_cast<float>(sorted_coords_[std::size_t(t) * D + d] - base[d]);
+            cand_ids[at + t - b] = sorted_ids_[t];
+          }
         }
-      const std::size_t m = cand_ids.size();
-      keys.resize(2 * m + 1);
+      inside.resize(k);
+      dist2.resize(m);
+      // Radius of a D-ball expected to hold 1.2 k of the block's m - 1 other points.
+      constexpr double kExpectedInside = 1.2;
+      const double estimate =
+          m > k ? std::pow(kExpectedInside * double(k) * block_volume / (unit_ball * double(m - 1)), 2.0 / D) : 0.0;
       for (std::uint32_t s = first; s < last; ++s) {
         const double* q = sorted_coords_.data() + std::size_t(s) * D;
         const NodeId self = sorted_ids_[s];
         NodeId* row = out + std::size_t(self) * k;
-        for (std::size_t j = 0; j < m; ++j) {
-          double d2 = 0.0;
-          for (int d = 0; d < D; ++d) d2 += (q[d] - cand_coords[j * D + d]) * (q[d] - cand_coords[j * D + d]);
-          keys[j] = key(cand_ids[j] == self ? std::numeric_limits<double>::infinity() : d2, cand_ids[j]);
-        }
-        // Keep the candidates within an estimated radius holding about 1.5 k
-        // points, sort those, and accept when at least k are inside and the
-        // k-th is closer than the block boundary; otherwise widen, and in the
-        // end fall back to the ring search.
+        float ql[D];
+        for (int d = 0; d < D; ++d) ql[d] = static_cast<float>(q[d] - base[d]);
         double margin = 1e300;  // distance from q to the block's boundary
         for (int d = 0; d < D; ++d) {
           if (c[d] - 1 > 0) margin = std::min(margin, q[d] - (lo_[d] + double(c[d] - 1) * cell_));
           if (c[d] + 2 < cells_[d]) margin = std::min(margin, lo_[d] + double(c[d] + 2) * cell_ - q[d]);
         }
+        // Keep the candidates within the estimated radius, sort those, and
+        // accept when k are inside and the k-th is closer than the block's
+        // boundary; otherwise retry with the boundary itself, and in the end
+        // fall back to the ring search.
         bool done = false;
         if (m > k) {
-          double block_volume = 1.0;
-          for (int d = 0; d < D; ++d) block_volume *= 3.0 * cell_;
-          // Radius of a D-ball expected to hold 1.5 k of the block's m - 1 others.
-          const double unit_ball = D == 1 ? 2.0 : D == 2 ? 3.141592653589793 : 4.1887902047863905;
-          double r2 = std::pow(1.5 * double(k) * block_volume / (unit_ball * double(m - 1)), 2.0 / D);
-          r2 = std::min(r2, margin * margin);
+          double r2 = std::min(estimate, margin * margin);
           for (int attempt = 0; attempt < 2 && !done; ++attempt, r2 = margin * margin) {
-            const auto limit = static_cast<float>(r2);
-            std::uint64_t* inside = keys.data() + m;
+            const auto limit = static_cast<float>(std::min(r2, 3.0e38));
+            if (attempt == 0) {  // distances once, in a loop the compiler vectorises
+              for (std::size_t j = 0; j < m; ++j) {
+                float d2 = 0.0f;
+                for (int d = 0; d < D; ++d) d2 += (ql[d] - cand[d][j]) * (ql[d] - cand[d][j]);
+                dist2[j] = d2;
+              }
+            }
+            // The k smallest keys within the radius, kept sorted by insertion.
             std::size_t in = 0;
             for (std::size_t j = 0; j < m; ++j) {
-              if (std::bit_cast<float>(static_cast<std::uint32_t>(keys[j] >> 32)) <= limit) inside[in++] = keys[j];
+              if (!(dist2[j] <= limit) || cand_ids[j] == self) continue;
+              const std::uint64_t v = (std::uint64_t(std::bit_cast<std::uint32_t>(dist2[j])) << 32) | cand_ids[j];
+              std::size_t at = in;
+              if (in == k) {
+                if (v >= inside[k - 1]) continue;
+                at = k - 1;
+              } else {
+                ++in;
+              }
+              for (; at > 0 && inside[at - 1] > v; --at) inside[at] = inside[at - 1];
+              inside[at] = v;
             }
             if (in < k) continue;
-            std::sort(inside, inside + in);
             const double worst = std::bit_cast<float>(static_cast<std::uint32_t>(inside[k - 1] >> 32));
-            if (margin >= 1e300 || worst * (1.0 + 1e-6) <= margin * margin) {
+            // Float distances: accept with a margin well above their rounding.
+            if (margin >= 1e300 || worst * (1.0 + 1e-5) <= margin * margin) {
               for (std::size_t t = 0; t < k; ++t) row[t] = static_cast<NodeId>(inside[t]);
               count[self] = static_cast<std::uint32_t>(k);
               done = true;

@@ -40,10 +40,12 @@ struct FileHeader {
 #pragma pack(pop)
 static_assert(sizeof(FileHeader) == 64);
 
+// What the roadmap is, not how long it took: the file stays byte-identical for
+// the same inputs and seed whatever the machine or thread count.
 nlohmann::json provenance_json(const RoadmapProvenance& p) {
   return {{"strategy", p.strategy},           {"parameters", p.parameters}, {"attempts", p.attempts},
           {"motion_checks", p.motion_checks}, {"point_checks", p.point_checks}, {"stop_reason", p.stop_reason},
-          {"source", p.source},               {"build_seconds", p.build_seconds}};
+          {"source", p.source}};
 }
 
 // A float as the shortest decimal that reads back as the same float.
@@ -156,7 +158,6 @@ Roadmap parse_roadmap(const std::string& bytes, const std::string& name) {
     r.provenance.point_checks = j.value("point_checks", std::uint64_t(0));
     r.provenance.stop_reason = j.value("stop_reason", "");
     r.provenance.source = j.value("source", "");
-    r.provenance.build_seconds = j.value("build_seconds", 0.0);
   } catch (const nlohmann::json::exception&) {
     return refuse("invalid roadmap (provenance record)");
   }

@@ -104,6 +104,7 @@ struct Activity {
   std::string id, name;
   double duration = 0.0;
   MachineSide side;
+  double anchor[2] = {0.0, 0.0};  // the side's centre point, for drawing
 };
 
 struct MachineSet {
@@ -178,10 +179,14 @@ taws_status create(const taws_create_args* args, void** instance) noexcept {
       else
         record.fail("input", "expected +y or -y, got '" + input + "'");
       set->machines.push_back(m);
-      set->activities.push_back(
-          {m.name + ".input", "put " + m.name + " input", put, MachineSide::of(m, true)});
-      set->activities.push_back(
-          {m.name + ".output", "pick " + m.name + " output", pick, MachineSide::of(m, false)});
+      for (const bool input : {true, false}) {
+        Activity act{m.name + (input ? ".input" : ".output"),
+                     (input ? "put " : "pick ") + m.name + (input ? " input" : " output"), input ? put : pick,
+                     MachineSide::of(m, input)};
+        act.anchor[0] = act.side.cx;
+        act.anchor[1] = act.side.cy;
+        set->activities.push_back(act);
+      }
     }
 
     auto info = sdk::sized<taws_map_info>();
@@ -221,6 +226,7 @@ taws_status activity_info(void* instance, std::uint64_t index, taws_activity_inf
     TAWS_SDK_SET_FIELD(out, id, act.id.c_str());
     TAWS_SDK_SET_FIELD(out, name, act.name.c_str());
     TAWS_SDK_SET_FIELD(out, duration, act.duration);
+    TAWS_SDK_SET_FIELD(out, anchor, act.anchor);
   });
 }
 

@@ -59,7 +59,7 @@ TEST(StaticNeighbors, KNearestEqualBruteForceInOneToFiveDimensions) {
   }
 }
 
-TEST(StaticNeighbors, AllNearestEqualsOneQueryPerPoint) {
+TEST(StaticNeighbors, AllNearestFindsTheKNearestOfEveryPoint) {
   Rng rng(17);
   for (std::size_t dim = 1; dim <= 4; ++dim) {
     for (std::size_t n : {1, 3, 50, 2500, 6000}) {
@@ -71,12 +71,21 @@ TEST(StaticNeighbors, AllNearestEqualsOneQueryPerPoint) {
         std::vector<NodeId> all(n * k);
         std::vector<std::uint32_t> count(n);
         nn.all_nearest(k, all.data(), count.data());
-        std::vector<NodeId> one;
-        for (NodeId i = 0; i < n; ++i) {
-          nn.nearest(i, k, one);
-          std::sort(one.begin(), one.end());
-          ASSERT_EQ(std::vector<NodeId>(all.begin() + std::ptrdiff_t(i * k), all.begin() + std::ptrdiff_t(i * k + count[i])), one)
-              << "dim " << dim << " n " << n << " k " << k << " point " << i;
+        // Every point of the small sets, a spread of points of the large ones (brute force is quadratic).
+        const NodeId stride = n > 100 ? 29 : 1;
+        for (NodeId i = 0; i < n; i += stride) {
+          // The same neighbour distances as the brute force (ids may differ only among equidistant points).
+          std::vector<NodeId> got(all.begin() + std::ptrdiff_t(i * k), all.begin() + std::ptrdiff_t(i * k + count[i]));
+          const auto dist = [&](NodeId j) {
+            double s = 0;
+            for (std::size_t d = 0; d < dim; ++d) s += (c[i * dim + d] - c[j * dim + d]) * (c[i * dim + d] - c[j * dim + d]);
+            return s;
+          };
+          std::sort(got.begin(), got.end(), [&](NodeId a, NodeId b) { return dist(a) < dist(b); });
+          SCOPED_TRACE("dim " + std::to_string(dim) + " n " + std::to_string(n) + " k " + std::to_string(k) +
+                       " point " + std::to_string(i));
+          expect_same_distances(c, dim, i, got, brute_nearest(c, dim, i, k));
+          ASSERT_TRUE(std::is_sorted(all.begin() + std::ptrdiff_t(i * k), all.begin() + std::ptrdiff_t(i * k + count[i])));
         }
       }
     }
