@@ -16,6 +16,7 @@
 #include "core/Stopwatch.h"
 #include "map/Inflation.h"
 #include "map/MapIO.h"
+#include "plugins/PluginWatchdog.h"
 
 namespace taws {
 
@@ -385,6 +386,8 @@ void ScoringPlugin::create(const PluginHost& host) {
   args.error = error.handle();
   taws_status status = TAWS_STATUS_ERROR;
   try {
+    const auto who = [this] { return context(); };
+    const PluginCallWatch watch("create", who);
     if (activity_) status = static_cast<const taws_activity_template*>(ref_.table)->create(&args, &instance_);
     else status = static_cast<const taws_preference_template*>(ref_.table)->create(&args, &instance_);
   } catch (...) {
@@ -421,6 +424,8 @@ void ScoringPlugin::evaluate(std::span<const double> configs, std::size_t dim, s
     std::unique_lock lock(serial_, std::defer_lock);
     if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
     try {
+      const auto who = [this] { return context(); };
+      const PluginCallWatch watch("evaluate", who);
       if (activity_) status = static_cast<const taws_activity_template*>(ref_.table)->evaluate(&args);
       else status = static_cast<const taws_preference_template*>(ref_.table)->evaluate(&args);
     } catch (...) {
@@ -452,6 +457,34 @@ namespace {
 void check_text(const char* s, const std::string& what, const std::string& context) {
   if (!s || !*s) throw Error(context + ": " + what + " is empty");
 }
+
+// destroy may not throw (plugin.h); when it does anyway the host notes it and
+// goes on, as it is called from destructors.
+template <class Context>
+void destroy_quietly(void (*destroy)(void*), void* instance, const Context& context) noexcept {
+  try {
+    destroy(instance);
+  } catch (...) {
+    try {
+      log_warning(context() + ": destroy threw an exception across the C boundary");
+    } catch (...) {
+    }
+  }
+}
+
+// Calls a callback of an instance the constructor still owns. An exception
+// escaping the plugin destroys the instance and becomes an Error naming the
+// plugin and the callback.
+template <class Context, class Call>
+taws_status owned_call(const Context& context, const char* callback, void (*destroy)(void*), void* instance,
+                       Call&& call) {
+  try {
+    return call();
+  } catch (...) {
+    destroy_quietly(destroy, instance, context);
+    throw Error(context() + ": " + callback + " threw an exception across the C boundary");
+  }
+}
 }  // namespace
 
 ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
@@ -462,18 +495,21 @@ ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instanc
   activity_ = true;
   create(host);
   const auto* t = static_cast<const taws_activity_template*>(ref_.table);
+  const auto ctx = [this] { return context(); };
   PluginError error;
   std::uint64_t n = 0;
-  if (t->activity_count(instance_, &n, error.handle()) != TAWS_STATUS_OK) {
-    t->destroy(instance_);
+  if (owned_call(ctx, "activity_count", t->destroy, instance_,
+                 [&] { return t->activity_count(instance_, &n, error.handle()); }) != TAWS_STATUS_OK) {
+    destroy_quietly(t->destroy, instance_, ctx);
     throw Error(context() + ": activity_count failed: " + error.message());
   }
   std::set<std::string> ids;
   for (std::uint64_t i = 0; i < n; ++i) {
     taws_activity_info info{};
     info.struct_size = sizeof info;
-    if (t->activity_info(instance_, i, &info, error.handle()) != TAWS_STATUS_OK) {
-      t->destroy(instance_);
+    if (owned_call(ctx, "activity_info", t->destroy, instance_,
+                   [&] { return t->activity_info(instance_, i, &info, error.handle()); }) != TAWS_STATUS_OK) {
+      destroy_quietly(t->destroy, instance_, ctx);
       throw Error(context() + ": activity_info(" + std::to_string(i) + ") failed: " + error.message());
     }
     try {
@@ -485,7 +521,7 @@ ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instanc
       }
       if (!ids.insert(info.id).second) throw Error(context() + ": two activities with id '" + std::string(info.id) + "'");
     } catch (...) {
-      t->destroy(instance_);
+      destroy_quietly(t->destroy, instance_, ctx);
       throw;
     }
     ActivityInstance a{info.id, info.name, info.duration, {}};
@@ -501,7 +537,9 @@ ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instanc
 }
 
 ActivityPlugin::~ActivityPlugin() {
-  if (instance_) static_cast<const taws_activity_template*>(ref_.table)->destroy(instance_);
+  if (instance_) {
+    destroy_quietly(static_cast<const taws_activity_template*>(ref_.table)->destroy, instance_, [this] { return context(); });
+  }
 }
 
 PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
@@ -512,18 +550,21 @@ PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& ins
   activity_ = false;
   create(host);
   const auto* t = static_cast<const taws_preference_template*>(ref_.table);
+  const auto ctx = [this] { return context(); };
   PluginError error;
   std::uint64_t n = 0;
-  if (t->preference_count(instance_, &n, error.handle()) != TAWS_STATUS_OK) {
-    t->destroy(instance_);
+  if (owned_call(ctx, "preference_count", t->destroy, instance_,
+                 [&] { return t->preference_count(instance_, &n, error.handle()); }) != TAWS_STATUS_OK) {
+    destroy_quietly(t->destroy, instance_, ctx);
     throw Error(context() + ": preference_count failed: " + error.message());
   }
   std::set<std::string> ids;
   for (std::uint64_t i = 0; i < n; ++i) {
     taws_preference_info info{};
     info.struct_size = sizeof info;
-    if (t->preference_info(instance_, i, &info, error.handle()) != TAWS_STATUS_OK) {
-      t->destroy(instance_);
+    if (owned_call(ctx, "preference_info", t->destroy, instance_,
+                   [&] { return t->preference_info(instance_, i, &info, error.handle()); }) != TAWS_STATUS_OK) {
+      destroy_quietly(t->destroy, instance_, ctx);
       throw Error(context() + ": preference_info(" + std::to_string(i) + ") failed: " + error.message());
     }
     try {
@@ -534,7 +575,7 @@ PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& ins
       }
       if (!ids.insert(info.id).second) throw Error(context() + ": two preferences with id '" + std::string(info.id) + "'");
     } catch (...) {
-      t->destroy(instance_);
+      destroy_quietly(t->destroy, instance_, ctx);
       throw;
     }
     preferences_.push_back({info.id, info.name, info.kind == TAWS_PREFERENCE_HARD});
@@ -543,7 +584,9 @@ PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& ins
 }
 
 PreferencePlugin::~PreferencePlugin() {
-  if (instance_) static_cast<const taws_preference_template*>(ref_.table)->destroy(instance_);
+  if (instance_) {
+    destroy_quietly(static_cast<const taws_preference_template*>(ref_.table)->destroy, instance_, [this] { return context(); });
+  }
 }
 
 // ----------------------------------------------------------- collision plugin
@@ -570,6 +613,8 @@ PluginCollisionChecker::PluginCollisionChecker(PluginTemplateRef ref, const std:
   args.error = error.handle();
   taws_status status = TAWS_STATUS_ERROR;
   try {
+    const auto who = [this] { return context(); };
+    const PluginCallWatch watch("create", who);
     status = t->create(&args, &instance_);
   } catch (...) {
     throw Error(context() + ": create threw an exception across the C boundary");
@@ -580,23 +625,27 @@ PluginCollisionChecker::PluginCollisionChecker(PluginTemplateRef ref, const std:
   }
   taws_space_info info{};
   info.struct_size = sizeof info;
-  if (t->space_info(instance_, &info, error.handle()) != TAWS_STATUS_OK || info.dimension == 0 || !info.lower ||
-      !info.upper) {
-    t->destroy(instance_);
+  const auto ctx = [this] { return context(); };
+  if (owned_call(ctx, "space_info", t->destroy, instance_,
+                 [&] { return t->space_info(instance_, &info, error.handle()); }) != TAWS_STATUS_OK ||
+      info.dimension == 0 || !info.lower || !info.upper) {
+    destroy_quietly(t->destroy, instance_, ctx);
     throw Error(context() + ": space_info failed" + (error.message().empty() ? "" : ": " + error.message()));
   }
   bounds_.lower.assign(info.lower, info.lower + info.dimension);
   bounds_.upper.assign(info.upper, info.upper + info.dimension);
   for (std::size_t d = 0; d < info.dimension; ++d) {
     if (!std::isfinite(bounds_.lower[d]) || !std::isfinite(bounds_.upper[d]) || bounds_.lower[d] > bounds_.upper[d]) {
-      t->destroy(instance_);
+      destroy_quietly(t->destroy, instance_, ctx);
       throw Error(context() + ": space_info gave invalid bounds on axis " + std::to_string(d));
     }
   }
 }
 
 PluginCollisionChecker::~PluginCollisionChecker() {
-  if (instance_) static_cast<const taws_collision_backend*>(ref_.table)->destroy(instance_);
+  if (instance_) {
+    destroy_quietly(static_cast<const taws_collision_backend*>(ref_.table)->destroy, instance_, [this] { return context(); });
+  }
 }
 
 std::string PluginCollisionChecker::context() const {
@@ -628,6 +677,8 @@ void PluginCollisionChecker::check_points(std::span<const double> configs, std::
       std::unique_lock lock(serial_, std::defer_lock);
       if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
       try {
+        const auto who = [this] { return context(); };
+        const PluginCallWatch watch("check_points", who);
         status = t->check_points(&args);
       } catch (...) {
         throw Error(context() + ": check_points threw an exception across the C boundary");
@@ -665,6 +716,8 @@ void PluginCollisionChecker::check_motions(std::span<const double> from, std::sp
       std::unique_lock lock(serial_, std::defer_lock);
       if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
       try {
+        const auto who = [this] { return context(); };
+        const PluginCallWatch watch("check_motions", who);
         status = t->check_motions(&args);
       } catch (...) {
         throw Error(context() + ": check_motions threw an exception across the C boundary");
@@ -694,7 +747,13 @@ double PluginCollisionChecker::distance(const double* a, const double* b) const 
   PluginError error;
   std::unique_lock lock(serial_, std::defer_lock);
   if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
-  if (t->distances(instance_, &ba, &bb, &out, error.handle()) != TAWS_STATUS_OK) {
+  taws_status status = TAWS_STATUS_ERROR;
+  try {
+    status = t->distances(instance_, &ba, &bb, &out, error.handle());
+  } catch (...) {
+    throw Error(context() + ": distances threw an exception across the C boundary");
+  }
+  if (status != TAWS_STATUS_OK) {
     throw Error(context() + ": distances failed: " + error.message());
   }
   if (!std::isfinite(out) || out < 0) throw Error(context() + ": distances returned " + format_double(out));

@@ -93,6 +93,9 @@ class ScoringPlugin {
   const std::string& instance_name() const { return instance_name_; }
   const std::string& template_name() const { return template_name_; }
   std::string library_path() const { return ref_.library->path().string(); }
+  // The library's own name (e.g. taws-builtin-ring) and the validated options: DeviceScoring reads them.
+  std::string library_name() const { return ref_.library->name(); }
+  const PluginOptions& options() const { return options_; }
   std::size_t function_count() const { return functions_; }
   // out[j * stride + i] for functions [first, first + count) at configuration i
   // of `configs` (configuration-major, `dimension` per configuration). Checks

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -12,6 +13,12 @@
 namespace taws {
 
 namespace {
+
+// Caps whatever a plugin declares: a list or records file of millions of
+// entries is refused with a message instead of exhausting memory later.
+constexpr std::size_t kMaxRecords = std::size_t(1) << 20;
+constexpr std::size_t kMaxListValues = std::size_t(1) << 24;
+constexpr std::uintmax_t kMaxRecordsFileBytes = std::uintmax_t(256) << 20;
 
 std::string str(const char* s) { return s ? std::string(s) : std::string(); }
 bool bounded(double lo, double hi) { return !(lo == 0.0 && hi == 0.0); }
@@ -116,6 +123,9 @@ OptionScalar parse_scalar(taws_option_type type, const YAML::Node& n, double lo,
       if (!n.IsSequence()) c.fail("expected a list of numbers, got " + describe_node(n));
       std::vector<double> v;
       flatten(n, v, c);
+      if (v.size() > kMaxListValues) {
+        c.fail("expected at most " + std::to_string(kMaxListValues) + " numbers, got " + std::to_string(v.size()));
+      }
       if (bounded(lo, hi) && (double(v.size()) < lo || double(v.size()) > hi)) {
         c.fail("expected " + format_double(lo) + " to " + format_double(hi) + " numbers, got " +
                std::to_string(v.size()));
@@ -143,6 +153,11 @@ std::vector<OptionRecord> parse_records(const taws_option_decl& d, const YAML::N
     const YAML::Node key_node = yaml_child(value, "key");
     const std::string key = key_node ? key_node.Scalar() : str(d.default_key);
     if (key.empty()) c.fail("no key given for the records in " + path.string());
+    std::error_code size_error;
+    if (const auto bytes = std::filesystem::file_size(path, size_error); !size_error && bytes > kMaxRecordsFileBytes) {
+      c.fail("records file " + path.string() + " has " + std::to_string(bytes) + " bytes, more than the limit of " +
+             std::to_string(kMaxRecordsFileBytes));
+    }
     YAML::Node doc;
     try {
       doc = YAML::LoadFile(path.string());
@@ -157,6 +172,9 @@ std::vector<OptionRecord> parse_records(const taws_option_decl& d, const YAML::N
   }
   if (list.IsNull()) return {};
   if (!list.IsSequence()) c.fail("expected a list of records, got " + describe_node(list));
+  if (list.size() > kMaxRecords) {
+    c.fail("expected at most " + std::to_string(kMaxRecords) + " records, got " + std::to_string(list.size()));
+  }
   if (bounded(d.min_value, d.max_value) &&
       (double(list.size()) < d.min_value || double(list.size()) > d.max_value)) {
     c.fail("expected " + format_double(d.min_value) + " to " + format_double(d.max_value) + " records, got " +

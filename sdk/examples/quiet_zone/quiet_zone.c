@@ -1,0 +1,249 @@
+/*
+ * quiet_zone — an example third-party taws plugin, in plain C99 against
+ * <taws/plugin.h> alone.
+ *
+ * The preference template `quiet_zone` makes one soft preference per circle:
+ * f = 1 - epsilon inside the circle (stopping there costs epsilon per second),
+ * 1 elsewhere. Circles are records {name, x, y, radius}, given inline or read
+ * from a YAML file:
+ *
+ *   preferences:
+ *     - plugin: quiet_zone
+ *       library: /path/to/quiet_zone.so      # or put its folder on TAWS_PLUGIN_PATH
+ *       options:
+ *         epsilon: 0.3
+ *         zones: [{name: nursery, x: 2.0, y: 3.5, radius: 1.2}]
+ *
+ * Build it out of tree (see CMakeLists.txt next to this file):
+ *   cmake -S . -B build -DCMAKE_PREFIX_PATH=<taws prefix> && cmake --build build
+ *   taws plugins describe build/quiet_zone.so
+ */
+#include <taws/plugin.h>
+
+#include <stdlib.h>
+#include <string.h>
+
+#define QZ_TEMPLATE "quiet_zone"
+#define QZ_ZONES "zones"
+#define QZ_EPSILON "epsilon"
+#define QZ_MAX_COORDINATE 1e6 /* metres */
+#define QZ_MAX_RADIUS 1e4     /* metres */
+#define QZ_MAX_ZONES 1e5
+
+/* The host API entries this plugin calls: everything up to map_info. */
+#define QZ_API_NEEDED (offsetof(taws_host_api, map_info) + sizeof(void*))
+
+static const taws_field_decl zone_fields[] = {
+    {sizeof(taws_field_decl), "name", TAWS_OPTION_STRING, NULL, 0, 0,
+     "the zone; the preference's id"},
+    {sizeof(taws_field_decl), "x", TAWS_OPTION_REAL, NULL, -QZ_MAX_COORDINATE, QZ_MAX_COORDINATE,
+     "centre x, metres (world frame)"},
+    {sizeof(taws_field_decl), "y", TAWS_OPTION_REAL, NULL, -QZ_MAX_COORDINATE, QZ_MAX_COORDINATE,
+     "centre y, metres (world frame)"},
+    {sizeof(taws_field_decl), "radius", TAWS_OPTION_REAL, NULL, 0, QZ_MAX_RADIUS,
+     "radius, metres (> 0)"},
+};
+
+static const taws_option_decl options[] = {
+    {sizeof(taws_option_decl), QZ_ZONES, TAWS_OPTION_RECORDS, NULL, 1, QZ_MAX_ZONES, NULL,
+     "the quiet circles, one soft preference each: a list of records or {file: PATH, key: KEY}",
+     zone_fields, sizeof zone_fields / sizeof zone_fields[0], "quiet_zones"},
+    {sizeof(taws_option_decl), QZ_EPSILON, TAWS_OPTION_REAL, "0.2", 0, 1, NULL,
+     "cost per second of stopping inside a zone: f = 1 - epsilon there", NULL, 0, NULL},
+};
+
+typedef struct Zone {
+  const char* id; /* owned by the options handle, which lives as long as the instance */
+  double x, y, radius_sq;
+} Zone;
+
+typedef struct QuietZones {
+  const taws_host_api* api;
+  float inside; /* 1 - epsilon */
+  uint64_t count;
+  Zone* zones;
+} QuietZones;
+
+static void destroy(void* instance) {
+  QuietZones* self = (QuietZones*)instance;
+  if (!self) return;
+  free(self->zones);
+  free(self);
+}
+
+/* Reads and checks zone `i`; returns a status and describes a failure. */
+static taws_status read_zone(const taws_create_args* a, QuietZones* self, uint64_t i) {
+  const taws_host_api* api = a->api;
+  Zone* z = &self->zones[i];
+  double radius = 0.0;
+  if (api->record_string(a->options, QZ_ZONES, i, "name", &z->id) != TAWS_STATUS_OK ||
+      api->record_real(a->options, QZ_ZONES, i, "x", &z->x) != TAWS_STATUS_OK ||
+      api->record_real(a->options, QZ_ZONES, i, "y", &z->y) != TAWS_STATUS_OK ||
+      api->record_real(a->options, QZ_ZONES, i, "radius", &radius) != TAWS_STATUS_OK) {
+    api->set_error(a->error, "option '%s': record %llu: the host could not read its fields",
+                   QZ_ZONES, (unsigned long long)i);
+    return TAWS_STATUS_ERROR;
+  }
+  if (!z->id || !*z->id) {
+    api->set_error(a->error, "option '%s': record %llu: field 'name': must not be empty", QZ_ZONES,
+                   (unsigned long long)i);
+    return TAWS_STATUS_INVALID_ARGUMENT;
+  }
+  if (!(radius > 0.0)) {
+    api->set_error(a->error, "option '%s': record %llu (%s): field 'radius': must be > 0, got %g",
+                   QZ_ZONES, (unsigned long long)i, z->id, radius);
+    return TAWS_STATUS_INVALID_ARGUMENT;
+  }
+  for (uint64_t k = 0; k < i; ++k) {
+    if (strcmp(self->zones[k].id, z->id) == 0) {
+      api->set_error(a->error,
+                     "option '%s': record %llu (%s): field 'name': already used by record %llu",
+                     QZ_ZONES, (unsigned long long)i, z->id, (unsigned long long)k);
+      return TAWS_STATUS_INVALID_ARGUMENT;
+    }
+  }
+  z->radius_sq = radius * radius;
+  return TAWS_STATUS_OK;
+}
+
+static taws_status create(const taws_create_args* a, void** instance) {
+  if (!a || !instance || a->struct_size < sizeof *a || !a->api ||
+      a->api->struct_size < QZ_API_NEEDED)
+    return TAWS_STATUS_INVALID_ARGUMENT;
+  *instance = NULL;
+  const taws_host_api* api = a->api;
+
+  taws_map_info map;
+  memset(&map, 0, sizeof map);
+  map.struct_size = sizeof map;
+  if (api->map_info(a->host, &map) != TAWS_STATUS_OK || map.dimension < 2) {
+    api->set_error(a->error, "needs a configuration space of dimension >= 2 (it uses x, y)");
+    return TAWS_STATUS_UNSUPPORTED;
+  }
+
+  QuietZones* self = (QuietZones*)calloc(1, sizeof *self);
+  if (!self) return TAWS_STATUS_OUT_OF_MEMORY;
+  self->api = api;
+  double epsilon = 0.0;
+  taws_status s = api->option_real(a->options, QZ_EPSILON, &epsilon);
+  if (s == TAWS_STATUS_OK) s = api->record_count(a->options, QZ_ZONES, &self->count);
+  if (s != TAWS_STATUS_OK) {
+    api->set_error(a->error, "the host could not read the options");
+    destroy(self);
+    return TAWS_STATUS_ERROR;
+  }
+  self->inside = (float)(1.0 - epsilon);
+  self->zones = (Zone*)calloc(self->count ? self->count : 1, sizeof(Zone));
+  if (!self->zones) {
+    destroy(self);
+    return TAWS_STATUS_OUT_OF_MEMORY;
+  }
+  for (uint64_t i = 0; i < self->count; ++i) {
+    s = read_zone(a, self, i);
+    if (s != TAWS_STATUS_OK) {
+      destroy(self);
+      return s;
+    }
+  }
+  *instance = self;
+  return TAWS_STATUS_OK;
+}
+
+static taws_status preference_count(void* instance, uint64_t* count, taws_error* error) {
+  (void)error;
+  if (!instance || !count) return TAWS_STATUS_INVALID_ARGUMENT;
+  *count = ((const QuietZones*)instance)->count;
+  return TAWS_STATUS_OK;
+}
+
+static taws_status preference_info(void* instance, uint64_t index, taws_preference_info* out,
+                                   taws_error* error) {
+  const QuietZones* self = (const QuietZones*)instance;
+  if (!self || !out) return TAWS_STATUS_INVALID_ARGUMENT;
+  if (index >= self->count) {
+    self->api->set_error(error, "preference_info: index %llu out of range",
+                         (unsigned long long)index);
+    return TAWS_STATUS_INVALID_ARGUMENT;
+  }
+  /* Write only the fields the host's (possibly older) struct has. */
+  if (TAWS_HAS_FIELD(out, taws_preference_info, id)) out->id = self->zones[index].id;
+  if (TAWS_HAS_FIELD(out, taws_preference_info, name)) out->name = self->zones[index].id;
+  if (TAWS_HAS_FIELD(out, taws_preference_info, kind)) out->kind = TAWS_PREFERENCE_SOFT;
+  return TAWS_STATUS_OK;
+}
+
+/* Thread-safe: reads the instance only. */
+static taws_status evaluate(const taws_evaluate_args* a) {
+  if (!a || a->struct_size < sizeof *a || !a->instance) return TAWS_STATUS_INVALID_ARGUMENT;
+  const QuietZones* self = (const QuietZones*)a->instance;
+  const taws_batch* b = a->batch;
+  if (!b || b->dimension < 2 || a->first > self->count || a->count > self->count - a->first) {
+    self->api->set_error(a->error, "evaluate called with a bad batch or function range");
+    return TAWS_STATUS_INVALID_ARGUMENT;
+  }
+  if (a->count == 0 || b->count == 0) return TAWS_STATUS_OK;
+  if (!b->axes || !b->axes[0] || !b->axes[1] || !a->out ||
+      (a->count > 1 && a->out_stride < b->count)) {
+    self->api->set_error(a->error, "evaluate called without coordinates or output");
+    return TAWS_STATUS_INVALID_ARGUMENT;
+  }
+  const double* x = b->axes[0];
+  const double* y = b->axes[1];
+  for (uint64_t j = 0; j < a->count; ++j) {
+    const Zone* z = &self->zones[a->first + j];
+    float* out = a->out + j * a->out_stride;
+    for (uint64_t i = 0; i < b->count; ++i) {
+      const double dx = x[i] - z->x, dy = y[i] - z->y;
+      out[i] = dx * dx + dy * dy < z->radius_sq ? self->inside : 1.0f;
+    }
+  }
+  return TAWS_STATUS_OK;
+}
+
+static const taws_preference_template quiet_zone = {
+    sizeof(taws_preference_template),
+    QZ_TEMPLATE,
+    "soft quiet zones: f = 1 - epsilon inside circles, 1 elsewhere",
+    options,
+    sizeof options / sizeof options[0],
+    0,
+    create,
+    destroy,
+    preference_count,
+    preference_info,
+    evaluate,
+};
+
+static const taws_preference_template* const preference_templates[] = {&quiet_zone};
+
+static const taws_plugin_library library = {
+    sizeof(taws_plugin_library),
+    TAWS_ABI_VERSION,
+    "example-quiet-zone",
+    "1.0.0",
+    "an example third-party plugin: soft circular quiet zones",
+    NULL,
+    0,
+    preference_templates,
+    1,
+    NULL,
+    0,
+};
+
+TAWS_PLUGIN_EXPORT taws_status taws_plugin_entry(const taws_plugin_query* query,
+                                                 const taws_plugin_library** out) {
+  if (!out) return TAWS_STATUS_INVALID_ARGUMENT;
+  *out = NULL;
+  if (!query || query->struct_size < sizeof *query) return TAWS_STATUS_INVALID_ARGUMENT;
+  const taws_host_api* api = query->api;
+  if (query->host_abi_version != TAWS_ABI_VERSION) {
+    if (api && api->set_error)
+      api->set_error(query->error,
+                     "%s was built for taws plugin ABI version %u, the host speaks version %u",
+                     library.name, (unsigned)TAWS_ABI_VERSION, (unsigned)query->host_abi_version);
+    return TAWS_STATUS_ABI_MISMATCH;
+  }
+  if (!api || api->struct_size < QZ_API_NEEDED) return TAWS_STATUS_UNSUPPORTED;
+  *out = &library;
+  return TAWS_STATUS_OK;
+}
