@@ -1,0 +1,181 @@
+// ROSPlan waypoint files: both forms read, write and read back the same;
+// fixed waypoints from one join the roadmap and every sample.
+#include <gtest/gtest.h>
+
+#include "anytime/AnytimeLoop.h"
+#include "core/AtomicFile.h"
+#include "core/Error.h"
+#include "map/MapIO.h"
+#include "pddl/TestModels.h"
+#include "planners/EmbeddedPlanner.h"
+#include "scenario/Scenario.h"
+#include "scenario/WaypointFile.h"
+#include "scenario/Workspace.h"
+
+namespace taws {
+namespace {
+
+bool same(const WaypointFile& a, const WaypointFile& b) {
+  if (a.frame_id != b.frame_id || a.waypoints.size() != b.waypoints.size()) return false;
+  for (std::size_t i = 0; i < a.waypoints.size(); ++i)
+    if (a.waypoints[i].name != b.waypoints[i].name || a.waypoints[i].pose != b.waypoints[i].pose)
+      return false;
+  return true;
+}
+
+TEST(WaypointFile, ReadsBothFormsAndRoundTrips) {
+  const WaypointFile y = parse_waypoint_file(
+      "wp0: [6.61, 5.41, 0.0]\nwp1: [7.178, 3.726, 1.5707963267948966]\n"
+      "waypoint_frameid: odom\n",
+      "w.yaml");
+  EXPECT_EQ(y.frame_id, "odom");
+  ASSERT_EQ(y.waypoints.size(), 2u);
+  EXPECT_EQ(y.waypoints[1].name, "wp1");
+  EXPECT_EQ(y.waypoints[1].pose, (std::vector<double>{7.178, 3.726, 1.5707963267948966}));
+  const WaypointFile t =
+      parse_waypoint_file("# kitchen tour\nwp0 [6.61, 5.41, 0.0]\nkitchen [1,2,3]\n", "w.txt");
+  EXPECT_EQ(t.frame_id, "map");
+  ASSERT_EQ(t.waypoints.size(), 2u);
+  EXPECT_EQ(t.waypoints[1].name, "kitchen");
+  for (const WaypointFile& f : {y, t}) {
+    for (WaypointFormat form : {WaypointFormat::yaml, WaypointFormat::text}) {
+      const std::string text = write_waypoint_file(f, form);
+      WaypointFile back = parse_waypoint_file(text, "again");
+      if (form == WaypointFormat::text) back.frame_id = f.frame_id;  // the text form has no frame
+      EXPECT_TRUE(same(f, back)) << text;
+    }
+  }
+  EXPECT_EQ(write_waypoint_file(t),
+            "wp0: [6.61, 5.41, 0.0]\nkitchen: [1.0, 2.0, 3.0]\nwaypoint_frameid: map\n");
+  EXPECT_EQ(write_waypoint_file(t, WaypointFormat::text),
+            "wp0 [6.61, 5.41, 0.0]\nkitchen [1.0, 2.0, 3.0]\n");
+}
+
+TEST(WaypointFile, ReadsEveryRecordedWaypointFile) {
+  TAWS_REQUIRE_PLANNER_OUTPUTS();
+  std::size_t n = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(test::planner_outputs_dir())) {
+    if (e.path().filename().string().find(".waypoints.yaml") == std::string::npos) continue;
+    const WaypointFile f = load_waypoint_file(e.path());
+    EXPECT_EQ(f.frame_id, "map");
+    ASSERT_FALSE(f.waypoints.empty());
+    EXPECT_EQ(f.waypoints[0].name, "wp0");
+    EXPECT_EQ(f.waypoints[0].pose, (std::vector<double>{6.61, 5.41, 0.0}));  // the robot's start
+    EXPECT_TRUE(same(f, parse_waypoint_file(write_waypoint_file(f), "again")));
+    EXPECT_EQ(write_waypoint_file(f), read_file(e.path()))
+        << e.path();  // byte for byte as ROSPlan wrote it
+    ++n;
+  }
+  EXPECT_EQ(n, 5u);
+}
+
+TEST(WaypointFile, BadFilesNameTheWaypoint) {
+  for (const auto& [text, needle] :
+       {std::pair{std::string("wp0: [1]\n"), std::string("w: wp0: expected [x, y, theta]")},
+        std::pair{std::string("wp0: [1, a, 0]\n"), std::string("w: wp0: expected numbers")},
+        std::pair{std::string("wp0: [1, 2]\nwp0 : [3, 4]\n"),
+                  std::string("w: wp0: waypoint listed twice")},
+        std::pair{std::string("wp0 [1, 2]\nwp0 [3, 4]\n"),
+                  std::string("wp0: waypoint listed twice")},
+        std::pair{std::string("# nothing\n"), std::string("no waypoints")}}) {
+    try {
+      parse_waypoint_file(text, "w");
+      FAIL() << needle;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  }
+}
+
+// ---- fixed waypoints in a scenario -------------------------------------------
+
+class FixedWaypoints : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    save_ros_map(
+        test::make_grid(200, 120, 0.05,
+                        {{0, 0, 200, 2}, {0, 118, 200, 120}, {0, 0, 2, 120}, {198, 0, 200, 120}}),
+        dir_ / "room.yaml");
+  }
+  Scenario scenario(const std::string& waypoints, const std::string& mode) const {
+    test::write_text(dir_ / "wp.yaml", waypoints);
+    return parse_scenario(
+        "map: room.yaml\nrobot: {start: [1.0, 1.0]}\n"
+        "roadmap: {strategy: batch, nodes: 600, k: 10, seed: 3}\n"
+        "activities:\n  - plugin: ring\n    name: d\n    pddl_action: inspect_doughnut\n    "
+        "options:\n"
+        "      line_of_sight: false\n"
+        "      instances: [{name: a, x: 3, y: 3}, {name: b, x: 7, y: 2}]\n"
+        "task: {groups: [{name: all, activities: [a, b]}]}\n"
+        "sampler: {separation_radius: 0.0}\n"
+        "anytime: {time_limit: 1.5, stop_when_optimal: false, stagnation_calls: 3}\n"
+        "waypoints: {file: wp.yaml, mode: " +
+            mode + "}\n",
+        dir_ / "s.yaml");
+  }
+  test::TempDir dir_;
+};
+
+TEST_F(FixedWaypoints, ForcedWaypointsAreNodesOfTheirOwnInEverySample) {
+  // wp0 is the start; wp1 enables doughnut a (1.3 m from it), wp2 enables b.
+  Workspace ws(scenario(
+      "wp0: [1.0, 1.0, 0.0]\nwp1: [3.0, 1.7, 0.0]\nwp2: [7.0, 3.3, 1.2]\nwaypoint_frameid: map\n",
+      "force"));
+  ASSERT_EQ(ws.fixed_nodes().size(), 2u);  // the start is never "fixed"
+  EXPECT_NEAR(ws.roadmap().coord(ws.fixed_nodes()[0], 0), 3.0, 1e-12);
+  EXPECT_NEAR(ws.roadmap().coord(ws.fixed_nodes()[1], 1), 3.3, 1e-12);
+  EXPECT_GT(ws.roadmap().degree(ws.fixed_nodes()[0]), 0u);
+  EXPECT_FALSE(ws.enabled_at(ws.fixed_nodes()[0]).empty());  // scored like any node
+  const auto with = ws.with_fixed_nodes({ws.roadmap().start(), 5});
+  EXPECT_EQ(with, (std::vector<NodeId>{ws.roadmap().start(), 5, ws.fixed_nodes()[0],
+                                       ws.fixed_nodes()[1]}));
+  EmbeddedPlanner planner;
+  AnytimeOptions o;
+  o.settings = ws.scenario().anytime;
+  o.sampler = ws.scenario().sampler;
+  const AnytimeResult r = run_anytime(ws, planner, o);
+  ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
+  for (const Solution& s : r.solutions)
+    for (NodeId f : ws.fixed_nodes())
+      EXPECT_NE(std::find(s.nodes.begin(), s.nodes.end(), f), s.nodes.end());
+}
+
+TEST_F(FixedWaypoints, OnlyModeMakesOneCallOverTheFixedWaypoints) {
+  Workspace ws(scenario("wp1 [3.0, 1.7, 0.0]\nwp2 [7.0, 3.3, 0.0]\n", "only"));
+  EXPECT_TRUE(ws.fixed_only());
+  EmbeddedPlanner planner;
+  AnytimeOptions o;
+  o.settings = ws.scenario().anytime;
+  o.sampler = ws.scenario().sampler;
+  const AnytimeResult r = run_anytime(ws, planner, o);
+  ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
+  EXPECT_EQ(r.calls.size(), 1u);
+  EXPECT_EQ(r.stop_reason, "fixed waypoints");
+  EXPECT_EQ(r.best_solution()->nodes,
+            (std::vector<NodeId>{ws.roadmap().start(), ws.fixed_nodes()[0], ws.fixed_nodes()[1]}));
+}
+
+TEST_F(FixedWaypoints, AWaypointInAWallIsRefusedByName) {
+  try {
+    Workspace ws(scenario("wp0: [1.0, 1.0, 0.0]\nwp7: [0.02, 3.0, 0.0]\n", "force"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("wp.yaml: wp7: lies in an obstacle"), std::string::npos)
+        << e.what();
+  }
+  try {
+    parse_scenario(
+        "map: m.yaml\nrobot: {start: [1, 1]}\nactivities: [{plugin: ring}]\ntask: {groups: "
+        "[{activities: [a]}]}\n"
+        "waypoints: {file: w.yaml, mode: sometimes}\n",
+        dir_ / "bad.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("waypoints.mode: expected one of force, only"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace taws
