@@ -1,6 +1,9 @@
 # Hot batch loops behind plain functions: shortest paths and min-plus kernels.
 # One ISA per translation unit, each with its own flags, chosen at run time.
+# The CUDA back end (kernels/cuda, TAWS_CUDA) implements the GPU twins
+# declared in Device.h; without it a stub makes them fail cleanly.
 add_library(taws_kernels STATIC
+  cpu/Device.cpp
   cpu/Dijkstra.cpp
   cpu/MinPlus.cpp
   cpu/MinPlusScalar.cpp
@@ -11,3 +14,9 @@ target_include_directories(taws_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(taws_kernels PUBLIC TBB::tbb PRIVATE taws_warnings)
 set_source_files_properties(cpu/MinPlusAvx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(cpu/MinPlusAvx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512vl;-mavx512bw;-mavx512dq;-mfma")
+if(TAWS_CUDA)
+  add_subdirectory(cuda)
+  target_link_libraries(taws_kernels PRIVATE taws_kernels_cuda)
+else()
+  target_sources(taws_kernels PRIVATE cpu/CudaStub.cpp)
+endif()

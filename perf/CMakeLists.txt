@@ -22,6 +22,12 @@ add_dependencies(bench_scoring taws_ring taws_zone)
 target_include_directories(bench_roadmap SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(bench_roadmap PRIVATE ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system)
 
+# The GPU back end against the CPU path in the same run (skips without a GPU).
+if(TAWS_CUDA)
+  taws_add_benchmark(bench_cuda bench_cuda.cpp)
+  add_dependencies(bench_cuda taws_ring taws_zone)
+endif()
+
 # The report: every target as a ratio against its anchor from the same run.
 add_executable(perf_report perf_report.cpp)
 target_link_libraries(perf_report PRIVATE nlohmann_json::nlohmann_json taws_warnings)

@@ -1,5 +1,6 @@
-// The path to very large roadmaps: a batch roadmap of 100 000 nodes on a large
-// generated factory (200 m x 200 m at 0.05 m, 16 M cells) with 2 threads.
+// The path to very large roadmaps: batch roadmaps of 1 000 to 100 000 nodes on a
+// large generated factory (200 m x 200 m at 0.05 m, 16 M cells) with 2 threads
+// (the sizes between feed the scaling plot of perf_report).
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
@@ -60,7 +61,7 @@ void BM_LargeBatchRoadmap(benchmark::State& state) {
   state.counters["wall_primitives"] = double(l.checker->wall_count());
 }
 
-BENCHMARK(BM_LargeBatchRoadmap)->ArgName("nodes")->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_LargeBatchRoadmap)->ArgName("nodes")->Arg(1000)->Arg(3000)->Arg(10000)->Arg(30000)->Arg(100000)->Unit(benchmark::kMillisecond)
     ->UseRealTime()->Iterations(3);
 
 }  // namespace

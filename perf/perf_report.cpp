@@ -1,9 +1,14 @@
 // Reads Google Benchmark JSON files and writes a Markdown report: every issue
 // target as a ratio against the anchor measured in the same run (OMPL PRM,
-// Boost Graph, raw Embree, the core's register peak), with pass / miss.
+// Boost Graph, raw Embree, the core's register peak, the CPU path for the
+// GPU), with pass / miss, and SVG scaling plots beside the report (roadmap
+// size 1 k -> 100 k, threads 1 -> 2), drawn by the small writer below.
 //
 //   perf_report OUT.md bench1.json bench2.json ...
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -19,6 +24,7 @@ struct Result {
 };
 
 std::map<std::string, Result> results;
+std::map<std::string, std::string> skipped;  // name -> the benchmark's error message (e.g. no CUDA device)
 std::string context_text;
 
 double to_ms(double t, const std::string& unit) {
@@ -50,8 +56,11 @@ void load(const std::string& path) {
   }
   for (const auto& b : j.value("benchmarks", nlohmann::json::array())) {
     if (b.value("run_type", "") == "aggregate" && b.value("aggregate_name", "") != "median") continue;
-    if (b.contains("error_occurred") && b["error_occurred"].get<bool>()) continue;
     std::string name = b.value("run_name", b.value("name", ""));
+    if (b.contains("error_occurred") && b["error_occurred"].get<bool>()) {
+      skipped[name] = b.value("error_message", "");
+      continue;
+    }
     Result r;
     r.real_ms = to_ms(b.value("real_time", 0.0), b.value("time_unit", "ns"));
     for (const auto& [k, v] : b.items()) {
@@ -131,6 +140,17 @@ void counter_at_least(const std::string& title, const std::string& engine, const
                   v >= min ? "met" : "missed"});
 }
 
+void counter_at_most(const std::string& title, const std::string& engine, const std::string& counter, double max,
+                     const std::string& unit) {
+  const Result* e = find(engine);
+  if (!e || !e->counters.count(counter)) {
+    rows.push_back({title, "not run", "-", "-", "<= " + num(max, 1) + unit, "not measured"});
+    return;
+  }
+  const double v = e->counters.at(counter);
+  rows.push_back({title, num(v, 3) + unit, "-", "-", "<= " + num(max, 1) + unit, v <= max ? "met" : "missed"});
+}
+
 void report_only(const std::string& title, const std::string& engine, const std::vector<std::string>& counters) {
   const Result* e = find(engine);
   if (!e) {
@@ -142,6 +162,246 @@ void report_only(const std::string& title, const std::string& engine, const std:
     if (e->counters.count(c)) text += ", " + c + " " + num(e->counters.at(c), 0);
   }
   rows.push_back({title, text, "-", "-", "report", "reported"});
+}
+
+// ------------------------------------------------------------ SVG plots -- //
+
+struct Series {
+  std::string name;
+  std::vector<std::pair<double, double>> points;  // (x, y), x ascending
+};
+
+// A line chart with log or linear axes, ticks at decades (log) or five steps (linear), and a legend.
+class SvgPlot {
+ public:
+  SvgPlot(std::string title, std::string x_label, std::string y_label, bool log_x, bool log_y)
+      : title_(std::move(title)), x_label_(std::move(x_label)), y_label_(std::move(y_label)), log_x_(log_x),
+        log_y_(log_y) {}
+  void add(Series s) {
+    if (!s.points.empty()) series_.push_back(std::move(s));
+  }
+  bool empty() const { return series_.empty(); }
+
+  std::string str() const {
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const auto& s : series_)
+      for (const auto& [x, y] : s.points) {
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      }
+    // Whole-number x (thread counts) gets whole-number ticks.
+    bool whole_x = !log_x_;
+    for (const auto& s : series_)
+      for (const auto& p : s.points) whole_x = whole_x && p.first == std::floor(p.first);
+    Axis ax = axis(x0, x1, log_x_, whole_x), ay = axis(log_y_ ? y0 : 0.0, y1, log_y_, false);
+    std::ostringstream o;
+    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\"" << kHeight
+      << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+    o << "<text x=\"" << kWidth / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" << title_ << "</text>\n";
+    o << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << plot_w() << "\" height=\"" << plot_h()
+      << "\" fill=\"none\" stroke=\"black\"/>\n";
+    for (double t : ax.ticks) {
+      const double px = kLeft + ax.at(t) * plot_w();
+      o << "<line x1=\"" << px << "\" y1=\"" << kTop << "\" x2=\"" << px << "\" y2=\"" << kTop + plot_h()
+        << "\" stroke=\"#ddd\"/>\n<text x=\"" << px << "\" y=\"" << kTop + plot_h() + 16
+        << "\" text-anchor=\"middle\">" << label(t) << "</text>\n";
+    }
+    for (double t : ay.ticks) {
+      const double py = kTop + (1.0 - ay.at(t)) * plot_h();
+      o << "<line x1=\"" << kLeft << "\" y1=\"" << py << "\" x2=\"" << kLeft + plot_w() << "\" y2=\"" << py
+        << "\" stroke=\"#ddd\"/>\n<text x=\"" << kLeft - 6 << "\" y=\"" << py + 4 << "\" text-anchor=\"end\">"
+        << label(t) << "</text>\n";
+    }
+    o << "<text x=\"" << kLeft + plot_w() / 2 << "\" y=\"" << kHeight - 8 << "\" text-anchor=\"middle\">" << x_label_
+      << "</text>\n<text transform=\"translate(16," << kTop + plot_h() / 2
+      << ") rotate(-90)\" text-anchor=\"middle\">" << y_label_ << "</text>\n";
+    // The legend in the top right corner, on white so that lines beneath stay readable.
+    constexpr double kLegendWidth = 190, kLegendRow = 16;
+    const double legend_x = kLeft + plot_w() - kLegendWidth - 8;
+    o << "<rect x=\"" << legend_x << "\" y=\"" << kTop + 4 << "\" width=\"" << kLegendWidth << "\" height=\""
+      << kLegendRow * double(series_.size()) + 6 << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
+    for (std::size_t k = 0; k < series_.size(); ++k) {
+      const char* colour = kColours[k % (sizeof kColours / sizeof kColours[0])];
+      std::string path;
+      for (const auto& [x, y] : series_[k].points) {
+        const double px = kLeft + ax.at(x) * plot_w(), py = kTop + (1.0 - ay.at(y)) * plot_h();
+        path += (path.empty() ? "" : " ") + num(px, 1) + "," + num(py, 1);
+        o << "<circle cx=\"" << px << "\" cy=\"" << py << "\" r=\"3\" fill=\"" << colour << "\"/>\n";
+      }
+      o << "<polyline points=\"" << path << "\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\"/>\n";
+      const double ly = kTop + 18 + kLegendRow * double(k);
+      o << "<rect x=\"" << legend_x + 8 << "\" y=\"" << ly - 5 << "\" width=\"14\" height=\"3\" fill=\"" << colour
+        << "\"/>\n<text x=\"" << legend_x + 28 << "\" y=\"" << ly << "\">" << series_[k].name << "</text>\n";
+    }
+    o << "</svg>\n";
+    return o.str();
+  }
+
+ private:
+  static constexpr int kWidth = 640, kHeight = 400, kLeft = 70, kRight = 20, kTop = 34, kBottom = 46;
+  static constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+  static double plot_w() { return kWidth - kLeft - kRight; }
+  static double plot_h() { return kHeight - kTop - kBottom; }
+
+  struct Axis {
+    double lo, hi;
+    bool log;
+    std::vector<double> ticks;
+    double at(double v) const {  // 0..1 along the axis
+      const double a = log ? std::log10(v) : v, b = log ? std::log10(lo) : lo, c = log ? std::log10(hi) : hi;
+      return c > b ? (a - b) / (c - b) : 0.5;
+    }
+  };
+  static Axis axis(double lo, double hi, bool log, bool whole) {
+    Axis a{lo, hi, log, {}};
+    if (log) {
+      a.lo = std::pow(10.0, std::floor(std::log10(lo)));
+      a.hi = std::pow(10.0, std::ceil(std::log10(hi)));
+      if (a.hi <= a.lo) a.hi = a.lo * 10.0;
+      for (double t = a.lo; t <= a.hi * 1.0001; t *= 10.0) a.ticks.push_back(t);
+    } else {
+      constexpr int kSteps = 5;
+      const double raw = (hi - lo) / kSteps;
+      const double mag = std::pow(10.0, std::floor(std::log10(raw > 0 ? raw : 1.0)));
+      double step = raw / mag > 5 ? 10 * mag : raw / mag > 2 ? 5 * mag : raw / mag > 1 ? 2 * mag : mag;
+      if (whole) step = std::max(1.0, std::round(step));
+      a.lo = std::floor(lo / step) * step;
+      a.hi = std::ceil(hi / step) * step;
+      if (a.hi <= a.lo) a.hi = a.lo + step;
+      for (double t = a.lo; t <= a.hi + step * 1e-6; t += step) a.ticks.push_back(t);
+    }
+    return a;
+  }
+  // 1 k, 2.5 M, 0.25: no trailing zeros.
+  static std::string label(double v) {
+    const auto trim = [](double x) {
+      std::string t = num(x, 3);
+      while (t.back() == '0') t.pop_back();
+      if (t.back() == '.') t.pop_back();
+      return t;
+    };
+    const double m = std::abs(v);
+    if (m >= 1e9) return trim(v / 1e9) + " G";
+    if (m >= 1e6) return trim(v / 1e6) + " M";
+    if (m >= 1e3) return trim(v / 1e3) + " k";
+    return trim(v);
+  }
+
+  std::string title_, x_label_, y_label_;
+  bool log_x_, log_y_;
+  std::vector<Series> series_;
+};
+
+// Sizes of bench_large's batch roadmaps (200 m x 200 m factory, 2 threads).
+const int kLargeSizes[] = {1000, 3000, 10000, 30000, 100000};
+std::string large_name(int nodes) {
+  return "BM_LargeBatchRoadmap/nodes:" + std::to_string(nodes) + "/iterations:3/real_time";
+}
+
+// Writes the plots beside the report; returns the Markdown that shows them (and their numbers).
+std::string write_plots(const std::filesystem::path& dir) {
+  std::ostringstream md;
+  md << "\n## Scaling\n\n";
+  const auto save = [&](const SvgPlot& plot, const std::string& file, const std::string& caption) {
+    if (plot.empty()) {
+      md << "- " << caption << ": not measured\n";
+      return;
+    }
+    std::ofstream(dir / file) << plot.str();
+    md << "![" << caption << "](" << file << ")\n\n";
+  };
+
+  SvgPlot build("Batch roadmap, 200 m x 200 m factory, 2 threads", "roadmap nodes", "build time (ms)", true, true);
+  SvgPlot rate("Batch roadmap throughput, 2 threads", "roadmap nodes", "nodes per second", true, true);
+  Series times{"build time", {}}, nodes_per_s{"nodes/s", {}}, checks{"segment checks/s", {}};
+  md << "| roadmap nodes | build time | nodes/s | segment checks/s |\n|---|---|---|---|\n";
+  for (int n : kLargeSizes) {
+    const Result* r = find(large_name(n));
+    if (!r) continue;
+    const double nodes = r->counters.count("nodes") ? r->counters.at("nodes") : n;
+    times.points.push_back({nodes, r->real_ms});
+    const double nps = r->counters.count("nodes_per_s") ? r->counters.at("nodes_per_s") : 0.0;
+    const double cps = r->counters.count("segment_checks_per_s") ? r->counters.at("segment_checks_per_s") : 0.0;
+    if (nps > 0) nodes_per_s.points.push_back({nodes, nps});
+    if (cps > 0) checks.points.push_back({nodes, cps});
+    md << "| " << num(nodes, 0) << " | " << num(r->real_ms, 1) << " ms | " << num(nps, 0) << " | " << num(cps, 0)
+       << " |\n";
+  }
+  md << "\n";
+  build.add(times);
+  rate.add(nodes_per_s);
+  rate.add(checks);
+  save(build, "scaling_roadmap_time.svg", "roadmap build time vs size");
+  save(rate, "scaling_roadmap_rate.svg", "roadmap throughput vs size");
+
+  SvgPlot threads("Thread scaling (house)", "threads", "time (ms)", false, true);
+  md << "| benchmark | 1 thread | 2 threads | speed-up |\n|---|---|---|---|\n";
+  const auto thread_series = [&](const std::string& title, const std::string& prefix) {
+    Series s{title, {}};
+    const Result* one = find(prefix + "/threads:1/real_time");
+    const Result* two = find(prefix + "/threads:2/real_time");
+    if (one) s.points.push_back({1.0, one->real_ms});
+    if (two) s.points.push_back({2.0, two->real_ms});
+    if (one && two) {
+      md << "| " << title << " | " << num(one->real_ms, 2) << " ms | " << num(two->real_ms, 2) << " ms | "
+         << num(one->real_ms / two->real_ms, 2) << "x |\n";
+    }
+    threads.add(s);
+  };
+  for (const char* n : {"1000", "5000"}) {
+    thread_series(std::string("all-pairs ") + n + " nodes", std::string("BM_TawsAllPairs/nodes:") + n);
+    thread_series(std::string("batch roadmap ") + n + " nodes", std::string("BM_TawsBatchRoadmap/nodes:") + n);
+  }
+  md << "\n";
+  save(threads, "scaling_threads.svg", "APSP and roadmap time vs threads");
+  return md.str();
+}
+
+// The GPU back end (bench_cuda): its targets and the CPU path measured beside it.
+bool gpu_results_present() {
+  for (const auto& [name, r] : results)
+    if (name.rfind("BM_Cuda", 0) == 0 || name.rfind("BM_Cpu", 0) == 0) return true;
+  for (const auto& [name, why] : skipped)
+    if (name.rfind("BM_Cuda", 0) == 0) return true;
+  return false;
+}
+
+std::string gpu_skip_reason() {
+  for (const auto& [name, why] : skipped)
+    if (name.rfind("BM_Cuda", 0) == 0 && !why.empty()) return why;
+  return "";
+}
+
+void gpu_rows() {
+  const std::string fw = "BM_CudaFloydWarshall/";
+  for (const char* form : {"float", "dpx"}) {
+    counter_at_least(std::string("GPU Floyd–Warshall 8192 nodes, ") + form +
+                         ": share of the GPU min-plus register peak measured in the same run",
+                     fw + form + "/nodes:8192/iterations:3/real_time", "peak_fraction", 0.5, "", 1.0);
+  }
+  absolute("GPU all-pairs costs 10 000 nodes (batched rows), end to end",
+           "BM_CudaAllPairs/dijkstra/nodes:10000/iterations:3/real_time", 500.0);
+  absolute("GPU all-pairs costs 10 000 nodes (Floyd–Warshall), end to end",
+           "BM_CudaAllPairs/floyd_warshall/nodes:10000/iterations:3/real_time", 500.0);
+  counter_at_least("GPU segment checks, 200 m factory, 2 m segments, kernels (device-resident)",
+                   "BM_CudaSegments/iterations:10/real_time", "kernel_segments_per_s", 1e9, " G/s", 1e-9);
+  counter_at_least("GPU segment checks with host transfers", "BM_CudaSegments/iterations:10/real_time",
+                   "segments_per_s", 1e9, " G/s", 1e-9);
+  counter_at_most("GPU scoring 100 000 nodes, 40 rings (line of sight) + 12 zones, kernels",
+                  "BM_CudaScoring/iterations:20/real_time", "kernel_ms", 1.0, " ms");
+  absolute("GPU scoring 100 000 nodes, with host transfers", "BM_CudaScoring/iterations:20/real_time", 1.0);
+  // CPU vs GPU, same inputs, same run: ratio = CPU time / GPU time.
+  speedup("Floyd–Warshall 2048 nodes: GPU (float) vs CPU kernel, all cores",
+          fw + "float/nodes:2048/iterations:3/real_time", "BM_CpuFloydWarshall/nodes:2048/iterations:1/real_time",
+          1.0);
+  speedup("all-pairs costs 10 000 nodes: GPU (batched rows) vs CPU (row-reusing Dijkstra, all cores)",
+          "BM_CudaAllPairs/dijkstra/nodes:10000/iterations:3/real_time",
+          "BM_CpuAllPairs/nodes:10000/iterations:1/real_time", 1.0);
+  speedup("segment checks 4 M: GPU (with transfers) vs CPU traversal, all cores", "BM_CudaSegments/iterations:10/real_time",
+          "BM_CpuSegmentsTraversal/iterations:2/real_time", 1.0);
+  speedup("segment checks 4 M: GPU (with transfers) vs the engine's Embree path, all cores",
+          "BM_CudaSegments/iterations:10/real_time", "BM_CpuSegmentsEngine/iterations:2/real_time", 1.0);
+  speedup("scoring 100 000 nodes: GPU (with transfers) vs the plugins on the CPU, all cores",
+          "BM_CudaScoring/iterations:20/real_time", "BM_CpuScoringPlugins/iterations:3/real_time", 1.0);
 }
 
 }  // namespace
@@ -190,12 +450,28 @@ int main(int argc, char** argv) {
   absolute("scoring 40 rings (line of sight) + 12 zones over 10 000 nodes, 2 threads",
            "BM_ScoreRoadmap/nodes:10000/threads:2/real_time", 5.0);
 
+  const std::size_t cpu_rows = rows.size();
+  const bool gpu = gpu_results_present();
+  if (gpu) gpu_rows();
+
   std::ofstream out(argv[1]);
-  out << "| target | taws | anchor | ratio | goal | verdict |\n|---|---|---|---|---|---|\n";
-  for (const Row& r : rows) {
-    out << "| " << r.target << " | " << r.measured << " | " << r.anchor << " | " << r.ratio << " | " << r.goal << " | "
-        << r.verdict << " |\n";
+  const auto table = [&](std::size_t first, std::size_t last) {
+    out << "| target | taws | anchor | ratio | goal | verdict |\n|---|---|---|---|---|---|\n";
+    for (std::size_t i = first; i < last; ++i) {
+      const Row& r = rows[i];
+      out << "| " << r.target << " | " << r.measured << " | " << r.anchor << " | " << r.ratio << " | " << r.goal
+          << " | " << r.verdict << " |\n";
+    }
+  };
+  table(0, cpu_rows);
+  if (gpu) {
+    out << "\n## GPU back end (bench_cuda)\n\n";
+    const std::string why = gpu_skip_reason();
+    if (!why.empty()) out << "GPU benchmarks skipped: " << why << ".\n\n";
+    table(cpu_rows, rows.size());
   }
+  const std::filesystem::path out_path(argv[1]);
+  out << write_plots(out_path.has_parent_path() ? out_path.parent_path() : std::filesystem::path("."));
   out << "\nMeasured " << context_text << ".\n";
   std::printf("perf_report: wrote %s (%zu targets)\n", argv[1], rows.size());
   return 0;

@@ -82,7 +82,10 @@ void minplus_vector(float* y, const float* x, const float* M, std::size_t ldm, s
   }
 }
 
-void floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa) {
+void floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa) { floyd_warshall(D, n, ld, isa, nullptr); }
+
+bool floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa, const std::atomic<bool>* stop) {
+  const auto stopped = [stop] { return stop && stop->load(std::memory_order_relaxed); };
   const std::size_t B = kFloydBlock;
   const std::size_t nb = (n + B - 1) / B;
   const std::size_t chunks = (nb + kFloydChunkBlocks - 1) / kFloydChunkBlocks;
@@ -99,6 +102,7 @@ void floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa) {
   const std::size_t scratch = nb > 1 ? B * n : 0;
   std::vector<float> row_old(scratch), col_old(scratch);
   for (std::size_t kb = 0; kb < nb; ++kb) {
+    if (stopped()) return false;
     const std::size_t k0 = kb * B, kn = extent(kb);
     float* Dkk = D + k0 * ld + k0;
     // Phase 1: the diagonal block on its own, sequential in k.
@@ -128,13 +132,14 @@ void floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa) {
     // is a block row times a chunk of block columns, so A is packed once per chunk.
     tbb::parallel_for(std::size_t(0), nb * chunks, [&](std::size_t t) {
       const std::size_t ib = t / chunks;
-      if (ib == kb) return;
+      if (ib == kb || stopped()) return;  // a stop leaves D partly updated; the caller discards it
       float* row = D + ib * B * ld;
       off_diagonal(t % chunks, kb, [&](std::size_t first, std::size_t last) {
         minplus_update(row + first, ld, row + k0, ld, D + k0 * ld + first, ld, extent(ib), last - first, kn, isa);
       });
     });
   }
+  return !stopped();
 }
 
 }  // namespace taws::kernels

@@ -3,6 +3,7 @@
 // exact task planner. One implementation per ISA, each in its own translation
 // unit compiled with its own flags; the best one the CPU supports is chosen at
 // run time. Never requires -march=native.
+#include <atomic>
 #include <cstddef>
 #include <string>
 
@@ -39,5 +40,9 @@ inline void minplus_vector(float* y, const float* x, const float* M, std::size_t
 // Floyd–Warshall, parallel over blocks (TBB).
 void floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa);
 inline void floyd_warshall(float* D, std::size_t n, std::size_t ld) { floyd_warshall(D, n, ld, best_isa()); }
+// The same, stopping soon after `*stop` becomes true (checked between block
+// steps and tasks; a run of minutes stops within a fraction of a second).
+// Returns false when it stopped early, D then being partly updated.
+bool floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa, const std::atomic<bool>* stop);
 
 }  // namespace taws::kernels

@@ -1,0 +1,21 @@
+#include "core/Device.h"
+
+#include "core/Error.h"
+#include "core/Log.h"
+
+namespace taws {
+
+DeviceKind resolve_device(const std::string& request, const std::string& field) {
+  std::string note, error;
+  const DeviceKind kind = kernels::select_device(request, &note, &error);
+  // The kernels name the field "device"; callers name theirs (--device, FILE: device).
+  constexpr std::string_view kPrefix = "device: ";
+  if (!error.empty()) {
+    throw Error(field + ": " + (error.rfind(kPrefix, 0) == 0 ? error.substr(kPrefix.size()) : error));
+  }
+  if (!note.empty()) log_info(note);
+  if (kind == DeviceKind::cuda) log_info("device: cuda (" + kernels::cuda_device_description() + ")");
+  return kind;
+}
+
+}  // namespace taws

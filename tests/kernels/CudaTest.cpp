@@ -1,0 +1,186 @@
+// Every GPU kernel against its CPU twin on random inputs: Floyd–Warshall
+// within 1e-5 relative (its sums may associate differently), the fixed-point
+// form, the batched rows, segment checks and ring scores exactly, soft zones
+// to one float ulp (CUDA's exp is not glibc's). Each test skips with a
+// message where no GPU is present; DeviceTwinTest checks the twins themselves.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "kernels/Device.h"
+#include "kernels/DeviceInputs.h"
+#include "kernels/MinPlus.h"
+
+namespace taws {
+namespace {
+
+using test::kInf;
+
+#define TAWS_REQUIRE_GPU()                                                                              \
+  do {                                                                                                  \
+    if (kernels::cuda_device_count() == 0)                                                              \
+      GTEST_SKIP() << "no CUDA device (" << kernels::cuda_device_description() << "); GPU path not run"; \
+  } while (0)
+
+// Relative agreement, with +inf exactly where the other has it.
+void expect_close(const std::vector<float>& got, const std::vector<float>& want, std::size_t n, std::size_t ld,
+                  const std::string& what) {
+  constexpr double kRelative = 1e-5;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      const float g = got[i * ld + j], w = want[i * ld + j];
+      if (w == kInf || g == kInf) {
+        ASSERT_EQ(g, w) << what << " (" << i << ", " << j << ")";
+        continue;
+      }
+      ASSERT_LE(std::abs(double(g) - double(w)), kRelative * std::max(1.0, std::abs(double(w))))
+          << what << " (" << i << ", " << j << "): gpu " << g << ", cpu " << w;
+    }
+}
+
+TEST(Cuda, AutoSelectsTheGpuWhenOneIsPresent) {
+  TAWS_REQUIRE_GPU();
+  std::string note, error;
+  EXPECT_EQ(kernels::select_device("auto", &note, &error), kernels::DeviceKind::cuda);
+  EXPECT_EQ(kernels::select_device("cuda", &note, &error), kernels::DeviceKind::cuda);
+  EXPECT_TRUE(error.empty()) << error;
+  RecordProperty("device", kernels::cuda_device_description());
+}
+
+TEST(Cuda, FloydWarshallMatchesTheCpuAcrossTileEdges) {
+  TAWS_REQUIRE_GPU();
+  Rng rng(1);
+  for (std::size_t n : {1u, 2u, 63u, 64u, 65u, 130u, 257u, 1000u}) {
+    const test::CsrGraph g = test::random_graph(rng, n, 8);
+    const std::size_t ld = n + 3;  // the host matrix is not tile-aligned
+    std::vector<float> cpu = test::dense_costs(g, ld), gpu = cpu;
+    kernels::floyd_warshall(cpu.data(), n, ld);
+    std::string error;
+    kernels::CudaTiming timing;
+    ASSERT_TRUE(kernels::floyd_warshall_cuda(gpu.data(), n, ld, &error, &timing)) << error;
+    expect_close(gpu, cpu, n, ld, "n = " + std::to_string(n));
+    EXPECT_GE(timing.total_ms, timing.kernel_ms);
+  }
+}
+
+TEST(Cuda, FixedPointFloydWarshallWithDpxEqualsTheCpuExactly) {
+  TAWS_REQUIRE_GPU();
+  Rng rng(2);
+  for (std::size_t n : {5u, 64u, 200u, 513u}) {
+    const test::CsrGraph g = test::random_graph(rng, n, 6);
+    std::vector<std::int32_t> cpu(n * n, kernels::kFixedInfinity);
+    for (std::size_t i = 0; i < n; ++i) {
+      cpu[i * n + i] = 0;
+      for (std::uint64_t k = g.offsets[i]; k < g.offsets[i + 1]; ++k)
+        cpu[i * n + g.targets[k]] = std::int32_t(g.weights[k] * 1e6f);
+    }
+    std::vector<std::int32_t> gpu = cpu;
+    kernels::floyd_warshall_fixed(cpu.data(), n, n);
+    std::string error;
+    ASSERT_TRUE(kernels::floyd_warshall_fixed_cuda(gpu.data(), n, n, &error)) << error;
+    ASSERT_EQ(gpu, cpu) << "n = " << n;
+  }
+}
+
+TEST(Cuda, BatchedRowsEqualDijkstraBitForBitInSharedAndGlobalMemory) {
+  TAWS_REQUIRE_GPU();
+  Rng rng(3);
+  // 3000 nodes keep the row in shared memory; 60 000 do not (6 bytes per node > 227 KiB).
+  for (std::size_t n : {3000u, 60000u}) {
+    const test::CsrGraph g = test::random_graph(rng, n, 10);
+    const kernels::CsrView view = g.view();
+    std::vector<std::uint32_t> sources;
+    for (std::size_t k = 0; k < 40; ++k) sources.push_back(std::uint32_t(rng.below(n)));
+    sources.push_back(96);  // isolated
+    const std::size_t ld = n + 1;
+    std::vector<float> cpu(sources.size() * ld, -1.0f), gpu = cpu;
+    kernels::multi_source_shortest_paths(view, sources.data(), sources.size(), cpu.data(), ld);
+    std::string error;
+    ASSERT_TRUE(kernels::multi_source_shortest_paths_cuda(view, sources.data(), sources.size(), gpu.data(), ld,
+                                                          &error))
+        << error;
+    for (std::size_t k = 0; k < sources.size(); ++k)
+      ASSERT_EQ(std::memcmp(gpu.data() + k * ld, cpu.data() + k * ld, n * sizeof(float)), 0)
+          << "n = " << n << ", source " << sources[k];
+    for (std::size_t k = 0; k < sources.size(); ++k) ASSERT_EQ(gpu[k * ld + n], -1.0f) << "padding written";
+  }
+}
+
+TEST(Cuda, SegmentChecksEqualTheCpuTraversalExactly) {
+  TAWS_REQUIRE_GPU();
+  Rng rng(4);
+  for (const auto& [w, h] : {std::pair<std::uint32_t, std::uint32_t>{97, 61}, {1024, 777}}) {
+    const std::vector<std::uint8_t> mask = test::random_mask(rng, w, h, int(w * h / 60) + 1);
+    const std::vector<double> segs = test::random_segments(rng, w, h, 1 << 18, 40.0);
+    const std::size_t n = segs.size() / 4;
+    std::string error;
+    const kernels::CudaGrid grid({mask.data(), w, h}, &error);
+    ASSERT_TRUE(grid.valid()) << error;
+    for (bool exempt : {false, true}) {
+      std::vector<std::uint8_t> cpu(n), gpu(n, 7);
+      kernels::segments_clear({mask.data(), w, h}, segs.data(), n, cpu.data(), exempt);
+      ASSERT_TRUE(kernels::segments_clear_cuda(grid, segs.data(), n, gpu.data(), exempt, &error)) << error;
+      for (std::size_t i = 0; i < n; ++i)
+        ASSERT_EQ(gpu[i], cpu[i]) << w << "x" << h << " segment " << i << " exempt " << exempt;
+    }
+  }
+}
+
+TEST(Cuda, RingScoresWithLineOfSightEqualTheCpuExactly) {
+  TAWS_REQUIRE_GPU();
+  Rng rng(5);
+  constexpr std::uint32_t kW = 400, kH = 300;
+  constexpr double kResolution = 0.05;
+  const std::vector<std::uint8_t> occupied = test::random_mask(rng, kW, kH, 900);
+  const kernels::SightGrid sight{{occupied.data(), kW, kH}, {-1.0, 0.5, std::cos(0.2), std::sin(0.2), kResolution}};
+  const test::Points p = test::random_points(rng, 50000, 18.0);
+  const test::RingArrays r = test::random_rings(rng, 40, 18.0);
+  for (bool los : {false, true}) {
+    const std::size_t stride = p.x.size() + 5;
+    std::vector<float> cpu(r.cx.size() * stride, -1.0f), gpu = cpu;
+    kernels::score_rings(p.x.data(), p.y.data(), p.x.size(), r.rings(los), &sight, cpu.data(), stride);
+    std::string error;
+    ASSERT_TRUE(kernels::score_rings_cuda(p.x.data(), p.y.data(), p.x.size(), r.rings(los), &sight, gpu.data(),
+                                          stride, &error))
+        << error;
+    ASSERT_EQ(std::memcmp(gpu.data(), cpu.data(), cpu.size() * sizeof(float)), 0) << "line of sight " << los;
+  }
+}
+
+TEST(Cuda, ZoneScoresEqualTheCpuHardExactlySoftToOneUlp) {
+  TAWS_REQUIRE_GPU();
+  Rng rng(6);
+  const test::Points p = test::random_points(rng, 100000, 15.0);
+  const test::RingArrays r = test::random_rings(rng, 24, 15.0);
+  const std::size_t n = p.x.size();
+  std::vector<float> cpu(r.cx.size() * n), gpu(cpu.size(), -1.0f);
+  kernels::score_zones(p.x.data(), p.y.data(), n, r.zones(), cpu.data(), n);
+  std::string error;
+  ASSERT_TRUE(kernels::score_zones_cuda(p.x.data(), p.y.data(), n, r.zones(), gpu.data(), n, &error)) << error;
+  std::size_t off_by_one_ulp = 0;
+  for (std::size_t k = 0; k < cpu.size(); ++k) {
+    if (r.hard[k / n] || cpu[k] == 1.0f) {
+      ASSERT_EQ(gpu[k], cpu[k]) << "zone " << k / n << ", point " << k % n;
+    } else if (gpu[k] != cpu[k]) {
+      ASSERT_EQ(std::nextafter(cpu[k], gpu[k]), gpu[k]) << "zone " << k / n << ", point " << k % n;
+      ++off_by_one_ulp;
+    }
+  }
+  RecordProperty("soft_values_off_by_one_ulp", int(off_by_one_ulp));
+}
+
+TEST(Cuda, MinPlusPeakIsMeasured) {
+  TAWS_REQUIRE_GPU();
+  for (bool fixed : {false, true}) {
+    double rate = 0.0;
+    std::string error;
+    ASSERT_TRUE(kernels::cuda_minplus_peak(&rate, fixed, &error)) << error;
+    EXPECT_GT(rate, 1e11) << (fixed ? "dpx" : "float");
+  }
+}
+
+}  // namespace
+}  // namespace taws

@@ -1,0 +1,297 @@
+// The CPU twins of the GPU entry points (kernels/Device.h) must be correct on
+// their own: they are what the GPU results are compared with, and the CPU
+// path of DeviceScoring. Each is checked against the engine's reference for
+// the same contract: the grid traversal of GridTraversal.cpp, Dijkstra, the
+// ring and zone plugins through the host. These run on every machine.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "collision/GridCollisionChecker.h"
+#include "collision/GridTraversal.h"
+#include "core/Device.h"
+#include "core/Error.h"
+#include "kernels/DeviceInputs.h"
+#include "kernels/MinPlus.h"
+#include "map/MapIO.h"
+#include "plugins/DeviceScoring.h"
+#include "plugins/PluginHost.h"
+#include "plugins/PluginLoader.h"
+#include "support/TestSupport.h"
+
+namespace taws {
+namespace {
+
+using test::kInf;
+
+TEST(DeviceSelection, CpuIsAlwaysThereAndUnknownRequestsAreErrors) {
+  std::string note, error;
+  EXPECT_EQ(kernels::select_device("cpu", &note, &error), DeviceKind::cpu);
+  EXPECT_TRUE(note.empty());
+  EXPECT_TRUE(error.empty());
+  EXPECT_EQ(kernels::select_device("gpu", &note, &error), DeviceKind::cpu);
+  EXPECT_NE(error.find("expected cpu, cuda or auto"), std::string::npos) << error;
+  EXPECT_THROW(resolve_device("gpu", "--device"), Error);
+}
+
+TEST(DeviceSelection, AutoFallsBackToTheCpuWithANoteWithoutAGpu) {
+  std::string note, error;
+  const DeviceKind kind = kernels::select_device("auto", &note, &error);
+  EXPECT_TRUE(error.empty()) << error;
+  if (kernels::cuda_compiled() && kernels::cuda_device_count() > 0) {
+    EXPECT_EQ(kind, DeviceKind::cuda);
+    return;
+  }
+  EXPECT_EQ(kind, DeviceKind::cpu);
+  EXPECT_NE(note.find("running on the CPU"), std::string::npos) << note;
+  EXPECT_EQ(note.find('\n'), std::string::npos) << "the note is one line";
+  // Asking for cuda explicitly is an error naming the field.
+  try {
+    resolve_device("cuda", "scenario.yaml: device");
+    ADD_FAILURE() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("scenario.yaml: device: cuda requested but ", 0), 0u) << e.what();
+  }
+}
+
+TEST(DeviceTwins, GpuEntryPointsFailCleanlyWithoutADevice) {
+  if (kernels::cuda_device_count() > 0) GTEST_SKIP() << "a CUDA device is present; CudaTest covers it";
+  std::string error;
+  float d[1] = {0.0f};
+  EXPECT_FALSE(kernels::floyd_warshall_cuda(d, 1, 1, &error));
+  EXPECT_FALSE(error.empty());
+  const std::uint8_t cell = 0;
+  const kernels::CudaGrid grid({&cell, 1, 1}, &error);
+  EXPECT_FALSE(grid.valid());
+  const double segment[4] = {0.5, 0.5, 0.5, 0.5};
+  std::uint8_t out = 7;
+  EXPECT_FALSE(kernels::segments_clear_cuda(grid, segment, 1, &out, false, &error));
+}
+
+TEST(DeviceTwins, SegmentsClearEqualsTheEngineTraversalIncludingLatticeTies) {
+  Rng rng(5);
+  std::size_t clear = 0, total = 0;
+  for (const auto& [w, h] : {std::pair<std::uint32_t, std::uint32_t>{97, 61}, {1, 1}, {256, 3}}) {
+    const std::vector<std::uint8_t> mask = test::random_mask(rng, w, h, int(w * h / 60) + 1);
+    const std::vector<double> segs = test::random_segments(rng, w, h, 20000, 30.0);
+    const std::size_t n = segs.size() / 4;
+    for (bool exempt : {false, true}) {
+      std::vector<std::uint8_t> out(n, 7);
+      kernels::segments_clear({mask.data(), w, h}, segs.data(), n, out.data(), exempt);
+      const GridView view{mask.data(), w, h};
+      for (std::size_t i = 0; i < n; ++i) {
+        const double* s = segs.data() + 4 * i;
+        const bool expected = segment_clear(view, s[0], s[1], s[2], s[3], exempt);
+        ASSERT_EQ(out[i], expected ? 1 : 0) << w << "x" << h << " segment " << i << ": (" << s[0] << ", " << s[1]
+                                            << ") -> (" << s[2] << ", " << s[3] << ") exempt " << exempt;
+        clear += expected;
+        ++total;
+      }
+    }
+  }
+  // Both answers must occur often for the comparison to mean anything.
+  EXPECT_GT(clear, total / 10);
+  EXPECT_LT(clear, total - total / 10);
+}
+
+TEST(DeviceTwins, MultiSourceRowsEqualDijkstraBitForBit) {
+  Rng rng(9);
+  const test::CsrGraph g = test::random_graph(rng, 700, 8);
+  const kernels::CsrView view = g.view();
+  const std::vector<std::uint32_t> sources = {0, 5, 5, 699, 96, 350};  // repeats and an isolated node (96)
+  constexpr std::size_t kPad = 3;
+  const std::size_t ld = view.nodes + kPad;
+  std::vector<float> rows(sources.size() * ld, -1.0f);
+  kernels::multi_source_shortest_paths(view, sources.data(), sources.size(), rows.data(), ld);
+  kernels::DijkstraWorkspace ws;
+  std::vector<float> want(view.nodes);
+  for (std::size_t k = 0; k < sources.size(); ++k) {
+    kernels::dijkstra(view, sources[k], want.data(), ws);
+    ASSERT_EQ(std::memcmp(rows.data() + k * ld, want.data(), view.nodes * sizeof(float)), 0) << "source " << sources[k];
+    for (std::size_t p = 0; p < kPad; ++p) ASSERT_EQ(rows[k * ld + view.nodes + p], -1.0f) << "padding written";
+  }
+}
+
+TEST(DeviceTwins, FixedPointFloydWarshallIsExactOnIntegerCosts) {
+  Rng rng(13);
+  const test::CsrGraph g = test::random_graph(rng, 300, 6);
+  const std::size_t n = g.offsets.size() - 1;
+  // Integer weights (1..1000): their float sums are exact, so Dijkstra is an exact reference.
+  test::CsrGraph gi = g;
+  for (float& w : gi.weights) w = std::floor(w * 1000.0f) + 1.0f;
+  std::vector<std::int32_t> d(n * n, kernels::kFixedInfinity);
+  for (std::size_t i = 0; i < n; ++i) {
+    d[i * n + i] = 0;
+    for (std::uint64_t k = gi.offsets[i]; k < gi.offsets[i + 1]; ++k)
+      d[i * n + gi.targets[k]] = std::min(d[i * n + gi.targets[k]], std::int32_t(gi.weights[k]));
+  }
+  kernels::floyd_warshall_fixed(d.data(), n, n);
+  kernels::DijkstraWorkspace ws;
+  std::vector<float> want(n);
+  std::size_t unreachable = 0;
+  for (std::size_t s = 0; s < n; ++s) {
+    kernels::dijkstra(gi.view(), std::uint32_t(s), want.data(), ws);
+    for (std::size_t v = 0; v < n; ++v) {
+      const std::int32_t expected = want[v] == kInf ? kernels::kFixedInfinity : std::int32_t(want[v]);
+      ASSERT_EQ(d[s * n + v], expected) << s << " -> " << v;
+      unreachable += want[v] == kInf;
+    }
+  }
+  EXPECT_GT(unreachable, 0u) << "isolated nodes keep the fixed infinity";
+}
+
+// ------------------------------------------------ scoring vs the plugins -- //
+
+std::filesystem::path plugin_file(const std::string& module) {
+  return std::filesystem::path(TAWS_BINARY_DIR) / "plugins" / ("taws_" + module + ".so");
+}
+PluginRegistry& registry() {
+  static PluginRegistry r(PluginSearchOptions{{}, false, false});
+  return r;
+}
+
+// Values of every function of `plugin` at `coords` (x, y per point), out[j * n + i], through the plugin boundary.
+std::vector<float> through_plugin(const ScoringPlugin& plugin, const std::vector<double>& coords) {
+  const std::size_t n = coords.size() / 2;
+  std::vector<float> out(plugin.function_count() * n);
+  plugin.evaluate(coords, 2, 0, plugin.function_count(), out.data(), n);
+  return out;
+}
+
+// Points near the centres (so that many fall inside the rings) and anywhere on the map.
+std::vector<double> points_near(Rng& rng, const std::vector<std::array<double, 2>>& centres, const double lo[2],
+                                const double hi[2], std::size_t n) {
+  std::vector<double> c;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i % 4 == 0) {
+      c.push_back(rng.uniform(lo[0], hi[0]));
+      c.push_back(rng.uniform(lo[1], hi[1]));
+      continue;
+    }
+    const auto& q = centres[rng.below(centres.size())];
+    const double r = rng.uniform(0.0, 2.2), a = rng.uniform(-std::numbers::pi, std::numbers::pi);
+    c.push_back(q[0] + r * std::cos(a));
+    c.push_back(q[1] + r * std::sin(a));
+  }
+  return c;
+}
+
+void expect_same_values(const DeviceScoring& cpu, const ScoringPlugin& plugin, const std::vector<double>& coords,
+                        std::size_t* positives) {
+  ASSERT_TRUE(cpu.covers(plugin));
+  const std::vector<float> want = through_plugin(plugin, coords);
+  std::vector<float> got(want.size(), -1.0f);
+  std::string error;
+  ASSERT_TRUE(cpu.evaluate(plugin, coords, got.data(), &error)) << error;
+  const std::size_t n = coords.size() / 2;
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    ASSERT_EQ(std::memcmp(&got[k], &want[k], sizeof(float)), 0)
+        << plugin.template_name() << " function " << k / n << " at (" << coords[2 * (k % n)] << ", "
+        << coords[2 * (k % n) + 1] << "): got " << got[k] << ", plugin " << want[k];
+    *positives += want[k] > 0.0f && want[k] < 1.0f ? 1 : 0;
+  }
+}
+
+TEST(DeviceTwins, RingAndZoneTwinsEqualThePluginsOnASyntheticMap) {
+  // 12 m x 9 m at 0.05 m, walls and pillars, rotated origin: every step of the world-to-grid map matters.
+  const OccupancyGrid grid = test::make_grid(240, 180, 0.05, {{0, 90, 200, 93}, {120, 0, 123, 70}, {60, 30, 66, 36},
+                                                              {150, 120, 170, 124}, {30, 140, 34, 175}},
+                                             {-2.0, 1.0, 0.3});
+  const GridCollisionChecker checker(grid);
+  const PluginHost host(&checker, ".");
+  double lo[2], hi[2];
+  grid.world_bounds(lo, hi);
+  Rng rng(21);
+  std::vector<std::array<double, 2>> centres;
+  std::string rings = "instances: [", hard = "hard_regions: [", soft = "soft_regions: [";
+  for (int k = 0; k < 12; ++k) {
+    double x, y;
+    // Centres at cell corners of the grid frame for some: the lattice ties the reference data has.
+    grid.grid_to_world(k % 3 == 0 ? double(20 + 17 * k) : 20.5 + 17 * k, k % 3 == 0 ? 100.0 : 40.25 + 9 * k, x, y);
+    centres.push_back({x, y});
+    const std::string rec = "{name: c" + std::to_string(k) + ", x: " + std::to_string(x) + ", y: " + std::to_string(y);
+    rings += (k ? ", " : "") + rec + ", radius: 1.3, std_dev: 0.3}";
+    (k % 2 ? hard : soft) += std::string(k > 1 ? ", " : "") + rec + ", radius: " + std::to_string(0.1 + 0.1 * k) +
+                             ", std_dev: " + std::to_string(0.05 + 0.03 * k) + "}";
+  }
+  const auto ring = std::make_unique<ActivityPlugin>(
+      registry().find(PluginKind::activity, "ring", plugin_file("ring")), "rings", YAML::Load(rings + "]"), host,
+      "test.yaml: activities[0]");
+  const auto zone = std::make_unique<PreferencePlugin>(
+      registry().find(PluginKind::preference, "zone", plugin_file("zone")), "zones",
+      YAML::Load("{" + hard + "], " + soft + "]}"), host, "test.yaml: preferences[0]");
+  const DeviceScoring cpu(DeviceKind::cpu, host);
+  const std::vector<double> coords = points_near(rng, centres, lo, hi, 6000);
+  std::size_t fractional = 0;
+  expect_same_values(cpu, *ring, coords, &fractional);
+  expect_same_values(cpu, *zone, coords, &fractional);
+  EXPECT_GT(fractional, 100u) << "soft zones must produce values strictly between 0 and 1";
+  // The walls must block the sight often, else line of sight is not tested.
+  const std::vector<float> with_sight = through_plugin(*ring, coords);
+  std::vector<double> x, y;
+  for (std::size_t i = 0; i < coords.size(); i += 2) x.push_back(coords[i]), y.push_back(coords[i + 1]);
+  std::vector<double> cx, cy, radius(centres.size(), 1.3), std_dev(centres.size(), 0.3);
+  for (const auto& c : centres) cx.push_back(c[0]), cy.push_back(c[1]);
+  std::vector<float> in_ring(with_sight.size());
+  kernels::score_rings(x.data(), y.data(), x.size(), {cx.data(), cy.data(), radius.data(), std_dev.data(), cx.size(), false},
+                       nullptr, in_ring.data(), x.size());
+  std::size_t inside = 0, blocked = 0;
+  for (std::size_t k = 0; k < in_ring.size(); ++k) {
+    inside += in_ring[k] > 0.0f;
+    blocked += in_ring[k] > 0.0f && with_sight[k] == 0.0f;
+  }
+  EXPECT_GT(blocked, inside / 20) << inside << " in a ring, " << blocked << " of them without sight";
+  EXPECT_LT(blocked, inside / 2);
+}
+
+TEST(DeviceTwins, RingAndZoneTwinsEqualThePluginsOnTheReferenceHouse) {
+  TAWS_REQUIRE_DATASET();
+  const auto robis = test::robis_dir();
+  const RosMap map = load_ros_map(robis / "maps" / "simple_house.yaml");
+  const GridCollisionChecker checker(map.grid);
+  const PluginHost host(&checker, robis);
+  const auto ring = std::make_unique<ActivityPlugin>(
+      registry().find(PluginKind::activity, "ring", plugin_file("ring")), "doughnuts",
+      YAML::Load("instances: {file: object_config/simple_house_40doughnuts_variant00.yaml}"), host,
+      "test.yaml: activities[0]");
+  const auto zone = std::make_unique<PreferencePlugin>(
+      registry().find(PluginKind::preference, "zone", plugin_file("zone")), "doors",
+      YAML::Load("{hard_regions: {file: prefs/prefs_doors.yaml}, soft_regions: {file: prefs/prefs_doors.yaml}}"),
+      host, "test.yaml: preferences[0]");
+  std::vector<std::array<double, 2>> centres;
+  for (const auto& a : ring->activities()) centres.push_back({a.anchor[0], a.anchor[1]});
+  double lo[2], hi[2];
+  map.grid.world_bounds(lo, hi);
+  Rng rng(3);
+  const std::vector<double> coords = points_near(rng, centres, lo, hi, 20000);
+  const DeviceScoring cpu(DeviceKind::cpu, host);
+  std::size_t fractional = 0;
+  expect_same_values(cpu, *ring, coords, &fractional);
+  expect_same_values(cpu, *zone, coords, &fractional);
+}
+
+TEST(DeviceTwins, OnlyBuiltInInstancesWithExactKernelsAreCovered) {
+  const OccupancyGrid grid = test::make_grid(40, 40, 0.1, {});
+  const GridCollisionChecker checker(grid);
+  const PluginHost host(&checker, ".");
+  const DeviceScoring cpu(DeviceKind::cpu, host);
+  const auto gaussian = std::make_unique<ActivityPlugin>(
+      registry().find(PluginKind::activity, "ring", plugin_file("ring")), "g",
+      YAML::Load("{profile: gaussian, instances: [{name: a, x: 1, y: 1}]}"), host, "test.yaml: activities[0]");
+  EXPECT_FALSE(cpu.covers(*gaussian)) << "the gaussian profile stays with the plugin";
+  const auto polygon = std::make_unique<PreferencePlugin>(
+      registry().find(PluginKind::preference, "zone", plugin_file("zone")), "p",
+      YAML::Load("regions: [{name: r, kind: hard, shape: polygon, points: [0, 0, 1, 0, 1, 1]}]"), host,
+      "test.yaml: preferences[0]");
+  EXPECT_FALSE(cpu.covers(*polygon)) << "general regions stay with the plugin";
+}
+
+}  // namespace
+}  // namespace taws
