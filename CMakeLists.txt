@@ -21,11 +21,29 @@ option(TAWS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TAWS_BUILD_PERF "Build the benchmarks in perf/" ON)
 option(TAWS_WERROR "Treat compiler warnings as errors" OFF)
 set(TAWS_SANITIZE "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
+option(TAWS_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see fuzz/run.sh)" OFF)
 add_feature_info(tests TAWS_BUILD_TESTS "GoogleTest suite run by ctest")
 add_feature_info(perf TAWS_BUILD_PERF "Google Benchmark suite and the ratio runner")
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(TawsCompilerFlags)
+
+# The CUDA back end (kernels/cuda): on by default when nvcc is found.
+include(CheckLanguage)
+check_language(CUDA)
+set(_taws_cuda_default OFF)
+if(CMAKE_CUDA_COMPILER)
+  set(_taws_cuda_default ON)
+endif()
+option(TAWS_CUDA "Build the CUDA back end (auto when nvcc is found)" ${_taws_cuda_default})
+add_feature_info(cuda TAWS_CUDA "GPU kernels for all-pairs costs, segment checks and scoring (--device)")
+if(TAWS_CUDA)
+  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+    set(CMAKE_CUDA_ARCHITECTURES 80-real 90-real 90-virtual)
+  endif()
+  enable_language(CUDA)
+  find_package(CUDAToolkit REQUIRED)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(embree 3.13 REQUIRED)
@@ -52,11 +70,18 @@ endif()
 if(TAWS_BUILD_PERF)
   add_subdirectory(perf)
 endif()
+if(TAWS_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Package config for plugin authors: find_package(taws) gives taws::sdk.
 include(CMakePackageConfigHelpers)
+# Relative to the install prefix, so that an installed tree can be moved.
+set(TAWS_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/taws/plugins)
+set(TAWS_EXECUTABLE ${CMAKE_INSTALL_BINDIR}/taws)
 configure_package_config_file(cmake/tawsConfig.cmake.in ${PROJECT_BINARY_DIR}/tawsConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taws)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taws
+  PATH_VARS TAWS_PLUGIN_INSTALL_DIR TAWS_EXECUTABLE)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/tawsConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/tawsConfig.cmake ${PROJECT_BINARY_DIR}/tawsConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taws)

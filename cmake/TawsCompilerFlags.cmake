@@ -13,3 +13,19 @@ elseif(TAWS_SANITIZE STREQUAL "thread")
 elseif(NOT TAWS_SANITIZE STREQUAL "")
   message(FATAL_ERROR "TAWS_SANITIZE must be '', 'address' or 'thread', not '${TAWS_SANITIZE}'")
 endif()
+
+# Fuzzing (fuzz/): libFuzzer comes with clang. Every target gets coverage
+# instrumentation so that the fuzzer sees the readers' branches; only the
+# fuzz executables link the libFuzzer driver.
+if(TAWS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TAWS_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX,C>:-fsanitize=fuzzer-no-link>)
+endif()
+
+# Instrumented plugins call into the sanitizer runtime, which clang links into
+# the executable only: taws_add_plugin() then drops --no-undefined.
+if(NOT TAWS_SANITIZE STREQUAL "" OR TAWS_FUZZ)
+  set(TAWS_PLUGIN_ALLOW_UNDEFINED ON)
+endif()

@@ -21,7 +21,12 @@ taws_add_test(test_map map/OccupancyGridTest.cpp map/MapIOTest.cpp map/Inflation
 taws_add_test(test_collision collision/GridCollisionTest.cpp collision/MeshCollisionTest.cpp)
 taws_add_test(test_roadmap roadmap/RoadmapBuilderTest.cpp roadmap/RoadmapIOTest.cpp roadmap/NearestNeighborsTest.cpp)
 taws_add_test(test_paths paths/TravelCostsTest.cpp)
-taws_add_test(test_kernels kernels/MinPlusTest.cpp)
+taws_add_test(test_kernels kernels/MinPlusTest.cpp kernels/DeviceTwinTest.cpp)
+add_dependencies(test_kernels taws_ring taws_zone)
+if(TAWS_CUDA)
+  # GPU kernels against their CPU twins; every test skips without a GPU.
+  taws_add_test(test_cuda kernels/CudaTest.cpp)
+endif()
 taws_add_test(test_sampling sampling/WaypointSamplerTest.cpp anytime/AnytimeLoopTest.cpp)
 add_dependencies(test_sampling taws_ring taws_zone)
 taws_add_test(test_scenario scenario/ScenarioTest.cpp pddl/PddlProblemTest.cpp)
@@ -30,3 +35,44 @@ add_dependencies(test_plugins taws_grid_layer taws_rcll_machine taws_planar_arm 
 taws_add_test(test_cli cli/RoadmapCliTest.cpp cli/PlanCliTest.cpp)
 add_dependencies(test_cli taws taws_ring taws_zone taws_rcll_machine)
 taws_add_test(test_planner planners/EmbeddedPlannerTest.cpp task/PlanValidatorTest.cpp)
+taws_add_test(test_pddl pddl/PddlExportTest.cpp pddl/PlanParserTest.cpp pddl/WaypointFileTest.cpp pddl/PddlCliTest.cpp planners/ExternalPlannerTest.cpp)
+add_dependencies(test_pddl taws taws_ring)
+taws_add_test(test_bench bench/BaselinesTest.cpp bench/BenchTest.cpp bench/TinyDataset.cpp)
+add_dependencies(test_bench taws taws_ring taws_zone taws_sector)
+if(TARGET taws_ompl)
+  taws_add_test(test_ompl ompl/OmplBridgeTest.cpp)
+  target_link_libraries(test_ompl PRIVATE taws::ompl)
+endif()
+
+# Plugin SDK: the loader's failure paths (misbehaving modules in plugins/bad/),
+# the conformance suite every plugin passes, and the `taws plugins` verb.
+add_subdirectory(plugins/bad)
+# The SDK example, also built in-tree so that the conformance suite covers it
+# (into tests/, not the built-in plugin folder).
+taws_add_plugin(taws_example_quiet_zone
+  SOURCES ${PROJECT_SOURCE_DIR}/sdk/examples/quiet_zone/quiet_zone.c
+  OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins/example)
+target_link_libraries(taws_example_quiet_zone PRIVATE taws_warnings)
+target_sources(test_plugins PRIVATE plugins/LoaderTest.cpp plugins/ConformanceTest.cpp plugins/PluginsCommandTest.cpp)
+target_compile_definitions(test_plugins PRIVATE
+  TAWS_BAD_PLUGIN_DIR="${TAWS_BAD_PLUGIN_DIR}"
+  TAWS_EXAMPLE_PLUGIN="$<TARGET_FILE:taws_example_quiet_zone>")
+add_dependencies(test_plugins taws taws_example_quiet_zone ${TAWS_BAD_PLUGIN_TARGETS})
+
+# The out-of-tree example against an installed taws: install into a fresh
+# prefix, configure and build sdk/examples/quiet_zone there with
+# find_package(taws), load the result with the installed `taws plugins`.
+# Needs the installed targets built (the default `all` target).
+add_test(NAME sdk_example_out_of_tree
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/sdk/examples/quiet_zone
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sdk_example
+    -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+    -DBINDIR=${CMAKE_INSTALL_BINDIR}
+    -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DC_COMPILER=${CMAKE_C_COMPILER}
+    -DNM=${CMAKE_NM}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/OutOfTreeExample.cmake)
+set_tests_properties(sdk_example_out_of_tree PROPERTIES LABELS sdk TIMEOUT 300)

@@ -21,9 +21,7 @@ bool better_solution(const Plan& a, const Plan& b, bool preferences) {
   return a.duration < b.duration;
 }
 
-namespace {
-
-void record(AnytimeResult& result, Solution s, bool preferences, const AnytimeOptions& options) {
+void record_solution(AnytimeResult& result, Solution s, bool preferences, const AnytimeOptions& options) {
   result.solutions.push_back(std::move(s));
   const auto idx = static_cast<std::ptrdiff_t>(result.solutions.size() - 1);
   if (result.best < 0 || better_solution(result.solutions.back().plan, result.best_solution()->plan, preferences)) {
@@ -32,7 +30,15 @@ void record(AnytimeResult& result, Solution s, bool preferences, const AnytimeOp
   }
 }
 
-}  // namespace
+std::size_t next_sample_size(std::size_t k, PlanStatus status, const AnytimeSettings& set) {
+  switch (status) {
+    case PlanStatus::solved:
+    case PlanStatus::unsolvable: return k + set.step;
+    case PlanStatus::timeout: return k > set.step ? k - set.step : 1;
+    case PlanStatus::error: return k;
+  }
+  return k;
+}
 
 AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions& options) {
   AnytimeResult result;
@@ -42,6 +48,28 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
     result.status = PlanStatus::unsolvable;
     result.message = why;
     result.stop_reason = "infeasible";
+    return result;
+  }
+  if (ws.fixed_only()) {
+    // Fixed waypoints only (scenario waypoints.mode: only): nothing to sample, so one
+    // planner call over the start and the fixed waypoints with all the time left.
+    const std::vector<NodeId> nodes = ws.with_fixed_nodes({});
+    const TaskModel model = ws.build_model(nodes);
+    PlannerResult r =
+        planner.solve(model, Deadline::after(std::max(0.0, set.time_limit - clock.seconds()))
+                                 .with_interrupt(options.interrupt));
+    result.calls.push_back({clock.seconds(), nodes.size() - 1, nodes.size(), r.status, r.seconds});
+    result.status = r.status;
+    result.message = r.message;
+    result.stop_reason = "fixed waypoints";
+    if (r.status == PlanStatus::solved) {
+      Solution s;
+      s.seconds = clock.seconds();
+      s.plan = std::move(r.plan);
+      s.nodes = nodes;
+      s.optimal = r.optimal;
+      record_solution(result, std::move(s), ws.has_preferences(), options);
+    }
     return result;
   }
   Stopwatch phase;
@@ -74,33 +102,38 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
       result.stop_reason = "interrupted";
       break;
     }
+    if (set.max_calls > 0 && result.calls.size() >= set.max_calls) {
+      result.stop_reason = "call limit";
+      break;
+    }
     phase.restart();
-    const std::vector<NodeId> nodes = sampler.draw(k, rng);
+    const std::vector<NodeId> drawn = sampler.draw(k, rng);
+    // Fixed waypoints (scenario `waypoints:`) join every sample; the size rules
+    // below look at the draw.
+    const std::vector<NodeId> nodes = ws.with_fixed_nodes(drawn);
     const TaskModel model = ws.build_model(nodes);
     ws.phases().sampling += phase.seconds();
     phase.restart();
     const double limit = std::min(set.call_limit, left);
     PlannerResult r = planner.solve(model, Deadline::after(limit).with_interrupt(options.interrupt));
     ws.phases().planning += phase.seconds();
-    const bool covers_all = full_draw_possible && nodes.size() == sampler.positive_count() + 1;
-    const bool exhausted = nodes.size() < k + 1;  // the draw ran out of drawable nodes
+    const bool covers_all = full_draw_possible && drawn.size() == sampler.positive_count() + 1;
+    const bool exhausted = drawn.size() < k + 1;  // the draw ran out of drawable nodes
     const std::ptrdiff_t best_before = result.best;
     result.calls.push_back({clock.seconds(), k, nodes.size(), r.status, r.seconds});
     if (r.status == PlanStatus::solved) {
-      record(result, Solution{clock.seconds(), std::move(r.plan), nodes, result.calls.size() - 1, r.optimal},
-             preferences, options);
+      record_solution(result, Solution{clock.seconds(), std::move(r.plan), nodes, result.calls.size() - 1, r.optimal, {}},
+                      preferences, options);
       if (set.stop_when_optimal && covers_all && r.optimal) {
         result.proven_optimal = true;
         result.stop_reason = "optimal";
         break;
       }
-      k += set.step;
     } else if (r.status == PlanStatus::timeout) {
       if (options.interrupt && options.interrupt->load()) {
         result.stop_reason = "interrupted";
         break;
       }
-      k = k > set.step ? k - set.step : 1;
     } else if (r.status == PlanStatus::unsolvable) {
       // Unsolvable on every candidate at once cannot happen after the
       // feasibility check unless the planner disagrees; stop rather than spin.
@@ -108,7 +141,6 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
         result.stop_reason = "unsolvable on every candidate";
         break;
       }
-      k += set.step;
     } else {
       result.status = PlanStatus::error;
       result.message = r.message;
@@ -116,7 +148,10 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
       return result;
     }
     // k beyond the roadmap: every draw is already the whole candidate set.
-    k = std::min(k, std::max<std::size_t>(1, sampler.positive_count()));
+    k = std::min(next_sample_size(k, r.status, set), std::max<std::size_t>(1, sampler.positive_count()));
+    // The start and the fixed waypoints join every draw; the model must fit the memory budget.
+    const std::size_t others = 1 + ws.fixed_nodes().size();
+    k = std::min(k, ws.max_model_waypoints() > others + 1 ? ws.max_model_waypoints() - others : std::size_t(1));
     since_improvement = result.best != best_before ? 0 : since_improvement + 1;
     if (set.stagnation_calls > 0 && exhausted && result.best >= 0 && since_improvement >= set.stagnation_calls) {
       result.stop_reason = "stagnated";
@@ -153,7 +188,7 @@ AnytimeResult run_reference(Workspace& ws, Planner& planner, double time_limit) 
   result.status = r.status;
   result.message = r.message;
   if (r.status == PlanStatus::solved) {
-    result.solutions.push_back({ws.clock().seconds(), std::move(r.plan), nodes, 0, r.optimal});
+    result.solutions.push_back({ws.clock().seconds(), std::move(r.plan), nodes, 0, r.optimal, {}});
     result.best = 0;
     result.proven_optimal = r.optimal;
     result.stop_reason = r.optimal ? "optimal" : "time limit";

@@ -18,6 +18,10 @@ struct Solution {
   std::vector<NodeId> nodes;    // the model's waypoints (index 0 = start)
   std::size_t call = 0;         // which planner call found it
   bool optimal = false;         // optimal for its sample
+  // Baselines (Baselines.h) plan over waypoints that are not DPRM nodes: their
+  // `nodes` stay empty and this holds each waypoint's configuration
+  // (configuration-major, index 0 = start). Empty for TAWS.
+  std::vector<double> configs;
 };
 
 struct PlannerCall {
@@ -52,6 +56,15 @@ struct AnytimeOptions {
 };
 
 AnytimeResult run_anytime(Workspace& workspace, Planner& planner, const AnytimeOptions& options);
+
+// The SPEC §7 size rule, shared by TAWS and PPRM: the sample size after a
+// planner call that ended with `status` (grow after a plan or "unsolvable",
+// shrink after a timeout, never below 1).
+std::size_t next_sample_size(std::size_t k, PlanStatus status, const AnytimeSettings& settings);
+
+// Appends a solution, updates the best (better_solution) and calls
+// options.on_improvement when it improved.
+void record_solution(AnytimeResult& result, Solution solution, bool preferences, const AnytimeOptions& options);
 
 // Solves the task over every candidate node of the roadmap at once (the
 // optimality-gap yardstick, SPEC §8).

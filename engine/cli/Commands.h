@@ -22,6 +22,11 @@ Command add_roadmap_command(CLI::App& app);
 Command add_generate_map_command(CLI::App& app);
 Command add_plan_command(CLI::App& app);
 Command add_convert_command(CLI::App& app);
+Command add_export_pddl_command(CLI::App& app);
+Command add_validate_command(CLI::App& app);
+Command add_bench_command(CLI::App& app);
+Command add_report_command(CLI::App& app);
+Command add_plugins_command(CLI::App& app);
 
 // Parses "X,Y[,...]" into numbers; throws Error naming `field`.
 std::vector<double> parse_point(const std::string& text, const std::string& field);

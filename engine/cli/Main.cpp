@@ -8,6 +8,7 @@
 
 #include "cli/Commands.h"
 #include "core/Error.h"
+#include "core/Interrupt.h"
 #include "core/Format.h"
 #include "core/Log.h"
 
@@ -64,8 +65,13 @@ int main(int argc, char** argv) {
   const std::vector<cli::Command> commands = {
       cli::add_plan_command(app),
       cli::add_convert_command(app),
+      cli::add_export_pddl_command(app),
+      cli::add_validate_command(app),
+      cli::add_bench_command(app),
+      cli::add_report_command(app),
       cli::add_roadmap_command(app),
       cli::add_generate_map_command(app),
+      cli::add_plugins_command(app),
   };
   try {
     app.parse(argc, argv);
@@ -82,6 +88,9 @@ int main(int argc, char** argv) {
     for (const cli::Command& c : commands) {
       if (c.app->parsed()) return c.run();
     }
+  } catch (const Interrupted&) {
+    std::fprintf(stderr, "taws: interrupted\n");
+    return cli::kExitInterrupted;
   } catch (const Error& e) {
     std::fprintf(stderr, "taws: error: %s\n", e.what());
     return cli::kExitBadInput;

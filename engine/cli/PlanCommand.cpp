@@ -7,8 +7,11 @@
 #include "cli/Commands.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
+#include "core/Interrupt.h"
 #include "core/Log.h"
+#include "pddl/PddlExport.h"
 #include "planners/EmbeddedPlanner.h"
+#include "planners/ExternalPlanner.h"
 #include "report/PlanReport.h"
 #include "scenario/Scenario.h"
 #include "scenario/Workspace.h"
@@ -17,22 +20,58 @@ namespace taws::cli {
 
 namespace {
 
-std::atomic<bool> interrupted{false};
-extern "C" void on_signal(int) { interrupted.store(true); }
+std::atomic<bool>& interrupted = interrupt_flag();
+extern "C" void on_signal(int) { interrupt_flag().store(true); }
 
 struct PlanOptions {
-  std::string scenario, json, svg, plan;
+  std::string scenario, json, svg, plan, device;
   double time_limit = 0.0;
   std::uint64_t seed = 0;
   bool seed_given = false;
   bool reference = false;
   bool no_cache = false;
   std::size_t threads = 0;
+  std::string planner, planner_command, planner_pddl;  // override the scenario's planner: section
 };
 
 void print_error_json(const std::string& message) {
   nlohmann::json j = {{"status", "error"}, {"message", message}};
   std::cout << j.dump() << std::endl;
+}
+
+// --planner / --planner-command / --planner-pddl replace the scenario's planner: section.
+void apply_planner_options(const PlanOptions& o, Scenario& sc) {
+  if (!o.planner.empty()) {
+    if (o.planner == "embedded") {
+      sc.planner = PlannerSettings{};
+    } else {
+      if (!parse_planner_preset(o.planner))
+        throw Error("--planner: expected embedded, popf, optic, lpg, fast-downward, enhsp or custom, got '" +
+                    o.planner + "'");
+      sc.planner.kind = "external";
+      sc.planner.preset = o.planner;
+    }
+  }
+  if (!o.planner_command.empty()) {
+    if (sc.planner.kind != "external")
+      throw Error("--planner-command: needs an external planner (--planner popf, ...)");
+    // A path given on the command line is relative to the current directory, not the scenario's.
+    const bool binary_only =
+        sc.planner.preset != "custom" && o.planner_command.find('{') == std::string::npos;
+    sc.planner.command =
+        binary_only && o.planner_command.find('/') != std::string::npos
+            ? std::filesystem::absolute(o.planner_command).lexically_normal().string()
+            : o.planner_command;
+  }
+  if (!o.planner_pddl.empty()) {
+    if (sc.planner.kind != "external")
+      throw Error("--planner-pddl: needs an external planner (--planner popf, ...)");
+    YAML::Node options = sc.planner.options && sc.planner.options.IsMap()
+                             ? YAML::Clone(sc.planner.options)
+                             : YAML::Node(YAML::NodeType::Map);
+    options["pddl"] = o.planner_pddl;
+    sc.planner.options = options;
+  }
 }
 
 int run_plan(PlanOptions o, const CLI::App& sub) {
@@ -45,12 +84,14 @@ int run_plan(PlanOptions o, const CLI::App& sub) {
       sc.anytime.time_limit = o.time_limit;
     }
     if (o.seed_given) sc.sampler.seed = o.seed;
+    if (sub.count("--device")) sc.device = o.device;
     if (!o.json.empty()) sc.output.json = o.json;
     if (!o.svg.empty()) sc.output.svg = o.svg;
     if (!o.plan.empty()) sc.output.plan = o.plan;
     require_output_dir(sc.output.json.string(), "output.json");
     require_output_dir(sc.output.svg.string(), "output.svg");
     require_output_dir(sc.output.plan.string(), "output.plan");
+    apply_planner_options(o, sc);
   } catch (const Error& e) {
     print_error_json(e.what());
     throw;
@@ -65,7 +106,14 @@ int run_plan(PlanOptions o, const CLI::App& sub) {
     print_error_json(e.what());
     throw;
   }
-  EmbeddedPlanner planner;
+  std::unique_ptr<Planner> chosen;
+  try {
+    chosen = make_planner(sc.planner, pddl_vocabulary(*ws), sc.file.string(), sc.base_dir);
+  } catch (const Error& e) {
+    print_error_json(e.what());
+    throw;
+  }
+  Planner& planner = *chosen;
   AnytimeResult result;
   // The best plan so far stays on disk, so an interrupted run loses nothing.
   const auto keep_best = [&](const AnytimeResult& r) {
@@ -116,6 +164,16 @@ Command add_plan_command(CLI::App& app) {
   sub->add_flag("--reference", o->reference, "Solve over the whole roadmap instead of samples (the optimality yardstick)");
   sub->add_flag("--no-cache", o->no_cache, "Ignore roadmap.cache");
   sub->add_option("--threads", o->threads, "Worker threads (0 = all cores)");
+  sub->add_option(
+      "--planner", o->planner,
+      "embedded | popf | optic | lpg | fast-downward | enhsp | custom (overrides planner:)");
+  sub->add_option("--planner-command", o->planner_command,
+                  "The planner's binary, or a command template with {domain} {problem} {plan}");
+  sub->add_option("--planner-pddl", o->planner_pddl,
+                  "PDDL for the external planner: temporal | classical | numeric");
+  sub->add_option("--device", o->device, "Where segment checks, all-pairs costs and built-in scoring run: cpu, cuda or auto "
+                                         "(overrides the scenario's device, default auto)")
+      ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
   return {sub, [o, sub] { return run_plan(*o, *sub); }};
 }
 

@@ -2,15 +2,19 @@
 // all-pairs travel costs, print a JSON summary and write the requested files.
 #include <nlohmann/json.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 
 #include "cli/Commands.h"
 #include "collision/GridCollisionChecker.h"
 #include "core/AtomicFile.h"
+#include "core/Device.h"
 #include "core/Error.h"
 #include "core/Format.h"
+#include "core/Interrupt.h"
 #include "core/Log.h"
+#include "core/MemoryBudget.h"
 #include "kernels/MinPlus.h"
 #include "map/MapIO.h"
 #include "paths/TravelCosts.h"
@@ -22,9 +26,11 @@ namespace taws::cli {
 
 namespace {
 
+extern "C" void on_roadmap_signal(int) { interrupt_flag().store(true); }
+
 struct RoadmapOptions {
   std::string map, strategy = "expansion", start, out, load, graphml, json, svg;
-  std::string sampler = "uniform", connect = "knn", apsp = "auto";
+  std::string sampler = "uniform", connect = "knn", apsp = "auto", device = "auto";
   std::size_t nodes = 1000, k = 10, threads = 0;
   std::uint64_t seed = 1, attempts = 200000;
   double robot_radius = 0.0, connect_radius = 2.0, min_separation = 0.8, casting_distance = 1.6;
@@ -38,8 +44,18 @@ int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
                                      {o.svg, "--svg"}}) {
     require_output_dir(path, option);
   }
+  const DeviceKind device = resolve_device(o.device, "--device");
+  if (o.load.empty()) {
+    // Refuse a roadmap that cannot fit before reading the map.
+    const std::uint64_t degree = o.strategy == "batch" && o.connect == "knn" && !sub.count("--connect-radius")
+                                     ? o.k
+                                     : kRadiusDegreeEstimate;
+    if (const std::string why = roadmap_size_problem(o.nodes, 2, degree); !why.empty()) throw Error("--nodes: " + why);
+  }
+  std::signal(SIGINT, on_roadmap_signal);  // builds and all-pairs costs stop at the next check; nothing is written
+  std::signal(SIGTERM, on_roadmap_signal);
   const RosMap map = load_ros_map(o.map);
-  GridCollisionChecker checker(map.grid, {o.robot_radius, o.unknown_free});
+  GridCollisionChecker checker(map.grid, {o.robot_radius, o.unknown_free, device});
 
   std::vector<double> start;
   if (!o.start.empty()) {
@@ -97,6 +113,7 @@ int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
   topt.method = parse_apsp_method(o.apsp);
   if (!(o.memory_budget_mib > 0)) throw Error("--memory-budget: expected a positive number of MiB");
   topt.memory_budget_bytes = static_cast<std::size_t>(o.memory_budget_mib * 1024.0 * 1024.0);
+  topt.device = device;
   const TravelCosts costs(roadmap, topt);
   progress.update(2);
   progress.finish();
@@ -129,6 +146,8 @@ int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
       {"apsp_method", to_string(costs.method())},
       {"apsp_dense", costs.dense()},
       {"isa", kernels::to_string(kernels::best_isa())},
+      {"device", kernels::to_string(device)},
+      {"apsp_device", kernels::to_string(costs.device())},
       {"robot_radius", o.robot_radius},
       {"wall_primitives", checker.wall_count()},
       {"memory_bytes", roadmap.memory_bytes() + costs.memory_bytes()},
@@ -160,6 +179,9 @@ Command add_roadmap_command(CLI::App& app) {
   sub->add_option("--memory-budget", o->memory_budget_mib, "MiB for the all-pairs matrix before rows are computed on demand")
       ->capture_default_str();
   sub->add_option("--threads", o->threads, "Worker threads (0 = all cores)")->capture_default_str();
+  sub->add_option("--device", o->device, "Where segment checks and all-pairs costs run: cpu, cuda or auto (cuda when a GPU is present)")
+      ->check(CLI::IsMember({"cpu", "cuda", "auto"}))
+      ->capture_default_str();
   sub->add_option("--out", o->out, "Save the roadmap (binary, checksummed)");
   sub->add_option("--load", o->load, "Use a saved roadmap instead of building one");
   sub->add_option("--graphml", o->graphml, "Export GraphML (OMPL PlannerData style)");

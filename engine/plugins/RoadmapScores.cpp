@@ -3,7 +3,12 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <map>
 
+#include "core/Error.h"
+#include "core/Log.h"
+#include "core/MemoryBudget.h"
+#include "core/Interrupt.h"
 #include "core/Stopwatch.h"
 
 namespace taws {
@@ -21,7 +26,8 @@ float RoadmapScores::omega(std::size_t a, NodeId node) const {
 }
 
 RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const ActivityPlugin* const> activities,
-                                     std::span<const PreferencePlugin* const> preferences) {
+                                     std::span<const PreferencePlugin* const> preferences,
+                                     const DeviceScoring* device) {
   Stopwatch clock;
   RoadmapScores s;
   const std::size_t n = roadmap.size(), dim = roadmap.dimension();
@@ -31,13 +37,49 @@ RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const Act
   for (std::size_t p = 0; p < preferences.size(); ++p)
     for (const auto& f : preferences[p]->preferences()) s.preferences_.push_back({f, p});
   const std::size_t A = s.activities_.size(), P = s.preferences_.size();
+  // Every preference value and, at worst, every activity value at every node:
+  // refused before allocating when it cannot fit.
+  const double score_bytes = double(n) * (double(P) * sizeof(float) + double(A) * sizeof(NodeValue));
+  if (const std::string why = memory_shortfall(score_bytes, "scoring " + std::to_string(A) + " activities and " +
+                                                              std::to_string(P) + " preferences at " +
+                                                              std::to_string(n) + " nodes");
+      !why.empty()) {
+    throw Error("plugins: " + why);
+  }
   s.preference_values_.assign(P * n, 1.0f);
+
+  // Instances the device covers: the whole roadmap in one call, before the blocks (count x n values each).
+  std::map<const ScoringPlugin*, std::vector<float>> on_device;
+  if (device && dim == 2) {
+    std::vector<const ScoringPlugin*> all(activities.begin(), activities.end());
+    all.insert(all.end(), preferences.begin(), preferences.end());
+    for (const ScoringPlugin* plugin : all) {
+      if (!device->covers(*plugin)) continue;
+      std::vector<float> values(plugin->function_count() * n);
+      std::string error;
+      if (device->evaluate(*plugin, roadmap.coords(), values.data(), &error)) {
+        on_device.emplace(plugin, std::move(values));
+      } else {
+        log_warning("scoring '" + plugin->instance_name() + "' on the " + kernels::to_string(device->device()) +
+                    " failed (" + error + "); using the plugin");
+      }
+    }
+  }
+  // out[j * m + i] for all functions of `plugin` at the block's m nodes from `begin`.
+  const auto evaluate = [&](const ScoringPlugin& plugin, std::span<const double> configs, std::size_t begin,
+                            std::size_t m, float* out) {
+    const auto it = on_device.find(&plugin);
+    if (it == on_device.end()) return plugin.evaluate(configs, dim, 0, plugin.function_count(), out, m);
+    for (std::size_t j = 0; j < plugin.function_count(); ++j)
+      std::copy_n(it->second.data() + j * n + begin, m, out + j * m);
+  };
 
   const std::size_t blocks = (n + kScoreBlock - 1) / kScoreBlock;
   // Per block and activity, the nonzero (node, omega); merged in block order so
   // that the result does not depend on scheduling.
   std::vector<std::vector<std::vector<NodeValue>>> sparse(blocks, std::vector<std::vector<NodeValue>>(A));
   tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
+    if (interrupt_requested()) return;
     const std::size_t begin = b * kScoreBlock, end = std::min(n, begin + kScoreBlock), m = end - begin;
     const std::span<const double> configs(roadmap.coords().data() + begin * dim, m * dim);
     std::vector<float> buffer;
@@ -45,7 +87,7 @@ RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const Act
     for (const ActivityPlugin* plugin : activities) {
       const std::size_t count = plugin->function_count();
       buffer.resize(count * m);
-      plugin->evaluate(configs, dim, 0, count, buffer.data(), m);
+      evaluate(*plugin, configs, begin, m, buffer.data());
       for (std::size_t j = 0; j < count; ++j) {
         auto& out = sparse[b][first_activity + j];
         for (std::size_t i = 0; i < m; ++i) {
@@ -59,13 +101,14 @@ RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const Act
     for (const PreferencePlugin* plugin : preferences) {
       const std::size_t count = plugin->function_count();
       buffer.resize(count * m);
-      plugin->evaluate(configs, dim, 0, count, buffer.data(), m);
+      evaluate(*plugin, configs, begin, m, buffer.data());
       for (std::size_t j = 0; j < count; ++j) {
         std::copy_n(buffer.data() + j * m, m, s.preference_values_.data() + (first_preference + j) * n + begin);
       }
       first_preference += count;
     }
   });
+  throw_if_interrupted();
   s.activity_nodes_.resize(A);
   for (std::size_t a = 0; a < A; ++a)
     for (std::size_t b = 0; b < blocks; ++b) {

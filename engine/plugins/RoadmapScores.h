@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "plugins/DeviceScoring.h"
 #include "plugins/PluginHost.h"
 #include "roadmap/Roadmap.h"
 
@@ -32,8 +33,11 @@ struct NodeValue {
 class RoadmapScores {
  public:
   // Throws Error (naming the plugin) when a plugin fails or returns garbage.
+  // With `device`, the built-in instances it covers are scored by its kernels
+  // (the same values); a device failure falls back to the plugins with a warning.
   static RoadmapScores compute(const Roadmap& roadmap, std::span<const ActivityPlugin* const> activities,
-                               std::span<const PreferencePlugin* const> preferences);
+                               std::span<const PreferencePlugin* const> preferences,
+                               const DeviceScoring* device = nullptr);
 
   std::size_t node_count() const { return nodes_; }
   const std::vector<ScoredActivity>& activities() const { return activities_; }

@@ -41,14 +41,15 @@ std::string quoted(const std::string& s) {
   return e.c_str();
 }
 
-YAML::Node load_yaml(const std::filesystem::path& p) {
-  const std::string text = read_file(p);
+YAML::Node parse_yaml(const std::string& text, const std::string& name) {
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    fail(p.string(), "", "invalid YAML: " + e.msg + " at line " + std::to_string(e.mark.line + 1));
+    fail(name, "", "invalid YAML: " + e.msg + " at line " + std::to_string(e.mark.line + 1));
   }
 }
+
+YAML::Node load_yaml(const std::filesystem::path& p) { return parse_yaml(read_file(p), p.string()); }
 
 std::vector<std::string> record_names(const YAML::Node& list, const std::string& file, const std::string& key) {
   std::vector<std::string> out;
@@ -64,22 +65,34 @@ std::vector<std::string> record_names(const YAML::Node& list, const std::string&
 
 }  // namespace
 
-std::string convert_robis(const RobisInputs& in, const std::filesystem::path& dir) {
-  // Validate every input before writing anything.
-  const std::string objects_file = in.objects.string();
-  const YAML::Node objects = load_yaml(in.objects);
+RobisObjects parse_robis_objects(const std::string& text, const std::string& objects_file) {
+  const YAML::Node objects = parse_yaml(text, objects_file);
   if (!objects.IsMap() || !yaml_child(objects, "doughnuts")) {
     fail(objects_file, "doughnuts", "missing: expected a ROB-IS object configuration (doughnuts: [...], bananas: [...])");
   }
-  const std::vector<std::string> doughnuts = record_names(yaml_child(objects, "doughnuts"), objects_file, "doughnuts");
-  const std::vector<std::string> bananas = record_names(yaml_child(objects, "bananas"), objects_file, "bananas");
-  std::set<std::string> known(doughnuts.begin(), doughnuts.end());
-  known.insert(bananas.begin(), bananas.end());
-  if (known.size() != doughnuts.size() + bananas.size()) fail(objects_file, "", "two objects share a name");
+  RobisObjects out;
+  out.doughnuts = record_names(yaml_child(objects, "doughnuts"), objects_file, "doughnuts");
+  out.bananas = record_names(yaml_child(objects, "bananas"), objects_file, "bananas");
+  std::set<std::string> known(out.doughnuts.begin(), out.doughnuts.end());
+  known.insert(out.bananas.begin(), out.bananas.end());
+  if (known.size() != out.doughnuts.size() + out.bananas.size()) fail(objects_file, "", "two objects share a name");
   if (known.empty()) fail(objects_file, "doughnuts", "no objects to inspect");
+  return out;
+}
 
-  const std::string problem_file = in.problem.string();
-  const PddlProblem problem = load_pddl_problem(problem_file);
+RobisPrefs parse_robis_prefs(const std::string& text, const std::string& name) {
+  const YAML::Node prefs = parse_yaml(text, name);
+  if (!prefs.IsMap() || (!yaml_child(prefs, "hard_prefs") && !yaml_child(prefs, "soft_prefs"))) {
+    fail(name, "", "expected hard_prefs and/or soft_prefs lists");
+  }
+  return {record_names(yaml_child(prefs, "hard_prefs"), name, "hard_prefs"),
+          record_names(yaml_child(prefs, "soft_prefs"), name, "soft_prefs")};
+}
+
+std::vector<RobisGroup> robis_task_groups(const PddlProblem& problem, const std::string& problem_file,
+                                          const RobisObjects& objects, const std::string& objects_file) {
+  std::set<std::string> known(objects.doughnuts.begin(), objects.doughnuts.end());
+  known.insert(objects.bananas.begin(), objects.bananas.end());
   std::map<std::string, std::vector<std::string>> members;  // order -> objects (part_of)
   for (const PddlAtom& f : problem.facts_of("part_of")) {
     if (f.args.size() != 2) fail(problem_file, "part_of", "expected (part_of OBJECT ORDER)");
@@ -88,12 +101,7 @@ std::string convert_robis(const RobisInputs& in, const std::filesystem::path& di
     }
     members[f.args[1]].push_back(f.args[0]);
   }
-  struct Group {
-    std::string name;
-    std::vector<std::string> activities;
-    std::uint32_t at_least;
-  };
-  std::vector<Group> groups;
+  std::vector<RobisGroup> groups;
   std::vector<const Sexpr*> conjuncts;
   if (problem.goal.head() == "and") {
     for (std::size_t i = 1; i < problem.goal.items.size(); ++i) conjuncts.push_back(&problem.goal.items[i]);
@@ -108,7 +116,7 @@ std::string convert_robis(const RobisInputs& in, const std::filesystem::path& di
       const double k = std::strtod(g->items[2].atom.c_str(), nullptr);
       const auto it = members.find(order);
       if (it == members.end()) fail(problem_file, ":goal", "order '" + order + "' has no part_of objects");
-      if (k < 0 || k > double(it->second.size()) || k != std::floor(k)) {
+      if (!(k >= 0) || k > double(it->second.size()) || k != std::floor(k)) {
         fail(problem_file, ":goal", "order '" + order + "' needs " + g->items[2].atom + " objects but has " +
                                         std::to_string(it->second.size()));
       }
@@ -123,17 +131,21 @@ std::string convert_robis(const RobisInputs& in, const std::filesystem::path& di
     }
   }
   if (groups.empty()) fail(problem_file, ":goal", "the goal asks for nothing");
+  return groups;
+}
+
+std::string convert_robis(const RobisInputs& in, const std::filesystem::path& dir) {
+  // Validate every input before writing anything.
+  const std::string objects_file = in.objects.string();
+  const RobisObjects objects = parse_robis_objects(read_file(in.objects), objects_file);
+  const std::vector<std::string>& bananas = objects.bananas;
+  const std::string problem_file = in.problem.string();
+  const PddlProblem problem = load_pddl_problem(problem_file);
+  const std::vector<RobisGroup> groups = robis_task_groups(problem, problem_file, objects, objects_file);
   const YAML::Node map_check = load_yaml(in.map);
   if (!map_check.IsMap() || !yaml_child(map_check, "image")) fail(in.map.string(), "image", "not a ROS map YAML");
-  YAML::Node prefs;
-  if (!in.prefs.empty()) {
-    prefs = load_yaml(in.prefs);
-    if (!prefs.IsMap() || (!yaml_child(prefs, "hard_prefs") && !yaml_child(prefs, "soft_prefs"))) {
-      fail(in.prefs.string(), "", "expected hard_prefs and/or soft_prefs lists");
-    }
-    record_names(yaml_child(prefs, "hard_prefs"), in.prefs.string(), "hard_prefs");
-    record_names(yaml_child(prefs, "soft_prefs"), in.prefs.string(), "soft_prefs");
-  }
+  RobisPrefs prefs;
+  if (!in.prefs.empty()) prefs = parse_robis_prefs(read_file(in.prefs), in.prefs.string());
   if (in.start.size() != 2) fail("", "--start", "expected X,Y");
 
   std::ostringstream y;
@@ -158,13 +170,11 @@ std::string convert_robis(const RobisInputs& in, const std::filesystem::path& di
   }
   if (!in.prefs.empty()) {
     y << "preferences:\n  - plugin: zone\n    name: " << quoted(in.prefs.stem().string()) << "\n    options:\n";
-    if (const YAML::Node h = yaml_child(prefs, "hard_prefs"); h && h.size() > 0)
-      y << "      hard_regions: {file: " << quoted(rel(in.prefs, dir)) << ", key: hard_prefs}\n";
-    if (const YAML::Node so = yaml_child(prefs, "soft_prefs"); so && so.size() > 0)
-      y << "      soft_regions: {file: " << quoted(rel(in.prefs, dir)) << ", key: soft_prefs}\n";
+    if (!prefs.hard.empty()) y << "      hard_regions: {file: " << quoted(rel(in.prefs, dir)) << ", key: hard_prefs}\n";
+    if (!prefs.soft.empty()) y << "      soft_regions: {file: " << quoted(rel(in.prefs, dir)) << ", key: soft_prefs}\n";
   }
   y << "task:\n  groups:\n";
-  for (const Group& g : groups) {
+  for (const RobisGroup& g : groups) {
     y << "    - name: " << quoted(g.name) << "\n      activities: [";
     for (std::size_t i = 0; i < g.activities.size(); ++i) y << (i ? ", " : "") << quoted(g.activities[i]);
     y << "]\n      at_least: " << g.at_least << "\n";

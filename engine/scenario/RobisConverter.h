@@ -10,6 +10,8 @@
 
 namespace taws {
 
+struct PddlProblem;
+
 struct RobisInputs {
   std::filesystem::path map;
   std::filesystem::path objects;
@@ -21,5 +23,24 @@ struct RobisInputs {
 // The scenario YAML text; paths in it are relative to `scenario_dir`.
 // Throws Error naming the file and what is wrong.
 std::string convert_robis(const RobisInputs& in, const std::filesystem::path& scenario_dir);
+
+// The steps of convert_robis on text in memory (`name` appears in messages).
+struct RobisObjects {
+  std::vector<std::string> doughnuts, bananas;  // record names
+};
+RobisObjects parse_robis_objects(const std::string& text, const std::string& name);
+struct RobisPrefs {
+  std::vector<std::string> hard, soft;  // region names
+};
+RobisPrefs parse_robis_prefs(const std::string& text, const std::string& name);
+// The task: one group per goal conjunct, (>= (order_complete ORDER) K) over
+// the order's part_of objects, or (inspected OBJECT).
+struct RobisGroup {
+  std::string name;
+  std::vector<std::string> activities;
+  std::uint32_t at_least = 0;
+};
+std::vector<RobisGroup> robis_task_groups(const PddlProblem& problem, const std::string& problem_name,
+                                          const RobisObjects& objects, const std::string& objects_name);
 
 }  // namespace taws

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "core/AtomicFile.h"
+#include "core/MemoryBudget.h"
 #include "core/Error.h"
 #include "core/Yaml.h"
 
@@ -153,9 +154,10 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   sc.base_dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
   const Section top(root, "", name);
   top.allow({"map", "robot", "roadmap", "collision", "plugins", "activities", "preferences", "task", "sampler",
-             "anytime", "planner", "output"});
+             "anytime", "planner", "waypoints", "output", "device"});
 
   if (top.has("map")) sc.map = resolve(sc.base_dir, top.text("map", ""));
+  sc.device = top.choice("device", "auto", {"cpu", "cuda", "auto"});
 
   const Section robot = top.sub("robot");
   if (!robot.present()) top.fail_here("robot", "missing, expected {start: [x, y], radius, speed}");
@@ -192,13 +194,20 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   sc.memory_budget_mib = rm.positive("memory_budget_mib", 4096);
   sc.densify_nodes = rm.count("densify_nodes", sc.densify_nodes);
   sc.densify_draws = rm.count("densify_draws", sc.densify_draws);
+  // Refuse a roadmap that cannot fit before any map is read (densification adds nodes too).
+  const std::uint64_t degree = sc.strategy == "batch" && sc.batch.connect == ConnectRule::k_nearest ? sc.batch.k
+                                                                                                      : kRadiusDegreeEstimate;
+  if (const std::string why = roadmap_size_problem(nodes + sc.densify_nodes, sc.start.size(), degree); !why.empty()) {
+    rm.fail_here("nodes", why);
+  }
 
   if (top.has("collision")) sc.collision = parse_plugin(top.sub("collision"), sc.base_dir);
   if (sc.map.empty() && !sc.collision) top.fail_here("map", "missing, expected a ROS map YAML (or a collision plugin)");
   if (!sc.map.empty() && sc.collision) top.fail_here("collision", "give either a map or a collision plugin, not both");
 
   const Section plugins = top.sub("plugins");
-  plugins.allow({"paths"});
+  plugins.allow({"paths", "call_limit"});
+  sc.plugin_call_limit = plugins.non_negative("call_limit", sc.plugin_call_limit);
   if (const YAML::Node paths = plugins.get("paths"); paths && !paths.IsNull()) {
     if (!paths.IsSequence()) plugins.fail_here("paths", "expected a list of folders or files");
     for (const auto& p : paths) sc.plugin_paths.push_back(resolve(sc.base_dir, p.Scalar()));
@@ -277,13 +286,14 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   sc.sampler.seed = smp.count("seed", 1);
 
   const Section any = top.sub("anytime");
-  any.allow({"initial_size", "step", "call_limit", "time_limit", "stop_when_optimal", "stagnation_calls"});
+  any.allow({"initial_size", "step", "call_limit", "time_limit", "stop_when_optimal", "stagnation_calls", "max_calls"});
   sc.anytime.initial_size = any.count("initial_size", 1, 1);
   sc.anytime.step = any.count("step", 4, 1);
   sc.anytime.call_limit = any.positive("call_limit", 10.0);
   sc.anytime.time_limit = any.positive("time_limit", 600.0);
   sc.anytime.stop_when_optimal = any.flag("stop_when_optimal", true);
   sc.anytime.stagnation_calls = any.count("stagnation_calls", sc.anytime.stagnation_calls);
+  sc.anytime.max_calls = any.count("max_calls", 0);
 
   const Section pl = top.sub("planner");
   pl.allow({"embedded", "external", "command", "options"});
@@ -294,6 +304,14 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
     if (sc.planner.command.empty()) pl.fail_here("command", "missing: the planner binary or a command template");
   }
   sc.planner.options = pl.get("options");
+
+  const Section wps = top.sub("waypoints");
+  wps.allow({"file", "mode"});
+  if (wps.present()) {
+    if (!wps.has("file")) wps.fail_here("file", "missing, expected a ROSPlan waypoint file (wp0: [x, y, theta])");
+    sc.waypoints.file = resolve(sc.base_dir, wps.text("file", ""));
+    sc.waypoints.mode = wps.choice("mode", "force", {"force", "only"});
+  }
 
   const Section out = top.sub("output");
   out.allow({"json", "svg", "plan"});

@@ -53,6 +53,9 @@ struct AnytimeSettings {
   // Once draws cannot grow (every drawable node is drawn), stop after this many
   // planner calls without a better plan; 0 = run to the time limit.
   std::size_t stagnation_calls = 200;
+  // Stop after this many planner calls (0 = no limit): a stop that does not
+  // depend on the machine's speed, for reproducible runs.
+  std::size_t max_calls = 0;
 };
 
 struct PlannerSettings {
@@ -60,6 +63,13 @@ struct PlannerSettings {
   std::string preset;                 // external: popf | optic | lpg | fast-downward | enhsp | custom
   std::string command;                // external: binary path or a command template
   YAML::Node options;                 // planner-specific
+};
+
+// Fixed waypoints from a ROSPlan waypoint file (wpN: [x, y, theta]), each
+// joined to the roadmap as a node of its own.
+struct FixedWaypointSettings {
+  std::filesystem::path file;   // empty: none
+  std::string mode = "force";   // force: in every sample | only: the only waypoints (no sampling)
 };
 
 struct OutputSettings {
@@ -86,15 +96,20 @@ struct Scenario {
   std::size_t densify_draws = 1 << 17;
   std::string apsp = "auto";
   double memory_budget_mib = 4096;
+  // Where all-pairs costs, grid segment checks and built-in scoring run: cpu, cuda or auto (cuda when a GPU is there).
+  std::string device = "auto";
 
   std::optional<PluginUse> collision;  // an n-D collision back end plugin instead of the map
   std::vector<std::filesystem::path> plugin_paths;
+  // Seconds one plugin callback may run before the process is stopped (plugins.call_limit; 0 = none).
+  double plugin_call_limit = 60.0;
   std::vector<PluginUse> activities;
   std::vector<PluginUse> preferences;
   ScenarioTask task;
   SamplerSettings sampler;
   AnytimeSettings anytime;
   PlannerSettings planner;
+  FixedWaypointSettings waypoints;
   OutputSettings output;
 };
 

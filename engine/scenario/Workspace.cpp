@@ -8,15 +8,18 @@
 
 #include "collision/GridCollisionChecker.h"
 #include "core/Error.h"
+#include "core/Format.h"
 #include "core/Log.h"
 #include "core/Random.h"
 #include "roadmap/NearestNeighbors.h"
 #include "roadmap/RoadmapBuilder.h"
 #include "roadmap/RoadmapIO.h"
+#include "scenario/WaypointFile.h"
 
 namespace taws {
 
 Workspace::Workspace(Scenario scenario, WorkspaceOptions options) : scenario_(std::move(scenario)), options_(options) {
+  device_ = resolve_device(scenario_.device, scenario_.file.string() + ": device");
   Stopwatch phase;
   build_scene();
   build_roadmap();
@@ -28,11 +31,13 @@ Workspace::Workspace(Scenario scenario, WorkspaceOptions options) : scenario_(st
   phases_.scoring = phase.seconds();
   phase.restart();
   densify();
+  add_fixed_waypoints();
   phases_.roadmap += phase.seconds();
   phase.restart();
   TravelCostOptions topt;
   topt.method = parse_apsp_method(scenario_.apsp);
   topt.memory_budget_bytes = static_cast<std::size_t>(scenario_.memory_budget_mib * 1024.0 * 1024.0);
+  topt.device = device_;
   costs_ = std::make_unique<TravelCosts>(roadmap_, topt);
   phases_.apsp = phase.seconds();
   phase.restart();
@@ -45,7 +50,9 @@ void Workspace::score() {
   std::vector<const PreferencePlugin*> p;
   for (const auto& x : activities_) a.push_back(x.get());
   for (const auto& x : preferences_) p.push_back(x.get());
-  scores_ = RoadmapScores::compute(roadmap_, a, p);
+  // On the GPU the built-in ring and zone instances are scored by its kernels.
+  const DeviceScoring gpu(device_, *host_);
+  scores_ = RoadmapScores::compute(roadmap_, a, p, device_ == DeviceKind::cuda ? &gpu : nullptr);
 }
 
 void Workspace::densify() {
@@ -152,6 +159,82 @@ void Workspace::densify() {
   score();
 }
 
+// Fixed waypoints become nodes of their own joined to their nearest roadmap
+// nodes (snapping them would move a waypoint the user placed on purpose); one
+// that coincides with a node is that node.
+void Workspace::add_fixed_waypoints() {
+  if (scenario_.waypoints.file.empty()) return;
+  const std::string file = scenario_.waypoints.file.string();
+  const WaypointFile wf = load_waypoint_file(scenario_.waypoints.file);
+  constexpr std::size_t kJoinNeighbours = 10;
+  constexpr double kSameNode = 1e-9;
+  const std::size_t dim = roadmap_.dimension();
+  std::vector<double> coords = roadmap_.coords();
+  std::vector<Edge> edges = roadmap_.edges();
+  std::size_t added = 0;
+  {
+    // Over the roadmap as it was (the index must be gone before roadmap_ is replaced).
+    const StaticNeighbors index(dim, roadmap_.coords(), kJoinNeighbours);
+    std::vector<NodeId> near;
+    std::vector<double> from, to;
+    std::vector<std::uint8_t> ok(1);
+    for (const RosWaypoint& w : wf.waypoints) {
+      // x, y (and theta for a 3-D configuration space; the heading is ignored on planar roadmaps).
+      if (w.pose.size() < dim)
+        fail(file, w.name,
+             "expected " + std::to_string(dim) + " coordinates for this configuration space, got " +
+                 std::to_string(w.pose.size()));
+      const std::vector<double> q(w.pose.begin(), w.pose.begin() + std::ptrdiff_t(dim));
+      index.nearest(q.data(), kJoinNeighbours, near);
+      NodeId node = static_cast<NodeId>(coords.size() / dim);
+      if (!near.empty() &&
+          checker_->distance(q.data(), coords.data() + std::size_t(near[0]) * dim) < kSameNode) {
+        node = near[0];
+      } else {
+        checker_->check_points(q, ok);
+        if (!ok[0]) fail(file, w.name, "lies in an obstacle or outside the map");
+        from.clear();
+        to.clear();
+        for (NodeId j : near) {
+          from.insert(from.end(), q.begin(), q.end());
+          to.insert(to.end(), coords.begin() + std::ptrdiff_t(std::size_t(j) * dim),
+                    coords.begin() + std::ptrdiff_t((std::size_t(j) + 1) * dim));
+        }
+        std::vector<std::uint8_t> free(near.size());
+        checker_->check_motions(from, to, free);
+        bool joined = false;
+        for (std::size_t j = 0; j < near.size(); ++j) {
+          if (!free[j]) continue;
+          edges.push_back({near[j], node,
+                           static_cast<float>(checker_->distance(
+                               q.data(), coords.data() + std::size_t(near[j]) * dim))});
+          joined = true;
+        }
+        if (!joined)
+          fail(file, w.name,
+               "cannot be joined to the roadmap (no free straight motion to its " +
+                   std::to_string(near.size()) + " nearest nodes)");
+        coords.insert(coords.end(), q.begin(), q.end());
+        ++added;
+      }
+      if (node != roadmap_.start() && std::find(fixed_.begin(), fixed_.end(), node) == fixed_.end())
+        fixed_.push_back(node);
+    }
+  }
+  if (added == 0) return;
+  RoadmapProvenance provenance = roadmap_.provenance;
+  roadmap_ = Roadmap(dim, std::move(coords), edges, roadmap_.start());
+  roadmap_.provenance = provenance;
+  score();
+}
+
+std::vector<NodeId> Workspace::with_fixed_nodes(std::vector<NodeId> drawn) const {
+  if (fixed_only()) drawn.assign(1, roadmap_.start());
+  for (NodeId n : fixed_)
+    if (std::find(drawn.begin(), drawn.end(), n) == drawn.end()) drawn.push_back(n);
+  return drawn;
+}
+
 Workspace::~Workspace() = default;
 
 void Workspace::build_scene() {
@@ -164,7 +247,7 @@ void Workspace::build_scene() {
   } else {
     map_ = load_ros_map(scenario_.map);
     checker_ = std::make_unique<GridCollisionChecker>(map_->grid, GridCollisionOptions{scenario_.robot_radius,
-                                                                                      scenario_.unknown_is_free});
+                                                                                      scenario_.unknown_is_free, device_});
   }
   if (scenario_.start.size() != checker_->dimension()) {
     fail(file, "robot.start", "expected " + std::to_string(checker_->dimension()) + " coordinates, got " +
@@ -322,9 +405,21 @@ void Workspace::index_enabled() {
   for (std::size_t i = 0; i < n; ++i) combined_[i] *= scores_.preference_product(static_cast<NodeId>(i));
 }
 
+std::size_t Workspace::max_model_waypoints() const {
+  const double budget = scenario_.memory_budget_mib * 1024.0 * 1024.0;
+  return static_cast<std::size_t>(std::sqrt(budget / sizeof(float)));
+}
+
 TaskModel Workspace::build_model(std::span<const NodeId> nodes) const {
   TaskModel m;
   const std::size_t K = nodes.size();
+  if (K > max_model_waypoints()) {
+    // Checked before the K x K matrix exists: a reference run over a huge roadmap must not exhaust memory.
+    fail(scenario_.file.string(), "roadmap.memory_budget_mib",
+         std::to_string(K) + " waypoints need a " + std::to_string(K) + " x " + std::to_string(K) + " travel matrix of " +
+             format_double(std::ceil(double(K) * double(K) * sizeof(float) / (1024.0 * 1024.0))) + " MiB, above the budget of " +
+             format_double(scenario_.memory_budget_mib) + " MiB");
+  }
   const auto& acts = scores_.activities();
   for (std::size_t r = 0; r < task_.relevant.size(); ++r) {
     const std::size_t a = task_.relevant[r];

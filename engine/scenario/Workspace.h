@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "collision/CollisionChecker.h"
+#include "core/Device.h"
 #include "core/Stopwatch.h"
 #include "map/MapIO.h"
 #include "paths/TravelCosts.h"
@@ -55,6 +56,8 @@ class Workspace {
 
   const Scenario& scenario() const { return scenario_; }
   const Stopwatch& clock() const { return clock_; }
+  // Where the batch kernels run (the scenario's device, resolved when the workspace was created).
+  DeviceKind device() const { return device_; }
   const PhaseTimes& phases() const { return phases_; }
   PhaseTimes& phases() { return phases_; }
 
@@ -80,9 +83,18 @@ class Workspace {
 
   // The task model over `nodes` (the first must be the start node).
   TaskModel build_model(std::span<const NodeId> nodes) const;
+  // Most waypoints whose K x K travel matrix fits roadmap.memory_budget_mib;
+  // build_model refuses more.
+  std::size_t max_model_waypoints() const;
   // Every node that can host a relevant activity, after the start: the
   // waypoints of the whole-roadmap reference model.
   std::vector<NodeId> candidate_nodes() const;
+  // Fixed waypoints (scenario `waypoints:`) as roadmap nodes, in file order; never the start.
+  const std::vector<NodeId>& fixed_nodes() const { return fixed_; }
+  // Mode only: the fixed waypoints are the whole sample (no sampling).
+  bool fixed_only() const { return !scenario_.waypoints.file.empty() && scenario_.waypoints.mode == "only"; }
+  // A sample with the fixed waypoints: `drawn` plus those it lacks (force), or start + fixed (only).
+  std::vector<NodeId> with_fixed_nodes(std::vector<NodeId> drawn) const;
   // Empty when the task can be done on this roadmap; otherwise why not
   // (an activity enabled at no node where the robot may stop, a precedence cycle, ...).
   std::string infeasibility() const;
@@ -93,11 +105,13 @@ class Workspace {
   void load_plugins();
   void resolve_task();
   void densify();
+  void add_fixed_waypoints();
   void score();
   void index_enabled();
 
   Scenario scenario_;
   WorkspaceOptions options_;
+  DeviceKind device_ = DeviceKind::cpu;
   Stopwatch clock_;
   PhaseTimes phases_;
   std::optional<RosMap> map_;
@@ -105,6 +119,7 @@ class Workspace {
   Roadmap roadmap_;
   bool from_cache_ = false;
   std::size_t densified_ = 0;
+  std::vector<NodeId> fixed_;
   std::unique_ptr<TravelCosts> costs_;
   std::unique_ptr<PluginRegistry> registry_;
   std::unique_ptr<PluginHost> host_;
