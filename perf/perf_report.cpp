@@ -26,6 +26,7 @@ struct Result {
 std::map<std::string, Result> results;
 std::map<std::string, std::string> skipped;  // name -> the benchmark's error message (e.g. no CUDA device)
 std::string context_text;
+std::string gpu_text;  // the GPU bench_cuda ran on (its peak benchmark's label)
 
 double to_ms(double t, const std::string& unit) {
   if (unit == "ns") return t * 1e-6;
@@ -52,6 +53,12 @@ void load(const std::string& path) {
     std::ostringstream s;
     s << c.value("date", "") << ", " << c.value("host_name", "") << ", " << c.value("num_cpus", 0) << " CPUs at "
       << c.value("mhz_per_cpu", 0) << " MHz";
+    // A busy machine skews every ratio: say how busy it was.
+    if (c.contains("load_avg") && c["load_avg"].is_array() && !c["load_avg"].empty()) {
+      char load_text[32];
+      std::snprintf(load_text, sizeof load_text, "%.2f", c["load_avg"][0].get<double>());
+      s << ", load average " << load_text << " at the start";
+    }
     context_text = s.str();
   }
   for (const auto& b : j.value("benchmarks", nlohmann::json::array())) {
@@ -61,6 +68,7 @@ void load(const std::string& path) {
       skipped[name] = b.value("error_message", "");
       continue;
     }
+    if (name.rfind("BM_CudaMinPlusPeak", 0) == 0 && gpu_text.empty()) gpu_text = b.value("label", "");
     Result r;
     r.real_ms = to_ms(b.value("real_time", 0.0), b.value("time_unit", "ns"));
     for (const auto& [k, v] : b.items()) {
@@ -169,6 +177,7 @@ void report_only(const std::string& title, const std::string& engine, const std:
 struct Series {
   std::string name;
   std::vector<std::pair<double, double>> points;  // (x, y), x ascending
+  bool dashed = false;                            // a reference line (ideal scaling), drawn without markers
 };
 
 // A line chart with log or linear axes, ticks at decades (log) or five steps (linear), and a legend.
@@ -180,66 +189,87 @@ class SvgPlot {
   void add(Series s) {
     if (!s.points.empty()) series_.push_back(std::move(s));
   }
-  bool empty() const { return series_.empty(); }
+  // True when there is nothing measured to draw (reference lines alone do not count).
+  bool empty() const {
+    return std::none_of(series_.begin(), series_.end(), [](const Series& s) { return !s.dashed; });
+  }
 
   std::string str() const {
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-    for (const auto& s : series_)
+    std::size_t longest = 0;
+    for (const auto& s : series_) {
+      longest = std::max(longest, s.name.size());
       for (const auto& [x, y] : s.points) {
         x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
       }
+    }
     // Whole-number x (thread counts) gets whole-number ticks.
     bool whole_x = !log_x_;
     for (const auto& s : series_)
       for (const auto& p : s.points) whole_x = whole_x && p.first == std::floor(p.first);
     Axis ax = axis(x0, x1, log_x_, whole_x), ay = axis(log_y_ ? y0 : 0.0, y1, log_y_, false);
+    // The legend sits right of the plot, so that it never hides a line.
+    const double legend_w = kLegendSwatch + kCharWidth * double(longest) + 2 * kLegendPad;
+    const double width = kLeft + kPlotWidth + kGap + legend_w + kGap;
     std::ostringstream o;
-    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\"" << kHeight
+    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << kHeight
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-    o << "<text x=\"" << kWidth / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" << title_ << "</text>\n";
-    o << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << plot_w() << "\" height=\"" << plot_h()
+    o << "<text x=\"" << kLeft + kPlotWidth / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" << title_
+      << "</text>\n";
+    o << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << kPlotWidth << "\" height=\"" << plot_h()
       << "\" fill=\"none\" stroke=\"black\"/>\n";
     for (double t : ax.ticks) {
-      const double px = kLeft + ax.at(t) * plot_w();
+      const double px = kLeft + ax.at(t) * kPlotWidth;
       o << "<line x1=\"" << px << "\" y1=\"" << kTop << "\" x2=\"" << px << "\" y2=\"" << kTop + plot_h()
         << "\" stroke=\"#ddd\"/>\n<text x=\"" << px << "\" y=\"" << kTop + plot_h() + 16
         << "\" text-anchor=\"middle\">" << label(t) << "</text>\n";
     }
     for (double t : ay.ticks) {
       const double py = kTop + (1.0 - ay.at(t)) * plot_h();
-      o << "<line x1=\"" << kLeft << "\" y1=\"" << py << "\" x2=\"" << kLeft + plot_w() << "\" y2=\"" << py
+      o << "<line x1=\"" << kLeft << "\" y1=\"" << py << "\" x2=\"" << kLeft + kPlotWidth << "\" y2=\"" << py
         << "\" stroke=\"#ddd\"/>\n<text x=\"" << kLeft - 6 << "\" y=\"" << py + 4 << "\" text-anchor=\"end\">"
         << label(t) << "</text>\n";
     }
-    o << "<text x=\"" << kLeft + plot_w() / 2 << "\" y=\"" << kHeight - 8 << "\" text-anchor=\"middle\">" << x_label_
-      << "</text>\n<text transform=\"translate(16," << kTop + plot_h() / 2
+    o << "<text x=\"" << kLeft + kPlotWidth / 2 << "\" y=\"" << kHeight - 8 << "\" text-anchor=\"middle\">"
+      << x_label_ << "</text>\n<text transform=\"translate(16," << kTop + plot_h() / 2
       << ") rotate(-90)\" text-anchor=\"middle\">" << y_label_ << "</text>\n";
-    // The legend in the top right corner, on white so that lines beneath stay readable.
-    constexpr double kLegendWidth = 190, kLegendRow = 16;
-    const double legend_x = kLeft + plot_w() - kLegendWidth - 8;
-    o << "<rect x=\"" << legend_x << "\" y=\"" << kTop + 4 << "\" width=\"" << kLegendWidth << "\" height=\""
-      << kLegendRow * double(series_.size()) + 6 << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
+    const double legend_x = kLeft + kPlotWidth + kGap;
+    o << "<rect x=\"" << legend_x << "\" y=\"" << kTop << "\" width=\"" << legend_w << "\" height=\""
+      << kLegendRow * double(series_.size()) + kLegendPad << "\" fill=\"none\" stroke=\"#999\"/>\n";
+    std::size_t measured = 0;
     for (std::size_t k = 0; k < series_.size(); ++k) {
-      const char* colour = kColours[k % (sizeof kColours / sizeof kColours[0])];
+      const char* colour =
+          series_[k].dashed ? kReferenceColour : kColours[measured++ % (sizeof kColours / sizeof kColours[0])];
+      const char* dash = series_[k].dashed ? " stroke-dasharray=\"6,4\"" : "";
       std::string path;
       for (const auto& [x, y] : series_[k].points) {
-        const double px = kLeft + ax.at(x) * plot_w(), py = kTop + (1.0 - ay.at(y)) * plot_h();
-        path += (path.empty() ? "" : " ") + num(px, 1) + "," + num(py, 1);
-        o << "<circle cx=\"" << px << "\" cy=\"" << py << "\" r=\"3\" fill=\"" << colour << "\"/>\n";
+        const double px = kLeft + ax.at(x) * kPlotWidth, py = kTop + (1.0 - ay.at(y)) * plot_h();
+        if (!path.empty()) path += ' ';
+        path += num(px, 1);
+        path += ',';
+        path += num(py, 1);
+        if (!series_[k].dashed) {
+          o << "<circle cx=\"" << px << "\" cy=\"" << py << "\" r=\"3\" fill=\"" << colour << "\"/>\n";
+        }
       }
-      o << "<polyline points=\"" << path << "\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\"/>\n";
-      const double ly = kTop + 18 + kLegendRow * double(k);
-      o << "<rect x=\"" << legend_x + 8 << "\" y=\"" << ly - 5 << "\" width=\"14\" height=\"3\" fill=\"" << colour
-        << "\"/>\n<text x=\"" << legend_x + 28 << "\" y=\"" << ly << "\">" << series_[k].name << "</text>\n";
+      o << "<polyline points=\"" << path << "\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\"" << dash
+        << "/>\n";
+      const double ly = kTop + kLegendPad + kLegendRow * (double(k) + 0.5);
+      o << "<line x1=\"" << legend_x + kLegendPad << "\" y1=\"" << ly << "\" x2=\"" << legend_x + kLegendPad + 14
+        << "\" y2=\"" << ly << "\" stroke=\"" << colour << "\" stroke-width=\"3\"" << dash << "/>\n<text x=\""
+        << legend_x + kLegendPad + kLegendSwatch << "\" y=\"" << ly + 4 << "\">" << series_[k].name << "</text>\n";
     }
     o << "</svg>\n";
     return o.str();
   }
 
  private:
-  static constexpr int kWidth = 640, kHeight = 400, kLeft = 70, kRight = 20, kTop = 34, kBottom = 46;
-  static constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
-  static double plot_w() { return kWidth - kLeft - kRight; }
+  static constexpr int kPlotWidth = 520, kHeight = 400, kLeft = 70, kTop = 34, kBottom = 46, kGap = 16;
+  // Legend geometry; kCharWidth is a generous average for 12 px sans-serif.
+  static constexpr double kLegendRow = 18, kLegendPad = 6, kLegendSwatch = 22, kCharWidth = 7.0;
+  static constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+                                             "#e377c2", "#17becf"};
+  static constexpr const char* kReferenceColour = "#999999";
   static double plot_h() { return kHeight - kTop - kBottom; }
 
   struct Axis {
@@ -311,7 +341,7 @@ std::string write_plots(const std::filesystem::path& dir) {
   };
 
   SvgPlot build("Batch roadmap, 200 m x 200 m factory, 2 threads", "roadmap nodes", "build time (ms)", true, true);
-  SvgPlot rate("Batch roadmap throughput, 2 threads", "roadmap nodes", "nodes per second", true, true);
+  SvgPlot rate("Batch roadmap throughput, 2 threads", "roadmap nodes", "per second", true, true);
   Series times{"build time", {}}, nodes_per_s{"nodes/s", {}}, checks{"segment checks/s", {}};
   md << "| roadmap nodes | build time | nodes/s | segment checks/s |\n|---|---|---|---|\n";
   for (int n : kLargeSizes) {
@@ -333,26 +363,27 @@ std::string write_plots(const std::filesystem::path& dir) {
   save(build, "scaling_roadmap_time.svg", "roadmap build time vs size");
   save(rate, "scaling_roadmap_rate.svg", "roadmap throughput vs size");
 
-  SvgPlot threads("Thread scaling (house)", "threads", "time (ms)", false, true);
+  SvgPlot threads("Thread scaling: speed-up over 1 thread", "threads", "speed-up", false, false);
   md << "| benchmark | 1 thread | 2 threads | speed-up |\n|---|---|---|---|\n";
+  threads.add(Series{"ideal", {{1.0, 1.0}, {2.0, 2.0}}, true});
   const auto thread_series = [&](const std::string& title, const std::string& prefix) {
-    Series s{title, {}};
     const Result* one = find(prefix + "/threads:1/real_time");
     const Result* two = find(prefix + "/threads:2/real_time");
-    if (one) s.points.push_back({1.0, one->real_ms});
-    if (two) s.points.push_back({2.0, two->real_ms});
-    if (one && two) {
-      md << "| " << title << " | " << num(one->real_ms, 2) << " ms | " << num(two->real_ms, 2) << " ms | "
-         << num(one->real_ms / two->real_ms, 2) << "x |\n";
-    }
-    threads.add(s);
+    if (!one || !two) return;
+    const double speedup = one->real_ms / two->real_ms;
+    md << "| " << title << " | " << num(one->real_ms, 2) << " ms | " << num(two->real_ms, 2) << " ms | "
+       << num(speedup, 2) << "x |\n";
+    threads.add(Series{title, {{1.0, 1.0}, {2.0, speedup}}});
   };
   for (const char* n : {"1000", "5000"}) {
     thread_series(std::string("all-pairs ") + n + " nodes", std::string("BM_TawsAllPairs/nodes:") + n);
     thread_series(std::string("batch roadmap ") + n + " nodes", std::string("BM_TawsBatchRoadmap/nodes:") + n);
   }
+  thread_series("Floyd–Warshall 1000 nodes", "BM_TawsFloydWarshall/nodes:1000");
+  thread_series("segment checks, house", "BM_EngineCheckMotions");
+  thread_series("scoring 10 000 nodes", "BM_ScoreRoadmap/nodes:10000");
   md << "\n";
-  save(threads, "scaling_threads.svg", "APSP and roadmap time vs threads");
+  save(threads, "scaling_threads.svg", "speed-up from 1 to 2 threads");
   return md.str();
 }
 
@@ -468,6 +499,7 @@ int main(int argc, char** argv) {
     out << "\n## GPU back end (bench_cuda)\n\n";
     const std::string why = gpu_skip_reason();
     if (!why.empty()) out << "GPU benchmarks skipped: " << why << ".\n\n";
+    if (!gpu_text.empty()) out << "GPU: " << gpu_text << ".\n\n";
     table(cpu_rows, rows.size());
   }
   const std::filesystem::path out_path(argv[1]);

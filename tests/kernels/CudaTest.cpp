@@ -3,16 +3,29 @@
 // form, the batched rows, segment checks and ring scores exactly, soft zones
 // to one float ulp (CUDA's exp is not glibc's). Each test skips with a
 // message where no GPU is present; DeviceTwinTest checks the twins themselves.
+// The last tests take the engine's own GPU paths (GridCollisionChecker,
+// TravelCosts, DeviceScoring with device cuda) against its CPU paths.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numbers>
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
+#include "collision/GridCollisionChecker.h"
 #include "kernels/Device.h"
 #include "kernels/DeviceInputs.h"
 #include "kernels/MinPlus.h"
+#include "map/MapGenerator.h"
+#include "paths/TravelCosts.h"
+#include "plugins/DeviceScoring.h"
+#include "plugins/PluginHost.h"
+#include "plugins/PluginLoader.h"
+#include "roadmap/RoadmapBuilder.h"
 
 namespace taws {
 namespace {
@@ -179,6 +192,129 @@ TEST(Cuda, MinPlusPeakIsMeasured) {
     std::string error;
     ASSERT_TRUE(kernels::cuda_minplus_peak(&rate, fixed, &error)) << error;
     EXPECT_GT(rate, 1e11) << (fixed ? "dpx" : "float");
+  }
+}
+
+// ------------------------------------- the engine's GPU paths vs its CPU paths -- //
+
+GeneratedMap factory_map(double side, std::uint64_t seed) {
+  MapGeneratorParams p;
+  p.style = MapStyle::factory;
+  p.width_m = side;
+  p.height_m = side;
+  p.seed = seed;
+  return generate_map(p);
+}
+
+TEST(Cuda, EngineSegmentChecksOnTheGpuEqualTheCpuAwayFromCellCorners) {
+  TAWS_REQUIRE_GPU();
+  const GeneratedMap map = factory_map(40.0, 4);
+  const OccupancyGrid& g = map.grid;
+  const GridCollisionChecker cpu(g, {0.2, false, kernels::DeviceKind::cpu});
+  const GridCollisionChecker gpu(g, {0.2, false, kernels::DeviceKind::cuda});
+  std::string error;
+  ASSERT_TRUE(kernels::CudaGrid({gpu.inflated_mask().data(), g.width(), g.height()}, &error).valid()) << error;
+  Rng rng(8);
+  double lo[2], hi[2];
+  g.world_bounds(lo, hi);
+  std::vector<double> from, to;
+  constexpr std::size_t kSegments = 1 << 16;  // far above the GPU's minimum batch
+  while (from.size() < 2 * kSegments) {
+    const double x0 = rng.uniform(lo[0], hi[0]), y0 = rng.uniform(lo[1], hi[1]);
+    const double a = rng.uniform(0, 2 * std::numbers::pi), l = rng.uniform(0, 3.0);
+    const double x1 = x0 + l * std::cos(a), y1 = y0 + l * std::sin(a);
+    if (!cpu.point_free(x0, y0) || !cpu.point_free(x1, y1)) continue;
+    from.insert(from.end(), {x0, y0});
+    to.insert(to.end(), {x1, y1});
+  }
+  std::vector<std::uint8_t> want(kSegments), got(kSegments, 7);
+  cpu.check_motions(from, to, want);
+  gpu.check_motions(from, to, got);
+  std::size_t blocked = 0, corner_cases = 0;
+  for (std::size_t i = 0; i < kSegments; ++i) {
+    blocked += !want[i];
+    if (got[i] == want[i]) continue;
+    double gx0, gy0, gx1, gy1;
+    g.world_to_grid(from[2 * i], from[2 * i + 1], gx0, gy0);
+    g.world_to_grid(to[2 * i], to[2 * i + 1], gx1, gy1);
+    ASSERT_TRUE(test::near_lattice_corner(gx0, gy0, gx1, gy1, 1e-3))
+        << "segment " << i << ": gpu " << int(got[i]) << ", cpu " << int(want[i]);
+    ++corner_cases;
+  }
+  EXPECT_GT(blocked, kSegments / 20);
+  EXPECT_LT(blocked, kSegments - kSegments / 20);
+  RecordProperty("corner_cases", int(corner_cases));
+}
+
+TEST(Cuda, EngineTravelCostsOnTheGpuEqualTheCpu) {
+  TAWS_REQUIRE_GPU();
+  const GeneratedMap map = factory_map(30.0, 6);
+  const GridCollisionChecker checker(map.grid, {0.2, false});
+  double start[2];
+  ASSERT_TRUE(checker.nearest_free_point(15.0, 15.0, start[0], start[1]));
+  BatchParams b;
+  b.nodes = 3000;
+  const Roadmap r = build_batch_roadmap(checker, start, b);
+  for (ApspMethod method : {ApspMethod::dijkstra, ApspMethod::floyd_warshall}) {
+    TravelCostOptions o;
+    o.method = method;
+    const TravelCosts cpu(r, o);
+    o.device = kernels::DeviceKind::cuda;
+    const TravelCosts gpu(r, o);
+    ASSERT_EQ(gpu.device(), kernels::DeviceKind::cuda) << to_string(method) << ": the GPU path fell back";
+    for (NodeId i = 0; i < r.size(); ++i)
+      for (NodeId j = 0; j < r.size(); ++j) {
+        const float c = cpu.cost(i, j), d = gpu.cost(i, j);
+        if (method == ApspMethod::dijkstra || c == kInf) {
+          ASSERT_EQ(std::memcmp(&c, &d, sizeof c), 0) << to_string(method) << " " << i << " -> " << j;
+        } else {
+          ASSERT_LE(std::abs(double(c) - double(d)), 1e-5 * std::max(1.0, double(c))) << i << " -> " << j;
+        }
+      }
+  }
+}
+
+TEST(Cuda, DeviceScoringOnTheGpuEqualsTheCpuTwins) {
+  TAWS_REQUIRE_GPU();
+  MapGeneratorParams p;
+  p.style = MapStyle::house;
+  p.width_m = 13.0;
+  p.height_m = 10.75;
+  p.seed = 2;
+  const GeneratedMap map = generate_map(p);
+  const GridCollisionChecker checker(map.grid);
+  const PluginHost host(&checker, ".");
+  PluginRegistry registry;
+  Rng rng(12);
+  double lo[2], hi[2];
+  map.grid.world_bounds(lo, hi);
+  std::string rings = "instances: [", hard = "hard_regions: [", soft = "soft_regions: [";
+  for (int k = 0; k < 16; ++k) {
+    const std::string rec = "{name: c" + std::to_string(k) + ", x: " + std::to_string(rng.uniform(lo[0], hi[0])) +
+                            ", y: " + std::to_string(rng.uniform(lo[1], hi[1]));
+    rings += (k ? ", " : "") + rec + "}";
+    (k % 2 ? hard : soft) += std::string(k > 1 ? ", " : "") + rec + ", radius: 0.3, std_dev: 0.25}";
+  }
+  const ActivityPlugin ring(registry.find(PluginKind::activity, "ring"), "rings", YAML::Load(rings + "]"), host,
+                            "test.yaml: activities[0]");
+  const PreferencePlugin zone(registry.find(PluginKind::preference, "zone"), "zones",
+                              YAML::Load("{" + hard + "], " + soft + "]}"), host, "test.yaml: preferences[0]");
+  std::vector<double> coords;
+  for (int i = 0; i < 50000; ++i) coords.insert(coords.end(), {rng.uniform(lo[0], hi[0]), rng.uniform(lo[1], hi[1])});
+  const DeviceScoring cpu(kernels::DeviceKind::cpu, host), gpu(kernels::DeviceKind::cuda, host);
+  const std::vector<const ScoringPlugin*> plugins = {&ring, &zone};
+  for (const ScoringPlugin* plugin : plugins) {
+    ASSERT_TRUE(gpu.covers(*plugin)) << plugin->template_name();
+    const std::size_t values = plugin->function_count() * coords.size() / 2;
+    std::vector<float> want(values), got(values, -1.0f);
+    std::string error;
+    ASSERT_TRUE(cpu.evaluate(*plugin, coords, want.data(), &error)) << error;
+    ASSERT_TRUE(gpu.evaluate(*plugin, coords, got.data(), &error)) << error;
+    for (std::size_t k = 0; k < values; ++k) {
+      // Soft zone values may differ by one float ulp (CUDA's exp is not glibc's); all else exactly.
+      if (got[k] != want[k]) ASSERT_EQ(std::nextafter(want[k], got[k]), got[k]) << plugin->template_name() << " " << k;
+      if (plugin == &ring) ASSERT_EQ(got[k], want[k]) << "ring value " << k;
+    }
   }
 }
 

@@ -2,6 +2,7 @@
 // Random inputs shared by the CPU-twin and the CUDA tests: roadmap-like
 // graphs, occupancy masks, segments (many of them through lattice points and
 // corners, where traversals must break ties identically), rings and zones.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -103,6 +104,24 @@ inline std::vector<double> random_segments(Rng& rng, std::uint32_t w, std::uint3
     s.insert(s.end(), {x0, y0, x1, y1});
   }
   return s;
+}
+
+// True when the segment passes within `tol` cells of a lattice point (a cell
+// corner). There the engine's Embree path (float rays) and the exact
+// traversal may disagree, as any two exact methods may: the segment touches
+// two cells at a point only.
+inline bool near_lattice_corner(double x0, double y0, double x1, double y1, double tol) {
+  const double dx = x1 - x0, dy = y1 - y0;
+  const auto check = [&](double a0, double da, double b0, double db) {
+    if (std::abs(da) < 1e-12) return false;
+    const double lo = std::min(a0, a0 + da), hi = std::max(a0, a0 + da);
+    for (double a = std::ceil(lo); a <= hi; a += 1.0) {
+      const double b = b0 + (a - a0) / da * db;
+      if (std::abs(b - std::round(b)) < tol) return true;
+    }
+    return false;
+  };
+  return check(x0, dx, y0, dy) || check(y0, dy, x0, dx);
 }
 
 // Configurations in [0, side)^2 world metres, and rings / zones among them.

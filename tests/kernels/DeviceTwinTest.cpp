@@ -6,10 +6,14 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <numbers>
+#include <sstream>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -58,6 +62,43 @@ TEST(DeviceSelection, AutoFallsBackToTheCpuWithANoteWithoutAGpu) {
     ADD_FAILURE() << "expected an Error";
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()).rfind("scenario.yaml: device: cuda requested but ", 0), 0u) << e.what();
+  }
+}
+
+// The engine is created with its device once per run: the command line
+// resolves --device before any work and says in one line where auto went.
+TEST(DeviceSelection, TheCommandLineResolvesTheDeviceOnceWithAOneLineNote) {
+  const std::filesystem::path taws = test::taws_program();
+  if (!std::filesystem::exists(taws)) GTEST_SKIP() << taws << " not built (a moved test program)";
+  test::TempDir dir;
+  save_ros_map(test::make_grid(80, 60, 0.05, {{0, 30, 50, 32}}), dir / "map.yaml");
+  const std::string roadmap = taws.string() + " -v roadmap --map " + (dir / "map.yaml").string() +
+                              " --strategy batch --nodes 300 --device ";
+  const bool gpu = kernels::cuda_device_count() > 0;
+  // Lines of stderr that report the device choice.
+  const auto device_notes = [](const std::string& err) {
+    std::size_t notes = 0;
+    std::istringstream lines(err);
+    for (std::string line; std::getline(lines, line);) notes += line.rfind("taws: device", 0) == 0 ? 1 : 0;
+    return notes;
+  };
+  const auto automatic = test::run_command(roadmap + "auto");
+  ASSERT_EQ(automatic.status, 0) << automatic.err;
+  EXPECT_EQ(nlohmann::json::parse(automatic.out).at("device"), gpu ? "cuda" : "cpu");
+  if (!gpu) {
+    EXPECT_NE(automatic.err.find("device auto: "), std::string::npos) << automatic.err;
+    EXPECT_NE(automatic.err.find("; running on the CPU\n"), std::string::npos) << automatic.err;
+  }
+  EXPECT_EQ(device_notes(automatic.err), 1u) << automatic.err;
+  const auto cpu = test::run_command(roadmap + "cpu");
+  ASSERT_EQ(cpu.status, 0) << cpu.err;
+  EXPECT_EQ(nlohmann::json::parse(cpu.out).at("device"), "cpu");
+  EXPECT_EQ(device_notes(cpu.err), 0u) << cpu.err;
+  if (!gpu) {
+    const auto cuda = test::run_command(roadmap + "cuda");
+    EXPECT_EQ(cuda.status, 2) << cuda.err;
+    EXPECT_NE(cuda.err.find("--device: cuda requested but "), std::string::npos) << cuda.err;
+    EXPECT_TRUE(cuda.out.empty()) << cuda.out;
   }
 }
 
@@ -149,8 +190,16 @@ TEST(DeviceTwins, FixedPointFloydWarshallIsExactOnIntegerCosts) {
 
 // ------------------------------------------------ scoring vs the plugins -- //
 
+// The build's plugin folder; for a moved test program (perf/device_bundle.sh)
+// the one beside it, or the first folder of TAWS_PLUGIN_PATH.
 std::filesystem::path plugin_file(const std::string& module) {
-  return std::filesystem::path(TAWS_BINARY_DIR) / "plugins" / ("taws_" + module + ".so");
+  const std::string name = "taws_" + module + ".so";
+  const std::filesystem::path built = std::filesystem::path(TAWS_BINARY_DIR) / "plugins" / name;
+  if (std::filesystem::exists(built)) return built;
+  if (const auto beside = PluginRegistry::builtin_folder() / name; std::filesystem::exists(beside)) return beside;
+  const char* env = std::getenv("TAWS_PLUGIN_PATH");
+  const std::string first = env ? std::string(env).substr(0, std::string(env).find(':')) : std::string();
+  return std::filesystem::path(first) / name;
 }
 PluginRegistry& registry() {
   static PluginRegistry r(PluginSearchOptions{{}, false, false});
