@@ -16,6 +16,8 @@ namespace {
 
 constexpr const char* kFormat = "taws-task-model";
 constexpr int kVersion = 1;
+// A node at a fixed waypoint's position (metres) is that waypoint.
+constexpr double kSameWaypoint = 1e-9;
 
 template <typename T>
 T field(const nlohmann::json& j, const char* key, const std::string& where) {
@@ -42,12 +44,22 @@ PddlVocabulary pddl_vocabulary(const Workspace& ws) {
 WaypointFile model_waypoints(const Workspace& ws, const std::vector<std::uint32_t>& nodes) {
   WaypointFile f;
   const Roadmap& r = ws.roadmap();
+  // Planar roadmaps keep no heading: a fixed waypoint keeps the one its file gives.
+  std::vector<RosWaypoint> given;
+  if (!ws.scenario().waypoints.file.empty() && r.dimension() == 2)
+    given = load_waypoint_file(ws.scenario().waypoints.file).waypoints;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     RosWaypoint w;
     w.name = "wp" + std::to_string(i);
     for (std::size_t d = 0; d < r.dimension(); ++d) w.pose.push_back(r.coord(nodes[i], d));
-    if (w.pose.size() == 2)
-      w.pose.push_back(0.0);  // planar roadmaps: heading free, ROSPlan writes 0
+    if (w.pose.size() == 2) {
+      double theta = 0.0;  // heading free: ROSPlan writes 0
+      for (const RosWaypoint& g : given)
+        if (g.pose.size() >= 3 &&
+            std::hypot(g.pose[0] - w.pose[0], g.pose[1] - w.pose[1]) < kSameWaypoint)
+          theta = g.pose[2];
+      w.pose.push_back(theta);
+    }
     while (w.pose.size() < 2) w.pose.push_back(0.0);
     f.waypoints.push_back(std::move(w));
   }

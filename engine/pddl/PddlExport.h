@@ -23,7 +23,8 @@ class Workspace;
 // The workspace's robot name and, per model activity, its plugin's pddl_action.
 PddlVocabulary pddl_vocabulary(const Workspace& ws);
 
-// The ROSPlan waypoint file of a model's waypoints (wp0.. at their roadmap configurations).
+// The ROSPlan waypoint file of a model's waypoints (wp0.. at their roadmap configurations;
+// on planar roadmaps the heading is 0, or the one the scenario's waypoint file gives there).
 WaypointFile model_waypoints(const Workspace& ws, const std::vector<std::uint32_t>& nodes);
 
 nlohmann::json task_model_json(const TaskModel& model);

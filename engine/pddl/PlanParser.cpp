@@ -225,6 +225,18 @@ MappedPlan map_plan(const std::vector<PlanAction>& actions, const TaskModel& mod
       if (!found && !other.empty())
         return refuse(a, "'" + a.args[2] + "' is done by action " + other + ", not " + a.name);
       if (!found) return refuse(a, "'" + a.args[2] + "' is not an activity of the task");
+      // The order argument (part_of ?x ?o in the domain), when the action prints one.
+      const std::string& order = names.group_object(*found);
+      if (a.args.size() > 3 && !order.empty() && a.args[3] != order) {
+        bool member = false;
+        for (std::size_t g = 0; g < model.goal.size() && g < names.groups.size(); ++g)
+          if (names.groups[g] == a.args[3])
+            member = member ||
+                     std::find(model.goal[g].activities.begin(), model.goal[g].activities.end(),
+                               *found) != model.goal[g].activities.end();
+        if (!member)
+          return refuse(a, "'" + a.args[2] + "' is part of " + order + ", not '" + a.args[3] + "'");
+      }
       step.kind = PlanStep::Kind::act;
       step.from = step.to = *from;
       step.activity = *found;

@@ -35,6 +35,8 @@ constexpr int kFdTranslateOutOfTime = 21;
 constexpr int kFdSearchOutOfMemory = 22;
 constexpr int kFdSearchOutOfTime = 23;
 constexpr int kFdSearchOutOfMemoryAndTime = 24;
+// coreutils `timeout` (a planner wrapped in it, as in many planner scripts): the command timed out.
+constexpr int kTimeoutCommandExpired = 124;
 
 // A private directory (mkdtemp: mode 0700), removed with everything in it.
 class PrivateDir {
@@ -99,6 +101,24 @@ std::string last_line(const std::string& s) {
   return {};
 }
 
+// The number of a plan file's name: "plan" or "plan.SOL" -> -1; "plan.3" (Fast Downward's
+// anytime searches), "plan_3", "plan_3.SOL" (LPG-td) -> 3; other names (a planner's logs such
+// as "planner.log", backups) -> nullopt.
+std::optional<long> plan_file_number(std::string name) {
+  for (const char* suffix : {".SOL", ".sol"}) {
+    const std::size_t n = ::strlen(suffix);
+    if (name.size() > n && name.compare(name.size() - n, n, suffix) == 0) {
+      name.resize(name.size() - n);
+      break;
+    }
+  }
+  if (name == "plan") return -1;
+  if (name.size() < 6 || name.rfind("plan", 0) != 0 || (name[4] != '.' && name[4] != '_'))
+    return std::nullopt;
+  if (name.find_first_not_of("0123456789", 5) != std::string::npos) return std::nullopt;
+  return std::strtol(name.c_str() + 5, nullptr, 10);
+}
+
 // Plan files the planner wrote: "plan", "plan.1", "plan.2", "plan_1.SOL", ... in order (numbers
 // ascending).
 std::vector<std::filesystem::path> plan_files(const std::filesystem::path& dir) {
@@ -106,11 +126,9 @@ std::vector<std::filesystem::path> plan_files(const std::filesystem::path& dir) 
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind("plan", 0) != 0 || !e.is_regular_file()) continue;
-    long number = -1;
-    const std::size_t digit = name.find_first_of("0123456789");
-    if (digit != std::string::npos) number = std::strtol(name.c_str() + digit, nullptr, 10);
-    found.push_back({{number, name}, e.path()});
+    const std::optional<long> number = plan_file_number(name);
+    if (!number || !e.is_regular_file()) continue;
+    found.push_back({{*number, name}, e.path()});
   }
   std::sort(found.begin(), found.end());
   std::vector<std::filesystem::path> out;
@@ -402,6 +420,9 @@ PlannerResult ExternalPlanner::solve(const TaskModel& model, const Deadline& dea
     if (fd && (run.exit_code == kFdTranslateOutOfTime || run.exit_code == kFdSearchOutOfTime))
       return done(PlanStatus::timeout, who + ": its own time limit ran out (exit code " +
                                            std::to_string(run.exit_code) + ")");
+    if (run.exit_code == kTimeoutCommandExpired)
+      return done(PlanStatus::timeout,
+                  who + ": its own time limit ran out (exit code 124, as `timeout` reports)");
     // Out of memory is capacity too: the anytime loop should shrink the sample, as after a timeout.
     if (fd && (run.exit_code == kFdTranslateOutOfMemory || run.exit_code == kFdSearchOutOfMemory ||
                run.exit_code == kFdSearchOutOfMemoryAndTime))
@@ -419,6 +440,9 @@ PlannerResult ExternalPlanner::solve(const TaskModel& model, const Deadline& dea
     return done(PlanStatus::timeout, m);
   }
   const std::string said = last_line(err).empty() ? last_line(out) : last_line(err);
+  if (!run.exited && run.signal == SIGXCPU)
+    return done(PlanStatus::timeout,
+                who + ": its CPU time limit ran out (" + signal_name(run.signal) + ")");
   if (!run.exited)
     return done(PlanStatus::error,
                 who + ": ended by " + signal_name(run.signal) + (said.empty() ? "" : ": " + said));

@@ -9,8 +9,8 @@
 // before a kill at the deadline counts too); "no plan exists" output or exit
 // code (POPF ";; Problem unsolvable!", Fast Downward 10/11/12) -> unsolvable;
 // killed at the deadline with no valid plan, or the planner's own time/memory
-// limit (Fast Downward 20-24) -> timeout; a rejected plan, a planner that
-// cannot start, crashes or exits otherwise -> error naming why (the
+// limit (Fast Downward 20-24, exit 124 of a `timeout` wrapper, SIGXCPU) -> timeout; a rejected
+// plan, a planner that cannot start, crashes or exits otherwise -> error naming why (the
 // validator's reason, or the last line of its stderr).
 #include <filesystem>
 #include <memory>

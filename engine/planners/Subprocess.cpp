@@ -1,14 +1,18 @@
 #include "planners/Subprocess.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -20,7 +24,9 @@ namespace taws {
 
 namespace {
 
-// Poll interval: short at first (fast planners answer in milliseconds), then capped.
+// Checks of deadline and output size: at most kLongestPoll apart. Without a pidfd to
+// wake on the program's end, the wait between checks starts short (fast planners
+// answer in milliseconds) and doubles up to that.
 constexpr auto kFirstPoll = std::chrono::microseconds(500);
 constexpr auto kLongestPoll = std::chrono::milliseconds(10);
 // How long to wait for the group to vanish after SIGKILL (zombies excluded).
@@ -34,15 +40,16 @@ std::uint64_t bytes_in(const std::filesystem::path& p) {
   return ::stat(p.c_str(), &st) == 0 ? std::uint64_t(st.st_size) : 0;
 }
 
-// Reaps `pid` if it has ended; true when reaped (status filled).
-bool try_reap(pid_t pid, int& status) {
+// True once `pid` has ended. It is left unreaped (a zombie), so its pid, which is
+// also the group's id, cannot be given to another process while the group is
+// being dealt with.
+bool has_ended(pid_t pid, bool block) {
   while (true) {
-    const pid_t w = ::waitpid(pid, &status, WNOHANG);
-    if (w == pid) return true;
-    if (w == 0) return false;
+    siginfo_t info{};
+    const int rc = ::waitid(P_PID, id_t(pid), &info, WEXITED | WNOWAIT | (block ? 0 : WNOHANG));
+    if (rc == 0) return info.si_pid == pid;  // WNOHANG: si_pid stays 0 while it runs
     if (errno == EINTR) continue;
-    status = 0;  // ECHILD: already reaped elsewhere (SIGCHLD ignored); treat as ended
-    return true;
+    return true;  // ECHILD: already reaped elsewhere (SIGCHLD ignored); treat as ended
   }
 }
 
@@ -54,6 +61,34 @@ void reap_blocking(pid_t pid, int& status) {
     }
   }
 }
+
+// A pidfd (Linux 5.3+) to sleep on until the program ends; invalid elsewhere,
+// and then the caller polls.
+class PidFd {
+ public:
+  explicit PidFd(pid_t pid) {
+#ifdef SYS_pidfd_open
+    fd_ = int(::syscall(SYS_pidfd_open, pid, 0));
+#else
+    (void)pid;
+#endif
+  }
+  ~PidFd() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  PidFd(const PidFd&) = delete;
+  PidFd& operator=(const PidFd&) = delete;
+  bool valid() const {
+    return fd_ >= 0;
+  }
+  void wait_ms(int ms) const {
+    pollfd p{fd_, POLLIN, 0};
+    ::poll(&p, 1, ms);  // EINTR or a timeout: the caller checks again
+  }
+
+ private:
+  int fd_ = -1;
+};
 
 class SpawnSetup {
  public:
@@ -116,6 +151,10 @@ SubprocessResult run_subprocess(const std::vector<std::string>& argv, const Dead
                                      O_WRONLY | O_CREAT | O_TRUNC, 0600);
   if (!options.working_dir.empty())
     ::posix_spawn_file_actions_addchdir_np(&setup.actions_, options.working_dir.c_str());
+#if defined(__GLIBC__) && __GLIBC_PREREQ(2, 34)
+  // Nothing else taws holds open (databases, logs, sockets) reaches the planner.
+  ::posix_spawn_file_actions_addclosefrom_np(&setup.actions_, STDERR_FILENO + 1);
+#endif
   // A new process group (pgid = its pid), an empty signal mask, default signal actions.
   ::posix_spawnattr_setflags(
       &setup.attr_, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
@@ -148,12 +187,12 @@ SubprocessResult run_subprocess(const std::vector<std::string>& argv, const Dead
   r.started = true;
   r.pid = pid;
 
-  int status = 0;
-  bool reaped = false;
+  bool ended = false;
+  const PidFd pidfd(pid);
   auto poll = std::chrono::duration_cast<std::chrono::microseconds>(kFirstPoll);
   while (true) {
-    if (try_reap(pid, status)) {
-      reaped = true;
+    if (has_ended(pid, false)) {
+      ended = true;
       break;
     }
     if (deadline.expired()) {
@@ -165,22 +204,29 @@ SubprocessResult run_subprocess(const std::vector<std::string>& argv, const Dead
       r.output_overflow = true;
       break;
     }
+    if (pidfd.valid()) {
+      // Wakes the moment the program ends, else at the next check of deadline and output.
+      const double left_ms = deadline.remaining() * 1e3;
+      const auto step = std::chrono::duration_cast<std::chrono::milliseconds>(kLongestPoll).count();
+      pidfd.wait_ms(int(std::clamp(std::ceil(left_ms), 1.0, double(step))));
+      continue;
+    }
     std::this_thread::sleep_for(poll);
     poll = std::min(poll * 2, std::chrono::duration_cast<std::chrono::microseconds>(kLongestPoll));
   }
-  if (!reaped) {
+  if (!ended) {
     // Ask politely (a planner may flush its best plan), then insist.
     ::kill(-pid, SIGTERM);
     Stopwatch grace;
-    while (!reaped && grace.seconds() < options.grace_seconds) {
+    while (!ended && grace.seconds() < options.grace_seconds) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      reaped = try_reap(pid, status);
+      ended = has_ended(pid, false);
     }
-    ::kill(-pid, SIGKILL);
-    if (!reaped) reap_blocking(pid, status);
+    if (!ended) ::kill(-pid, SIGKILL);
+    has_ended(pid, true);
   }
-  // Whatever the program left behind in its group goes too (the group id stays
-  // reserved while any member lives, so this reaches only that group).
+  // Whatever the program left behind in its group goes too. The program is not
+  // reaped yet, so the group id is still its own and this reaches only that group.
   if (process_group_alive(pid)) {
     ::kill(-pid, SIGKILL);
     Stopwatch wait;
@@ -188,6 +234,8 @@ SubprocessResult run_subprocess(const std::vector<std::string>& argv, const Dead
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     r.group_left_running = process_group_alive(pid);
   }
+  int status = 0;
+  reap_blocking(pid, status);
   if (WIFEXITED(status)) {
     r.exited = true;
     r.exit_code = WEXITSTATUS(status);

@@ -1,9 +1,15 @@
 #pragma once
 // Runs a program without a shell, in a process group of its own, under a
 // wall-clock limit. On expiry (or an interrupt, or output past its bound) the
-// whole group gets SIGTERM, then SIGKILL after a short grace; the program is
-// reaped and the call waits until no live process of the group is left, so no
-// orphan outlives the call. stdin is /dev/null; stdout and stderr go to files.
+// whole group gets SIGTERM, then SIGKILL after a short grace. Whenever the
+// program ends (killed or by itself), what is left of its group is killed and
+// the call waits until no live process of the group is left, so no orphan
+// outlives the call; the program is reaped only then, so its group id cannot be
+// reused by an unrelated process in between. stdin is /dev/null; stdout and stderr go to files;
+// no other descriptor of the caller is inherited (glibc 2.34+).
+//
+// NOTE: a process that leaves the group on purpose (setsid, setpgid) is out of
+// reach, and so is the group when taws itself is killed with SIGKILL.
 #include <sys/types.h>
 
 #include <filesystem>

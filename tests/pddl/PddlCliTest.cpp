@@ -31,7 +31,7 @@ class PddlCli : public ::testing::Test {
         dir_ / "room.yaml");
     test::write_text(dir_ / "wp.yaml",
                      "wp0: [1.0, 1.0, 0.0]\nwp1: [3.0, 1.7, 0.0]\nwp2: [7.0, 3.3, "
-                     "0.0]\nwaypoint_frameid: map\n");
+                     "1.2]\nwaypoint_frameid: map\n");
   }
   std::filesystem::path scenario(const std::string& extra) const {
     test::write_text(
@@ -80,6 +80,36 @@ TEST_F(PddlCli, ExportWritesAFolderThatReadsBackAsTheSameTask) {
     const LoadedTask ref = load_task_export(out, test::robis_dir() / "domain_turtlebot_demo.pddl",
                                             out / "problem.pddl");
     EXPECT_EQ(ref.model.enabled, exact.model.enabled);
+  }
+}
+
+TEST_F(PddlCli, ExportHoldsTheFixedWaypointsOfTheScenariosWaypointFile) {
+  const auto out = dir_ / "export";
+  const auto r = run_command(taws() + " export-pddl " +
+                             scenario("waypoints: {file: wp.yaml, mode: force}\n").string() +
+                             " --waypoints 3 --seed 2 -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["fixed_waypoints"], 2);
+  const WaypointFile w = load_waypoint_file(out / "waypoints.yaml");
+  const LoadedTask task = load_task_export(out);
+  ASSERT_EQ(w.waypoints.size(), task.model.waypoint_count());
+  EXPECT_GE(w.waypoints.size(), 4u);  // the start, at least one drawn, both fixed
+  EXPECT_LE(w.waypoints.size(), 6u);
+  // Both fixed waypoints are in the sample, where the file puts them, with the file's heading.
+  for (const std::vector<double>& pose :
+       {std::vector<double>{3.0, 1.7, 0.0}, std::vector<double>{7.0, 3.3, 1.2}}) {
+    std::size_t found = 0;
+    for (const RosWaypoint& p : w.waypoints) found += p.pose == pose;
+    EXPECT_EQ(found, 1u) << pose[0] << ", " << pose[1];
+  }
+  // And in the PDDL: doughnut 1 (3, 3) is within reach of the fixed waypoint (3, 1.7).
+  const std::string problem = read_file(out / "problem.pddl");
+  for (std::size_t i = 0; i < w.waypoints.size(); ++i) {
+    if (w.waypoints[i].pose != std::vector<double>{3.0, 1.7, 0.0}) continue;
+    EXPECT_NE(problem.find("(doughnut_visible_from " + w.waypoints[i].name + " dougnut_1)"),
+              std::string::npos)
+        << problem;
   }
 }
 

@@ -207,6 +207,9 @@ TEST(PlanCheck, TheValidatorRejectsEachKindOfBrokenPlan) {
           {"unknown activity",
            go01 + std::string(at) + ": (inspect_doughnut kenny wp1 dougnut_9 order_0)  [5.000]\n",
            "'dougnut_9' is not an activity"},
+          {"another order than its part_of",
+           go01 + std::string(at) + ": (inspect_doughnut kenny wp1 dougnut_1 order_7)  [5.000]\n",
+           "'dougnut_1' is part of order_0, not 'order_7'"},
       });
 
   // Precedence and forbidden waypoints need the mixed model.

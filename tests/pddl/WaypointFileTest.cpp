@@ -1,16 +1,21 @@
 // ROSPlan waypoint files: both forms read, write and read back the same;
-// fixed waypoints from one join the roadmap and every sample.
+// fixed waypoints from one join the roadmap and every sample, also when a
+// separate planner process solves the samples.
 #include <gtest/gtest.h>
 
 #include "anytime/AnytimeLoop.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "map/MapIO.h"
+#include "pddl/PddlExport.h"
+#include "pddl/PddlProblem.h"
 #include "pddl/TestModels.h"
 #include "planners/EmbeddedPlanner.h"
+#include "planners/ExternalPlanner.h"
 #include "scenario/Scenario.h"
 #include "scenario/WaypointFile.h"
 #include "scenario/Workspace.h"
+#include "task/PlanValidator.h"
 
 namespace taws {
 namespace {
@@ -138,6 +143,52 @@ TEST_F(FixedWaypoints, ForcedWaypointsAreNodesOfTheirOwnInEverySample) {
   for (const Solution& s : r.solutions)
     for (NodeId f : ws.fixed_nodes())
       EXPECT_NE(std::find(s.nodes.begin(), s.nodes.end(), f), s.nodes.end());
+}
+
+TEST_F(FixedWaypoints, ForcedWaypointsReachASeparatePlannerProcessInEverySample) {
+  // The anytime loop drives a planner program through the external runner: every sample is
+  // exported as PDDL with the fixed waypoints in it, solved in another process, parsed and
+  // validated.
+  Workspace ws(scenario(
+      "wp0: [1.0, 1.0, 0.0]\nwp1: [3.0, 1.7, 0.0]\nwp2: [7.0, 3.3, 1.2]\nwaypoint_frameid: map\n",
+      "force"));
+  ASSERT_EQ(ws.fixed_nodes().size(), 2u);
+  ExternalPlannerOptions eo;
+  eo.preset = PlannerPreset::popf;
+  eo.command = TAWS_TEST_PDDL_PLANNER;
+  eo.vocabulary = pddl_vocabulary(ws);
+  eo.keep_dir = dir_ / "kept";
+  ExternalPlanner planner(eo);
+  AnytimeOptions o;
+  o.settings = ws.scenario().anytime;
+  o.settings.time_limit = 120;
+  o.settings.max_calls = 5;
+  o.settings.stagnation_calls = 0;
+  o.settings.stop_when_optimal = false;
+  o.sampler = ws.scenario().sampler;
+  const AnytimeResult r = run_anytime(ws, planner, o);
+  ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
+  ASSERT_EQ(r.calls.size(), 5u) << r.stop_reason;
+  for (std::size_t c = 0; c < r.calls.size(); ++c) {
+    SCOPED_TRACE("call " + std::to_string(c + 1));
+    EXPECT_EQ(r.calls[c].status, PlanStatus::solved);
+    // What the planner was given: the draw, the start and both fixed waypoints.
+    const auto problem = dir_ / "kept" / ("call-" + std::to_string(c + 1)) / "problem.pddl";
+    ASSERT_TRUE(std::filesystem::exists(problem));
+    EXPECT_EQ(load_pddl_problem(problem.string()).objects_of_type("waypoint").size(),
+              r.calls[c].waypoints);
+  }
+  EmbeddedPlanner embedded;
+  for (const Solution& s : r.solutions) {
+    for (NodeId f : ws.fixed_nodes())
+      EXPECT_NE(std::find(s.nodes.begin(), s.nodes.end(), f), s.nodes.end());
+    const TaskModel model = ws.build_model(s.nodes);
+    EXPECT_TRUE(validate_plan(model, s.plan).valid) << validate_plan(model, s.plan).reason;
+    // The other process solved the PDDL as exported: the same optimum as in process.
+    const PlannerResult direct = embedded.solve(model, Deadline::after(10));
+    ASSERT_EQ(direct.status, PlanStatus::solved);
+    EXPECT_NEAR(s.plan.duration, direct.plan.duration, 1e-6);
+  }
 }
 
 TEST_F(FixedWaypoints, OnlyModeMakesOneCallOverTheFixedWaypoints) {

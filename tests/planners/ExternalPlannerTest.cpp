@@ -2,8 +2,10 @@
 // the deadline with nothing left behind, and the status mapping end to end
 // with stand-in planner programs (some replaying recorded POPF and Fast
 // Downward runs).
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -150,6 +152,69 @@ TEST(Subprocess, ExitCodesOutputsAndStartFailures) {
   EXPECT_FALSE(process_group_alive(f.pid));
 }
 
+TEST(Subprocess, WhatAPlannerLeavesRunningInItsGroupIsKilledWhenItExits) {
+  TempDir dir;
+  // The planner exits at once, leaving a background child and a double-forked orphan (its parent
+  // gone, adopted by init) in its group.
+  const auto script =
+      write_script(dir / "leaves.sh", "( sleep 1000 & echo $! > " + (dir / "orphan").string() +
+                                          " )\nsleep 1000 &\necho $! > " +
+                                          (dir / "child").string() + "\necho done\nexit 0\n");
+  SubprocessOptions o;
+  o.stdout_file = dir / "out";
+  o.stderr_file = dir / "err";
+  Stopwatch clock;
+  const SubprocessResult r = run_subprocess({script.string()}, Deadline::after(30), o);
+  ASSERT_TRUE(r.started) << r.start_error;
+  EXPECT_TRUE(r.exited);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_FALSE(r.killed_at_deadline);
+  EXPECT_LT(clock.seconds(), 10.0);
+  const pid_t orphan = read_pid(dir / "orphan"), child = read_pid(dir / "child");
+  ASSERT_GT(orphan, 0);
+  ASSERT_GT(child, 0);
+  EXPECT_FALSE(alive(orphan)) << "the double-forked orphan outlived the call";
+  EXPECT_FALSE(alive(child)) << "the background child outlived the call";
+  EXPECT_FALSE(process_group_alive(r.pid));
+  EXPECT_FALSE(r.group_left_running);
+}
+
+TEST(Subprocess, NoShellEverSeesTheCommand) {
+  TempDir dir;
+  // Run as a shell would expand it, this would print a home directory, file names and an id.
+  const std::vector<std::string> argv =
+      planner_argv("printf '%s\\n' 'a;b' $HOME * `id` {plan}",
+                   {"", "d", "p", (dir / "my plan").string(), dir.path().string()});
+  SubprocessOptions o;
+  o.stdout_file = dir / "out";
+  o.stderr_file = dir / "err";
+  o.working_dir = dir.path();
+  const SubprocessResult r = run_subprocess(argv, Deadline::after(30), o);
+  ASSERT_TRUE(r.exited) << r.start_error;
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(read_file(dir / "out"), "a;b\n$HOME\n*\n`id`\n" + (dir / "my plan").string() + "\n");
+}
+
+TEST(Subprocess, ThePlannerInheritsNoDescriptorOfTheCaller) {
+#if defined(__GLIBC__) && __GLIBC_PREREQ(2, 34)
+  TempDir dir;
+  const int fd = ::open("/dev/null", O_RDONLY);  // no O_CLOEXEC: inherited unless closed
+  ASSERT_GE(fd, 3);
+  const auto script = write_script(dir / "fds.sh", "[ -e /proc/$$/fd/" + std::to_string(fd) +
+                                                       " ] && echo leaked || echo clean\n"
+                                                       "[ -e /proc/$$/fd/1 ] && echo stdout\n");
+  SubprocessOptions o;
+  o.stdout_file = dir / "out";
+  o.stderr_file = dir / "err";
+  const SubprocessResult r = run_subprocess({script.string()}, Deadline::after(30), o);
+  ::close(fd);
+  ASSERT_TRUE(r.exited) << r.start_error;
+  EXPECT_EQ(read_file(dir / "out"), "clean\nstdout\n");
+#else
+  GTEST_SKIP() << "needs glibc 2.34+ (posix_spawn_file_actions_addclosefrom_np)";
+#endif
+}
+
 // ---- status mapping with stand-in planners ------------------------------------
 
 ExternalPlanner stand_in(PlannerPreset preset, const std::filesystem::path& script,
@@ -229,6 +294,13 @@ TEST(ExternalPlanner, SolvedUnsolvableTimeoutAndErrorFromWhatThePlannerDoes) {
   EXPECT_NE(r.message.find("plan rejected by the validator"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("differs from the travel time"), std::string::npos) << r.message;
 
+  // The planner's own CPU limit (ulimit -t) is capacity, like a timeout.
+  const auto cpu =
+      write_script(dir / "cpu.sh", "echo 'Resorting to best-first search'\nkill -XCPU $$\n");
+  r = stand_in(PlannerPreset::popf, cpu, v).solve(m, Deadline::after(10));
+  EXPECT_EQ(r.status, PlanStatus::timeout) << r.message;
+  EXPECT_NE(r.message.find("CPU time limit"), std::string::npos) << r.message;
+
   const auto silent = write_script(dir / "silent.sh", "exit 0\n");
   r = stand_in(PlannerPreset::popf, silent, v).solve(m, Deadline::after(10));
   EXPECT_EQ(r.status, PlanStatus::error);
@@ -242,6 +314,51 @@ TEST(ExternalPlanner, SolvedUnsolvableTimeoutAndErrorFromWhatThePlannerDoes) {
   r = stand_in(PlannerPreset::popf, killed, v).solve(m, Deadline::after(10));
   EXPECT_EQ(r.status, PlanStatus::error);
   EXPECT_NE(r.message.find("signal 11"), std::string::npos) << r.message;
+}
+
+TEST(ExternalPlanner, EachCallRunsInAPrivateDirectoryThatIsGoneAfterwards) {
+  TempDir dir;
+  const TaskModel m = test::doughnut_model();
+  const PddlVocabulary v = test::doughnut_vocabulary();
+  const PlannerResult best = EmbeddedPlanner().solve(m, Deadline::after(10));
+  ASSERT_EQ(best.status, PlanStatus::solved);
+  test::write_text(dir / "good.plan", write_timed_plan(best.plan, make_pddl_names(m, v)));
+  // The stand-in notes where it runs, that folder's mode and owner and what is in it, then
+  // answers, overruns its limit with a child, or fails.
+  const std::string note = "d=$(dirname \"$1\")\necho \"$d\" > " + (dir / "where").string() +
+                           "\nstat -c '%a %u' \"$d\" >> " + (dir / "where").string() +
+                           "\nls \"$d\" | tr '\\n' ' ' >> " + (dir / "where").string() + "\n";
+  const std::vector<std::tuple<std::string, std::string, PlanStatus>> cases = {
+      {"solved", "cat " + (dir / "good.plan").string() + "\n", PlanStatus::solved},
+      {"timeout", "sleep 1000 &\necho $! > " + (dir / "child").string() + "\nwait\n",
+       PlanStatus::timeout},
+      {"error", "echo 'bad domain' >&2\nexit 3\n", PlanStatus::error},
+  };
+  for (const auto& [name, body, status] : cases) {
+    SCOPED_TRACE(name);
+    std::filesystem::remove(dir / "where");
+    const auto script = write_script(dir / (name + ".sh"), note + body);
+    const PlannerResult r = stand_in(PlannerPreset::popf, script, v).solve(m, Deadline::after(0.6));
+    EXPECT_EQ(r.status, status) << r.message;
+    std::ifstream in(dir / "where");
+    std::string folder, mode, owner, listing;
+    ASSERT_TRUE(std::getline(in, folder));
+    in >> mode >> owner;
+    in.ignore();
+    std::getline(in, listing);
+    EXPECT_EQ(mode, "700") << folder;
+    EXPECT_EQ(owner, std::to_string(::getuid()));
+    EXPECT_EQ(std::filesystem::path(folder).parent_path(),
+              (std::filesystem::temp_directory_path() / "x").parent_path());
+    EXPECT_NE(listing.find("domain.pddl"), std::string::npos) << listing;
+    EXPECT_NE(listing.find("problem.pddl"), std::string::npos) << listing;
+    EXPECT_FALSE(std::filesystem::exists(folder)) << folder << " was left behind";
+    if (name == "timeout") {
+      const pid_t child = read_pid(dir / "child");
+      ASSERT_GT(child, 0);
+      EXPECT_FALSE(alive(child)) << "the planner's child outlived the call";
+    }
+  }
 }
 
 TEST(ExternalPlanner, FastDownwardExitCodesAndPlanFiles) {
@@ -263,6 +380,8 @@ TEST(ExternalPlanner, FastDownwardExitCodesAndPlanFiles) {
                                "grep -q '(:action goto_waypoint' \"$3\" || exit 36\n"
                                "grep -q 'order_count' \"$4\" || exit 36\n"  // "2 of 3": counters
                                "echo '(goto_waypoint kenny wp0 wp4)' > \"$2.1\"\n"
+                               // Logs beside the plans are not plans.
+                               "echo 'search log' > planner.log\necho 'x' > plan.2.bak\n"
                                "cp " +
                                    (dir / "sas").string() + " \"$2.2\"\necho 'Solution found.'\n");
   PlannerResult r = stand_in(PlannerPreset::fast_downward, fd, v).solve(m, Deadline::after(10));
@@ -306,10 +425,10 @@ TEST(ExternalPlanner, LpgPlanFilesWithTheirHeaderAreRead) {
     lpg += line;
   }
   test::write_text(dir / "lpg.sol", lpg);
-  // argv: -o DOMAIN -f PROBLEM -out PLAN -n 1
+  // argv: -o DOMAIN -f PROBLEM -out PLAN -n 1; it writes PLAN_1.SOL.
   const auto script =
       write_script(dir / "lpg.sh", "[ \"$5\" = -out ] || exit 2\ncp " + (dir / "lpg.sol").string() +
-                                       " \"$6\"\necho 'Plan computed:'\n");
+                                       " \"$6_1.SOL\"\necho 'Plan computed:'\n");
   const PlannerResult r = stand_in(PlannerPreset::lpg, script, v).solve(m, Deadline::after(10));
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   EXPECT_NEAR(r.plan.duration, best.plan.duration, 1e-6);
@@ -388,17 +507,23 @@ TEST(ExternalPlanner, RecordedPopfRunsMapToTheirStatus) {
       {"house02v03", "exit 0", PlanStatus::solved},
       {"house08v02_small", "exit 0", PlanStatus::solved},
       {"house08v02_mid", "sleep 1000 &\nwait", PlanStatus::timeout},
+      // As recorded: `timeout 30 popf ...` ended it with exit status 124.
+      {"house08v02_mid", "exit 124", PlanStatus::timeout},
       {"house03v01_unsolvable", "exit 1", PlanStatus::unsolvable},
   };
+  std::size_t replay = 0;
   for (const auto& [name, ending, status] : runs) {
-    SCOPED_TRACE(name);
+    SCOPED_TRACE(name + ": " + ending);
     const Recorded rec = recorded(popf / (name + ".problem.pddl"), domain);
-    const auto script = write_script(
-        dir / (name + ".sh"), "cat " + (popf / (name + ".stdout")).string() + "\n" + ending + "\n");
+    const auto script =
+        write_script(dir / (name + std::to_string(++replay) + ".sh"),
+                     "cat " + (popf / (name + ".stdout")).string() + "\n" + ending + "\n");
     const PlannerResult r = stand_in(PlannerPreset::popf, script, rec.vocabulary)
                                 .solve(rec.task.model, Deadline::after(0.8));
     EXPECT_EQ(r.status, status) << r.message;
-    if (r.status == PlanStatus::solved) EXPECT_TRUE(validate_plan(rec.task.model, r.plan).valid);
+    if (r.status == PlanStatus::solved) {
+      EXPECT_TRUE(validate_plan(rec.task.model, r.plan).valid);
+    }
   }
 }
 
