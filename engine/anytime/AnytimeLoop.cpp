@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/Log.h"
 #include "sampling/WaypointSampler.h"
 
 namespace taws {
@@ -10,6 +11,8 @@ namespace taws {
 namespace {
 // Penalties closer than this count as equal when ordering solutions.
 constexpr double kPenaltyTie = 1e-9;
+// Planner errors in a row (crash, rejected plan) that end the loop.
+constexpr std::size_t kMaxErrorsInARow = 3;
 }  // namespace
 
 bool better_solution(const Plan& a, const Plan& b, bool preferences) {
@@ -93,6 +96,7 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
   std::size_t k = set.initial_size;
   std::size_t unsolvable_at_full = 0;
   std::size_t since_improvement = 0;
+  std::size_t errors_in_a_row = 0;
   result.stop_reason = "time limit";
   while (true) {
     const double now = clock.seconds();
@@ -142,11 +146,20 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
         break;
       }
     } else {
-      result.status = PlanStatus::error;
-      result.message = r.message;
-      result.stop_reason = "error";
-      return result;
+      // A planner that crashed or printed a plan the validator rejected: one
+      // bad call does not end the run; several in a row do, keeping the best plan.
+      log_warning("planner call " + std::to_string(result.calls.size()) + ": " + r.message);
+      if (++errors_in_a_row >= kMaxErrorsInARow) {
+        result.message = r.message;
+        result.stop_reason = "planner errors";
+        if (result.best < 0) {
+          result.status = PlanStatus::error;
+          return result;
+        }
+        break;
+      }
     }
+    if (r.status != PlanStatus::error) errors_in_a_row = 0;
     // k beyond the roadmap: every draw is already the whole candidate set.
     k = std::min(next_sample_size(k, r.status, set), std::max<std::size_t>(1, sampler.positive_count()));
     // The start and the fixed waypoints join every draw; the model must fit the memory budget.
@@ -168,7 +181,7 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
   return result;
 }
 
-AnytimeResult run_reference(Workspace& ws, Planner& planner, double time_limit) {
+AnytimeResult run_reference(Workspace& ws, Planner& planner, double time_limit, const std::atomic<bool>* interrupt) {
   AnytimeResult result;
   if (const std::string why = ws.infeasibility(); !why.empty()) {
     result.status = PlanStatus::unsolvable;
@@ -182,7 +195,7 @@ AnytimeResult run_reference(Workspace& ws, Planner& planner, double time_limit) 
   ws.phases().sampling += phase.seconds();
   phase.restart();
   const double left = std::max(0.0, time_limit - ws.clock().seconds());
-  PlannerResult r = planner.solve(model, Deadline::after(left));
+  PlannerResult r = planner.solve(model, Deadline::after(left).with_interrupt(interrupt));
   ws.phases().planning += phase.seconds();
   result.calls.push_back({ws.clock().seconds(), nodes.size() - 1, nodes.size(), r.status, r.seconds});
   result.status = r.status;
@@ -195,6 +208,7 @@ AnytimeResult run_reference(Workspace& ws, Planner& planner, double time_limit) 
   } else {
     result.stop_reason = to_string(r.status);
   }
+  if (interrupt && interrupt->load() && !result.proven_optimal) result.stop_reason = "interrupted";
   return result;
 }
 

@@ -64,30 +64,56 @@ class ScriptedPlanner final : public Planner {
 TEST_F(AnytimeFixture, SizeGrowsAfterPlansAndUnsolvableAndShrinksAfterTimeouts) {
   Workspace ws(scenario("anytime: {initial_size: 9, step: 4, time_limit: 30}\n"));
   ScriptedPlanner planner({PlanStatus::unsolvable, PlanStatus::solved, PlanStatus::timeout, PlanStatus::timeout,
-                           PlanStatus::timeout, PlanStatus::timeout, PlanStatus::solved, PlanStatus::error});
+                           PlanStatus::timeout, PlanStatus::timeout, PlanStatus::solved, PlanStatus::error,
+                           PlanStatus::error, PlanStatus::error});
   AnytimeOptions o;
   o.settings = ws.scenario().anytime;
   o.sampler = ws.scenario().sampler;
   const AnytimeResult r = run_anytime(ws, planner, o);
-  // Requested k: 9 -> (unsolvable) 13 -> (solved) 17 -> (timeout) 13 -> 9 -> 5 -> 1 -> (solved) 5 -> error.
+  // Requested k: 9 -> (unsolvable) 13 -> (solved) 17 -> (timeout) 13 -> 9 -> 5 -> 1 -> (solved) 5 -> error
+  // (k kept) 5 -> error 5 -> error: three planner errors in a row end the loop.
   std::vector<std::size_t> requested;
   for (const auto& c : r.calls) requested.push_back(c.requested);
-  EXPECT_EQ(requested, (std::vector<std::size_t>{9, 13, 17, 13, 9, 5, 1, 5}));
+  EXPECT_EQ(requested, (std::vector<std::size_t>{9, 13, 17, 13, 9, 5, 1, 5, 5, 5}));
   // Each model holds the start plus the drawn nodes.
   for (std::size_t i = 0; i < r.calls.size(); ++i) EXPECT_EQ(planner.sizes[i], r.calls[i].waypoints);
-  EXPECT_EQ(r.status, PlanStatus::error);
+  // The plans found before the errors are kept.
+  EXPECT_EQ(r.status, PlanStatus::solved);
+  EXPECT_EQ(r.stop_reason, "planner errors");
+  EXPECT_FALSE(r.solutions.empty());
+}
+
+TEST_F(AnytimeFixture, OnePlannerErrorDoesNotEndTheRunButRepeatedErrorsDo) {
+  Workspace ws(scenario("anytime: {initial_size: 13, step: 2, time_limit: 30}\n"));
+  // An error between good calls is passed over; three in a row with no plan end the run as an error.
+  ScriptedPlanner planner({PlanStatus::error, PlanStatus::solved, PlanStatus::error, PlanStatus::error,
+                           PlanStatus::unsolvable, PlanStatus::error, PlanStatus::error, PlanStatus::error});
+  AnytimeOptions o;
+  o.settings = ws.scenario().anytime;
+  o.sampler = ws.scenario().sampler;
+  const AnytimeResult r = run_anytime(ws, planner, o);
+  EXPECT_EQ(r.calls.size(), 8u);
+  ASSERT_EQ(r.calls[1].status, PlanStatus::solved);
+  EXPECT_EQ(r.status, PlanStatus::solved);
+  EXPECT_EQ(r.stop_reason, "planner errors");
+  ScriptedPlanner failing({PlanStatus::error, PlanStatus::error, PlanStatus::error});
+  const AnytimeResult f = run_anytime(ws, failing, o);
+  EXPECT_EQ(f.calls.size(), 3u);
+  EXPECT_EQ(f.status, PlanStatus::error);
+  EXPECT_TRUE(f.solutions.empty());
 }
 
 TEST_F(AnytimeFixture, TimeoutsNeverShrinkBelowOne) {
   Workspace ws(scenario("anytime: {initial_size: 2, step: 4, time_limit: 30}\n"));
-  ScriptedPlanner planner({PlanStatus::timeout, PlanStatus::timeout, PlanStatus::timeout, PlanStatus::error});
+  ScriptedPlanner planner({PlanStatus::timeout, PlanStatus::timeout, PlanStatus::timeout, PlanStatus::error,
+                           PlanStatus::error, PlanStatus::error});
   AnytimeOptions o;
   o.settings = ws.scenario().anytime;
   o.sampler = ws.scenario().sampler;
   const AnytimeResult r = run_anytime(ws, planner, o);
   std::vector<std::size_t> requested;
   for (const auto& c : r.calls) requested.push_back(c.requested);
-  EXPECT_EQ(requested, (std::vector<std::size_t>{2, 1, 1, 1}));
+  EXPECT_EQ(requested, (std::vector<std::size_t>{2, 1, 1, 1, 1, 1}));
 }
 
 TEST_F(AnytimeFixture, SolutionsAreTimeStampedFromTheStartRoadmapIncluded) {
