@@ -67,7 +67,8 @@ std::size_t next_sample_size(std::size_t k, PlanStatus status, const AnytimeSett
 void record_solution(AnytimeResult& result, Solution solution, bool preferences, const AnytimeOptions& options);
 
 // Solves the task over every candidate node of the roadmap at once (the
-// optimality-gap yardstick, SPEC §8).
-AnytimeResult run_reference(Workspace& workspace, Planner& planner, double time_limit);
+// optimality-gap yardstick, SPEC §8). `interrupt`, when set, stops the planner early.
+AnytimeResult run_reference(Workspace& workspace, Planner& planner, double time_limit,
+                            const std::atomic<bool>* interrupt = nullptr);
 
 }  // namespace taws
