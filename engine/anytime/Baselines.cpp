@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 
+#include "core/Format.h"
 #include "core/Random.h"
 #include "kernels/ShortestPaths.h"
 #include "roadmap/NearestNeighbors.h"
@@ -111,14 +112,28 @@ bool out_of_time(const AnytimeOptions& o, double now) {
   return now >= o.settings.time_limit || (o.interrupt && o.interrupt->load());
 }
 
+// Nothing decided yet: a run that ends without a plan, an error or a proof of
+// unsolvability has timed out.
+AnytimeResult undecided() {
+  AnytimeResult r;
+  r.status = PlanStatus::timeout;
+  return r;
+}
+
 void finish(AnytimeResult& result, double time_limit) {
   if (result.best >= 0) {
     result.status = PlanStatus::solved;
     result.message.clear();
   } else if (result.status != PlanStatus::error && result.status != PlanStatus::unsolvable) {
     result.status = PlanStatus::timeout;
-    result.message = "no plan found within " + std::to_string(time_limit) + " s (" +
-                     std::to_string(result.calls.size()) + " planner calls)";
+    const auto unsolvable = std::count_if(result.calls.begin(), result.calls.end(),
+                                          [](const PlannerCall& c) { return c.status == PlanStatus::unsolvable; });
+    result.message = "no plan found within " + format_double(time_limit) + " s (" +
+                     std::to_string(result.calls.size()) + " planner calls" +
+                     (!result.calls.empty() && std::size_t(unsolvable) == result.calls.size()
+                          ? ", every sample unsolvable"
+                          : "") +
+                     ")";
   }
 }
 
@@ -270,7 +285,7 @@ class PreferenceCastChecker final : public CollisionChecker {
 }  // namespace
 
 AnytimeResult run_fwpg(Workspace& ws, Planner& planner, const BaselineOptions& o) {
-  AnytimeResult result;
+  AnytimeResult result = undecided();
   const Stopwatch& clock = ws.clock();
   const Roadmap& dprm = ws.roadmap();
   const std::size_t dim = dprm.dimension();
@@ -347,7 +362,7 @@ AnytimeResult run_fwpg(Workspace& ws, Planner& planner, const BaselineOptions& o
 AnytimeResult run_pprm(Workspace& ws, Planner& planner, const BaselineOptions& o) {
   // PPRM does not use the DPRM: its clock starts here.
   const Stopwatch clock;
-  AnytimeResult result;
+  AnytimeResult result = undecided();
   const AnytimeSettings& set = o.anytime.settings;
   const bool preferences = ws.has_preferences();
   const std::uint64_t seed = o.anytime.sampler.seed;

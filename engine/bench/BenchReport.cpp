@@ -23,6 +23,8 @@ constexpr double kDurationTolerance = 1e-6;
 // A gap below this counts as optimal.
 constexpr double kOptimalGap = 1.0 + 1e-6;
 constexpr double kNearGap = 1.05;
+// "Within 2 %" of a baseline's best duration (the headline).
+constexpr double kNearDuration = 1.02;
 
 // The paper's columns, in its order.
 constexpr const char* kColumns[] = {"pprm", "fwpg", "taws"};
@@ -117,8 +119,8 @@ std::string describe_sweep(const SweepResults& s) {
     const auto it = s.meta.find(k);
     return it == s.meta.end() ? std::string("?") : it->second;
   };
-  return "`" + s.file.filename().string() + "` (preferences: " + get("prefs") + ", " + s.prefs_kind +
-         "; time limit " + get("time_limit") + " s; planner call limit " + get("call_limit") + " s; planner " +
+  const std::string prefs = s.prefs_kind == "none" ? std::string("none") : get("prefs") + ", " + s.prefs_kind;
+  return "`" + s.file.filename().string() + "` (preferences: " + prefs + "; time limit " + get("time_limit") + " s; planner call limit " + get("call_limit") + " s; planner " +
          get("planner") + ")";
 }
 
@@ -324,11 +326,11 @@ void gap_table(const std::vector<SweepResults>& sweeps, const SweepResults* refe
   m << "## Optimality gap\n\nBest plan duration divided by the whole-roadmap optimum (`reference`: every "
        "candidate DPRM node in one exact planner call, the objective of the sweep). Gap 1 = optimal for "
        "the roadmap; below 1 means the approach's own waypoints (off the DPRM) did better.\n\n";
-  c << "sweep,approach,n,mean,median,max,optimal,within_5_percent\n";
+  c << "sweep,approach,n,mean,median,max,gap_at_most_1,within_5_percent\n";
   bool any = false;
   for (const SweepResults& s : sweeps) {
     std::vector<std::string> approaches = present_columns(s);
-    m << "### " << describe_sweep(s) << "\n\n| approach | n | mean gap | median | max | optimal (gap 1) | within 5 % |\n"
+    m << "### " << describe_sweep(s) << "\n\n| approach | n | mean gap | median | max | gap <= 1 | within 5 % |\n"
       << "|---|---:|---:|---:|---:|---:|---:|\n";
     for (const std::string& a : approaches) {
       std::vector<double> gaps;
@@ -410,12 +412,13 @@ void headline(const SweepResults& s, std::ostringstream& m) {
   };
   std::size_t both_any = 0, both_wins = 0;
   for (const std::string& b : baselines) {
-    std::size_t n = 0, wins = 0, common = 0, common_wins = 0;
+    std::size_t n = 0, wins = 0, common = 0, common_wins = 0, near = 0;
     for (const std::string& p : problems) {
       const double t = best_duration("taws", p), d = best_duration(b, p);
       if (std::isinf(t) && std::isinf(d)) continue;
       ++n;
       wins += !std::isinf(t) && no_worse(t, d);
+      near += !std::isinf(t) && no_worse(t, d * kNearDuration);
       if (!std::isinf(t) && !std::isinf(d)) {
         ++common;
         common_wins += no_worse(t, d);
@@ -423,7 +426,8 @@ void headline(const SweepResults& s, std::ostringstream& m) {
     }
     m << "- TAWS best duration <= " << b << "'s on " << wins << " of " << n << " problems (" << percent(wins, n)
       << "; a problem only one of them solved counts for that one); on the " << common << " both solved: "
-      << common_wins << " (" << percent(common_wins, common) << ").\n";
+      << common_wins << " (" << percent(common_wins, common) << "); within 2 % of " << b << "'s or better: " << near
+      << " (" << percent(near, n) << ").\n";
   }
   if (baselines.size() == 2) {
     for (const std::string& p : problems) {
@@ -535,16 +539,23 @@ std::string chart_svg(const std::string& title, const std::string& x_label, cons
     for (const auto& [x, y] : s.points) svg.circle(X(x), Y(y), kPointPx, s.colour, "none", 0.0, 0.75);
   svg.text(kLeft, kChartHeight - 22, title, kTitlePx, "#000000");
   svg.text(kLeft, kChartHeight - kTop + 12 + 4, y_label, kLabelPx, "#333333");
-  svg.text(kLeft + w / 2 - 0.3 * kLabelPx * double(x_label.size()), 14, x_label, kLabelPx, "#333333");
-  double lx = kLeft + w - 170;
-  double ly = kBottom + h - 14;
+  svg.text(kLeft + w / 2 - 0.3 * kLabelPx * double(x_label.size()), 26, x_label, kLabelPx, "#333333");
+  // The legend in the plot's top right corner, as wide as its longest entry.
+  std::vector<std::string> entries;
+  std::size_t longest = 0;
   for (const auto& s : series) {
-    svg.circle(lx, ly + 4, kPointPx + 1, s.colour);
-    svg.text(lx + 10, ly, s.name + " (" + std::to_string(s.points.size()) + ")", kLabelPx, "#333333");
+    entries.push_back(s.name + " (" + std::to_string(s.points.size()) + ")");
+    longest = std::max(longest, entries.back().size());
+  }
+  const double lx = kLeft + w - 18 - 0.6 * kLabelPx * double(longest);
+  double ly = kBottom + h - 14;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    svg.circle(lx, ly + 4, kPointPx + 1, series[i].colour);
+    svg.text(lx + 10, ly, entries[i], kLabelPx, "#333333");
     ly -= 16;
   }
-  if (!note.empty()) svg.text(kLeft + w - 0.55 * kTickPx * double(note.size()), 14, note, kTickPx, "#777777");
-  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + svg.str();
+  if (!note.empty()) svg.text(kLeft + w - 0.55 * kTickPx * double(note.size()), 8, note, kTickPx, "#777777");
+  return svg.str();  // with its XML declaration
 }
 
 // Colours per series kind.

@@ -23,7 +23,9 @@
 #include "core/Format.h"
 #include "core/Log.h"
 #include "core/Stopwatch.h"
+#include "pddl/PddlExport.h"
 #include "planners/EmbeddedPlanner.h"
+#include "planners/ExternalPlanner.h"
 #include "scenario/RobisConverter.h"
 #include "scenario/Scenario.h"
 #include "scenario/Workspace.h"
@@ -367,7 +369,15 @@ void validate(const BenchConfig& c) {
     if (!seen.insert(a).second) throw Error("--approaches: '" + a + "' is listed twice");
   }
   if (c.planner != "embedded") {
-    throw Error("--planner: only 'embedded' is available to the benchmark, got '" + c.planner + "'");
+    if (!parse_planner_preset(c.planner)) {
+      throw Error("--planner: expected embedded, popf, optic, lpg, fast-downward, enhsp or custom, got '" + c.planner +
+                  "'");
+    }
+    if (c.planner_command.empty()) {
+      throw Error("--planner-command: expected the binary or command template of the '" + c.planner + "' planner");
+    }
+  } else if (!c.planner_command.empty()) {
+    throw Error("--planner-command: needs an external planner (--planner popf, ...)");
   }
   if (!(c.time_limit > 0) || !std::isfinite(c.time_limit)) throw Error("--time-limit: expected a positive number of seconds");
   if (!(c.call_limit > 0) || !std::isfinite(c.call_limit)) throw Error("--call-limit: expected a positive number of seconds");
@@ -404,8 +414,21 @@ std::vector<BenchJob> all_jobs(const BenchConfig& c) {
 }
 
 std::vector<BenchJob> shard_jobs(const std::vector<BenchJob>& jobs, std::size_t index, std::size_t count) {
+  // Job `position` of problem `problem` (in the canonical order) goes to shard
+  // (problem + position) mod count: every shard gets a like share of every
+  // approach. (Job i mod count would hand all PPRM runs, which always take the
+  // whole time limit, to one shard whenever count divides the approach count.)
   std::vector<BenchJob> out;
-  for (std::size_t i = index; i < jobs.size(); i += count) out.push_back(jobs[i]);
+  std::size_t problem = 0, position = 0;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (i > 0) {
+      const bool same = jobs[i].problem.doughnuts == jobs[i - 1].problem.doughnuts &&
+                        jobs[i].problem.variant == jobs[i - 1].problem.variant;
+      position = same ? position + 1 : 0;
+      problem += same ? 0 : 1;
+    }
+    if ((problem + position) % count == index) out.push_back(jobs[i]);
+  }
   return out;
 }
 
@@ -415,6 +438,7 @@ std::map<std::string, std::string> sweep_meta(const BenchConfig& c) {
           {"prefs", c.prefs.empty() ? std::string("none") : c.prefs.filename().string()},
           {"prefs_kind", prefs_kind(c.prefs)},
           {"planner", c.planner},
+          {"planner_command", c.planner_command.empty() ? std::string("none") : c.planner_command},
           {"start", join_numbers(c.start)},
           {"roadmap", c.roadmap.empty() ? std::string("converter default") : c.roadmap},
           {"seed", std::to_string(c.seed)}};
@@ -438,7 +462,17 @@ void run_job(const BenchConfig& c, const BenchJob& job, ResultsDb& db) {
     Workspace ws(problem_scenario(c, job.problem), WorkspaceOptions{false});
     row.roadmap_nodes = static_cast<long long>(ws.roadmap().size());
     row.roadmap_seconds = ws.phases().roadmap + ws.phases().apsp;
-    EmbeddedPlanner planner;
+    std::unique_ptr<Planner> chosen;
+    if (c.planner == "embedded") {
+      chosen = std::make_unique<EmbeddedPlanner>();
+    } else {
+      PlannerSettings settings;
+      settings.kind = "external";
+      settings.preset = c.planner;
+      settings.command = c.planner_command;
+      chosen = make_planner(settings, pddl_vocabulary(ws), "--planner", std::filesystem::current_path());
+    }
+    Planner& planner = *chosen;
     AnytimeOptions ao;
     ao.settings = ws.scenario().anytime;
     ao.sampler = ws.scenario().sampler;

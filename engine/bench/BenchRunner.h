@@ -7,7 +7,7 @@
 // signal is recorded `crashed`, one that overruns is killed and recorded
 // `overrun`, and the sweep goes on. A sweep restarted with the same arguments
 // skips what is finished and redoes what was running. `--shard I/N` keeps
-// every N-th job (job arrays); MPI ranks take shard rank/size each.
+// one N-th of the jobs (job arrays); MPI ranks take shard rank/size each.
 #include <atomic>
 #include <filesystem>
 #include <map>
@@ -42,7 +42,8 @@ struct BenchConfig {
   double call_limit = 10.0;   // seconds per planner call (TAWS, PPRM)
   std::vector<double> checkpoints{5, 10, 60, 120, 240, 480, 600};
   std::filesystem::path prefs;  // empty: no preferences
-  std::string planner = "embedded";
+  std::string planner = "embedded";  // or an external preset: popf, optic, lpg, fast-downward, enhsp, custom
+  std::string planner_command;       // external: the binary or a command template (as `taws plan --planner-command`)
   std::vector<double> start{6.61, 5.41};
   // Overrides of the converted scenario's `roadmap:` keys ("min_separation=0.25,..."):
   // the DPRM of TAWS, FWPG and the reference (PPRM connects like it).
@@ -83,7 +84,8 @@ void validate(const BenchConfig& config);
 // Every job of the sweep in canonical order (problem by problem, approaches in
 // the order given); the same for every shard and rank.
 std::vector<BenchJob> all_jobs(const BenchConfig& config);
-// Job i belongs to shard i mod count.
+// The jobs of shard `index` of `count`: the shards are disjoint, together
+// they are `jobs`, and each gets about 1/count of every approach's runs.
 std::vector<BenchJob> shard_jobs(const std::vector<BenchJob>& jobs, std::size_t index, std::size_t count);
 
 // The settings a resumed sweep must share (time limit, preferences, planner, ...).

@@ -5,8 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <set>
+#include <thread>
 
 #include "core/Error.h"
 
@@ -17,6 +19,8 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInterrupted = 130;
+// How often a rank that has finished its share checks whether the others have.
+constexpr auto kIdlePoll = std::chrono::milliseconds(50);
 
 // Per-rank counts summed on rank 0.
 enum Count { kJobs, kSkipped, kDone, kCrashed, kOverrun, kErrors, kInterrupted, kFailedRanks, kCountSize };
@@ -68,6 +72,16 @@ int run_mpi_sweep(BenchConfig c, const std::atomic<bool>* interrupt) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "taws: error: rank %d: %s\n", rank, e.what());
     counts[kFailedRanks] = 1;
+  }
+  // A rank done with its share waits for the others without spinning (a
+  // blocking collective busy-polls in OpenMPI and would take a core from the
+  // ranks still running).
+  MPI_Request barrier;
+  MPI_Ibarrier(MPI_COMM_WORLD, &barrier);
+  for (int done = 0;;) {
+    MPI_Test(&barrier, &done, MPI_STATUS_IGNORE);
+    if (done) break;
+    std::this_thread::sleep_for(kIdlePoll);
   }
   long long total[kCountSize] = {0};
   MPI_Reduce(counts, total, kCountSize, MPI_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);

@@ -177,5 +177,19 @@ TEST_F(BaselinesTest, FwpgReportsUnsolvableWhenAnActivityHasNoRegion) {
   EXPECT_NE(r.message.find("dougnut_1"), std::string::npos) << r.message;
 }
 
+TEST_F(BaselinesTest, PprmTimesOutOnAProblemNoSampleCanSolve) {
+  // Random samples prove nothing: PPRM keeps trying until its limit and says it found no plan.
+  test::write_text(dir_ / "object_config/simple_house_01doughnuts_variant00.yaml",
+                   "bananas: []\ndoughnuts:\n- {name: dougnut_1, radius: 0.05, std_dev: 0.01, x: 4.5, y: 1.0}\n");
+  Workspace ws(scenario(1, 0, "", 0.5), WorkspaceOptions{false});
+  EmbeddedPlanner planner;
+  const AnytimeResult r = run_pprm(ws, planner, options(ws));
+  EXPECT_EQ(r.status, PlanStatus::timeout) << r.message;
+  EXPECT_TRUE(r.solutions.empty());
+  EXPECT_GE(r.calls.size(), 2u);
+  EXPECT_NE(r.message.find("no plan found within 0.5 s"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("every sample unsolvable"), std::string::npos) << r.message;
+}
+
 }  // namespace
 }  // namespace taws

@@ -5,11 +5,13 @@
 
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
 
 #include "bench/BenchReport.h"
+#include "bench/BenchRunner.h"
 #include "bench/ResultsDb.h"
 #include "bench/TinyDataset.h"
 #include "support/TestSupport.h"
@@ -176,6 +178,32 @@ TEST_F(BenchTest, TheUnionOfShardsEqualsTheFullSweep) {
   EXPECT_EQ(timeless_tables(merged), timeless_tables(full));
 }
 
+TEST(BenchShards, EveryShardGetsALikeShareOfEveryApproach) {
+  // PPRM always takes its whole time limit: a shard holding all of them would take twice as long.
+  BenchConfig c;
+  c.approaches = {"taws", "fwpg", "pprm", "reference"};
+  c.problems = {1, 2, 3, 4, 5, 6, 7};
+  c.variants = {0, 1, 2};
+  const std::vector<BenchJob> jobs = all_jobs(c);
+  ASSERT_EQ(jobs.size(), 84u);
+  const std::size_t problems = 21;
+  for (std::size_t count : {1u, 2u, 3u, 4u, 5u}) {
+    std::set<std::pair<std::string, std::string>> seen;
+    for (std::size_t index = 0; index < count; ++index) {
+      std::map<std::string, std::size_t> per_approach;
+      for (const BenchJob& j : shard_jobs(jobs, index, count)) {
+        EXPECT_TRUE(seen.insert({j.approach, j.problem.name()}).second) << "shards overlap";
+        ++per_approach[j.approach];
+      }
+      for (const std::string& a : c.approaches) {
+        EXPECT_GE(per_approach[a], problems / count) << a << " shard " << index << "/" << count;
+        EXPECT_LE(per_approach[a], (problems + count - 1) / count) << a << " shard " << index << "/" << count;
+      }
+    }
+    EXPECT_EQ(seen.size(), jobs.size()) << count << " shards";
+  }
+}
+
 TEST_F(BenchTest, CrashedAndOverrunningRunsAreRecordedAndTheSweepGoesOn) {
   const auto db = dir_ / "faults.db";
   const std::string faults =
@@ -199,6 +227,41 @@ TEST_F(BenchTest, CrashedAndOverrunningRunsAreRecordedAndTheSweepGoesOn) {
                                              "--overrun-margin 0.5 --retry-failed --out " + db.string()));
   ASSERT_EQ(again.status, 0) << again.err;
   for (const RunRow& row : ResultsDb(db, true).runs()) EXPECT_EQ(row.status, kRunDone) << row.approach << " " << row.problem;
+}
+
+TEST_F(BenchTest, AnExternalPddlPlannerRunsEveryApproachOfTheSweep) {
+  // A separate POPF-like process (the embedded planner behind POPF's output) plans every call.
+  const auto external = dir_ / "external.db", embedded = dir_ / "embedded.db";
+  const std::string args = "--approaches taws,fwpg,pprm --problems 1,4 --variants 0 --time-limit 2 --call-limit 1 ";
+  auto r = test::run_command(bench(args + "--planner popf --planner-command " + TAWS_TEST_PDDL_PLANNER + " --out " +
+                                   external.string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_EQ(test::run_command(bench(args + "--out " + embedded.string())).status, 0);
+  std::map<std::pair<std::string, std::string>, RunRow> mine;
+  for (const RunRow& row : ResultsDb(embedded, true).runs()) mine[{row.approach, row.problem}] = row;
+  const ResultsDb db(external, true);
+  EXPECT_EQ(db.meta().at("planner"), "popf");
+  EXPECT_EQ(db.meta().at("planner_command"), TAWS_TEST_PDDL_PLANNER);
+  const auto runs = db.runs();
+  ASSERT_EQ(runs.size(), 6u);
+  for (const RunRow& row : runs) {
+    EXPECT_EQ(row.status, kRunDone) << row.approach << " " << row.problem << ": " << row.message;
+    EXPECT_EQ(row.result, "solved") << row.approach << " " << row.problem << ": " << row.message;
+    EXPECT_GE(row.planner_calls, 1);
+    ASSERT_TRUE(row.best_duration.has_value());
+    // FWPG's one sample depends on the seed only: the same plan whichever planner solves it
+    // (the PDDL carries distances to the millisecond).
+    if (row.approach == "fwpg") {
+      EXPECT_NEAR(*row.best_duration, *mine.at({row.approach, row.problem}).best_duration, 0.01) << row.problem;
+    }
+  }
+  // Without a command the sweep is refused before it starts.
+  r = test::run_command(bench(args + "--planner popf --out " + (dir_ / "x.db").string()));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--planner-command"), std::string::npos) << r.err;
+  r = test::run_command(bench(args + "--planner magic --planner-command x --out " + (dir_ / "x.db").string()));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--planner"), std::string::npos) << r.err;
 }
 
 TEST_F(BenchTest, ResumingWithOtherSettingsOrBadArgumentsIsRefused) {
@@ -328,17 +391,25 @@ TEST(BenchReport, TablesFromAFixtureDatabaseMatchHandComputedValuesBesideThePape
   EXPECT_NE(t.gap_csv.find("plain.db,fwpg,2,1.19886"), std::string::npos) << t.gap_csv;
   // Headline: FWPG is shorter on problem 1; TAWS on 2 and alone on 4.
   EXPECT_NE(t.headline_md.find("TAWS best duration <= fwpg's on 2 of 3 problems"), std::string::npos) << t.headline_md;
+  // Problem 1's 10 s against FWPG's 9 s is not within 2 %.
+  EXPECT_NE(t.headline_md.find("within 2 % of fwpg's or better: 2 (66.7 %)"), std::string::npos) << t.headline_md;
 
   const auto files = write_report({plain, prefs}, dir / "report", {});
   for (const char* name : {"table1.md", "table1.csv", "table2.md", "table2.csv", "gap.md", "figure3.svg", "figure4.svg",
                            "figure5.svg", "figure6.svg", "report.md"}) {
     ASSERT_TRUE(std::filesystem::exists(dir / "report" / name)) << name;
   }
-  std::ifstream in(dir / "report" / "figure3.svg");
-  std::stringstream svg;
-  svg << in.rdbuf();
-  EXPECT_NE(svg.str().find("<svg"), std::string::npos);
-  EXPECT_NE(svg.str().find("Figure 3"), std::string::npos);
+  for (int figure = 3; figure <= 6; ++figure) {
+    std::ifstream in(dir / "report" / ("figure" + std::to_string(figure) + ".svg"));
+    std::stringstream svg;
+    svg << in.rdbuf();
+    // Well-formed: one XML declaration, at the very start; one svg element.
+    EXPECT_EQ(svg.str().rfind("<?xml", 0), 0u) << figure;
+    EXPECT_EQ(svg.str().find("<?xml", 1), std::string::npos) << figure;
+    EXPECT_NE(svg.str().find("<svg"), std::string::npos) << figure;
+    EXPECT_NE(svg.str().find("</svg>"), std::string::npos) << figure;
+    EXPECT_NE(svg.str().find("Figure " + std::to_string(figure)), std::string::npos) << figure;
+  }
 
   // The command line does the same.
   const auto r = test::run_command(test::taws_program().string() + " report " + (dir / "plain.db").string() + " " +
