@@ -120,8 +120,11 @@ std::string describe_sweep(const SweepResults& s) {
     return it == s.meta.end() ? std::string("?") : it->second;
   };
   const std::string prefs = s.prefs_kind == "none" ? std::string("none") : get("prefs") + ", " + s.prefs_kind;
-  return "`" + s.file.filename().string() + "` (preferences: " + prefs + "; time limit " + get("time_limit") + " s; planner call limit " + get("call_limit") + " s; planner " +
-         get("planner") + ")";
+  std::string out = "`";  // appended piecewise: "literal" + std::string trips GCC 12's -Wrestrict
+  out += s.file.filename().string();
+  out += "` (preferences: " + prefs + "; time limit " + get("time_limit") + " s; planner call limit ";
+  out += get("call_limit") + " s; planner " + get("planner") + ")";
+  return out;
 }
 
 // ---- Statistics over runs --------------------------------------------------

@@ -8,15 +8,6 @@ namespace taws {
 
 namespace {
 
-[[noreturn]] void bad(const std::string& name, const Sexpr& at, const std::string& what) {
-  fail(name, "", "line " + std::to_string(at.line) + ": " + what);
-}
-
-const std::string& atom_of(const Sexpr& e, const std::string& name, const std::string& what) {
-  if (e.is_list) bad(name, e, "expected " + what + ", got a list");
-  return e.atom;
-}
-
 Sexpr empty_and(std::size_t line) {
   Sexpr e;
   e.is_list = true;
@@ -32,7 +23,7 @@ std::vector<PddlParameter> parameters_of(const Sexpr& list, std::size_t first,
                                          const std::string& name) {
   std::vector<PddlParameter> out;
   for (auto& [n, t] : parse_typed_list(list.items, first, name)) {
-    if (n.empty() || n[0] != '?') bad(name, list, "expected a variable (?name), got '" + n + "'");
+    if (n.empty() || n[0] != '?') sexpr_error(name, list, "expected a variable (?name), got '" + n + "'");
     out.push_back({n, t});
   }
   return out;
@@ -49,13 +40,13 @@ std::vector<PddlSignature> signatures_of(const Sexpr& section, const std::string
         ++i;  // the function's value type ("number")
         continue;
       }
-      bad(name, s,
+      sexpr_error(name, s,
           std::string("expected a ") + (functions ? "function" : "predicate") +
               " declaration (name ?args)");
     }
-    if (s.items.empty()) bad(name, s, "empty declaration");
+    if (s.items.empty()) sexpr_error(name, s, "empty declaration");
     PddlSignature sig;
-    sig.name = atom_of(s.items[0], name, "a name");
+    sig.name = sexpr_atom(s.items[0], name, "a name");
     sig.parameters = parameters_of(s, 1, name);
     out.push_back(std::move(sig));
   }
@@ -66,16 +57,16 @@ PddlAction action_of(const Sexpr& e, const std::string& name) {
   PddlAction a;
   a.durative = e.head() == ":durative-action";
   a.line = e.line;
-  if (e.items.size() < 2) bad(name, e, "an action without a name");
-  a.name = atom_of(e.items[1], name, "an action name");
+  if (e.items.size() < 2) sexpr_error(name, e, "an action without a name");
+  a.name = sexpr_atom(e.items[1], name, "an action name");
   a.condition = empty_and(e.line);
   a.effect = empty_and(e.line);
   for (std::size_t i = 2; i < e.items.size(); ++i) {
-    const std::string& key = atom_of(e.items[i], name, "an action keyword (:parameters, ...)");
-    if (i + 1 >= e.items.size()) bad(name, e.items[i], "'" + key + "' without a value");
+    const std::string& key = sexpr_atom(e.items[i], name, "an action keyword (:parameters, ...)");
+    if (i + 1 >= e.items.size()) sexpr_error(name, e.items[i], "'" + key + "' without a value");
     const Sexpr& value = e.items[++i];
     if (key == ":parameters") {
-      if (!value.is_list) bad(name, value, "expected (:parameters (?x - type ...))");
+      if (!value.is_list) sexpr_error(name, value, "expected (:parameters (?x - type ...))");
       a.parameters = parameters_of(value, 0, name);
     } else if (key == ":duration" && a.durative) {
       a.duration = value;
@@ -84,10 +75,10 @@ PddlAction action_of(const Sexpr& e, const std::string& name) {
     } else if (key == ":effect") {
       a.effect = value;
     } else {
-      bad(name, e.items[i - 1], "unknown keyword '" + key + "' in action '" + a.name + "'");
+      sexpr_error(name, e.items[i - 1], "unknown keyword '" + key + "' in action '" + a.name + "'");
     }
   }
-  if (a.durative && !a.duration) bad(name, e, "durative action '" + a.name + "' has no :duration");
+  if (a.durative && !a.duration) sexpr_error(name, e, "durative action '" + a.name + "' has no :duration");
   return a;
 }
 
@@ -147,14 +138,14 @@ PddlDomain parse_pddl_domain(const std::string& text, const std::string& name) {
   PddlDomain d;
   for (std::size_t i = 1; i < def.items.size(); ++i) {
     const Sexpr& sec = def.items[i];
-    if (!sec.is_list || sec.items.empty()) bad(name, sec, "expected a (:section ...)");
+    if (!sec.is_list || sec.items.empty()) sexpr_error(name, sec, "expected a (:section ...)");
     const std::string& h = sec.head();
     if (h == "domain") {
-      if (sec.items.size() != 2) bad(name, sec, "expected (domain NAME)");
-      d.name = atom_of(sec.items[1], name, "a domain name");
+      if (sec.items.size() != 2) sexpr_error(name, sec, "expected (domain NAME)");
+      d.name = sexpr_atom(sec.items[1], name, "a domain name");
     } else if (h == ":requirements") {
       for (std::size_t j = 1; j < sec.items.size(); ++j)
-        d.requirements.push_back(atom_of(sec.items[j], name, "a requirement"));
+        d.requirements.push_back(sexpr_atom(sec.items[j], name, "a requirement"));
     } else if (h == ":types") {
       d.types = parse_typed_list(sec.items, 1, name);
     } else if (h == ":constants") {
@@ -166,9 +157,9 @@ PddlDomain parse_pddl_domain(const std::string& text, const std::string& name) {
     } else if (h == ":action" || h == ":durative-action") {
       d.actions.push_back(action_of(sec, name));
     } else if (h == ":process" || h == ":event" || h == ":derived") {
-      bad(name, sec, "'" + h + "' (PDDL+ / derived predicates) is not supported");
+      sexpr_error(name, sec, "'" + h + "' (PDDL+ / derived predicates) is not supported");
     } else {
-      bad(name, sec, "unknown domain section '" + h + "'");
+      sexpr_error(name, sec, "unknown domain section '" + h + "'");
     }
   }
   if (d.name.empty()) fail(name, "", "PDDL domain has no (domain NAME)");

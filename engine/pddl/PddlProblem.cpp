@@ -10,28 +10,19 @@ namespace taws {
 
 namespace {
 
-[[noreturn]] void bad(const std::string& name, const Sexpr& at, const std::string& what) {
-  fail(name, "", "line " + std::to_string(at.line) + ": " + what);
-}
-
-const std::string& atom_of(const Sexpr& e, const std::string& name, const std::string& what) {
-  if (e.is_list) bad(name, e, "expected " + what + ", got a list");
-  return e.atom;
-}
-
 double number_of(const Sexpr& e, const std::string& name) {
-  const std::string& s = atom_of(e, name, "a number");
+  const std::string& s = sexpr_atom(e, name, "a number");
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) bad(name, e, "expected a number, got '" + s + "'");
+  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) sexpr_error(name, e, "expected a number, got '" + s + "'");
   return v;
 }
 
 PddlAtom atom_fact(const Sexpr& e, const std::string& name) {
-  if (!e.is_list || e.items.empty()) bad(name, e, "expected a fact (predicate args...)");
+  if (!e.is_list || e.items.empty()) sexpr_error(name, e, "expected a fact (predicate args...)");
   PddlAtom a;
-  a.predicate = atom_of(e.items[0], name, "a predicate name");
-  for (std::size_t i = 1; i < e.items.size(); ++i) a.args.push_back(atom_of(e.items[i], name, "an object name"));
+  a.predicate = sexpr_atom(e.items[0], name, "a predicate name");
+  for (std::size_t i = 1; i < e.items.size(); ++i) a.args.push_back(sexpr_atom(e.items[i], name, "an object name"));
   return a;
 }
 
@@ -42,11 +33,11 @@ std::vector<std::pair<std::string, std::string>> parse_typed_list(const std::vec
   std::vector<std::pair<std::string, std::string>> out;
   std::vector<std::string> pending;
   for (std::size_t i = first; i < items.size(); ++i) {
-    const std::string& s = atom_of(items[i], name, "a name");
+    const std::string& s = sexpr_atom(items[i], name, "a name");
     if (s == "-") {
-      if (i + 1 >= items.size()) bad(name, items[i], "'-' without a type");
-      const std::string& type = atom_of(items[i + 1], name, "a type name");
-      if (pending.empty()) bad(name, items[i], "a type with no names before it");
+      if (i + 1 >= items.size()) sexpr_error(name, items[i], "'-' without a type");
+      const std::string& type = sexpr_atom(items[i + 1], name, "a type name");
+      if (pending.empty()) sexpr_error(name, items[i], "a type with no names before it");
       for (auto& p : pending) out.emplace_back(std::move(p), type);
       pending.clear();
       ++i;
@@ -85,14 +76,14 @@ PddlProblem parse_pddl_problem(const std::string& text, const std::string& name)
   bool have_goal = false;
   for (std::size_t i = 1; i < def.items.size(); ++i) {
     const Sexpr& sec = def.items[i];
-    if (!sec.is_list || sec.items.empty()) bad(name, sec, "expected a (:section ...)");
+    if (!sec.is_list || sec.items.empty()) sexpr_error(name, sec, "expected a (:section ...)");
     const std::string& h = sec.head();
     if (h == "problem") {
-      if (sec.items.size() != 2) bad(name, sec, "expected (problem NAME)");
-      p.name = atom_of(sec.items[1], name, "a problem name");
+      if (sec.items.size() != 2) sexpr_error(name, sec, "expected (problem NAME)");
+      p.name = sexpr_atom(sec.items[1], name, "a problem name");
     } else if (h == ":domain") {
-      if (sec.items.size() != 2) bad(name, sec, "expected (:domain NAME)");
-      p.domain = atom_of(sec.items[1], name, "a domain name");
+      if (sec.items.size() != 2) sexpr_error(name, sec, "expected (:domain NAME)");
+      p.domain = sexpr_atom(sec.items[1], name, "a domain name");
     } else if (h == ":objects") {
       auto objs = parse_typed_list(sec.items, 1, name);
       p.objects.insert(p.objects.end(), objs.begin(), objs.end());
@@ -101,7 +92,7 @@ PddlProblem parse_pddl_problem(const std::string& text, const std::string& name)
         const Sexpr& f = sec.items[j];
         if (f.head() == "=") {
           if (f.items.size() != 3 || !f.items[1].is_list || f.items[1].items.empty()) {
-            bad(name, f, "expected (= (function args) value)");
+            sexpr_error(name, f, "expected (= (function args) value)");
           }
           PddlFluent fl;
           const PddlAtom head = atom_fact(f.items[1], name);
@@ -112,13 +103,13 @@ PddlProblem parse_pddl_problem(const std::string& text, const std::string& name)
         } else if (f.head() == "not") {
           // Negative initial facts are the default under the closed-world assumption.
         } else if (f.head() == "at" && f.items.size() == 3 && !f.items[1].is_list) {
-          bad(name, f, "timed initial literals are not supported");
+          sexpr_error(name, f, "timed initial literals are not supported");
         } else {
           p.facts.push_back(atom_fact(f, name));
         }
       }
     } else if (h == ":goal") {
-      if (sec.items.size() != 2) bad(name, sec, "expected (:goal FORMULA)");
+      if (sec.items.size() != 2) sexpr_error(name, sec, "expected (:goal FORMULA)");
       p.goal = sec.items[1];
       have_goal = true;
     } else if (h == ":metric") {
@@ -126,7 +117,7 @@ PddlProblem parse_pddl_problem(const std::string& text, const std::string& name)
     } else if (h == ":requirements" || h == ":constraints") {
       // Accepted and ignored: the engine's task model decides what it supports.
     } else {
-      bad(name, sec, "unknown problem section '" + h + "'");
+      sexpr_error(name, sec, "unknown problem section '" + h + "'");
     }
   }
   if (p.name.empty()) fail(name, "", "PDDL problem has no (problem NAME)");

@@ -95,4 +95,13 @@ std::string to_string(const Sexpr& e) {
   return s + ")";
 }
 
+void sexpr_error(const std::string& name, const Sexpr& at, const std::string& what) {
+  fail(name, "", "line " + std::to_string(at.line) + ": " + what);
+}
+
+const std::string& sexpr_atom(const Sexpr& e, const std::string& name, const std::string& what) {
+  if (e.is_list) sexpr_error(name, e, "expected " + what + ", got a list");
+  return e.atom;
+}
+
 }  // namespace taws

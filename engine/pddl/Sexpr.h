@@ -25,4 +25,9 @@ std::vector<Sexpr> parse_sexprs(std::string_view text, const std::string& name);
 
 std::string to_string(const Sexpr& e);
 
+// Reader helpers for messages "NAME: line L: WHAT".
+[[noreturn]] void sexpr_error(const std::string& name, const Sexpr& at, const std::string& what);
+// The atom of `e`; a list is refused as not being `what`.
+const std::string& sexpr_atom(const Sexpr& e, const std::string& name, const std::string& what);
+
 }  // namespace taws
