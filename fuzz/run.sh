@@ -5,42 +5,44 @@
 #
 #   fuzz/run.sh [SECONDS]
 #
-# Environment: TAWS_FUZZ_BUILD_DIR (build-fuzz), TAWS_FUZZ_JOBS (targets run
+# Environment: TAWS_FUZZ_BUILD_DIR (build-asan, the tree scripts/sanitize.sh
+# address builds and tests in), TAWS_FUZZ_JOBS (targets run
 # at once, default the number of cores), TAWS_FUZZ_TARGETS (a subset, e.g.
 # "map scenario"). New inputs go to BUILD/fuzz-work/<reader>/corpus, crashes
 # to BUILD/fuzz-work/<reader>/crash-* etc.; the exit status is 1 when any
-# target found something. Reproduce a finding: BUILD/fuzz/fuzz_<reader> FILE.
+# target found something. Reproduce a finding: BUILD/fuzz/fuzz_<reader> FILE;
+# once fixed, add FILE to fuzz/regressions/<reader>/ (a test replays it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
-build=${TAWS_FUZZ_BUILD_DIR:-build-fuzz}
+build=${TAWS_FUZZ_BUILD_DIR:-build-asan}
 jobs=${TAWS_FUZZ_JOBS:-$(nproc)}
 targets=${TAWS_FUZZ_TARGETS:-"map scenario robis pddl_problem pddl_domain plan roadmap waypoints"}
 # A single input taking longer than this, or more memory, is a finding.
 per_input_timeout=10
 rss_limit_mb=2048
 
-if [[ ! -f $build/CMakeCache.txt ]]; then
-  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
-    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DCMAKE_C_FLAGS_DEBUG="-O1 -g" \
-    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
-    -DTAWS_FUZZ=ON -DTAWS_SANITIZE=address -DTAWS_CUDA=OFF -DTAWS_BUILD_PERF=OFF >/dev/null
-fi
+# clang, -O1 -g, ASan + UBSan, coverage-instrumented engine: one tree with the sanitizer tests.
+TAWS_SANITIZE_BUILD_DIR=$build scripts/sanitize.sh --configure address
+start=$SECONDS
 cmake --build "$build" --target fuzz_all --parallel "$(nproc)"
+echo "fuzz: build took $((SECONDS - start)) s"
 
 work="$build/fuzz-work"
 mkdir -p "$work"
 run_one() {
   local t=$1 dir="$work/$1"
   mkdir -p "$dir/corpus"
-  local dict=()
+  local dict=() seeds=("fuzz/corpus/$t")
   [[ -f fuzz/dict/$t.dict ]] && dict=(-dict="fuzz/dict/$t.dict")
+  # Past findings (replayed by tests/fuzz/FuzzReplayTest.cpp too) seed the search.
+  [[ -d fuzz/regressions/$t ]] && seeds+=("fuzz/regressions/$t")
   # New inputs are written to the first corpus folder; the seeds stay as they are.
   # UBSan reports abort (-fno-sanitize-recover) and count as crashes.
   local rc=0
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 \
     "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=$per_input_timeout -rss_limit_mb=$rss_limit_mb \
-    -print_final_stats=1 -artifact_prefix="$dir/" "${dict[@]}" "$dir/corpus" "fuzz/corpus/$t" >"$dir/log.txt" 2>&1 || rc=$?
+    -print_final_stats=1 -artifact_prefix="$dir/" "${dict[@]}" "$dir/corpus" "${seeds[@]}" >"$dir/log.txt" 2>&1 || rc=$?
   echo $rc >"$dir/status"
 }
 

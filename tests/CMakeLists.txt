@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Shared fixtures: temporary directories, hand-made maps, the dataset location.
-add_library(taws_test_support STATIC support/TestSupport.cpp)
+add_library(taws_test_support STATIC support/TestSupport.cpp support/ChildProcess.cpp)
 target_include_directories(taws_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(taws_test_support PUBLIC taws::engine GTest::gtest nlohmann_json::nlohmann_json taws_warnings)
 target_compile_definitions(taws_test_support PUBLIC
@@ -17,28 +17,50 @@ function(taws_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
+taws_add_test(test_core core/MemoryBudgetTest.cpp)
 taws_add_test(test_map map/OccupancyGridTest.cpp map/MapIOTest.cpp map/InflationTest.cpp map/MapGeneratorTest.cpp)
 taws_add_test(test_collision collision/GridCollisionTest.cpp collision/MeshCollisionTest.cpp)
 taws_add_test(test_roadmap roadmap/RoadmapBuilderTest.cpp roadmap/RoadmapIOTest.cpp roadmap/NearestNeighborsTest.cpp)
 taws_add_test(test_paths paths/TravelCostsTest.cpp)
 taws_add_test(test_kernels kernels/MinPlusTest.cpp kernels/DeviceTwinTest.cpp)
-add_dependencies(test_kernels taws_ring taws_zone)
+add_dependencies(test_kernels taws taws_ring taws_zone)
 if(TAWS_CUDA)
   # GPU kernels against their CPU twins; every test skips without a GPU.
   taws_add_test(test_cuda kernels/CudaTest.cpp)
+  add_dependencies(test_cuda taws_ring taws_zone)
 endif()
 taws_add_test(test_sampling sampling/WaypointSamplerTest.cpp anytime/AnytimeLoopTest.cpp)
 add_dependencies(test_sampling taws_ring taws_zone)
 taws_add_test(test_scenario scenario/ScenarioTest.cpp pddl/PddlProblemTest.cpp)
 taws_add_test(test_plugins plugins/ExtraPluginsTest.cpp plugins/BuiltinPluginsTest.cpp)
 add_dependencies(test_plugins taws_grid_layer taws_rcll_machine taws_planar_arm taws_ring taws_sector taws_zone)
-taws_add_test(test_cli cli/RoadmapCliTest.cpp cli/PlanCliTest.cpp)
+taws_add_test(test_cli cli/RoadmapCliTest.cpp cli/PlanCliTest.cpp cli/InterruptTest.cpp cli/DeterminismTest.cpp
+  cli/LimitsTest.cpp)
 add_dependencies(test_cli taws taws_ring taws_zone taws_rcll_machine)
 taws_add_test(test_planner planners/EmbeddedPlannerTest.cpp task/PlanValidatorTest.cpp)
 taws_add_test(test_pddl pddl/PddlExportTest.cpp pddl/PlanParserTest.cpp pddl/WaypointFileTest.cpp pddl/PddlCliTest.cpp planners/ExternalPlannerTest.cpp)
 add_dependencies(test_pddl taws taws_ring)
-taws_add_test(test_bench bench/BaselinesTest.cpp bench/BenchTest.cpp bench/TinyDataset.cpp)
-add_dependencies(test_bench taws taws_ring taws_zone taws_sector)
+# A separate PDDL planner process (the embedded planner behind POPF's output form)
+# for driving the external-planner runner through the anytime loop.
+add_executable(taws_test_pddl_planner planners/PddlTestPlanner.cpp)
+target_link_libraries(taws_test_pddl_planner PRIVATE taws::engine taws_warnings)
+add_dependencies(test_pddl taws_test_pddl_planner)
+target_compile_definitions(test_pddl PRIVATE
+  TAWS_TEST_PDDL_PLANNER="$<TARGET_FILE:taws_test_pddl_planner>")
+taws_add_test(test_bench bench/BaselinesTest.cpp bench/BenchTest.cpp bench/BenchInterruptTest.cpp bench/TinyDataset.cpp)
+add_dependencies(test_bench taws taws_ring taws_zone taws_sector taws_test_pddl_planner)
+target_compile_definitions(test_bench PRIVATE TAWS_TEST_PDDL_PLANNER="$<TARGET_FILE:taws_test_pddl_planner>")
+# The fuzz targets' seeds and past findings, replayed through the fuzzers' own
+# code (fuzz/fuzz_<reader>.cpp with its entry point renamed) in every build.
+set(_fuzz_replay_sources "")
+foreach(reader IN ITEMS map scenario robis pddl_problem pddl_domain plan roadmap waypoints)
+  set(_src ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${reader}.cpp)
+  set_source_files_properties(${_src} PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=taws_fuzz_${reader})
+  list(APPEND _fuzz_replay_sources ${_src})
+endforeach()
+taws_add_test(test_fuzz_replay fuzz/FuzzReplayTest.cpp ${_fuzz_replay_sources})
+target_include_directories(test_fuzz_replay PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(test_fuzz_replay PRIVATE TAWS_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz")
 if(TARGET taws_ompl)
   taws_add_test(test_ompl ompl/OmplBridgeTest.cpp)
   target_link_libraries(test_ompl PRIVATE taws::ompl)
@@ -53,9 +75,11 @@ taws_add_plugin(taws_example_quiet_zone
   SOURCES ${PROJECT_SOURCE_DIR}/sdk/examples/quiet_zone/quiet_zone.c
   OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins/example)
 target_link_libraries(taws_example_quiet_zone PRIVATE taws_warnings)
-target_sources(test_plugins PRIVATE plugins/LoaderTest.cpp plugins/ConformanceTest.cpp plugins/PluginsCommandTest.cpp)
+target_sources(test_plugins PRIVATE plugins/LoaderTest.cpp plugins/ConformanceTest.cpp plugins/PluginsCommandTest.cpp
+  plugins/WatchdogTest.cpp)
 target_compile_definitions(test_plugins PRIVATE
   TAWS_BAD_PLUGIN_DIR="${TAWS_BAD_PLUGIN_DIR}"
+  TAWS_SLEEPY_PLUGIN_DIR="${TAWS_SLEEPY_PLUGIN_DIR}"
   TAWS_EXAMPLE_PLUGIN="$<TARGET_FILE:taws_example_quiet_zone>")
 add_dependencies(test_plugins taws taws_example_quiet_zone ${TAWS_BAD_PLUGIN_TARGETS})
 

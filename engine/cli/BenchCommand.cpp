@@ -1,7 +1,6 @@
 // taws bench: the paper's protocol (TAWS, FWPG, PPRM, the reference optimum)
 // over the ROB-IS dataset into a resumable SQLite database; --shard for job
 // arrays, an MPI mode under mpirun, --merge to join shard databases.
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -10,20 +9,22 @@
 #include "bench/MpiSweep.h"
 #include "cli/Commands.h"
 #include "core/Error.h"
+#include "core/Interrupt.h"
 #include "core/Log.h"
 
 namespace taws::cli {
 
 namespace {
 
-std::atomic<bool> interrupted{false};
-extern "C" void on_bench_signal(int) { interrupted.store(true); }
+// SIGINT / SIGTERM: the run in flight is stopped and left `running` (a
+// resumed sweep redoes it); every finished run is already in the database.
+std::atomic<bool>& interrupted = interrupt_flag();
 
 struct BenchOptions {
   std::string dataset, approaches = "taws,fwpg,pprm", problems = "1-40", variants = "0-9";
   double time_limit = 600.0, call_limit = 10.0, overrun_margin = 30.0;
   std::string checkpoints = "5,10,60,120,240,480,600";
-  std::string prefs, planner = "embedded", start = "6.61,5.41", out, shard, roadmap;
+  std::string prefs, planner = "embedded", planner_command, start = "6.61,5.41", out, shard, roadmap;
   std::uint64_t seed = 1;
   bool mpi = false, retry_failed = false, no_progress = false;
   std::size_t threads = 0;
@@ -62,6 +63,11 @@ int run_bench(const BenchOptions& o) {
   c.checkpoints = parse_number_list(o.checkpoints, "--checkpoints");
   c.prefs = resolve_prefs(c.dataset, o.prefs);
   c.planner = o.planner;
+  // A path given on the command line is relative to the current directory (every run sees the same binary).
+  const bool binary_path = o.planner != "custom" && o.planner_command.find('/') != std::string::npos &&
+                           o.planner_command.find('{') == std::string::npos;
+  c.planner_command = binary_path ? std::filesystem::absolute(o.planner_command).lexically_normal().string()
+                                  : o.planner_command;
   c.start = parse_point(o.start, "--start");
   c.seed = o.seed;
   c.roadmap = o.roadmap;
@@ -78,8 +84,7 @@ int run_bench(const BenchOptions& o) {
     c.worker = "shard " + o.shard;
   }
   validate(c);
-  std::signal(SIGINT, on_bench_signal);
-  std::signal(SIGTERM, on_bench_signal);
+  install_interrupt_handlers();
   const bool mpi = o.mpi || mpi_launch_detected();
   if (mpi) {
     if (!o.shard.empty()) throw Error("--shard: not with MPI (each rank takes shard rank/size)");
@@ -118,13 +123,16 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--checkpoints", o->checkpoints, "Seconds at which `taws report` counts solutions")
       ->capture_default_str();
   sub->add_option("--prefs", o->prefs, "Preference file: a path or a name under DATASET/prefs (none: no preferences)");
-  sub->add_option("--planner", o->planner, "Task planner")->capture_default_str();
+  sub->add_option("--planner", o->planner, "Task planner: embedded, or popf, optic, lpg, fast-downward, enhsp, custom")
+      ->capture_default_str();
+  sub->add_option("--planner-command", o->planner_command,
+                  "External planner: its binary, or a command template ({domain} {problem} {plan} ...)");
   sub->add_option("--start", o->start, "Robot start X,Y")->capture_default_str();
   sub->add_option("--seed", o->seed, "Sampler seed")->capture_default_str();
   sub->add_option("--roadmap", o->roadmap,
                   "DPRM overrides of the converted scenarios, e.g. min_separation=0.25,casting_distance=0.5");
   sub->add_option("--out", o->out, "Results database (SQLite); resumed when it exists");
-  sub->add_option("--shard", o->shard, "I/N: run every N-th job starting at I (job arrays)");
+  sub->add_option("--shard", o->shard, "I/N: run shard I of N, one N-th of every approach's runs (job arrays)");
   sub->add_flag("--mpi", o->mpi, "MPI mode (automatic under mpirun): rank r runs shard r/P, rank 0 merges");
   sub->add_flag("--retry-failed", o->retry_failed, "Also rerun runs recorded crashed, overrun or error");
   sub->add_flag("--no-progress", o->no_progress, "No progress bar on stderr");

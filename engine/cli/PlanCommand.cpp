@@ -1,6 +1,5 @@
 // taws plan: the main job. Build (or reuse) the roadmap of a scenario, score it,
 // run the anytime sampling loop with a task planner, and report the best plan.
-#include <csignal>
 #include <iostream>
 
 #include "anytime/AnytimeLoop.h"
@@ -21,7 +20,6 @@ namespace taws::cli {
 namespace {
 
 std::atomic<bool>& interrupted = interrupt_flag();
-extern "C" void on_signal(int) { interrupt_flag().store(true); }
 
 struct PlanOptions {
   std::string scenario, json, svg, plan, device;
@@ -96,12 +94,18 @@ int run_plan(PlanOptions o, const CLI::App& sub) {
     print_error_json(e.what());
     throw;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // From here on SIGINT / SIGTERM stop the run: the roadmap, costs and scores
+  // at their next check (nothing is written yet), the anytime loop and the
+  // planner at theirs, with the best plan so far written below.
+  install_interrupt_handlers();
 
   std::unique_ptr<Workspace> ws;
   try {
     ws = std::make_unique<Workspace>(sc, WorkspaceOptions{!o.no_cache});
+  } catch (const Interrupted&) {
+    std::cout << nlohmann::json{{"status", "interrupted"}, {"message", "interrupted before the first plan"}}.dump()
+              << std::endl;
+    throw;
   } catch (const Error& e) {
     print_error_json(e.what());
     throw;
@@ -123,7 +127,7 @@ int run_plan(PlanOptions o, const CLI::App& sub) {
     if (!sc.output.json.empty()) write_file_atomic(sc.output.json, run_json(*ws, r, o.reference ? "reference" : "taws").dump(2) + "\n");
   };
   if (o.reference) {
-    result = run_reference(*ws, planner, sc.anytime.time_limit);
+    result = run_reference(*ws, planner, sc.anytime.time_limit, &interrupted);
   } else {
     AnytimeOptions ao;
     ao.settings = sc.anytime;

@@ -2,7 +2,6 @@
 // all-pairs travel costs, print a JSON summary and write the requested files.
 #include <nlohmann/json.hpp>
 
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -25,8 +24,6 @@
 namespace taws::cli {
 
 namespace {
-
-extern "C" void on_roadmap_signal(int) { interrupt_flag().store(true); }
 
 struct RoadmapOptions {
   std::string map, strategy = "expansion", start, out, load, graphml, json, svg;
@@ -52,8 +49,7 @@ int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
                                      : kRadiusDegreeEstimate;
     if (const std::string why = roadmap_size_problem(o.nodes, 2, degree); !why.empty()) throw Error("--nodes: " + why);
   }
-  std::signal(SIGINT, on_roadmap_signal);  // builds and all-pairs costs stop at the next check; nothing is written
-  std::signal(SIGTERM, on_roadmap_signal);
+  install_interrupt_handlers();  // builds and all-pairs costs stop at the next check; nothing is written
   const RosMap map = load_ros_map(o.map);
   GridCollisionChecker checker(map.grid, {o.robot_radius, o.unknown_free, device});
 

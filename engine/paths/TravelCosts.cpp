@@ -8,6 +8,7 @@
 
 #include "core/Error.h"
 #include "core/Interrupt.h"
+#include "core/MemoryBudget.h"
 #include "core/Log.h"
 #include "core/Random.h"
 #include "core/Stopwatch.h"
@@ -97,7 +98,9 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     : roadmap_(roadmap), n_(roadmap.size()) {
   Stopwatch clock;
   const double matrix_bytes = 4.0 * double(n_) * double(n_);
-  const bool fits = matrix_bytes <= double(options.memory_budget_bytes);
+  // Within the budget and within this machine's memory (a budget above it would only move the failure later).
+  const std::string shortfall = memory_shortfall(matrix_bytes, "the " + std::to_string(n_) + "-node all-pairs matrix");
+  const bool fits = matrix_bytes <= double(options.memory_budget_bytes) && shortfall.empty();
   method_ = options.method;
   if (method_ == ApspMethod::automatic) {
     const double density = n_ > 1 ? double(roadmap.targets().size()) / (double(n_) * double(n_ - 1)) : 1.0;
@@ -105,6 +108,7 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
   }
   if (!fits) {
     if (options.method == ApspMethod::floyd_warshall) {
+      if (!shortfall.empty()) throw Error("apsp: floyd-warshall: " + shortfall);
       throw Error("apsp: floyd-warshall needs the whole " + std::to_string(std::size_t(matrix_bytes)) +
                   "-byte matrix, above the memory budget of " + std::to_string(options.memory_budget_bytes) +
                   " bytes");

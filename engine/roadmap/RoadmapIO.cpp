@@ -124,21 +124,25 @@ Roadmap parse_roadmap(const std::string& bytes, const std::string& name) {
   std::vector<std::uint64_t> offsets(n + 1);
   std::vector<NodeId> targets(m);
   std::vector<float> weights(m);
-  std::memcpy(coords.data(), p, coords.size() * 8);
-  p += coords.size() * 8;
-  std::memcpy(offsets.data(), p, offsets.size() * 8);
-  p += offsets.size() * 8;
-  std::memcpy(targets.data(), p, m * 4);
-  p += m * 4;
-  std::memcpy(weights.data(), p, m * 4);
-  p += m * 4;
+  // An empty vector's data() may be null, which memcpy must not get even for
+  // zero bytes (a roadmap without edges: found by fuzz/fuzz_roadmap).
+  const auto take = [&p](void* to, std::size_t size) {
+    if (size > 0) std::memcpy(to, p, size);
+    p += size;
+  };
+  take(coords.data(), coords.size() * 8);
+  take(offsets.data(), offsets.size() * 8);
+  take(targets.data(), m * 4);
+  take(weights.data(), m * 4);
   const std::string prov(p, h.provenance_bytes);
 
   // Structural checks: a checksum proves integrity, not that the writer was sane.
   if (h.start >= n) return refuse("invalid roadmap (start node out of range)");
   if (offsets[0] != 0 || offsets[n] != m) return refuse("invalid roadmap (adjacency offsets)");
   for (std::size_t i = 0; i < n; ++i) {
-    if (offsets[i + 1] < offsets[i]) return refuse("invalid roadmap (adjacency offsets)");
+    // Bounded by m here, not only at the end: the edges of node i are read next
+    // (an offset past m read out of bounds: found by fuzz/fuzz_roadmap).
+    if (offsets[i + 1] < offsets[i] || offsets[i + 1] > m) return refuse("invalid roadmap (adjacency offsets)");
     for (std::uint64_t k = offsets[i]; k < offsets[i + 1]; ++k) {
       if (targets[k] >= n || targets[k] == i) return refuse("invalid roadmap (edge target)");
       if (!(weights[k] >= 0.0f) || !std::isfinite(weights[k])) return refuse("invalid roadmap (edge weight)");

@@ -9,8 +9,10 @@
 #include "collision/GridCollisionChecker.h"
 #include "core/Error.h"
 #include "core/Format.h"
+#include "core/Interrupt.h"
 #include "core/Log.h"
 #include "core/Random.h"
+#include "plugins/PluginWatchdog.h"
 #include "roadmap/NearestNeighbors.h"
 #include "roadmap/RoadmapBuilder.h"
 #include "roadmap/RoadmapIO.h"
@@ -20,6 +22,7 @@ namespace taws {
 
 Workspace::Workspace(Scenario scenario, WorkspaceOptions options) : scenario_(std::move(scenario)), options_(options) {
   device_ = resolve_device(scenario_.device, scenario_.file.string() + ": device");
+  set_plugin_call_limit(scenario_.plugin_call_limit);  // plugins.call_limit, for every callback from here on
   Stopwatch phase;
   build_scene();
   build_roadmap();
@@ -279,6 +282,8 @@ void Workspace::build_roadmap() {
   try {
     roadmap_ = scenario_.strategy == "expansion" ? build_expansion_roadmap(*checker_, scenario_.start, scenario_.expansion)
                                                  : build_batch_roadmap(*checker_, scenario_.start, scenario_.batch);
+  } catch (const Interrupted&) {
+    throw;  // not a scenario error: the caller reports it and exits with 130
   } catch (const Error& e) {
     // Builder messages name the parameter ("start: ...", "nodes: ..."); place them in the scenario.
     const std::string what = e.what();

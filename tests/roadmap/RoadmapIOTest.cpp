@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "collision/GridCollisionChecker.h"
 #include "core/AtomicFile.h"
+#include "core/Checksum.h"
 #include "core/Error.h"
 #include "roadmap/RoadmapBuilder.h"
 #include "roadmap/RoadmapIO.h"
@@ -47,6 +49,43 @@ TEST(RoadmapFile, SaveAndLoadRoundTripExactly) {
   EXPECT_EQ(l.provenance.parameters, r.provenance.parameters);
   EXPECT_EQ(l.provenance.source, r.provenance.source);
   EXPECT_EQ(l.provenance.strategy, "batch");
+}
+
+// Found by fuzz/fuzz_roadmap (fuzz/regressions/roadmap/): loading a roadmap
+// without edges passed a null pointer to memcpy (undefined behaviour, reported
+// by the UBSan build).
+TEST(RoadmapFile, ARoadmapWithoutEdgesRoundTrips) {
+  test::TempDir dir;
+  const Roadmap lone(2, {1.5, 2.5}, {}, 0);
+  save_roadmap(lone, dir / "lone.taws");
+  const Roadmap l = load_roadmap(dir / "lone.taws");
+  EXPECT_EQ(l.size(), 1u);
+  EXPECT_EQ(l.coords(), lone.coords());
+  EXPECT_TRUE(l.targets().empty());
+  EXPECT_EQ(l.start(), 0u);
+}
+
+// Found by fuzz/fuzz_roadmap (fuzz/regressions/roadmap/): a file with valid
+// checksums whose adjacency offsets rise past the edge count and fall back at
+// the end made the loader read edges out of bounds.
+TEST(RoadmapFile, RefusesOffsetsPastTheEdgesEvenWithValidChecksums) {
+  test::TempDir dir;
+  save_roadmap(Roadmap(2, {0.0, 0.0, 1.0, 0.0}, {}, 0), dir / "two.taws");
+  std::string b = read_file(dir / "two.taws");
+  constexpr std::size_t kHeader = 64, kPayloadCrcAt = 48, kHeaderCrcAt = 52;
+  const std::uint64_t past = 1;  // offsets {0, 1, 0} with no edges
+  std::memcpy(b.data() + kHeader + 4 * 8 + 8, &past, sizeof past);
+  const std::uint32_t payload_crc = crc32(b.data() + kHeader, b.size() - kHeader);
+  std::memcpy(b.data() + kPayloadCrcAt, &payload_crc, 4);
+  std::memset(b.data() + kHeaderCrcAt, 0, 4);
+  const std::uint32_t header_crc = crc32(b.data(), kHeader);
+  std::memcpy(b.data() + kHeaderCrcAt, &header_crc, 4);
+  try {
+    parse_roadmap(b, "crafted.taws");
+    FAIL() << "a crafted file was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("invalid roadmap (adjacency offsets)"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RoadmapFile, RefusesCorruptTruncatedAndForeignFiles) {

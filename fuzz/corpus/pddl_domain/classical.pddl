@@ -1,0 +1,11 @@
+(define (domain turtlebot_demo_classical)
+(:requirements :strips :typing :action-costs)
+(:types waypoint robot - object doughnut)
+(:constants kenny - robot)
+(:predicates (robot_at ?v - robot ?wp - waypoint) (inspected ?d - doughnut))
+(:functions (total-cost) - number (leg ?a ?b - waypoint) - number)
+(:action goto_waypoint
+  :parameters (?v - robot ?from ?to - waypoint)
+  :precondition (and (robot_at ?v ?from))
+  :effect (and (robot_at ?v ?to) (not (robot_at ?v ?from)) (increase (total-cost) (leg ?from ?to))))
+)

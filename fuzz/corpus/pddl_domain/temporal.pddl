@@ -1,0 +1,17 @@
+(define (domain turtlebot_demo)
+(:requirements :strips :typing :fluents :durative-actions :negative-preconditions)
+(:types waypoint robot order doughnut - object)
+(:predicates (robot_at ?v - robot ?wp - waypoint) (visited ?wp - waypoint) (part_of ?d - doughnut ?o - order)
+  (not_inspected ?d - doughnut) (doughnut_at ?d - doughnut ?wp - waypoint))
+(:functions (distance ?a ?b - waypoint) (order_complete ?o - order) (total-cost))
+(:durative-action goto_waypoint
+  :parameters (?v - robot ?from ?to - waypoint)
+  :duration (= ?duration (distance ?from ?to))
+  :condition (and (at start (robot_at ?v ?from)))
+  :effect (and (at end (visited ?to)) (at end (robot_at ?v ?to)) (at start (not (robot_at ?v ?from)))))
+(:durative-action inspect_doughnut
+  :parameters (?v - robot ?wp - waypoint ?d - doughnut ?o - order)
+  :duration (= ?duration 5)
+  :condition (and (over all (robot_at ?v ?wp)) (at start (doughnut_at ?d ?wp)) (at start (not_inspected ?d)) (at start (part_of ?d ?o)))
+  :effect (and (at end (not (not_inspected ?d))) (at end (increase (order_complete ?o) 1))))
+)
