@@ -10,6 +10,7 @@
 #include "core/Random.h"
 #include "core/Stopwatch.h"
 #include "planners/EmbeddedPlanner.h"
+#include "support/TestSupport.h"
 #include "task/PlanValidator.h"
 #include "task/TaskModel.h"
 
@@ -416,7 +417,7 @@ void expect_unsolvable(const TaskModel& m, const std::string& fragment) {
   for (const auto& options : {EmbeddedPlannerOptions{}, heuristic_only()}) {
     Stopwatch clock;
     const PlannerResult r = EmbeddedPlanner(options).solve(m, Deadline::after(5.0));
-    EXPECT_LT(clock.seconds(), 0.1);
+    EXPECT_LT(clock.seconds(), 0.1 * test::kTimeScale);
     EXPECT_EQ(r.status, PlanStatus::unsolvable);
     EXPECT_NE(r.message.find("goal group 'order_7'"), std::string::npos) << r.message;
     EXPECT_NE(r.message.find(fragment), std::string::npos) << r.message;
@@ -493,7 +494,7 @@ TEST(EmbeddedPlanner, AnExpiredDeadlineGivesTimeoutAtOnce) {
   Stopwatch clock;
   const PlannerResult r = EmbeddedPlanner().solve(m, Deadline::after(-1.0));
   EXPECT_EQ(r.status, PlanStatus::timeout);
-  EXPECT_LT(clock.seconds(), 0.05);
+  EXPECT_LT(clock.seconds(), 0.05 * test::kTimeScale);
 }
 
 TEST(EmbeddedPlanner, HonoursTheDeadlineOnALargeModel) {
@@ -511,7 +512,7 @@ TEST(EmbeddedPlanner, HonoursTheDeadlineOnALargeModel) {
     Stopwatch clock;
     const PlannerResult r = EmbeddedPlanner().solve(m, Deadline::after(kBudget));
     const double seconds = clock.seconds();
-    EXPECT_LT(seconds, kBudget + 0.05);
+    EXPECT_LT(seconds, kBudget + 0.05 * test::kTimeScale);
     ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
     EXPECT_FALSE(r.optimal);
     EXPECT_GT(r.expanded, 0u);
@@ -583,7 +584,7 @@ TEST(EmbeddedPlanner, ExactSearchStoppedByTheDeadlineFallsBackToTheHeuristicPlan
   options.exact_state_budget = std::uint64_t(1) << 26;
   Stopwatch clock;
   const PlannerResult r = EmbeddedPlanner(options).solve(m, Deadline::after(0.1));
-  EXPECT_LT(clock.seconds(), 0.15);
+  EXPECT_LT(clock.seconds(), 0.1 + 0.05 * test::kTimeScale);
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   EXPECT_FALSE(r.optimal);
   EXPECT_TRUE(validate_plan(m, r.plan).valid);

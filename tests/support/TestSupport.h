@@ -10,6 +10,20 @@
 
 namespace taws::test {
 
+// Instrumented builds (ASan, TSan) run several times slower: wall-clock bounds
+// in tests, which are claims about the product, are multiplied by this.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr double kTimeScale = 4.0;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+inline constexpr double kTimeScale = 4.0;
+#else
+inline constexpr double kTimeScale = 1.0;
+#endif
+#else
+inline constexpr double kTimeScale = 1.0;
+#endif
+
 // A fresh directory under the system temp dir, removed by the destructor.
 class TempDir {
  public:
