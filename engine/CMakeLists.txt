@@ -4,6 +4,7 @@ add_library(taws_engine STATIC
   core/Checksum.cpp
   core/Device.cpp
   core/Error.cpp
+  core/LargeArray.cpp
   core/Log.cpp
   core/MemoryBudget.cpp
   map/BoxDecomposition.cpp

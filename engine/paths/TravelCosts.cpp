@@ -1,13 +1,18 @@
 #include "paths/TravelCosts.h"
 
-#include <tbb/enumerable_thread_specific.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
+#include <thread>
 
 #include "core/Error.h"
 #include "core/Interrupt.h"
+#include "core/LargeArray.h"
 #include "core/MemoryBudget.h"
 #include "core/Log.h"
 #include "core/Random.h"
@@ -22,15 +27,23 @@ namespace {
 // Floyd–Warshall does n^3 work regardless of edges; Dijkstra about n (m + n log n).
 // On roadmap-like sparse graphs Dijkstra wins unless the graph is nearly dense.
 constexpr double kDenseGraphFraction = 0.25;
-// Sources per round of the row-reusing Dijkstra. Rows finished in earlier
-// rounds are reused; the round size is fixed (not tied to the thread count) so
-// that the costs are bit-identical whatever the number of threads. A multiple
-// of kSourcesPerTask.
-constexpr std::size_t kSourcesPerRound = 32;
-// Sources one task runs back to back (neighbours in space, see source_order).
-constexpr std::size_t kSourcesPerTask = 4;
+// The row-reusing Dijkstra runs sources in a fixed order; source number k may
+// read the rows of sources 0 .. k - window(k) - 1 and no others, so the costs
+// are bit-identical whatever the number of threads, while up to window(k)
+// sources run at once without a barrier. The window is narrow at first, where
+// each source still expands much of the graph and every finished row saves a
+// lot, and widens later so that many-core machines keep their threads busy.
+constexpr std::size_t kMinWindow = 8;
+constexpr std::size_t kMaxWindow = 64;
+constexpr std::size_t kWindowDivisor = 16;
+std::size_t reuse_limit(std::size_t k) {
+  const std::size_t window = std::clamp(k / kWindowDivisor, kMinWindow, kMaxWindow);
+  return k > window ? k - window : 0;
+}
+// Sources that are neighbours in space run back to back (see source_order).
+constexpr std::size_t kSourcesPerGroup = 4;
 
-// The order in which sources run: groups of kSourcesPerTask nodes that are
+// The order in which sources run: groups of kSourcesPerGroup nodes that are
 // neighbours in space (consecutive along a Morton curve of the first two or
 // three coordinates), the groups in a fixed pseudo-random order. Scattered
 // groups leave finished rows around every later source; within a group the
@@ -58,7 +71,7 @@ std::vector<NodeId> source_order(const Roadmap& r) {
     keys[i] = {key, i};
   }
   std::sort(keys.begin(), keys.end());
-  const std::size_t groups = (n + kSourcesPerTask - 1) / kSourcesPerTask;
+  const std::size_t groups = (n + kSourcesPerGroup - 1) / kSourcesPerGroup;
   std::vector<std::pair<std::uint64_t, std::size_t>> shuffled(groups);
   for (std::size_t g = 0; g < groups; ++g) {
     std::uint64_t state = g;
@@ -68,8 +81,16 @@ std::vector<NodeId> source_order(const Roadmap& r) {
   std::vector<NodeId> order;
   order.reserve(n);
   for (const auto& [_, g] : shuffled)
-    for (std::size_t k = g * kSourcesPerTask; k < std::min(n, (g + 1) * kSourcesPerTask); ++k) order.push_back(keys[k].second);
+    for (std::size_t k = g * kSourcesPerGroup; k < std::min(n, (g + 1) * kSourcesPerGroup); ++k) order.push_back(keys[k].second);
   return order;
+}
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
 }
 
 kernels::CsrView csr_view(const Roadmap& r) {
@@ -118,7 +139,13 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     seconds_ = clock.seconds();
     return;
   }
-  matrix_.assign(n_ * n_, std::numeric_limits<float>::infinity());
+  matrix_ = LargeArray<float>(n_ * n_);
+  // Rows are first touched by the thread that fills them (faults spread over threads).
+  const auto fill_rows = [&](float value) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      std::fill(matrix_.data() + r.begin() * n_, matrix_.data() + r.end() * n_, value);
+    });
+  };
   // Runs `gpu` when the device is cuda; false (CPU to do the work) otherwise or when it fails.
   const auto on_device = [&](kernels::DeviceKind device, auto&& gpu) {
     if (device != kernels::DeviceKind::cuda) return false;
@@ -131,6 +158,7 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     return false;
   };
   if (method_ == ApspMethod::floyd_warshall) {
+    fill_rows(std::numeric_limits<float>::infinity());
     for (NodeId i = 0; i < n_; ++i) {
       float* row = matrix_.data() + std::size_t(i) * n_;
       row[i] = 0.0f;
@@ -141,10 +169,11 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     if (!on_device(options.device, [&](std::string* error) {
           return kernels::floyd_warshall_cuda(matrix_.data(), n_, n_, error);
         })) {
-      // Minutes on a big dense graph: stop on an interrupt like the Dijkstra rounds below.
+      // Minutes on a big dense graph: stop on an interrupt like the Dijkstra sources below.
       if (!kernels::floyd_warshall(matrix_.data(), n_, n_, kernels::best_isa(), &interrupt_flag())) throw Interrupted();
     }
   } else if (!on_device(options.device, [&](std::string* error) {
+               fill_rows(std::numeric_limits<float>::infinity());
                // Every source in one batched call; the rows equal plain Dijkstra's.
                std::vector<std::uint32_t> sources(n_);
                for (std::size_t i = 0; i < n_; ++i) sources[i] = std::uint32_t(i);
@@ -161,25 +190,54 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     // Sources run in scattered groups (source_order): finished rows then
     // surround every later source. (Following the node numbering would leave
     // them on one side for roadmaps numbered in growth order, several times slower.)
+    //
+    // Each thread claims the next source in order, waits until every source
+    // below reuse_limit(k) is finished (rarely: the window is wider than the
+    // sources in flight), and computes the row; no round barriers. A claimed
+    // source is always being computed by a running thread, and it waits only on
+    // sources claimed before it, so the waits end.
     const kernels::CsrView g = csr_view(roadmap);
-    std::vector<std::uint8_t> complete(n_, 0);
     const std::vector<NodeId> order = source_order(roadmap);
-    tbb::enumerable_thread_specific<kernels::DijkstraWorkspace> workspaces;
-    for (std::size_t begin = 0; begin < n_; begin += kSourcesPerRound) {
-      throw_if_interrupted();
-      const std::size_t end = std::min(n_, begin + kSourcesPerRound);
-      const std::size_t tasks = (end - begin + kSourcesPerTask - 1) / kSourcesPerTask;
-      tbb::parallel_for(std::size_t(0), tasks, [&](std::size_t t) {
-        auto& ws = workspaces.local();
-        const std::size_t first = begin + t * kSourcesPerTask, last = std::min(end, first + kSourcesPerTask);
-        for (std::size_t k = first; k < last; ++k) {
-          const NodeId s = order[k];
-          kernels::dijkstra_reusing_rows(g, s, matrix_.data() + std::size_t(s) * n_, ws, complete.data(),
-                                         matrix_.data(), n_);
-        }
-      });
-      for (std::size_t k = begin; k < end; ++k) complete[order[k]] = 1;
-    }
+    std::vector<std::uint32_t> rank(n_);
+    for (std::size_t k = 0; k < n_; ++k) rank[order[k]] = std::uint32_t(k);
+    std::unique_ptr<std::atomic<bool>[]> finished(new std::atomic<bool>[n_]);
+    for (std::size_t k = 0; k < n_; ++k) finished[k].store(false, std::memory_order_relaxed);
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> failed{false};  // a thread threw (out of memory): the others stop waiting
+    const int slots = std::max(1, tbb::this_task_arena::max_concurrency());
+    tbb::parallel_for(
+        0, slots,
+        [&](int) {
+          try {
+            kernels::DijkstraWorkspace ws;
+            std::size_t seen = 0;  // sources below this one are known to be finished
+            while (!interrupt_requested() && !failed.load(std::memory_order_relaxed)) {
+              const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
+              if (k >= n_) break;
+              const std::size_t limit = reuse_limit(k);
+              for (unsigned spins = 0; seen < limit;) {
+                if (finished[seen].load(std::memory_order_acquire)) {
+                  ++seen;
+                } else if (failed.load(std::memory_order_relaxed)) {
+                  return;
+                } else if (++spins < 64) {
+                  cpu_relax();
+                } else {
+                  std::this_thread::yield();
+                }
+              }
+              const NodeId s = order[k];
+              kernels::dijkstra_reusing_rows(g, s, matrix_.data() + std::size_t(s) * n_, ws, rank.data(),
+                                             std::uint32_t(limit), matrix_.data(), n_);
+              finished[k].store(true, std::memory_order_release);
+            }
+          } catch (...) {
+            failed.store(true);
+            throw;
+          }
+        },
+        tbb::static_partitioner());
+    throw_if_interrupted();
   }
   seconds_ = clock.seconds();
 }

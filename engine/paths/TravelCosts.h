@@ -11,6 +11,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/LargeArray.h"
 #include "kernels/Device.h"
 #include "roadmap/Roadmap.h"
 
@@ -75,7 +76,7 @@ class TravelCosts {
   ApspMethod method_ = ApspMethod::dijkstra;
   double seconds_ = 0.0;
   kernels::DeviceKind device_ = kernels::DeviceKind::cpu;
-  std::vector<float> matrix_;  // n x n when dense
+  LargeArray<float> matrix_;  // n x n when dense
   // On-demand rows.
   std::size_t cache_capacity_ = 0;
   mutable std::mutex cache_mutex_;

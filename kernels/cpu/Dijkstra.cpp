@@ -91,7 +91,7 @@ std::size_t dijkstra(const CsrView& g, std::uint32_t source, float* dist, Dijkst
 }
 
 std::size_t dijkstra_reusing_rows(const CsrView& g, std::uint32_t source, float* dist, DijkstraWorkspace& ws,
-                                  const std::uint8_t* complete, const float* matrix, std::size_t ld) {
+                                  const std::uint32_t* rank, std::uint32_t limit, const float* matrix, std::size_t ld) {
   constexpr float inf = std::numeric_limits<float>::infinity();
   const Isa isa = best_isa();
   for (std::size_t i = 0; i < g.nodes; ++i) dist[i] = inf;
@@ -105,7 +105,7 @@ std::size_t dijkstra_reusing_rows(const CsrView& g, std::uint32_t source, float*
     const float du = key_cost(key);
     if (du > dist[u]) continue;  // stale entry
     ++settled;
-    if (complete[u]) {
+    if (rank[u] < limit) {
       minplus_vector(dist, &du, matrix + std::size_t(u) * ld, ld, 1, g.nodes, isa);
       continue;
     }

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/Error.h"
+#include "core/Interrupt.h"
 #include "core/Random.h"
 #include "paths/TravelCosts.h"
 
@@ -132,20 +133,32 @@ TEST(TravelCosts, UnreachableNodesCostInfinityAndHaveNoPath) {
   }
 }
 
-TEST(TravelCosts, SameResultWithOneOrTwoThreads) {
+TEST(TravelCosts, BitIdenticalMatrixWithOneTwoOrEightThreads) {
+  // Eight threads on a smaller machine also exercise the waits for earlier sources.
   const Roadmap r = random_graph(3, 700, 2000, true);
-  std::vector<float> one, two;
-  {
-    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+  const auto matrix = [&](std::size_t threads) {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
     const TravelCosts t(r);
-    for (NodeId i = 0; i < 700; ++i) one.push_back(t.cost(i, (i * 31) % 700));
-  }
-  {
-    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
-    const TravelCosts t(r);
-    for (NodeId i = 0; i < 700; ++i) two.push_back(t.cost(i, (i * 31) % 700));
-  }
-  EXPECT_EQ(one, two);
+    std::vector<float> out;
+    for (NodeId i = 0; i < 700; ++i) {
+      const auto row = t.row(i).values();
+      out.insert(out.end(), row.begin(), row.end());
+    }
+    return out;
+  };
+  const std::vector<float> one = matrix(1);
+  const std::vector<float> boost = boost_all_pairs(r);
+  for (std::size_t k = 0; k < one.size(); k += 97) expect_close(one[k], boost[k], "entry " + std::to_string(k));
+  EXPECT_EQ(one, matrix(2));
+  EXPECT_EQ(one, matrix(8));
+}
+
+TEST(TravelCosts, AnInterruptStopsTheComputation) {
+  const Roadmap r = random_graph(5, 400, 1200, true);
+  interrupt_flag().store(true);
+  EXPECT_THROW(TravelCosts{r}, Interrupted);
+  interrupt_flag().store(false);
+  EXPECT_NO_THROW(TravelCosts{r});
 }
 
 TEST(TravelCosts, SubmatrixGathersRowsAndColumns) {

@@ -27,12 +27,14 @@ std::size_t dijkstra(const CsrView& graph, std::uint32_t source, float* dist, Di
                      std::uint32_t* pred = nullptr);
 
 // The same distances, faster when rows of other sources are already known:
-// for every node u with complete[u] != 0, row u of `matrix` (leading dimension
-// ld) must hold exact costs from u. Popping such a u applies
+// every node u with rank[u] < limit is complete, that is row u of `matrix`
+// (leading dimension ld) holds exact costs from u. Popping such a u applies
 // dist[v] = min(dist[v], dist[u] + matrix[u][v]) to all v in one vector pass
 // instead of expanding u's edges; every shortest path whose first complete
-// node is u is thereby resolved at once (see TravelCosts.cpp for why this is exact).
+// node is u is thereby resolved at once (see TravelCosts.cpp for why this is
+// exact). Rows of nodes ranked at or above `limit` are never read, so they may
+// be written meanwhile by other threads.
 std::size_t dijkstra_reusing_rows(const CsrView& graph, std::uint32_t source, float* dist, DijkstraWorkspace& workspace,
-                                  const std::uint8_t* complete, const float* matrix, std::size_t ld);
+                                  const std::uint32_t* rank, std::uint32_t limit, const float* matrix, std::size_t ld);
 
 }  // namespace taws::kernels

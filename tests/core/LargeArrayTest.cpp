@@ -1,0 +1,49 @@
+// Big uninitialised buffers: mapped, aligned for huge pages, writable end to end, moved without copies.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <numeric>
+
+#include "core/LargeArray.h"
+
+namespace taws {
+namespace {
+
+TEST(LargeArray, SmallAndHugePageSizedArraysHoldWhatIsWritten) {
+  for (const std::size_t count : {std::size_t(1), std::size_t(1000), std::size_t(3) << 20}) {
+    LargeArray<std::uint32_t> a(count);
+    ASSERT_EQ(a.size(), count);
+    ASSERT_NE(a.data(), nullptr);
+    std::iota(a.data(), a.data() + count, 7u);
+    EXPECT_EQ(a[0], 7u);
+    EXPECT_EQ(a[count - 1], std::uint32_t(count - 1 + 7));
+  }
+  // At least 2 MiB: the start is aligned to a huge page.
+  LargeArray<float> big(std::size_t(1) << 20);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(big.data()) % (std::uintptr_t(2) << 20), 0u);
+}
+
+TEST(LargeArray, EmptyByDefaultAndForZeroElements) {
+  LargeArray<float> none;
+  EXPECT_TRUE(none.empty());
+  LargeArray<float> zero(0);
+  EXPECT_TRUE(zero.empty());
+  EXPECT_EQ(zero.data(), nullptr);
+}
+
+TEST(LargeArray, MovingHandsOverTheMemory) {
+  LargeArray<int> a(5000);
+  a[4999] = 42;
+  int* data = a.data();
+  LargeArray<int> b(std::move(a));
+  EXPECT_TRUE(a.empty());
+  EXPECT_EQ(b.data(), data);
+  EXPECT_EQ(b[4999], 42);
+  LargeArray<int> c(10);
+  c = std::move(b);
+  EXPECT_EQ(c.data(), data);
+  EXPECT_EQ(c.size(), 5000u);
+}
+
+}  // namespace
+}  // namespace taws
