@@ -64,7 +64,7 @@ set_source_files_properties(plugins/PluginLoader.cpp PROPERTIES COMPILE_DEFINITI
   "TAWS_BUILD_PLUGIN_DIR=\"${PROJECT_BINARY_DIR}/plugins\";TAWS_INSTALL_PLUGIN_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/taws/plugins\"")
 target_include_directories(taws_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(taws_engine
-  PUBLIC taws::kernels taws::sdk embree TBB::tbb yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC taws::kernels taws::sdk embree TBB::tbb TBB::tbbmalloc yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE taws_warnings nanoflann::nanoflann ZLIB::ZLIB ${CMAKE_DL_LIBS})
 # The benchmark's results database (engine/bench).
 find_package(SQLite3 REQUIRED)

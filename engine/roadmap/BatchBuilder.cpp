@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
+#include <span>
 #include <cmath>
 #include <sstream>
 
@@ -10,6 +12,7 @@
 #include "core/Interrupt.h"
 #include "core/MemoryBudget.h"
 #include "core/Random.h"
+#include "core/Scratch.h"
 #include "core/Stopwatch.h"
 #include "roadmap/NearestNeighbors.h"
 #include "roadmap/RoadmapBuilder.h"
@@ -39,21 +42,6 @@ double radical_inverse(std::uint64_t i, unsigned base) {
     f *= inv;
   }
   return r;
-}
-
-// Counting sort by the first node, then each (short) bucket by the second.
-void sort_pairs(std::vector<std::pair<NodeId, NodeId>>& pairs, std::size_t n) {
-  std::vector<std::uint32_t> start(n + 1, 0);
-  for (const auto& p : pairs) ++start[p.first + 1];
-  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
-  std::vector<std::pair<NodeId, NodeId>> out(pairs.size());
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (const auto& p : pairs) out[fill[p.first]++] = p;
-  for (std::size_t i = 0; i < n; ++i) {
-    auto b = out.begin() + start[i], e = out.begin() + start[i + 1];
-    if (!std::is_sorted(b, e)) std::sort(b, e);
-  }
-  pairs.swap(out);
 }
 
 }  // namespace
@@ -99,8 +87,8 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   std::uint64_t drawn = 0;
   std::size_t have = 1;
   std::uint64_t block_index = 0;
-  std::vector<double> block;
-  std::vector<std::uint8_t> ok;
+  ScratchVector<double> block;
+  ScratchVector<std::uint8_t> ok;
   while (have < p.nodes && drawn < max_draws) {
     throw_if_interrupted();
     // Draw several blocks per round so that large requests use all threads.
@@ -140,54 +128,92 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   }
   const std::size_t n = have;
 
-  // 2. Candidate edges: k nearest (symmetrised, each pair once) or all within a radius.
+  // 2. Candidate edges {a < b}: k nearest (symmetrised, each pair once) or all
+  // within a radius, grouped by the node that lists them. The heavy stages are
+  // parallel over nodes or pairs; each leaves the same result for any thread count.
   StaticNeighbors index(dim, coords, p.connect == ConnectRule::k_nearest ? p.k : 10);
-  std::vector<std::pair<NodeId, NodeId>> pairs;
-  const auto for_blocks = [&](auto&& body) {
-    if (n < kSerialNodes) return body(std::size_t(0), n);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
+  const auto for_blocks = [&](std::size_t count, std::size_t grain, auto&& body) {
+    if (count < kSerialNodes) return body(std::size_t(0), count);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, grain),
                       [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
   };
+  // Node i's candidates: lists[i * k ..] (k nearest, nearest first) or within[i] (ascending).
+  ScratchVector<NodeId> lists;
+  ScratchVector<std::uint32_t> list_size(n);
+  std::size_t stride = 0;
+  std::vector<std::vector<NodeId>> within;
   if (p.connect == ConnectRule::k_nearest) {
-    const std::size_t k = p.k;
-    std::vector<NodeId> near(n * k);
-    std::vector<std::uint32_t> count(n);
-    index.all_nearest(k, near.data(), count.data());
-    pairs.reserve(n * k);
-    for (NodeId i = 0; i < n; ++i) {
-      for (std::uint32_t t = 0; t < count[i]; ++t) {
-        const NodeId j = near[std::size_t(i) * k + t];
-        // Emit {i, j} once: from the smaller end when both list each other.
-        const NodeId* rj = near.data() + std::size_t(j) * k;
-        const bool mutual = std::binary_search(rj, rj + count[j], i);
-        if (j > i || !mutual) pairs.emplace_back(std::min(i, j), std::max(i, j));
+    stride = p.k;
+    lists.resize(n * stride);
+    index.all_nearest(stride, lists.data(), list_size.data());
+  } else {
+    within.resize(n);
+    for_blocks(n, 256, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        index.within(NodeId(i), p.radius, within[i]);
+        list_size[i] = std::uint32_t(within[i].size());
+      }
+    });
+  }
+  const auto list_of = [&](std::size_t i) -> const NodeId* {
+    return stride ? lists.data() + i * stride : within[i].data();
+  };
+  // Node i emits {i, j} for a listed j > i, and for a listed j < i that does
+  // not list i back (mutual pairs come from the smaller end; radius lists are
+  // mutual). The lists are short: a branch-free scan beats a search.
+  const auto lists_back = [&](NodeId j, NodeId i) {
+    const NodeId* rj = list_of(j);
+    bool found = false;
+    for (std::uint32_t t = 0; t < list_size[j]; ++t) found |= rj[t] == i;
+    return found;
+  };
+  ScratchVector<std::uint64_t> pair_begin(n + 1, 0);
+  for_blocks(n, 512, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const NodeId* li = list_of(i);
+      std::uint64_t c = 0;
+      for (std::uint32_t t = 0; t < list_size[i]; ++t)
+        c += li[t] > i || (stride && !lists_back(li[t], NodeId(i)));
+      pair_begin[i + 1] = c;
+    }
+  });
+  for (std::size_t i = 0; i < n; ++i) pair_begin[i + 1] += pair_begin[i];
+  ScratchVector<std::pair<NodeId, NodeId>> pairs(pair_begin[n]);
+  for_blocks(n, 512, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const NodeId* li = list_of(i);
+      std::uint64_t at = pair_begin[i];
+      for (std::uint32_t t = 0; t < list_size[i]; ++t) {
+        const NodeId j = li[t];
+        if (j > i) pairs[at++] = {NodeId(i), j};
+        else if (stride && !lists_back(j, NodeId(i))) pairs[at++] = {j, NodeId(i)};
       }
     }
-  } else {
-    std::vector<std::vector<NodeId>> near(n);
-    for_blocks([&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) index.within(NodeId(i), p.radius, near[i]);
-    });
-    for (NodeId i = 0; i < n; ++i)
-      for (NodeId j : near[i])
-        if (j > i) pairs.emplace_back(i, j);
-  }
-  sort_pairs(pairs, n);  // (a, b) order lets the CSR skip per-node sorting
+  });
+  lists = {};
+  within = {};
 
-  // 3. Motion checks in parallel blocks.
-  std::vector<std::uint8_t> valid(pairs.size());
+  // 3. Motion checks and edge costs in parallel blocks.
+  ScratchVector<std::uint8_t> valid(pairs.size());
+  ScratchVector<float> cost(pairs.size());
   // A back end may want larger batches (the GPU): then fewer, larger blocks.
   const std::size_t motion_block = std::max(kMotionBlock, checker.preferred_motion_batch());
   const std::size_t motion_blocks = (pairs.size() + motion_block - 1) / motion_block;
   const auto check_block = [&](std::size_t b) {
     if (interrupt_requested()) return;  // the builder throws below
     const std::size_t begin = b * motion_block, end = std::min(pairs.size(), begin + motion_block);
-    std::vector<double> from((end - begin) * dim), to((end - begin) * dim);
+    thread_local std::vector<double> from, to;  // reused: no clearing, every entry is written
+    from.resize((end - begin) * dim);
+    to.resize((end - begin) * dim);
     for (std::size_t e = begin; e < end; ++e) {
       std::copy_n(coords.data() + std::size_t(pairs[e].first) * dim, dim, from.data() + (e - begin) * dim);
       std::copy_n(coords.data() + std::size_t(pairs[e].second) * dim, dim, to.data() + (e - begin) * dim);
     }
-    checker.check_motions(from, to, {valid.data() + begin, end - begin});
+    checker.check_motions({from.data(), (end - begin) * dim}, {to.data(), (end - begin) * dim},
+                          {valid.data() + begin, end - begin});
+    for (std::size_t e = begin; e < end; ++e) {
+      if (valid[e]) cost[e] = static_cast<float>(checker.distance(from.data() + (e - begin) * dim, to.data() + (e - begin) * dim));
+    }
   };
   if (motion_blocks <= 1) {
     for (std::size_t b = 0; b < motion_blocks; ++b) check_block(b);
@@ -195,23 +221,56 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
     tbb::parallel_for(std::size_t(0), motion_blocks, check_block);
   }
   throw_if_interrupted();
-  std::vector<Edge> edges;
-  edges.reserve(pairs.size());
-  for (std::size_t e = 0; e < pairs.size(); ++e) {
-    if (!valid[e]) continue;
-    const auto [a, b] = pairs[e];
-    edges.push_back({a, b,
-                     static_cast<float>(checker.distance(coords.data() + std::size_t(a) * dim,
-                                                         coords.data() + std::size_t(b) * dim))});
-  }
 
-  // 4. The start's component.
-  Roadmap roadmap = keep_component(dim, coords, edges, 0);
+  // 4. The CSR straight from the valid pairs: degrees, offsets, fill, then each
+  // adjacency sorted by neighbour (the canonical layout).
+  std::vector<std::uint64_t> offsets(n + 1, 0);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!valid[k]) continue;
+    ++offsets[pairs[k].first + 1];
+    ++offsets[pairs[k].second + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
+  std::vector<NodeId> targets(offsets[n]);
+  std::vector<float> weights(offsets[n]);
+  {
+    ScratchVector<std::uint64_t> fill(offsets.begin(), offsets.end() - 1);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      if (!valid[k]) continue;
+      const auto [u, v] = pairs[k];
+      targets[fill[u]] = v;
+      weights[fill[u]++] = cost[k];
+      targets[fill[v]] = u;
+      weights[fill[v]++] = cost[k];
+    }
+  }
+  for_blocks(n, 512, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      // Insertion sort: the lists are short.
+      for (std::uint64_t x = offsets[i] + 1; x < offsets[i + 1]; ++x) {
+        const NodeId t = targets[x];
+        const float w = weights[x];
+        std::uint64_t y = x;
+        for (; y > offsets[i] && targets[y - 1] > t; --y) {
+          targets[y] = targets[y - 1];
+          weights[y] = weights[y - 1];
+        }
+        targets[y] = t;
+        weights[y] = w;
+      }
+    }
+  });
+  const std::size_t motion_checks = pairs.size();
+  pairs = {};
+
+  // 5. The start's component (usually all of it).
+  Roadmap whole = Roadmap::from_csr(dim, std::move(coords), std::move(offsets), std::move(targets), std::move(weights), 0);
+  Roadmap roadmap = whole.connected() ? std::move(whole) : keep_component(dim, whole.coords(), whole.edges(), 0);
   roadmap.provenance.strategy = "batch";
   roadmap.provenance.parameters = describe(p);
   roadmap.provenance.attempts = drawn;
   roadmap.provenance.point_checks = drawn;
-  roadmap.provenance.motion_checks = pairs.size();
+  roadmap.provenance.motion_checks = motion_checks;
   roadmap.provenance.stop_reason = n >= p.nodes ? "samples" : "attempts";
   roadmap.provenance.build_seconds = clock.seconds();
   return roadmap;

@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/Error.h"
+#include "core/Scratch.h"
 
 namespace taws {
 
@@ -277,7 +278,7 @@ class StaticNeighbors::Impl {
     }
     inv_cell_ = 1.0 / cell_;
     cell_start_.assign(total + 1, 0);
-    std::vector<std::uint32_t> cell_of_point(n_);
+    ScratchVector<std::uint32_t> cell_of_point(n_);
     for (std::size_t i = 0; i < n_; ++i) {
       const double* p = coords_.data() + i * dim_;
       const std::size_t c = cell_of(cell_index(p[0], 0), dim_ > 1 ? cell_index(p[1], 1) : 0, dim_ > 2 ? cell_index(p[2], 2) : 0);
@@ -287,7 +288,7 @@ class StaticNeighbors::Impl {
     for (std::size_t c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
     sorted_ids_.resize(n_);
     sorted_coords_.resize(n_ * dim_);
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    ScratchVector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n_; ++i) {
       const std::uint32_t slot = fill[cell_of_point[i]]++;
       sorted_ids_[slot] = static_cast<NodeId>(i);
@@ -386,10 +387,10 @@ class StaticNeighbors::Impl {
                         std::size_t cell_end) const {
     // Candidates in struct-of-arrays floats relative to the block's corner:
     // short distances keep their precision, and the loops stay simple.
-    std::vector<float> cand[D];
-    std::vector<NodeId> cand_ids;
-    std::vector<std::uint64_t> inside;
-    std::vector<float> dist2;
+    ScratchVector<float> cand[D];
+    ScratchVector<NodeId> cand_ids;
+    ScratchVector<std::uint64_t> inside;
+    ScratchVector<float> dist2;
     std::vector<std::pair<double, NodeId>> fallback;
     const double unit_ball = D == 1 ? 2.0 : D == 2 ? 3.141592653589793 : 4.1887902047863905;
     double block_volume = 1.0;
@@ -487,7 +488,6 @@ class StaticNeighbors::Impl {
           for (std::size_t t = 0; t < fallback.size(); ++t) row[t] = fallback[t].second;
           count[self] = static_cast<std::uint32_t>(fallback.size());
         }
-        std::sort(row, row + count[self]);
       }
     }
   }
@@ -497,7 +497,6 @@ class StaticNeighbors::Impl {
       const auto run = [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
           count[i] = static_cast<std::uint32_t>(nearest(coords_.data() + i * dim_, k, NodeId(i), out + i * k));
-          std::sort(out + i * k, out + i * k + count[i]);
         }
       };
       if (n_ < kSerialPoints) return run(0, n_);
@@ -539,9 +538,9 @@ class StaticNeighbors::Impl {
   double lo_[3] = {0, 0, 0}, extent_[3] = {1, 1, 1};
   double cell_ = 1.0, inv_cell_ = 1.0;
   std::int64_t cells_[3] = {1, 1, 1};
-  std::vector<std::uint32_t> cell_start_;
-  std::vector<NodeId> sorted_ids_;
-  std::vector<double> sorted_coords_;
+  ScratchVector<std::uint32_t> cell_start_;
+  ScratchVector<NodeId> sorted_ids_;
+  ScratchVector<double> sorted_coords_;
 };
 
 StaticNeighbors::StaticNeighbors(std::size_t dimension, const std::vector<double>& coords, std::size_t k_hint)

@@ -49,7 +49,7 @@ class StaticNeighbors {
   // The same into out[0..k), returning how many were written; no allocation.
   std::size_t nearest(NodeId i, std::size_t k, NodeId* out) const;
   // The k nearest other points of every point: out[i * k ..] and count[i]
-  // (each list sorted by id). Equal to calling nearest() for each point, but
+  // (each list nearest first). Equal to calling nearest() for each point, but
   // batched cell by cell in 1-3 dimensions; parallel for large sets.
   void all_nearest(std::size_t k, NodeId* out, std::uint32_t* count) const;
   // The k nearest points of an arbitrary query.

@@ -85,7 +85,8 @@ TEST(StaticNeighbors, AllNearestFindsTheKNearestOfEveryPoint) {
           SCOPED_TRACE("dim " + std::to_string(dim) + " n " + std::to_string(n) + " k " + std::to_string(k) +
                        " point " + std::to_string(i));
           expect_same_distances(c, dim, i, got, brute_nearest(c, dim, i, k));
-          ASSERT_TRUE(std::is_sorted(all.begin() + std::ptrdiff_t(i * k), all.begin() + std::ptrdiff_t(i * k + count[i])));
+          // Nearest first.
+          for (std::size_t t = 1; t < count[i]; ++t) ASSERT_LE(dist(all[i * k + t - 1]), dist(all[i * k + t]) + 1e-6 * (1 + dist(all[i * k + t])));
         }
       }
     }
