@@ -46,6 +46,7 @@ add_library(taws_engine STATIC
   scenario/WaypointFile.cpp
   anytime/AnytimeLoop.cpp
   anytime/Baselines.cpp
+  anytime/Refinement.cpp
   plugins/PluginHost.cpp
   plugins/PluginLoader.cpp
   plugins/PluginOptions.cpp

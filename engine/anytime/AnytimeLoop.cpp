@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "anytime/Refinement.h"
 #include "core/Log.h"
 #include "sampling/WaypointSampler.h"
 
@@ -13,6 +14,8 @@ namespace {
 constexpr double kPenaltyTie = 1e-9;
 // Planner errors in a row (crash, rejected plan) that end the loop.
 constexpr std::size_t kMaxErrorsInARow = 3;
+// Distinct plans refined off the roadmap at the end of the loop.
+constexpr std::size_t kRefinedPlans = 4;
 }  // namespace
 
 bool better_solution(const Plan& a, const Plan& b, bool preferences) {
@@ -93,6 +96,8 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
   const bool full_draw_possible = options.sampler.separation_radius == 0.0 || options.sampler.suppression > 0.0;
   const bool preferences = ws.has_preferences();
   Rng rng(options.sampler.seed);
+  // The last refine_share of the time is kept for the refinement when the loop runs to the limit.
+  const double loop_limit = set.refine ? set.time_limit * (1.0 - set.refine_share) : set.time_limit;
   std::size_t k = set.initial_size;
   std::size_t unsolvable_at_full = 0;
   std::size_t since_improvement = 0;
@@ -100,7 +105,7 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
   result.stop_reason = "time limit";
   while (true) {
     const double now = clock.seconds();
-    const double left = set.time_limit - now;
+    const double left = loop_limit - now;
     if (left <= 0.0) break;
     if (options.interrupt && options.interrupt->load()) {
       result.stop_reason = "interrupted";
@@ -169,6 +174,43 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
     if (set.stagnation_calls > 0 && exhausted && result.best >= 0 && since_improvement >= set.stagnation_calls) {
       result.stop_reason = "stagnated";
       break;
+    }
+  }
+  if (set.refine && result.best >= 0 && !(options.interrupt && options.interrupt->load())) {
+    // The best few distinct plans found are refined in turn (a plan with
+    // another order or other stops can come out shorter once off the roadmap),
+    // best first, while time is left.
+    std::vector<std::size_t> order(result.solutions.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return better_solution(result.solutions[a].plan, result.solutions[b].plan, preferences);
+    });
+    std::vector<const Solution*> starts;
+    for (std::size_t i : order) {
+      if (starts.size() >= kRefinedPlans) break;
+      const Solution& s = result.solutions[i];
+      const bool seen = std::any_of(starts.begin(), starts.end(), [&](const Solution* t) {
+        return std::abs(t->plan.duration - s.plan.duration) <= 1e-9 * std::max(1.0, s.plan.duration) &&
+               std::abs(t->plan.penalty - s.plan.penalty) <= 1e-9 * std::max(1.0, s.plan.penalty);
+      });
+      if (!seen) starts.push_back(&s);
+    }
+    std::vector<Solution> refined;
+    phase.restart();
+    for (const Solution* s : starts) {
+      const double left = set.time_limit - clock.seconds();
+      if (left <= 0.0 || (options.interrupt && options.interrupt->load())) break;
+      RefineOptions ro;
+      ro.seed = options.sampler.seed;
+      if (std::optional<Solution> r = refine_solution(ws, *s, ro, Deadline::after(left).with_interrupt(options.interrupt))) {
+        r->seconds = clock.seconds();
+        refined.push_back(std::move(*r));
+      }
+    }
+    ws.phases().planning += phase.seconds();
+    for (Solution& r : refined) {
+      record_solution(result, std::move(r), preferences, options);
+      if (result.best == std::ptrdiff_t(result.solutions.size() - 1)) result.refined = true;
     }
   }
   if (result.best >= 0) {

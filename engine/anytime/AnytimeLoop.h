@@ -22,6 +22,10 @@ struct Solution {
   // `nodes` stay empty and this holds each waypoint's configuration
   // (configuration-major, index 0 = start). Empty for TAWS.
   std::vector<double> configs;
+  // With `configs`: the configurations of each goto step's route (both ends
+  // included, configuration-major), in step order; consecutive points are joined
+  // by valid straight motions. Empty: the routes are roadmap shortest paths.
+  std::vector<std::vector<double>> routes;
 };
 
 struct PlannerCall {
@@ -38,7 +42,8 @@ struct AnytimeResult {
   std::vector<Solution> solutions;  // in the order found
   std::vector<PlannerCall> calls;
   std::ptrdiff_t best = -1;         // index into solutions
-  bool proven_optimal = false;      // the best is optimal for the whole roadmap
+  bool proven_optimal = false;      // the loop's best was optimal for the whole roadmap
+  bool refined = false;             // the best is that plan refined off the roadmap (Refinement.h)
   std::string stop_reason;          // "time limit" | "optimal" | "interrupted" | "infeasible" | "error"
   const Solution* best_solution() const { return best >= 0 ? &solutions[std::size_t(best)] : nullptr; }
 };

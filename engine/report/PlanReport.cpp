@@ -34,26 +34,67 @@ double coord(const Workspace& ws, NodeId n, std::size_t d) {
   return d < ws.roadmap().dimension() ? ws.roadmap().coord(n, d) : 0.0;
 }
 
+// Waypoints of a solution: roadmap nodes, or configurations of their own (refined plans, baselines).
+std::size_t waypoint_count(const Workspace& ws, const Solution& s) {
+  return s.configs.empty() ? s.nodes.size() : s.configs.size() / ws.roadmap().dimension();
+}
+
+double waypoint_coord(const Workspace& ws, const Solution& s, std::size_t w, std::size_t d) {
+  const std::size_t dim = ws.roadmap().dimension();
+  if (s.configs.empty()) return coord(ws, s.nodes[w], d);
+  return d < dim ? s.configs[w * dim + d] : 0.0;
+}
+
+// The configurations along the `g`-th goto step (configuration-major).
+std::vector<double> go_route(const Workspace& ws, const Solution& s, std::size_t g, const PlanStep& step) {
+  if (!s.routes.empty()) return s.routes[g];
+  const std::size_t dim = ws.roadmap().dimension();
+  if (!s.configs.empty()) {  // legs of another roadmap (baselines): their ends
+    std::vector<double> out(s.configs.begin() + std::ptrdiff_t(step.from * dim), s.configs.begin() + std::ptrdiff_t((step.from + 1) * dim));
+    out.insert(out.end(), s.configs.begin() + std::ptrdiff_t(step.to * dim), s.configs.begin() + std::ptrdiff_t((step.to + 1) * dim));
+    return out;
+  }
+  std::vector<double> out;
+  for (NodeId n : ws.costs().path(s.nodes[step.from], s.nodes[step.to])) {
+    const auto c = ws.roadmap().config(n);
+    out.insert(out.end(), c.begin(), c.end());
+  }
+  return out;
+}
+
 }  // namespace
 
 double plan_distance(const Workspace& ws, const Solution& s) {
   double total = 0.0;
+  const std::size_t dim = ws.roadmap().dimension();
+  std::size_t g = 0;
   for (const PlanStep& step : s.plan.steps) {
-    if (step.kind == PlanStep::Kind::go) total += ws.costs().cost(s.nodes[step.from], s.nodes[step.to]);
+    if (step.kind != PlanStep::Kind::go) continue;
+    if (s.routes.empty() && !s.configs.empty()) {
+      total += step.duration * ws.scenario().speed;  // legs of another roadmap (baselines)
+    } else if (s.routes.empty()) {
+      total += ws.costs().cost(s.nodes[step.from], s.nodes[step.to]);
+    } else {
+      const std::vector<double>& r = s.routes[g];
+      for (std::size_t i = dim; i < r.size(); i += dim) total += ws.checker().distance(r.data() + i - dim, r.data() + i);
+    }
+    ++g;
   }
   return total;
 }
 
 nlohmann::json plan_steps_json(const Workspace& ws, const Solution& s) {
   nlohmann::json steps = nlohmann::json::array();
-  const Roadmap& r = ws.roadmap();
+  const std::size_t dim = ws.roadmap().dimension();
+  std::size_t g = 0;
   for (const PlanStep& step : s.plan.steps) {
     nlohmann::json j = {{"start", step.start}, {"duration", step.duration}};
     if (step.kind == PlanStep::Kind::go) {
       nlohmann::json route = nlohmann::json::array();
-      for (NodeId n : ws.costs().path(s.nodes[step.from], s.nodes[step.to])) {
+      const std::vector<double> points = go_route(ws, s, g++, step);
+      for (std::size_t i = 0; i < points.size(); i += dim) {
         nlohmann::json p = nlohmann::json::array();
-        for (std::size_t d = 0; d < r.dimension(); ++d) p.push_back(r.coord(n, d));
+        for (std::size_t d = 0; d < dim; ++d) p.push_back(points[i + d]);
         route.push_back(std::move(p));
       }
       j["action"] = "goto";
@@ -61,14 +102,13 @@ nlohmann::json plan_steps_json(const Workspace& ws, const Solution& s) {
       j["to"] = wp(step.to);
       j["route"] = std::move(route);
     } else {
-      const NodeId n = s.nodes[step.to];
       const std::size_t a = ws.task().relevant[step.activity];
       j["action"] = "do";
       j["waypoint"] = wp(step.to);
       j["activity"] = ws.scores().activities()[a].info.name;
       j["activity_id"] = ws.scores().activities()[a].info.id;
-      j["x"] = coord(ws, n, 0);
-      j["y"] = coord(ws, n, 1);
+      j["x"] = waypoint_coord(ws, s, step.to, 0);
+      j["y"] = waypoint_coord(ws, s, step.to, 1);
     }
     steps.push_back(std::move(j));
   }
@@ -91,11 +131,12 @@ nlohmann::json run_json(const Workspace& ws, const AnytimeResult& r, const std::
   for (const auto& c : r.calls) waypoints += double(c.waypoints);
   out["mean_waypoints_per_call"] = r.calls.empty() ? 0.0 : waypoints / double(r.calls.size());
   out["proven_optimal"] = r.proven_optimal;
+  out["refined"] = r.refined;
   out["stop_reason"] = r.stop_reason;
   nlohmann::json sols = nlohmann::json::array();
   for (const Solution& s : r.solutions) {
     sols.push_back({{"seconds", s.seconds}, {"duration", s.plan.duration}, {"penalty", s.plan.penalty},
-                    {"waypoints", s.nodes.size()}});
+                    {"waypoints", waypoint_count(ws, s)}});
   }
   out["solutions"] = std::move(sols);
   const PhaseTimes& p = ws.phases();
@@ -177,28 +218,41 @@ std::string plan_svg(const Workspace& ws, const AnytimeResult& r) {
   svg.end_group();
   if (const Solution* best = r.best_solution()) {
     svg.begin_group("waypoints");
-    for (std::size_t w = 0; w < best->nodes.size(); ++w) {
-      const NodeId n = best->nodes[w];
-      for (std::uint32_t rel : ws.enabled_at(n)) {
+    const std::size_t count = waypoint_count(ws, *best);
+    // Lines to what each waypoint enables (sampled nodes) or does (a refined plan's stops).
+    std::vector<std::vector<std::size_t>> shows(count);
+    if (best->configs.empty()) {
+      for (std::size_t w = 0; w < count; ++w)
+        for (std::uint32_t rel : ws.enabled_at(best->nodes[w])) shows[w].push_back(rel);
+    } else {
+      for (const PlanStep& step : best->plan.steps)
+        if (step.kind == PlanStep::Kind::act) shows[step.to].push_back(step.activity);
+    }
+    for (std::size_t w = 0; w < count; ++w) {
+      const double px = waypoint_coord(ws, *best, w, 0), py = waypoint_coord(ws, *best, w, 1);
+      for (std::size_t rel : shows[w]) {
         const auto& anchor = ws.scores().activities()[ws.task().relevant[rel]].info.anchor;
-        if (anchor.size() >= 2) svg.line(x(n), y(n), anchor[0], anchor[1], "#30a050", 0.8, 0.6);
+        if (anchor.size() >= 2) svg.line(px, py, anchor[0], anchor[1], "#30a050", 0.8, 0.6);
       }
       const double h = 0.09;
-      svg.polygon({{x(n) - h, y(n) - h}, {x(n) + h, y(n) - h}, {x(n) + h, y(n) + h}, {x(n) - h, y(n) + h}}, "#d02020");
-      svg.text(x(n) + 0.1, y(n) - 0.1, wp(w), 9.0, "#801010");
+      svg.polygon({{px - h, py - h}, {px + h, py - h}, {px + h, py + h}, {px - h, py + h}}, "#d02020");
+      svg.text(px + 0.1, py - 0.1, wp(w), 9.0, "#801010");
     }
     svg.end_group();
     svg.begin_group("route");
     std::vector<std::pair<double, double>> pts;
+    const std::size_t dim = rm.dimension();
+    std::size_t g = 0;
     for (const PlanStep& step : best->plan.steps) {
       if (step.kind != PlanStep::Kind::go) continue;
-      for (NodeId n : ws.costs().path(best->nodes[step.from], best->nodes[step.to])) pts.emplace_back(x(n), y(n));
+      const std::vector<double> route = go_route(ws, *best, g++, step);
+      for (std::size_t i = 0; i < route.size(); i += dim) pts.emplace_back(route[i], dim > 1 ? route[i + 1] : 0.0);
     }
     if (pts.size() >= 2) svg.polyline(pts, "#1040e0", 3.0, 0.85);
     svg.end_group();
     char caption[160];
     std::snprintf(caption, sizeof caption, "duration %.2f s  penalty %.3f  waypoints %zu", best->plan.duration,
-                  best->plan.penalty, best->nodes.size());
+                  best->plan.penalty, waypoint_count(ws, *best));
     svg.text(lo[0] + 0.4, hi[1] - 0.4, caption, 16.0, "#101010");
   }
   svg.circle(x(rm.start()), y(rm.start()), 6.0, "#20a040", "white", 1.5);

@@ -286,7 +286,8 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   sc.sampler.seed = smp.count("seed", 1);
 
   const Section any = top.sub("anytime");
-  any.allow({"initial_size", "step", "call_limit", "time_limit", "stop_when_optimal", "stagnation_calls", "max_calls"});
+  any.allow({"initial_size", "step", "call_limit", "time_limit", "stop_when_optimal", "stagnation_calls", "max_calls",
+             "refine", "refine_share"});
   sc.anytime.initial_size = any.count("initial_size", 1, 1);
   sc.anytime.step = any.count("step", 4, 1);
   sc.anytime.call_limit = any.positive("call_limit", 10.0);
@@ -294,6 +295,9 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   sc.anytime.stop_when_optimal = any.flag("stop_when_optimal", true);
   sc.anytime.stagnation_calls = any.count("stagnation_calls", sc.anytime.stagnation_calls);
   sc.anytime.max_calls = any.count("max_calls", 0);
+  sc.anytime.refine = any.flag("refine", true);
+  sc.anytime.refine_share = any.non_negative("refine_share", 0.05);
+  if (sc.anytime.refine_share >= 1.0) any.fail_here("refine_share", "expected a fraction in [0, 1)");
 
   const Section pl = top.sub("planner");
   pl.allow({"embedded", "external", "command", "options"});

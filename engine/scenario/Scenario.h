@@ -56,6 +56,11 @@ struct AnytimeSettings {
   // Stop after this many planner calls (0 = no limit): a stop that does not
   // depend on the machine's speed, for reproducible runs.
   std::size_t max_calls = 0;
+  // Refine the best plan off the roadmap at the end (anytime/Refinement.h):
+  // when the loop stops early, in the time left; when it runs to the limit, in
+  // the last refine_share of it.
+  bool refine = true;
+  double refine_share = 0.05;
 };
 
 struct PlannerSettings {

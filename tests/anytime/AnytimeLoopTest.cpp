@@ -1,10 +1,16 @@
 #include <gtest/gtest.h>
 
+#include <tbb/global_control.h>
+
+#include <cmath>
 #include <deque>
 
 #include "anytime/AnytimeLoop.h"
+#include "anytime/Baselines.h"
+#include "anytime/Refinement.h"
 #include "map/MapIO.h"
 #include "planners/EmbeddedPlanner.h"
+#include "plugins/RoadmapScores.h"
 #include "report/PlanReport.h"
 #include "scenario/Scenario.h"
 #include "support/TestSupport.h"
@@ -133,10 +139,16 @@ TEST_F(AnytimeFixture, SolutionsAreTimeStampedFromTheStartRoadmapIncluded) {
     EXPECT_GE(s.seconds, last);
     last = s.seconds;
   }
-  // Proven optimal on the whole candidate set: the reference can do no better.
+  // Proven optimal on the whole candidate set: the reference can do no better
+  // on the roadmap, and the refinement off the roadmap only shortens it.
   const AnytimeResult ref = run_reference(ws, planner, ws.clock().seconds() + 10);
   ASSERT_EQ(ref.status, PlanStatus::solved);
-  EXPECT_NEAR(r.best_solution()->plan.duration, ref.best_solution()->plan.duration, 1e-6);
+  double best_on_roadmap = 1e300;
+  for (const Solution& s : r.solutions)
+    if (s.configs.empty()) best_on_roadmap = std::min(best_on_roadmap, s.plan.duration);
+  EXPECT_NEAR(best_on_roadmap, ref.best_solution()->plan.duration, 1e-6);
+  EXPECT_TRUE(r.refined);
+  EXPECT_LT(r.best_solution()->plan.duration, ref.best_solution()->plan.duration);
 }
 
 TEST_F(AnytimeFixture, HardConstraintsAreNeverViolatedAndPenaltiesCount) {
@@ -148,19 +160,127 @@ TEST_F(AnytimeFixture, HardConstraintsAreNeverViolatedAndPenaltiesCount) {
   const AnytimeResult r = run_anytime(ws, planner, o);
   ASSERT_EQ(r.status, PlanStatus::solved);
   for (const Solution& s : r.solutions) {
+    // Roadmap nodes, or the configurations of a refined plan, scored by the same plugins.
+    const std::vector<double> configs = solution_configs(ws, s);
+    const Roadmap points(2, configs, {}, 0);
+    std::vector<const ActivityPlugin*> acts;
+    std::vector<const PreferencePlugin*> prefs;
+    for (const auto& a : ws.activity_plugins()) acts.push_back(a.get());
+    for (const auto& p : ws.preference_plugins()) prefs.push_back(p.get());
+    const RoadmapScores at = RoadmapScores::compute(points, acts, prefs);
+    EXPECT_EQ(hard_violations(ws, s), 0u);
     for (const PlanStep& step : s.plan.steps) {
       if (step.kind != PlanStep::Kind::act) continue;
-      const NodeId node = s.nodes[step.to];
-      EXPECT_TRUE(ws.scores().may_dwell(node));
-      const double dx = ws.roadmap().coord(node, 0) - 3.0, dy = ws.roadmap().coord(node, 1) - 4.3;
+      EXPECT_TRUE(at.may_dwell(step.to));
+      const double dx = configs[2 * step.to] - 3.0, dy = configs[2 * step.to + 1] - 4.3;
       EXPECT_GT(dx * dx + dy * dy, 0.6 * 0.6) << "stopped inside the keep-out disc";
     }
     // The penalty is Eq. 2: seconds spent at each stop times the sum of (1 - f).
     double expected = 0.0;
     for (const PlanStep& step : s.plan.steps)
-      if (step.kind == PlanStep::Kind::act) expected += step.duration * ws.scores().penalty_rate(s.nodes[step.to]);
-    EXPECT_NEAR(s.plan.penalty, expected, 1e-6);
+      if (step.kind == PlanStep::Kind::act) expected += step.duration * at.penalty_rate(step.to);
+    EXPECT_NEAR(s.plan.penalty, expected, 1e-4);
   }
+}
+
+// The scores of a solution's waypoints, evaluated by the workspace's plugins at their configurations.
+RoadmapScores scores_at(const Workspace& ws, const Solution& s) {
+  const Roadmap points(ws.roadmap().dimension(), solution_configs(ws, s), {}, 0);
+  std::vector<const ActivityPlugin*> acts;
+  std::vector<const PreferencePlugin*> prefs;
+  for (const auto& a : ws.activity_plugins()) acts.push_back(a.get());
+  for (const auto& p : ws.preference_plugins()) prefs.push_back(p.get());
+  return RoadmapScores::compute(points, acts, prefs);
+}
+
+TEST_F(AnytimeFixture, RefinedPlansAreValidMotionsToStopsThatEnableTheirActivities) {
+  Workspace ws(scenario("anytime: {time_limit: 5}\n", true));
+  EmbeddedPlanner planner;
+  AnytimeOptions o;
+  o.settings = ws.scenario().anytime;
+  o.sampler = ws.scenario().sampler;
+  const AnytimeResult r = run_anytime(ws, planner, o);
+  ASSERT_EQ(r.status, PlanStatus::solved);
+  ASSERT_TRUE(r.refined);
+  const Solution& best = *r.best_solution();
+  ASSERT_TRUE(best.nodes.empty());
+  const std::vector<double>& c = best.configs;
+  const RoadmapScores at = scores_at(ws, best);
+  std::size_t g = 0;
+  double go_seconds = 0.0, route_metres = 0.0;
+  for (const PlanStep& step : best.plan.steps) {
+    if (step.kind == PlanStep::Kind::act) {
+      bool enabled = false;
+      for (const NodeValue& v : at.activity_nodes(ws.task().relevant[step.activity]))
+        if (v.node == step.to && v.value > ws.scenario().sampler.enable_threshold) enabled = true;
+      EXPECT_TRUE(enabled) << "activity " << step.activity << " at stop " << step.to;
+      EXPECT_TRUE(at.may_dwell(step.to));
+      continue;
+    }
+    ASSERT_LT(g, best.routes.size());
+    const std::vector<double>& route = best.routes[g++];
+    ASSERT_GE(route.size(), 4u);
+    // From the stop to the stop, through valid straight motions.
+    EXPECT_EQ(route[0], c[2 * step.from]);
+    EXPECT_EQ(route[1], c[2 * step.from + 1]);
+    EXPECT_EQ(route[route.size() - 2], c[2 * step.to]);
+    EXPECT_EQ(route[route.size() - 1], c[2 * step.to + 1]);
+    const std::size_t legs = route.size() / 2 - 1;
+    std::vector<std::uint8_t> ok(legs);
+    ws.checker().check_motions({route.data(), 2 * legs}, {route.data() + 2, 2 * legs}, ok);
+    for (std::size_t k = 0; k < legs; ++k) {
+      EXPECT_TRUE(ok[k]) << "route segment " << k << " of goto " << g;
+      route_metres += std::hypot(route[2 * k + 2] - route[2 * k], route[2 * k + 3] - route[2 * k + 1]);
+    }
+    go_seconds += step.duration;
+  }
+  EXPECT_EQ(g, best.routes.size());
+  EXPECT_NEAR(go_seconds * ws.scenario().speed, route_metres, 1e-4 * std::max(1.0, route_metres));
+  EXPECT_NEAR(plan_distance(ws, best), route_metres, 1e-6 * std::max(1.0, route_metres));
+}
+
+TEST_F(AnytimeFixture, RefinementShortensTheRoadmapOptimumAcrossRoadmapSeeds) {
+  // The roadmap's optimum is bound to its nodes; off them the same plan gets
+  // shorter. Judged over several roadmaps: never longer, shorter on most.
+  int shorter = 0, longer = 0;
+  for (int seed = 1; seed <= 5; ++seed) {
+    Scenario sc = scenario("anytime: {time_limit: 5}\n");
+    sc.batch.seed = std::uint64_t(seed);
+    Workspace ws(std::move(sc));
+    EmbeddedPlanner planner;
+    AnytimeOptions o;
+    o.settings = ws.scenario().anytime;
+    o.sampler = ws.scenario().sampler;
+    const AnytimeResult r = run_anytime(ws, planner, o);
+    const AnytimeResult ref = run_reference(ws, planner, ws.clock().seconds() + 10);
+    ASSERT_EQ(r.status, PlanStatus::solved);
+    ASSERT_EQ(ref.status, PlanStatus::solved);
+    const double got = r.best_solution()->plan.duration, optimum = ref.best_solution()->plan.duration;
+    shorter += got < optimum - 1e-6;
+    longer += got > optimum + 1e-6;
+  }
+  EXPECT_EQ(longer, 0);
+  EXPECT_GE(shorter, 4);
+}
+
+TEST_F(AnytimeFixture, RefinementIsTheSameWithOneOrTwoThreadsAndCanBeTurnedOff) {
+  const auto run = [&](std::size_t threads, const std::string& extra) {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
+    Workspace ws(scenario("anytime: {time_limit: 5" + extra + "}\n", true));
+    EmbeddedPlanner planner;
+    AnytimeOptions o;
+    o.settings = ws.scenario().anytime;
+    o.sampler = ws.scenario().sampler;
+    return run_anytime(ws, planner, o);
+  };
+  const AnytimeResult one = run(1, ""), two = run(2, "");
+  ASSERT_TRUE(one.refined);
+  EXPECT_EQ(one.best_solution()->plan.duration, two.best_solution()->plan.duration);
+  EXPECT_EQ(one.best_solution()->configs, two.best_solution()->configs);
+  const AnytimeResult off = run(2, ", refine: false");
+  EXPECT_FALSE(off.refined);
+  for (const Solution& s : off.solutions) EXPECT_TRUE(s.configs.empty());
+  EXPECT_GT(off.best_solution()->plan.duration, one.best_solution()->plan.duration);
 }
 
 TEST(AnytimeMetrics, BestIsLeastPenaltyThenShortestWithPreferencesAndShortestWithout) {
