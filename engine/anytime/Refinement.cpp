@@ -221,7 +221,6 @@ std::optional<Solution> refine_solution(const Workspace& ws, const Solution& bes
   const std::size_t dim = refiner.dim();
   const double speed = ws.scenario().speed;
   const bool preferences = ws.has_preferences();
-  const TaskModel base = ws.build_model(best.nodes);
 
   // 1. The plan's stops in visiting order: the start, then one per goto.
   std::vector<Stop> stops;
@@ -231,7 +230,7 @@ std::optional<Solution> refine_solution(const Workspace& ws, const Solution& bes
     Stop s;
     const auto c = roadmap.config(best.nodes[w]);
     s.config.assign(c.begin(), c.end());
-    s.rate = base.penalty_rate[w];
+    s.rate = ws.scores().penalty_rate(best.nodes[w]);
     s.anchors = refiner.anchors_of(s.config.data(), best.nodes[w]);
     stops.push_back(std::move(s));
     const auto& fixed = ws.fixed_nodes();

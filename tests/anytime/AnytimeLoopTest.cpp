@@ -40,6 +40,14 @@ class AnytimeFixture : public ::testing::Test {
     }
     return parse_scenario(text + extra, dir_ / "s.yaml");
   }
+  // The loop with the embedded planner and the scenario's settings.
+  static AnytimeResult run_loop(Workspace& ws) {
+    EmbeddedPlanner planner;
+    AnytimeOptions o;
+    o.settings = ws.scenario().anytime;
+    o.sampler = ws.scenario().sampler;
+    return run_anytime(ws, planner, o);
+  }
   test::TempDir dir_;
 };
 
@@ -151,23 +159,24 @@ TEST_F(AnytimeFixture, SolutionsAreTimeStampedFromTheStartRoadmapIncluded) {
   EXPECT_LT(r.best_solution()->plan.duration, ref.best_solution()->plan.duration);
 }
 
+// The scores of a solution's waypoints, evaluated by the workspace's plugins at their configurations.
+RoadmapScores scores_at(const Workspace& ws, const Solution& s) {
+  const Roadmap points(ws.roadmap().dimension(), solution_configs(ws, s), {}, 0);
+  std::vector<const ActivityPlugin*> acts;
+  std::vector<const PreferencePlugin*> prefs;
+  for (const auto& a : ws.activity_plugins()) acts.push_back(a.get());
+  for (const auto& p : ws.preference_plugins()) prefs.push_back(p.get());
+  return RoadmapScores::compute(points, acts, prefs);
+}
+
 TEST_F(AnytimeFixture, HardConstraintsAreNeverViolatedAndPenaltiesCount) {
   Workspace ws(scenario("anytime: {time_limit: 5}\n", true));
-  EmbeddedPlanner planner;
-  AnytimeOptions o;
-  o.settings = ws.scenario().anytime;
-  o.sampler = ws.scenario().sampler;
-  const AnytimeResult r = run_anytime(ws, planner, o);
+  const AnytimeResult r = run_loop(ws);
   ASSERT_EQ(r.status, PlanStatus::solved);
   for (const Solution& s : r.solutions) {
     // Roadmap nodes, or the configurations of a refined plan, scored by the same plugins.
     const std::vector<double> configs = solution_configs(ws, s);
-    const Roadmap points(2, configs, {}, 0);
-    std::vector<const ActivityPlugin*> acts;
-    std::vector<const PreferencePlugin*> prefs;
-    for (const auto& a : ws.activity_plugins()) acts.push_back(a.get());
-    for (const auto& p : ws.preference_plugins()) prefs.push_back(p.get());
-    const RoadmapScores at = RoadmapScores::compute(points, acts, prefs);
+    const RoadmapScores at = scores_at(ws, s);
     EXPECT_EQ(hard_violations(ws, s), 0u);
     for (const PlanStep& step : s.plan.steps) {
       if (step.kind != PlanStep::Kind::act) continue;
@@ -183,23 +192,9 @@ TEST_F(AnytimeFixture, HardConstraintsAreNeverViolatedAndPenaltiesCount) {
   }
 }
 
-// The scores of a solution's waypoints, evaluated by the workspace's plugins at their configurations.
-RoadmapScores scores_at(const Workspace& ws, const Solution& s) {
-  const Roadmap points(ws.roadmap().dimension(), solution_configs(ws, s), {}, 0);
-  std::vector<const ActivityPlugin*> acts;
-  std::vector<const PreferencePlugin*> prefs;
-  for (const auto& a : ws.activity_plugins()) acts.push_back(a.get());
-  for (const auto& p : ws.preference_plugins()) prefs.push_back(p.get());
-  return RoadmapScores::compute(points, acts, prefs);
-}
-
 TEST_F(AnytimeFixture, RefinedPlansAreValidMotionsToStopsThatEnableTheirActivities) {
   Workspace ws(scenario("anytime: {time_limit: 5}\n", true));
-  EmbeddedPlanner planner;
-  AnytimeOptions o;
-  o.settings = ws.scenario().anytime;
-  o.sampler = ws.scenario().sampler;
-  const AnytimeResult r = run_anytime(ws, planner, o);
+  const AnytimeResult r = run_loop(ws);
   ASSERT_EQ(r.status, PlanStatus::solved);
   ASSERT_TRUE(r.refined);
   const Solution& best = *r.best_solution();
@@ -248,10 +243,7 @@ TEST_F(AnytimeFixture, RefinementShortensTheRoadmapOptimumAcrossRoadmapSeeds) {
     sc.batch.seed = std::uint64_t(seed);
     Workspace ws(std::move(sc));
     EmbeddedPlanner planner;
-    AnytimeOptions o;
-    o.settings = ws.scenario().anytime;
-    o.sampler = ws.scenario().sampler;
-    const AnytimeResult r = run_anytime(ws, planner, o);
+    const AnytimeResult r = run_loop(ws);
     const AnytimeResult ref = run_reference(ws, planner, ws.clock().seconds() + 10);
     ASSERT_EQ(r.status, PlanStatus::solved);
     ASSERT_EQ(ref.status, PlanStatus::solved);
@@ -267,11 +259,7 @@ TEST_F(AnytimeFixture, RefinementIsTheSameWithOneOrTwoThreadsAndCanBeTurnedOff) 
   const auto run = [&](std::size_t threads, const std::string& extra) {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
     Workspace ws(scenario("anytime: {time_limit: 5" + extra + "}\n", true));
-    EmbeddedPlanner planner;
-    AnytimeOptions o;
-    o.settings = ws.scenario().anytime;
-    o.sampler = ws.scenario().sampler;
-    return run_anytime(ws, planner, o);
+    return run_loop(ws);
   };
   const AnytimeResult one = run(1, ""), two = run(2, "");
   ASSERT_TRUE(one.refined);

@@ -19,19 +19,8 @@
 namespace taws {
 namespace {
 
-// The sweep polls its run every few milliseconds and kills it on an interrupt;
-// instrumented builds get more room.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr double kStopWithin = 3.0;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-constexpr double kStopWithin = 3.0;
-#else
-constexpr double kStopWithin = 1.0;
-#endif
-#else
-constexpr double kStopWithin = 1.0;
-#endif
+// Seconds from the signal to the exit (more in instrumented builds: the claim is about the product).
+constexpr double kStopWithin = 1.0 * test::kTimeScale;
 
 std::size_t finished_runs(const std::filesystem::path& db) {
   try {

@@ -21,19 +21,8 @@ namespace {
 using test::ChildProcess;
 using test::TempDir;
 
-// Seconds from the signal to the exit. Instrumented builds run several times
-// slower, and the claim is about the product, so they get more room.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr double kStopWithin = 3.0;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-constexpr double kStopWithin = 3.0;
-#else
-constexpr double kStopWithin = 1.0;
-#endif
-#else
-constexpr double kStopWithin = 1.0;
-#endif
+// Seconds from the signal to the exit (more in instrumented builds: the claim is about the product).
+constexpr double kStopWithin = 1.0 * test::kTimeScale;
 constexpr double kStartWithin = 60.0;  // seconds until the handler is in place / the first plan is on disk
 
 std::filesystem::path examples() { return std::filesystem::path(TAWS_SOURCE_DIR) / "examples" / "factory"; }

@@ -6,9 +6,9 @@
 // multiply-adds on both sides: the CUDA library is built with --fmad=false,
 // and the host compiler does not contract in ISO C++ mode.
 //
-// The traversal follows engine/collision/GridTraversal.cpp step for step
-// (same start cell, same tie-break on tmx == tmy, same step bound), so the
-// answers equal segment_clear() there; tests compare them on random maps.
+// The CPU collision checker's traversal (engine/collision/GridTraversal.cpp)
+// is this same function, so GPU and CPU answers agree by construction; tests
+// also compare them with Embree's answers on random maps.
 #include <cstdint>
 #include <limits>
 
@@ -34,14 +34,13 @@ inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 TAWS_HD double absolute(double v) { return v < 0.0 ? -v : v; }
 TAWS_HD std::int64_t absolute(std::int64_t v) { return v < 0 ? -v : v; }
 
-// True when no cell on the segment from (x0, y0) to (x1, y1) (continuous grid
-// coordinates, cell (i, j) spans [i, i+1) x [j, j+1)) is blocked; with
-// `exempt_end_cell` the cell holding (x1, y1) does not count. Leaving the grid
-// counts as blocked. `blocked(index)` reads the mask (global memory, a
-// read-only cache, shared memory: the caller decides).
-template <class Blocked>
-TAWS_HD bool segment_clear(std::uint32_t width, std::uint32_t height, double x0, double y0, double x1, double y1,
-                           bool exempt_end_cell, const Blocked& blocked) {
+// Visits the cells of the segment from (x0, y0) to (x1, y1) (continuous grid
+// coordinates, cell (i, j) spans [i, i+1) x [j, j+1)) in order, from the one
+// holding (x0, y0) to the one holding (x1, y1); `visit(cx, cy)` returns false
+// to stop. Returns false when stopped or when the walk leaves the grid.
+template <class Visit>
+TAWS_HD bool cells(std::uint32_t width, std::uint32_t height, double x0, double y0, double x1, double y1,
+                   const Visit& visit) {
   const double W = width, H = height;
   if (!(x0 >= 0.0 && y0 >= 0.0 && x0 < W && y0 < H)) return false;
   if (!(x1 >= 0.0 && y1 >= 0.0 && x1 < W && y1 < H)) return false;
@@ -57,8 +56,7 @@ TAWS_HD bool segment_clear(std::uint32_t width, std::uint32_t height, double x0,
   // Bounded by the Manhattan cell distance, which guards against rounding loops.
   const std::int64_t max_steps = absolute(ex - cx) + absolute(ey - cy);
   for (std::int64_t step = 0;; ++step) {
-    const bool exempt = exempt_end_cell && cx == ex && cy == ey;
-    if (!exempt && blocked(std::uint64_t(cy) * width + std::uint64_t(cx))) return false;
+    if (!visit(cx, cy)) return false;
     if ((cx == ex && cy == ey) || step >= max_steps) break;
     if (tmx < tmy) {
       cx += sx;
@@ -70,6 +68,31 @@ TAWS_HD bool segment_clear(std::uint32_t width, std::uint32_t height, double x0,
     if (cx < 0 || cy < 0 || cx >= std::int64_t(width) || cy >= std::int64_t(height)) return false;
   }
   return true;
+}
+
+// The visitor of segment_clear: a cell passes when it is free (or is the exempt end cell).
+template <class Blocked>
+struct ClearCells {
+  const Blocked& blocked;
+  std::uint32_t width;
+  bool exempt_end_cell;
+  std::int64_t ex, ey;
+  TAWS_HD bool operator()(std::int64_t cx, std::int64_t cy) const {
+    if (exempt_end_cell && cx == ex && cy == ey) return true;
+    return !blocked(std::uint64_t(cy) * width + std::uint64_t(cx));
+  }
+};
+
+// True when no cell on the segment is blocked; with `exempt_end_cell` the cell
+// holding (x1, y1) does not count. Leaving the grid counts as blocked.
+// `blocked(index)` reads the mask (global memory, a read-only cache, shared
+// memory: the caller decides).
+template <class Blocked>
+TAWS_HD bool segment_clear(std::uint32_t width, std::uint32_t height, double x0, double y0, double x1, double y1,
+                           bool exempt_end_cell, const Blocked& blocked) {
+  const ClearCells<Blocked> visit{blocked, width, exempt_end_cell, static_cast<std::int64_t>(x1),
+                                  static_cast<std::int64_t>(y1)};
+  return cells(width, height, x0, y0, x1, y1, visit);
 }
 
 }  // namespace walk
