@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <atomic>
 #include <limits>
-#include <thread>
 
 #include "core/Error.h"
 #include "core/Interrupt.h"
@@ -40,6 +39,8 @@ std::size_t reuse_limit(std::size_t k) {
   const std::size_t window = std::clamp(k / kWindowDivisor, kMinWindow, kMaxWindow);
   return k > window ? k - window : 0;
 }
+// Spins of a thread waiting for an earlier source before it sleeps on it.
+constexpr unsigned kSpinsBeforeSleep = 256;
 // Sources that are neighbours in space run back to back (see source_order).
 constexpr std::size_t kSourcesPerGroup = 4;
 
@@ -208,11 +209,12 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     tbb::parallel_for(
         0, slots,
         [&](int) {
+          std::size_t k = n_;  // the source in hand, released to its waiters if this thread fails
           try {
             kernels::DijkstraWorkspace ws;
             std::size_t seen = 0;  // sources below this one are known to be finished
             while (!interrupt_requested() && !failed.load(std::memory_order_relaxed)) {
-              const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
+              k = next.fetch_add(1, std::memory_order_relaxed);
               if (k >= n_) break;
               const std::size_t limit = reuse_limit(k);
               for (unsigned spins = 0; seen < limit;) {
@@ -220,19 +222,26 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
                   ++seen;
                 } else if (failed.load(std::memory_order_relaxed)) {
                   return;
-                } else if (++spins < 64) {
+                } else if (++spins < kSpinsBeforeSleep) {
                   cpu_relax();
                 } else {
-                  std::this_thread::yield();
+                  // Sleep until it is done: with more threads than free cores the
+                  // thread computing it may be waiting for this core.
+                  finished[seen].wait(false, std::memory_order_acquire);
                 }
               }
               const NodeId s = order[k];
               kernels::dijkstra_reusing_rows(g, s, matrix_.data() + std::size_t(s) * n_, ws, rank.data(),
                                              std::uint32_t(limit), matrix_.data(), n_);
               finished[k].store(true, std::memory_order_release);
+              finished[k].notify_all();
             }
           } catch (...) {
             failed.store(true);
+            if (k < n_) {
+              finished[k].store(true, std::memory_order_release);
+              finished[k].notify_all();
+            }
             throw;
           }
         },
