@@ -28,18 +28,6 @@ constexpr std::uint64_t kFwpgSalt = 0x66777067ULL;  // "fwpg"
 constexpr std::uint64_t kPprmSalt = 0x7070726dULL;  // "pprm"
 constexpr std::uint64_t kCastSalt = 0x63617374ULL;  // "cast"
 
-std::vector<const ActivityPlugin*> activity_plugins(const Workspace& ws) {
-  std::vector<const ActivityPlugin*> out;
-  for (const auto& p : ws.activity_plugins()) out.push_back(p.get());
-  return out;
-}
-
-std::vector<const PreferencePlugin*> preference_plugins(const Workspace& ws) {
-  std::vector<const PreferencePlugin*> out;
-  for (const auto& p : ws.preference_plugins()) out.push_back(p.get());
-  return out;
-}
-
 // Per configuration: the product of every preference and whether the robot may
 // stop there (no hard preference at 0) — the quantities TAWS scores nodes by.
 struct PreferenceValues {
@@ -327,9 +315,7 @@ AnytimeResult run_fwpg(Workspace& ws, Planner& planner, const BaselineOptions& o
   }
   // 3. The model: waypoints scored by the plugins like DPRM nodes.
   const Roadmap points(dim, configs, {}, 0);
-  const std::vector<const ActivityPlugin*> acts = activity_plugins(ws);
-  const std::vector<const PreferencePlugin*> prefs = preference_plugins(ws);
-  const RoadmapScores scores = RoadmapScores::compute(points, acts, prefs);
+  const RoadmapScores scores = ws.score_points(points);
   std::vector<NodeId> order(K);
   for (std::size_t w = 0; w < K; ++w) order[w] = NodeId(w);
   const TaskModel model = model_over(ws, scores, order, std::move(travel));
@@ -368,8 +354,6 @@ AnytimeResult run_pprm(Workspace& ws, Planner& planner, const BaselineOptions& o
   const std::uint64_t seed = o.anytime.sampler.seed;
   PreferenceCastChecker cast(ws, seed);
   const CollisionChecker& caster = preferences ? static_cast<const CollisionChecker&>(cast) : ws.checker();
-  const std::vector<const ActivityPlugin*> acts = activity_plugins(ws);
-  const std::vector<const PreferencePlugin*> prefs = preference_plugins(ws);
   // The same size rules as TAWS, cap included: k never exceeds TAWS's largest
   // sample (every DPRM node that can host a task activity), so that no PPRM
   // model is larger than a TAWS model can be.
@@ -395,7 +379,7 @@ AnytimeResult run_pprm(Workspace& ws, Planner& planner, const BaselineOptions& o
     cast.set_salt(Rng::stream(seed ^ kCastSalt, iteration).next());
     const Roadmap prm = build_batch_roadmap(caster, ws.scenario().start, bp);
     const TravelCosts costs(prm);
-    const RoadmapScores scores = RoadmapScores::compute(prm, acts, prefs);
+    const RoadmapScores scores = ws.score_points(prm);
     std::vector<NodeId> order{prm.start()};
     for (NodeId i = 0; i < prm.size(); ++i)
       if (i != prm.start()) order.push_back(i);

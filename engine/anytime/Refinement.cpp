@@ -256,16 +256,6 @@ std::optional<Solution> refine_solution(const Workspace& ws, const Solution& bes
   for (std::size_t i = 1; i < m; ++i) legs[i] = refiner.leg(stops[i - 1], stops[i]);
 
   // 2. Coordinate descent: move one stop at a time to the best candidate around it.
-  const std::vector<const ActivityPlugin*> acts = [&] {
-    std::vector<const ActivityPlugin*> v;
-    for (const auto& p : ws.activity_plugins()) v.push_back(p.get());
-    return v;
-  }();
-  const std::vector<const PreferencePlugin*> prefs = [&] {
-    std::vector<const PreferencePlugin*> v;
-    for (const auto& p : ws.preference_plugins()) v.push_back(p.get());
-    return v;
-  }();
   const double threshold = ws.scenario().sampler.enable_threshold;
   Rng rng = Rng::stream(o.seed, kRefineSalt);
   double radius = mean_edge_length(roadmap);
@@ -306,7 +296,7 @@ std::optional<Solution> refine_solution(const Workspace& ws, const Solution& bes
         const std::size_t n = valid.size() / dim;
         if (n == 0) continue;
         const Roadmap points(dim, valid, {}, 0);
-        const RoadmapScores scores = RoadmapScores::compute(points, acts, prefs);
+        const RoadmapScores scores = ws.score_points(points);
         const Leg& in_now = legs[i];
         const double out_now = i + 1 < m ? legs[i + 1].metres : 0.0;
         double best_gain = 0.0;

@@ -2,9 +2,8 @@
 // Working arrays of the builders (candidate pairs, neighbour lists, flags),
 // allocated from oneTBB's scalable allocator. It keeps freed blocks of these
 // sizes cached per thread, so a build that follows another reuses memory that is
-// already mapped instead of page-faulting its arrays in again (about 10 µs per
-// 4 KiB page on a virtual machine: milliseconds per 5 000-node roadmap with the
-// process's default allocator, depending on its history).
+// already mapped instead of page-faulting its arrays in again (with the
+// process's default allocator that depends on the process's history).
 #include <tbb/scalable_allocator.h>
 
 #include <vector>

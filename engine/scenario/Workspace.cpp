@@ -48,14 +48,24 @@ Workspace::Workspace(Scenario scenario, WorkspaceOptions options) : scenario_(st
   phases_.scoring += phase.seconds();
 }
 
+namespace {
+template <class Plugin>
+std::vector<const Plugin*> views(const std::vector<std::unique_ptr<Plugin>>& plugins) {
+  std::vector<const Plugin*> out;
+  for (const auto& x : plugins) out.push_back(x.get());
+  return out;
+}
+}  // namespace
+
 void Workspace::score() {
-  std::vector<const ActivityPlugin*> a;
-  std::vector<const PreferencePlugin*> p;
-  for (const auto& x : activities_) a.push_back(x.get());
-  for (const auto& x : preferences_) p.push_back(x.get());
   // On the GPU the built-in ring and zone instances are scored by its kernels.
   const DeviceScoring gpu(device_, *host_);
-  scores_ = RoadmapScores::compute(roadmap_, a, p, device_ == DeviceKind::cuda ? &gpu : nullptr);
+  scores_ = RoadmapScores::compute(roadmap_, views(activities_), views(preferences_),
+                                   device_ == DeviceKind::cuda ? &gpu : nullptr);
+}
+
+RoadmapScores Workspace::score_points(const Roadmap& points) const {
+  return RoadmapScores::compute(points, views(activities_), views(preferences_));
 }
 
 void Workspace::densify() {

@@ -74,6 +74,10 @@ class Workspace {
   // Nodes added by task-aware densification.
   std::size_t densified_nodes() const { return densified_; }
 
+  // Scores other configurations (a roadmap of this space, edges or not) with the
+  // scenario's plugins, on the CPU, exactly as the roadmap's nodes were scored.
+  RoadmapScores score_points(const Roadmap& points) const;
+
   // Combined score of every node (SPEC Eq. 1) over the task's or all activities.
   const std::vector<double>& combined_score() const { return combined_; }
   // Per node, the relevant activities it enables (indices into task().relevant), ascending.

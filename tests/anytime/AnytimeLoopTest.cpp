@@ -161,12 +161,7 @@ TEST_F(AnytimeFixture, SolutionsAreTimeStampedFromTheStartRoadmapIncluded) {
 
 // The scores of a solution's waypoints, evaluated by the workspace's plugins at their configurations.
 RoadmapScores scores_at(const Workspace& ws, const Solution& s) {
-  const Roadmap points(ws.roadmap().dimension(), solution_configs(ws, s), {}, 0);
-  std::vector<const ActivityPlugin*> acts;
-  std::vector<const PreferencePlugin*> prefs;
-  for (const auto& a : ws.activity_plugins()) acts.push_back(a.get());
-  for (const auto& p : ws.preference_plugins()) prefs.push_back(p.get());
-  return RoadmapScores::compute(points, acts, prefs);
+  return ws.score_points(Roadmap(ws.roadmap().dimension(), solution_configs(ws, s), {}, 0));
 }
 
 TEST_F(AnytimeFixture, HardConstraintsAreNeverViolatedAndPenaltiesCount) {

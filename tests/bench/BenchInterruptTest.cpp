@@ -5,10 +5,8 @@
 #include <signal.h>
 
 #include <chrono>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <thread>
 
 #include "bench/ResultsDb.h"
@@ -32,13 +30,6 @@ std::size_t finished_runs(const std::filesystem::path& db) {
   }
 }
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(BenchInterrupt, AnInterruptedSweepLosesNoFinishedRunAndResumes) {
   test::TempDir dir;
   test::write_tiny_dataset(dir.path());
@@ -55,16 +46,16 @@ TEST(BenchInterrupt, AnInterruptedSweepLosesNoFinishedRunAndResumes) {
       test::ChildProcess p(args, dir / "out", dir / "err");
       const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
       while (finished_runs(db) < 2 && p.running() && std::chrono::steady_clock::now() < until) p.wait(0.02);
-      ASSERT_TRUE(p.running()) << "the sweep ended before it could be interrupted: " << slurp(dir / "out");
-      ASSERT_GE(finished_runs(db), 2u) << slurp(dir / "err");
+      ASSERT_TRUE(p.running()) << "the sweep ended before it could be interrupted: " << test::read_text(dir / "out");
+      ASSERT_GE(finished_runs(db), 2u) << test::read_text(dir / "err");
       std::this_thread::sleep_for(std::chrono::milliseconds(300));
       const auto sent = std::chrono::steady_clock::now();
       p.send(signal);
       ASSERT_TRUE(p.wait(30.0));
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
       EXPECT_LE(seconds, kStopWithin);
-      EXPECT_EQ(p.exit_code(), 130) << slurp(dir / "err");
-      const auto summary = nlohmann::json::parse(slurp(dir / "out"));
+      EXPECT_EQ(p.exit_code(), 130) << test::read_text(dir / "err");
+      const auto summary = nlohmann::json::parse(test::read_text(dir / "out"));
       EXPECT_EQ(summary["interrupted"], true);
       for (const RunRow& r : ResultsDb(db, true).runs())
         if (r.status != kRunRunning) before[{r.approach, r.problem}] = r;

@@ -2,8 +2,6 @@
 // plan whether the run uses one worker thread or two (and on a rerun).
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
 
 #include "map/MapIO.h"
 #include "support/TestSupport.h"
@@ -13,15 +11,6 @@ namespace {
 
 using test::run_command;
 using test::TempDir;
-
-std::filesystem::path examples() { return std::filesystem::path(TAWS_SOURCE_DIR) / "examples" / "factory"; }
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 constexpr int kThreadCounts[] = {1, 2, 2};  // the last one: a rerun with the same count
 
@@ -42,7 +31,7 @@ TEST(Determinism, RoadmapFilesAreByteIdenticalWithOneOrTwoThreads) {
       const auto out = dir / (std::string(name) + "-" + std::to_string(threads) + ".taws");
       const auto r = run_command(base + args + " --threads " + std::to_string(threads) + " --out " + out.string());
       ASSERT_EQ(r.status, 0) << r.err;
-      const std::string bytes = slurp(out);
+      const std::string bytes = test::read_text(out);
       ASSERT_GT(bytes.size(), 1000u);
       if (first.empty()) first = bytes;
       EXPECT_TRUE(bytes == first) << "the roadmap built with " << threads << " threads differs";
@@ -53,10 +42,10 @@ TEST(Determinism, RoadmapFilesAreByteIdenticalWithOneOrTwoThreads) {
 TEST(Determinism, PlansAndRoadmapCachesAreByteIdenticalWithOneOrTwoThreads) {
   TempDir dir;
   for (const char* f : {"factory.yaml", "factory.pgm", "factory.features.yaml"})
-    std::filesystem::copy_file(examples() / f, dir / f);
+    std::filesystem::copy_file(test::factory_example_dir() / f, dir / f);
   // The bundled delivery, stopped after a fixed number of planner calls (each
   // far within its limit) rather than by the clock.
-  std::string text = slurp(examples() / "factory-delivery.yaml");
+  std::string text = test::read_text(test::factory_example_dir() / "factory-delivery.yaml");
   text = text.substr(0, text.find("anytime:\n"));
   text += "anytime:\n  initial_size: 1\n  step: 3\n  call_limit: 120\n  time_limit: 600\n  max_calls: 4\n"
           "  stop_when_optimal: false\n";
@@ -73,7 +62,7 @@ TEST(Determinism, PlansAndRoadmapCachesAreByteIdenticalWithOneOrTwoThreads) {
                                " --seed 11 --threads " + std::to_string(threads) + " --plan " + plan.string());
     ASSERT_EQ(r.status, 0) << r.err;
     ASSERT_NE(r.out.find("\"stop_reason\":\"call limit\""), std::string::npos) << r.out;
-    const std::string p = slurp(plan), rm = slurp(dir / "roadmap.taws");
+    const std::string p = test::read_text(plan), rm = test::read_text(dir / "roadmap.taws");
     ASSERT_FALSE(p.empty());
     ASSERT_FALSE(rm.empty());
     if (first_plan.empty()) first_plan = p, first_roadmap = rm;

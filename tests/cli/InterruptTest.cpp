@@ -6,10 +6,8 @@
 #include <signal.h>
 
 #include <chrono>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <thread>
 
 #include "support/ChildProcess.h"
@@ -25,15 +23,6 @@ using test::TempDir;
 constexpr double kStopWithin = 1.0 * test::kTimeScale;
 constexpr double kStartWithin = 60.0;  // seconds until the handler is in place / the first plan is on disk
 
-std::filesystem::path examples() { return std::filesystem::path(TAWS_SOURCE_DIR) / "examples" / "factory"; }
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::set<std::string> files_in(const std::filesystem::path& dir) {
   std::set<std::string> out;
   for (const auto& e : std::filesystem::directory_iterator(dir)) out.insert(e.path().filename().string());
@@ -42,15 +31,17 @@ std::set<std::string> files_in(const std::filesystem::path& dir) {
 
 // The bundled factory delivery with a planning loop that never stops on its
 // own within the test (no optimality stop, no stagnation stop, a long limit).
+void expect_interrupted_with_best_plan(int signal, const std::filesystem::path& dir, ChildProcess& p, double seconds);
+
 class InterruptTest : public ::testing::Test {
  protected:
   void SetUp() override {
     for (const char* f : {"factory.yaml", "factory.pgm", "factory.features.yaml"})
-      std::filesystem::copy_file(examples() / f, dir_ / f);
+      std::filesystem::copy_file(test::factory_example_dir() / f, dir_ / f);
   }
 
   std::filesystem::path write_scenario(const std::string& roadmap) const {
-    std::string text = slurp(examples() / "factory-delivery.yaml");
+    std::string text = test::read_text(test::factory_example_dir() / "factory-delivery.yaml");
     const std::size_t rm = text.find("roadmap:\n"), act = text.find("activities:\n");
     text = text.substr(0, rm) + roadmap + text.substr(act);
     text = text.substr(0, text.find("anytime:\n"));
@@ -74,6 +65,20 @@ class InterruptTest : public ::testing::Test {
     return ended ? std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count() : 1e9;
   }
 
+  // Starts `taws plan`, waits for the first plan on disk, lets the loop move on to
+  // larger samples for `settle`, then stops it with `signal` and checks the outcome.
+  void interrupt_planning(const std::filesystem::path& scenario, int signal, std::chrono::milliseconds settle) {
+    ChildProcess p(plan_args(scenario), dir_ / "out", dir_ / "err");
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(kStartWithin);
+    while (!std::filesystem::exists(dir_ / "best.plan") && p.running() && std::chrono::steady_clock::now() < until) {
+      p.wait(0.02);
+    }
+    ASSERT_TRUE(std::filesystem::exists(dir_ / "best.plan")) << test::read_text(dir_ / "err");
+    std::this_thread::sleep_for(settle);
+    ASSERT_TRUE(p.running()) << "the planning loop ended by itself: " << test::read_text(dir_ / "out");
+    const double seconds = stop_with(p, signal);
+    expect_interrupted_with_best_plan(signal, dir_.path(), p, seconds);
+  }
   TempDir dir_;
 };
 
@@ -81,14 +86,14 @@ constexpr const char* kSmallRoadmap = "roadmap:\n  strategy: batch\n  nodes: 300
 
 void expect_interrupted_with_best_plan(int signal, const std::filesystem::path& dir, ChildProcess& p, double seconds) {
   EXPECT_LE(seconds, kStopWithin) << "took " << seconds << " s to stop after signal " << signal;
-  EXPECT_EQ(p.exit_code(), 130) << "signal " << p.term_signal() << "\n" << slurp(dir / "err");
-  const auto out = nlohmann::json::parse(slurp(dir / "out"));
+  EXPECT_EQ(p.exit_code(), 130) << "signal " << p.term_signal() << "\n" << test::read_text(dir / "err");
+  const auto out = nlohmann::json::parse(test::read_text(dir / "out"));
   EXPECT_EQ(out["status"], "solved");
   EXPECT_EQ(out["stop_reason"], "interrupted");
-  const auto json = nlohmann::json::parse(slurp(dir / "run.json"));
+  const auto json = nlohmann::json::parse(test::read_text(dir / "run.json"));
   EXPECT_EQ(json["stop_reason"], "interrupted");
   EXPECT_EQ(json["duration"], out["duration"]);
-  const std::string plan = slurp(dir / "best.plan");
+  const std::string plan = test::read_text(dir / "best.plan");
   EXPECT_EQ(plan.rfind("; taws plan: duration ", 0), 0u) << plan;
   EXPECT_NE(plan.find("\n0.000: (goto_waypoint kenny wp0 "), std::string::npos) << plan;
   EXPECT_NE(plan.find("(use_machine kenny "), std::string::npos) << plan;
@@ -99,31 +104,12 @@ void expect_interrupted_with_best_plan(int signal, const std::filesystem::path& 
 
 TEST_F(InterruptTest, SigintDuringPlanningStopsWithinASecondKeepsTheBestPlanAndExits130) {
   const auto scenario = write_scenario(kSmallRoadmap);
-  ChildProcess p(plan_args(scenario), dir_ / "out", dir_ / "err");
-  // Wait for the first plan on disk, then let the loop move on to larger samples.
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(kStartWithin);
-  while (!std::filesystem::exists(dir_ / "best.plan") && p.running() && std::chrono::steady_clock::now() < until) {
-    p.wait(0.02);
-  }
-  ASSERT_TRUE(std::filesystem::exists(dir_ / "best.plan")) << slurp(dir_ / "err");
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_TRUE(p.running()) << "the planning loop ended by itself: " << slurp(dir_ / "out");
-  const double seconds = stop_with(p, SIGINT);
-  expect_interrupted_with_best_plan(SIGINT, dir_.path(), p, seconds);
+  interrupt_planning(scenario, SIGINT, std::chrono::milliseconds(1500));
 }
 
 TEST_F(InterruptTest, SigtermDuringPlanningDoesTheSame) {
   const auto scenario = write_scenario(kSmallRoadmap);
-  ChildProcess p(plan_args(scenario), dir_ / "out", dir_ / "err");
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(kStartWithin);
-  while (!std::filesystem::exists(dir_ / "best.plan") && p.running() && std::chrono::steady_clock::now() < until) {
-    p.wait(0.02);
-  }
-  ASSERT_TRUE(std::filesystem::exists(dir_ / "best.plan")) << slurp(dir_ / "err");
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  ASSERT_TRUE(p.running()) << "the planning loop ended by itself: " << slurp(dir_ / "out");
-  const double seconds = stop_with(p, SIGTERM);
-  expect_interrupted_with_best_plan(SIGTERM, dir_.path(), p, seconds);
+  interrupt_planning(scenario, SIGTERM, std::chrono::milliseconds(500));
 }
 
 TEST_F(InterruptTest, AnInterruptedRoadmapBuildStopsWithinASecondAndWritesNothing) {
@@ -132,14 +118,14 @@ TEST_F(InterruptTest, AnInterruptedRoadmapBuildStopsWithinASecondAndWritesNothin
   for (const int signal : {SIGINT, SIGTERM}) {
     SCOPED_TRACE(signal);
     ChildProcess p(plan_args(scenario), dir_ / "out", dir_ / "err");
-    ASSERT_TRUE(p.wait_until_catches(signal, kStartWithin)) << slurp(dir_ / "err");
+    ASSERT_TRUE(p.wait_until_catches(signal, kStartWithin)) << test::read_text(dir_ / "err");
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    ASSERT_TRUE(p.running()) << slurp(dir_ / "out");
+    ASSERT_TRUE(p.running()) << test::read_text(dir_ / "out");
     const double seconds = stop_with(p, signal);
     EXPECT_LE(seconds, kStopWithin) << "took " << seconds << " s to stop";
-    EXPECT_EQ(p.exit_code(), 130) << "signal " << p.term_signal() << "\n" << slurp(dir_ / "err");
-    EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "out"))["status"], "interrupted");
-    EXPECT_NE(slurp(dir_ / "err").find("interrupted"), std::string::npos);
+    EXPECT_EQ(p.exit_code(), 130) << "signal " << p.term_signal() << "\n" << test::read_text(dir_ / "err");
+    EXPECT_EQ(nlohmann::json::parse(test::read_text(dir_ / "out"))["status"], "interrupted");
+    EXPECT_NE(test::read_text(dir_ / "err").find("interrupted"), std::string::npos);
     EXPECT_EQ(files_in(dir_.path()), (std::set<std::string>{"factory.yaml", "factory.pgm", "factory.features.yaml",
                                                             "scenario.yaml", "out", "err"}));
   }
@@ -148,7 +134,7 @@ TEST_F(InterruptTest, AnInterruptedRoadmapBuildStopsWithinASecondAndWritesNothin
 TEST_F(InterruptTest, ASecondSignalEndsARunThatHasNotStoppedYet) {
   const auto scenario = write_scenario("roadmap:\n  strategy: batch\n  nodes: 400000\n  k: 8\n  seed: 1\n");
   ChildProcess p(plan_args(scenario), dir_ / "out", dir_ / "err");
-  ASSERT_TRUE(p.wait_until_catches(SIGINT, kStartWithin)) << slurp(dir_ / "err");
+  ASSERT_TRUE(p.wait_until_catches(SIGINT, kStartWithin)) << test::read_text(dir_ / "err");
   p.send(SIGINT);
   p.send(SIGINT);
   ASSERT_TRUE(p.wait(kStopWithin)) << "still running after two signals";

@@ -1,8 +1,6 @@
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "core/AtomicFile.h"
 #include "support/TestSupport.h"
@@ -14,21 +12,19 @@ using test::run_command;
 using test::TempDir;
 
 std::string taws() { return test::taws_program().string(); }
-std::filesystem::path examples() { return std::filesystem::path(TAWS_SOURCE_DIR) / "examples" / "factory"; }
-
 TEST(Examples, TheBundledFactoryIsWhatTheGeneratorMakes) {
   TempDir dir;
   const auto r = run_command(taws() + " generate-map --style factory --size 24x16 --seed 7 -o " +
                              (dir / "factory.yaml").string() + " --scenario " + (dir / "factory-delivery.yaml").string());
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* f : {"factory.yaml", "factory.pgm", "factory.features.yaml", "factory-delivery.yaml"}) {
-    EXPECT_EQ(read_file(dir / f), read_file(examples() / f)) << f << " differs from the generator's output";
+    EXPECT_EQ(read_file(dir / f), read_file(test::factory_example_dir() / f)) << f << " differs from the generator's output";
   }
 }
 
 TEST(PlanCli, SolvesTheBundledExampleAndReportsEveryField) {
   TempDir dir;
-  const auto r = run_command(taws() + " plan " + (examples() / "factory-delivery.yaml").string() + " --json " +
+  const auto r = run_command(taws() + " plan " + (test::factory_example_dir() / "factory-delivery.yaml").string() + " --json " +
                              (dir / "run.json").string() + " --svg " + (dir / "run.svg").string() + " --plan " +
                              (dir / "run.plan").string());
   ASSERT_EQ(r.status, 0) << r.err;

@@ -33,6 +33,15 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   out << text;
 }
 
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::filesystem::path factory_example_dir() { return std::filesystem::path(TAWS_SOURCE_DIR) / "examples" / "factory"; }
+
 void write_pgm(const std::filesystem::path& path, std::uint32_t width, std::uint32_t height,
                const std::vector<std::uint8_t>& pixels) {
   std::ofstream out(path, std::ios::binary);

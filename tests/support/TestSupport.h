@@ -37,6 +37,10 @@ class TempDir {
 };
 
 void write_text(const std::filesystem::path& path, const std::string& text);
+// The whole file as bytes (empty when it cannot be read).
+std::string read_text(const std::filesystem::path& path);
+// The bundled generated factory example (examples/factory in the source tree).
+std::filesystem::path factory_example_dir();
 // A binary PGM (P5, maxval 255) from rows given top row first.
 void write_pgm(const std::filesystem::path& path, std::uint32_t width, std::uint32_t height,
                const std::vector<std::uint8_t>& pixels_top_first);
