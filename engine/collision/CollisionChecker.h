@@ -41,6 +41,11 @@ class CollisionChecker {
 
   // Cost of the straight motion (Euclidean unless a back end says otherwise).
   virtual double distance(const double* a, const double* b) const;
+  // cost[i] = distance(from[i], to[i]) for every motion with valid[i] set (the
+  // others are left as they are). Batched like the checks: a back end with a
+  // fixed metric computes it without a call per motion.
+  virtual void motion_costs(std::span<const double> from, std::span<const double> to,
+                            std::span<const std::uint8_t> valid, std::span<float> cost) const;
 
   virtual std::string describe() const = 0;
 

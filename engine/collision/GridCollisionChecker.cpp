@@ -177,6 +177,19 @@ void GridCollisionChecker::check_motions(std::span<const double> from, std::span
                     [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
 }
 
+void GridCollisionChecker::motion_costs(std::span<const double> from, std::span<const double> to,
+                                        std::span<const std::uint8_t> valid, std::span<float> cost) const {
+  for (std::size_t i = 0; i < valid.size(); ++i) {
+    if (!valid[i]) continue;
+    // The same operations as euclidean_distance in two dimensions (equal bits).
+    const double dx = from[2 * i] - to[2 * i], dy = from[2 * i + 1] - to[2 * i + 1];
+    double s = 0.0;
+    s += dx * dx;
+    s += dy * dy;
+    cost[i] = static_cast<float>(std::sqrt(s));
+  }
+}
+
 bool GridCollisionChecker::nearest_free_point(double x, double y, double& fx, double& fy) const {
   double gx, gy;
   grid_.world_to_grid(x, y, gx, gy);

@@ -29,6 +29,9 @@ class GridCollisionChecker final : public CollisionChecker {
   void check_points(std::span<const double> configs, std::span<std::uint8_t> valid) const override;
   void check_motions(std::span<const double> from, std::span<const double> to,
                      std::span<std::uint8_t> valid) const override;
+  // Euclidean, without a virtual call per motion.
+  void motion_costs(std::span<const double> from, std::span<const double> to, std::span<const std::uint8_t> valid,
+                    std::span<float> cost) const override;
   std::string describe() const override;
   // Large batches when the segment checks run on the GPU.
   std::size_t preferred_motion_batch() const override;

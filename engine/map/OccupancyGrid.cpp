@@ -42,27 +42,11 @@ void OccupancyGrid::set(std::uint32_t x, std::uint32_t y, CellState state) {
   set(x, y, state, v);
 }
 
-void OccupancyGrid::world_to_grid(double wx, double wy, double& gx, double& gy) const {
-  const double dx = wx - origin_.x;
-  const double dy = wy - origin_.y;
-  gx = (cos_yaw_ * dx + sin_yaw_ * dy) / resolution_;
-  gy = (-sin_yaw_ * dx + cos_yaw_ * dy) / resolution_;
-}
-
 void OccupancyGrid::grid_to_world(double gx, double gy, double& wx, double& wy) const {
   const double mx = gx * resolution_;
   const double my = gy * resolution_;
   wx = origin_.x + cos_yaw_ * mx - sin_yaw_ * my;
   wy = origin_.y + sin_yaw_ * mx + cos_yaw_ * my;
-}
-
-bool OccupancyGrid::world_to_cell(double wx, double wy, std::uint32_t& cx, std::uint32_t& cy) const {
-  double gx, gy;
-  world_to_grid(wx, wy, gx, gy);
-  if (!(gx >= 0.0 && gy >= 0.0 && gx < double(width_) && gy < double(height_))) return false;
-  cx = static_cast<std::uint32_t>(gx);
-  cy = static_cast<std::uint32_t>(gy);
-  return true;
 }
 
 void OccupancyGrid::world_bounds(double lo[2], double hi[2]) const {

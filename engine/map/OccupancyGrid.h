@@ -42,10 +42,23 @@ class OccupancyGrid {
   const std::vector<std::int8_t>& values() const { return values_; }
 
   // World frame <-> continuous cell coordinates (cell (i, j) spans [i, i+1) x [j, j+1)).
-  void world_to_grid(double wx, double wy, double& gx, double& gy) const;
+  // (Inline: the collision checks call these for every query.)
+  void world_to_grid(double wx, double wy, double& gx, double& gy) const {
+    const double dx = wx - origin_.x;
+    const double dy = wy - origin_.y;
+    gx = (cos_yaw_ * dx + sin_yaw_ * dy) / resolution_;
+    gy = (-sin_yaw_ * dx + cos_yaw_ * dy) / resolution_;
+  }
   void grid_to_world(double gx, double gy, double& wx, double& wy) const;
   // True and the cell when the world point lies inside the map.
-  bool world_to_cell(double wx, double wy, std::uint32_t& cx, std::uint32_t& cy) const;
+  bool world_to_cell(double wx, double wy, std::uint32_t& cx, std::uint32_t& cy) const {
+    double gx, gy;
+    world_to_grid(wx, wy, gx, gy);
+    if (!(gx >= 0.0 && gy >= 0.0 && gx < double(width_) && gy < double(height_))) return false;
+    cx = static_cast<std::uint32_t>(gx);
+    cy = static_cast<std::uint32_t>(gy);
+    return true;
+  }
 
   // World-frame axis-aligned bounds of the map (exact when yaw = 0).
   void world_bounds(double lo[2], double hi[2]) const;

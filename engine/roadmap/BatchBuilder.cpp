@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <memory>
 #include <span>
 #include <cmath>
@@ -122,7 +123,7 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
     drawn += count;
     for (std::size_t i = 0; i < count && have < p.nodes; ++i) {
       if (!ok[i]) continue;
-      coords.insert(coords.end(), block.begin() + std::ptrdiff_t(i * dim), block.begin() + std::ptrdiff_t((i + 1) * dim));
+      for (std::size_t d = 0; d < dim; ++d) coords.push_back(block[i * dim + d]);
       ++have;
     }
   }
@@ -144,7 +145,7 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   std::vector<std::vector<NodeId>> within;
   if (p.connect == ConnectRule::k_nearest) {
     stride = p.k;
-    lists.resize(n * stride);
+    lists.resize(n * stride, std::numeric_limits<NodeId>::max());
     index.all_nearest(stride, lists.data(), list_size.data());
   } else {
     within.resize(n);
@@ -160,20 +161,34 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   };
   // Node i emits {i, j} for a listed j > i, and for a listed j < i that does
   // not list i back (mutual pairs come from the smaller end; radius lists are
-  // mutual). The lists are short: a branch-free scan beats a search.
-  const auto lists_back = [&](NodeId j, NodeId i) {
-    const NodeId* rj = list_of(j);
-    bool found = false;
-    for (std::uint32_t t = 0; t < list_size[j]; ++t) found |= rj[t] == i;
-    return found;
-  };
+  // mutual). One pass marks what each node emits; the lists are short, so a
+  // branch-free scan over the whole of j's list (unused entries hold a
+  // sentinel) beats a search.
+  ScratchVector<std::uint8_t> emits(stride ? n * stride : 0);
   ScratchVector<std::uint64_t> pair_begin(n + 1, 0);
   for_blocks(n, 512, [&](std::size_t b, std::size_t e) {
+    // Locals, not captures: the byte stores below could otherwise alias them.
+    const NodeId* const all = lists.data();
+    const std::uint32_t* const sizes = list_size.data();
+    const std::size_t k = stride;
     for (std::size_t i = b; i < e; ++i) {
       const NodeId* li = list_of(i);
+      const auto self = NodeId(i);
       std::uint64_t c = 0;
-      for (std::uint32_t t = 0; t < list_size[i]; ++t)
-        c += li[t] > i || (stride && !lists_back(li[t], NodeId(i)));
+      if (k) {
+        std::uint8_t* mark = emits.data() + i * k;
+        for (std::uint32_t t = 0; t < sizes[i]; ++t) {
+          const NodeId j = li[t];
+          const NodeId* rj = all + std::size_t(j) * k;
+          std::uint32_t back = 0;
+          for (std::size_t u = 0; u < k; ++u) back |= std::uint32_t(rj[u] == self);
+          const std::uint8_t emit = std::uint8_t((j > self) | (back == 0));
+          mark[t] = emit;
+          c += emit;
+        }
+      } else {
+        for (std::uint32_t t = 0; t < sizes[i]; ++t) c += li[t] > self;
+      }
       pair_begin[i + 1] = c;
     }
   });
@@ -185,8 +200,8 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
       std::uint64_t at = pair_begin[i];
       for (std::uint32_t t = 0; t < list_size[i]; ++t) {
         const NodeId j = li[t];
-        if (j > i) pairs[at++] = {NodeId(i), j};
-        else if (stride && !lists_back(j, NodeId(i))) pairs[at++] = {j, NodeId(i)};
+        const bool emit = stride ? emits[i * stride + t] != 0 : j > i;
+        if (emit) pairs[at++] = {std::min(NodeId(i), j), std::max(NodeId(i), j)};
       }
     }
   });
@@ -205,15 +220,26 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
     thread_local std::vector<double> from, to;  // reused: no clearing, every entry is written
     from.resize((end - begin) * dim);
     to.resize((end - begin) * dim);
-    for (std::size_t e = begin; e < end; ++e) {
-      std::copy_n(coords.data() + std::size_t(pairs[e].first) * dim, dim, from.data() + (e - begin) * dim);
-      std::copy_n(coords.data() + std::size_t(pairs[e].second) * dim, dim, to.data() + (e - begin) * dim);
+    const double* const xs = coords.data();
+    double* const f = from.data();
+    double* const t = to.data();
+    if (dim == 2) {  // the common case, without a copy call per coordinate pair
+      for (std::size_t e = begin; e < end; ++e) {
+        const std::size_t a = std::size_t(pairs[e].first) * 2, z = std::size_t(pairs[e].second) * 2, o = (e - begin) * 2;
+        f[o] = xs[a];
+        f[o + 1] = xs[a + 1];
+        t[o] = xs[z];
+        t[o + 1] = xs[z + 1];
+      }
+    } else {
+      for (std::size_t e = begin; e < end; ++e) {
+        std::copy_n(xs + std::size_t(pairs[e].first) * dim, dim, f + (e - begin) * dim);
+        std::copy_n(xs + std::size_t(pairs[e].second) * dim, dim, t + (e - begin) * dim);
+      }
     }
-    checker.check_motions({from.data(), (end - begin) * dim}, {to.data(), (end - begin) * dim},
-                          {valid.data() + begin, end - begin});
-    for (std::size_t e = begin; e < end; ++e) {
-      if (valid[e]) cost[e] = static_cast<float>(checker.distance(from.data() + (e - begin) * dim, to.data() + (e - begin) * dim));
-    }
+    const std::span<const double> fs{f, (end - begin) * dim}, ts{t, (end - begin) * dim};
+    checker.check_motions(fs, ts, {valid.data() + begin, end - begin});
+    checker.motion_costs(fs, ts, {valid.data() + begin, end - begin}, {cost.data() + begin, end - begin});
   };
   if (motion_blocks <= 1) {
     for (std::size_t b = 0; b < motion_blocks; ++b) check_block(b);
@@ -222,8 +248,10 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   }
   throw_if_interrupted();
 
-  // 4. The CSR straight from the valid pairs: degrees, offsets, fill, then each
-  // adjacency sorted by neighbour (the canonical layout).
+  // 4. The CSR straight from the valid pairs, each adjacency sorted by
+  // neighbour (the canonical layout): fill rows in pair order, then rebuild
+  // them by visiting the rows in ascending order and appending each row's
+  // node to its neighbours' rows (a transpose: ascending without a sort).
   std::vector<std::uint64_t> offsets(n + 1, 0);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     if (!valid[k]) continue;
@@ -234,32 +262,26 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   std::vector<NodeId> targets(offsets[n]);
   std::vector<float> weights(offsets[n]);
   {
+    ScratchVector<NodeId> unsorted(offsets[n]);
+    ScratchVector<float> unsorted_weights(offsets[n]);
     ScratchVector<std::uint64_t> fill(offsets.begin(), offsets.end() - 1);
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       if (!valid[k]) continue;
       const auto [u, v] = pairs[k];
-      targets[fill[u]] = v;
-      weights[fill[u]++] = cost[k];
-      targets[fill[v]] = u;
-      weights[fill[v]++] = cost[k];
+      unsorted[fill[u]] = v;
+      unsorted_weights[fill[u]++] = cost[k];
+      unsorted[fill[v]] = u;
+      unsorted_weights[fill[v]++] = cost[k];
     }
-  }
-  for_blocks(n, 512, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      // Insertion sort: the lists are short.
-      for (std::uint64_t x = offsets[i] + 1; x < offsets[i + 1]; ++x) {
-        const NodeId t = targets[x];
-        const float w = weights[x];
-        std::uint64_t y = x;
-        for (; y > offsets[i] && targets[y - 1] > t; --y) {
-          targets[y] = targets[y - 1];
-          weights[y] = weights[y - 1];
-        }
-        targets[y] = t;
-        weights[y] = w;
+    std::copy(offsets.begin(), offsets.end() - 1, fill.begin());
+    for (std::size_t v = 0; v < n; ++v) {
+      for (std::uint64_t x = offsets[v]; x < offsets[v + 1]; ++x) {
+        const NodeId u = unsorted[x];
+        targets[fill[u]] = NodeId(v);
+        weights[fill[u]++] = unsorted_weights[x];
       }
     }
-  });
+  }
   const std::size_t motion_checks = pairs.size();
   pairs = {};
 

@@ -254,6 +254,8 @@ class StaticNeighbors::Impl {
 
  public:  // internal class; everything is reachable from StaticNeighbors only
   static constexpr double kMinPointsPerCell = 2.0;
+  // Up to this many candidates within the search radius are ordered by rank counting.
+  static constexpr std::size_t kRankedKeys = 32;
   // Below this many points all_nearest runs on the calling thread.
   static constexpr std::size_t kSerialPoints = 512;
   double points_per_cell_ = kMinPointsPerCell;
@@ -389,8 +391,9 @@ class StaticNeighbors::Impl {
     // short distances keep their precision, and the loops stay simple.
     ScratchVector<float> cand[D];
     ScratchVector<NodeId> cand_ids;
-    ScratchVector<std::uint64_t> inside;
-    ScratchVector<float> dist2;
+    ScratchVector<std::uint64_t> inside, keys;
+    ScratchVector<float> dist2, sel_d2;
+    ScratchVector<NodeId> sel_ids;
     std::vector<std::pair<double, NodeId>> fallback;
     const double unit_ball = D == 1 ? 2.0 : D == 2 ? 3.141592653589793 : 4.1887902047863905;
     double block_volume = 1.0;
@@ -424,7 +427,10 @@ class StaticNeighbors::Impl {
             cand_ids[at + t - b] = sorted_ids_[t];
           }
         }
-      inside.resize(k);
+      inside.resize(std::max(k, std::min(m, kRankedKeys)));
+      keys.resize(m);
+      sel_d2.resize(m);
+      sel_ids.resize(m);
       dist2.resize(m);
       // Radius of a D-ball expected to hold 1.2 k of the block's m - 1 other points.
       constexpr double kExpectedInside = 1.2;
@@ -457,22 +463,38 @@ class StaticNeighbors::Impl {
                 dist2[j] = d2;
               }
             }
-            // The k smallest keys within the radius, kept sorted by insertion.
+            // The keys within the radius, compacted without branches (which
+            // of the candidates pass is unpredictable).
             std::size_t in = 0;
             for (std::size_t j = 0; j < m; ++j) {
-              if (!(dist2[j] <= limit) || cand_ids[j] == self) continue;
-              const std::uint64_t v = (std::uint64_t(std::bit_cast<std::uint32_t>(dist2[j])) << 32) | cand_ids[j];
-              std::size_t at = in;
-              if (in == k) {
-                if (v >= inside[k - 1]) continue;
-                at = k - 1;
-              } else {
-                ++in;
-              }
-              for (; at > 0 && inside[at - 1] > v; --at) inside[at] = inside[at - 1];
-              inside[at] = v;
+              sel_d2[in] = dist2[j];
+              sel_ids[in] = cand_ids[j];
+              in += std::size_t(dist2[j] <= limit) & std::size_t(cand_ids[j] != self);
             }
             if (in < k) continue;
+            // The k smallest in order: few are placed by counting their rank
+            // (float compares the compiler vectorises; equal distances, rare,
+            // are ranked by id), many by a partial sort of the keys.
+            if (in <= kRankedKeys) {
+              for (std::size_t a = 0; a < in; ++a) {
+                const float da = sel_d2[a];
+                std::uint32_t rank = 0, equal = 0;
+                for (std::size_t b = 0; b < in; ++b) {
+                  rank += std::uint32_t(sel_d2[b] < da);
+                  equal += std::uint32_t(sel_d2[b] == da);
+                }
+                if (equal > 1) {
+                  for (std::size_t b = 0; b < in; ++b) rank += std::uint32_t(sel_d2[b] == da && sel_ids[b] < sel_ids[a]);
+                }
+                inside[rank] = (std::uint64_t(std::bit_cast<std::uint32_t>(da)) << 32) | sel_ids[a];
+              }
+            } else {
+              for (std::size_t a = 0; a < in; ++a) {
+                keys[a] = (std::uint64_t(std::bit_cast<std::uint32_t>(sel_d2[a])) << 32) | sel_ids[a];
+              }
+              std::partial_sort(keys.begin(), keys.begin() + std::ptrdiff_t(k), keys.begin() + std::ptrdiff_t(in));
+              std::copy_n(keys.begin(), k, inside.begin());
+            }
             const double worst = std::bit_cast<float>(static_cast<std::uint32_t>(inside[k - 1] >> 32));
             // Float distances: accept with a margin well above their rounding.
             if (margin >= 1e300 || worst * (1.0 + 1e-5) <= margin * margin) {
