@@ -1,10 +1,13 @@
 #include "core/LargeArray.h"
 
 #include <sys/mman.h>
+#include <tbb/parallel_for.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
+#include <algorithm>
 #include <string>
 
 #include "core/Error.h"
@@ -40,6 +43,22 @@ void* map_large(std::size_t bytes, std::size_t* mapped) {
 #endif
   *mapped = rounded;
   return reinterpret_cast<void*>(aligned);
+}
+
+void populate_large(void* data, std::size_t mapped) {
+  if (!data || mapped == 0) return;
+  const std::size_t page = std::size_t(::sysconf(_SC_PAGESIZE) > 0 ? ::sysconf(_SC_PAGESIZE) : 4096);
+  auto* bytes = static_cast<volatile unsigned char*>(data);
+  const std::size_t chunks = (mapped + kHugePage - 1) / kHugePage;
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, chunks, 1),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t c = r.begin(); c < r.end(); ++c) {
+          const std::size_t end = std::min(mapped, (c + 1) * kHugePage);
+          for (std::size_t at = c * kHugePage; at < end; at += page) bytes[at] = 0;
+        }
+      },
+      tbb::simple_partitioner());
 }
 
 void unmap_large(void* data, std::size_t mapped) noexcept {

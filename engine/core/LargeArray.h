@@ -3,8 +3,8 @@
 // all-pairs matrix): mapped straight from the kernel and, where the kernel
 // offers transparent huge pages, backed by 2 MiB pages. A 100 MB matrix on 4 KiB
 // pages takes 25 000 page faults before the first cost is written; on huge
-// pages about 50. The caller writes every element before reading it (rows are
-// first touched by the thread that computes them).
+// pages about 50. The caller writes every element before reading it;
+// populate() faults the pages in beforehand, in parallel.
 #include <cstddef>
 #include <type_traits>
 #include <utility>
@@ -15,6 +15,8 @@ namespace detail {
 // Returns page-aligned memory of at least `bytes` (nullptr for 0); throws Error when the mapping fails.
 void* map_large(std::size_t bytes, std::size_t* mapped);
 void unmap_large(void* data, std::size_t mapped) noexcept;
+// Faults in every page of a mapping from map_large, one huge page per task.
+void populate_large(void* data, std::size_t mapped);
 }  // namespace detail
 
 template <class T>
@@ -43,6 +45,12 @@ class LargeArray {
   LargeArray(const LargeArray&) = delete;
   LargeArray& operator=(const LargeArray&) = delete;
   ~LargeArray() { detail::unmap_large(data_, mapped_); }
+
+  // Faults every page in now, in parallel, one 2 MiB stretch per task. Threads
+  // that then write rows scattered over the array (the all-pairs sources) no
+  // longer stall on one another's faults in the same huge page. The contents
+  // stay unspecified.
+  void populate() { detail::populate_large(data_, mapped_); }
 
   T* data() { return data_; }
   const T* data() const { return data_; }

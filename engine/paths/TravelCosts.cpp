@@ -141,7 +141,9 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     return;
   }
   matrix_ = LargeArray<float>(n_ * n_);
-  // Rows are first touched by the thread that fills them (faults spread over threads).
+  // All pages faulted in at once, in parallel: sources on several threads
+  // writing rows in one fresh huge page would otherwise wait on each other.
+  matrix_.populate();
   const auto fill_rows = [&](float value) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, 64), [&](const tbb::blocked_range<std::size_t>& r) {
       std::fill(matrix_.data() + r.begin() * n_, matrix_.data() + r.end() * n_, value);

@@ -1,8 +1,13 @@
 // Big uninitialised buffers: mapped, aligned for huge pages, writable end to end, moved without copies.
 #include <gtest/gtest.h>
 
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <numeric>
+#include <vector>
 
 #include "core/LargeArray.h"
 
@@ -21,6 +26,32 @@ TEST(LargeArray, SmallAndHugePageSizedArraysHoldWhatIsWritten) {
   // At least 2 MiB: the start is aligned to a huge page.
   LargeArray<float> big(std::size_t(1) << 20);
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(big.data()) % (std::uintptr_t(2) << 20), 0u);
+}
+
+// Pages of the array the kernel has backed with memory.
+std::size_t resident_pages(const void* data, std::size_t bytes) {
+  const auto page = std::size_t(::sysconf(_SC_PAGESIZE));
+  std::vector<unsigned char> in((bytes + page - 1) / page);
+  if (::mincore(const_cast<void*>(data), bytes, in.data()) != 0) return 0;
+  std::size_t count = 0;
+  for (unsigned char c : in) count += c & 1u;
+  return count;
+}
+
+TEST(LargeArray, PopulateFaultsInEveryPageAndKeepsTheArrayWritable) {
+  const auto page = std::size_t(::sysconf(_SC_PAGESIZE));
+  // One page, less than a huge page, and several huge pages and a bit.
+  for (const std::size_t count : {std::size_t(10), std::size_t(300000), (std::size_t(5) << 20) + 12345}) {
+    LargeArray<float> a(count);
+    const std::size_t bytes = count * sizeof(float), pages = (bytes + page - 1) / page;
+    a.populate();
+    EXPECT_EQ(resident_pages(a.data(), bytes), pages) << count << " floats";
+    std::fill(a.data(), a.data() + count, 2.5f);
+    EXPECT_EQ(a[count - 1], 2.5f);
+  }
+  LargeArray<float> none;
+  none.populate();  // nothing mapped: nothing to do
+  EXPECT_TRUE(none.empty());
 }
 
 TEST(LargeArray, EmptyByDefaultAndForZeroElements) {
