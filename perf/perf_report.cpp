@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -24,6 +25,7 @@ struct Result {
 };
 
 std::map<std::string, Result> results;
+std::set<std::string> medians;  // names whose median aggregate was read
 std::map<std::string, std::string> skipped;  // name -> the benchmark's error message (e.g. no CUDA device)
 std::string context_text;
 std::string gpu_text;  // the GPU bench_cuda ran on (its peak benchmark's label)
@@ -62,8 +64,12 @@ void load(const std::string& path) {
     context_text = s.str();
   }
   for (const auto& b : j.value("benchmarks", nlohmann::json::array())) {
-    if (b.value("run_type", "") == "aggregate" && b.value("aggregate_name", "") != "median") continue;
+    // Repeated benchmarks report their median; one repetition's own row never replaces it.
+    const bool median = b.value("run_type", "") == "aggregate" && b.value("aggregate_name", "") == "median";
+    if (b.value("run_type", "") == "aggregate" && !median) continue;
     std::string name = b.value("run_name", b.value("name", ""));
+    if (!median && medians.count(name)) continue;
+    if (median) medians.insert(name);
     if (b.contains("error_occurred") && b["error_occurred"].get<bool>()) {
       skipped[name] = b.value("error_message", "");
       continue;
