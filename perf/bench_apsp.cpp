@@ -8,7 +8,10 @@
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <boost/graph/johnson_all_pairs_shortest.hpp>
+#include <atomic>
+#include <chrono>
 #include <map>
+#include <thread>
 
 #include "PerfSupport.h"
 #include "collision/GridCollisionChecker.h"
@@ -107,6 +110,33 @@ void BM_BoostJohnson(benchmark::State& state) {
   set_counters(state, *r);
 }
 
+// How late the second thread joins a fresh parallel region (two slots of 2 ms
+// of spinning), right after the previous region or after `idle_ms` asleep. A
+// fixed cost of every parallel call that bounds its speed-up from 1 to 2
+// threads when the call takes a few milliseconds (all-pairs costs of 1 000
+// nodes: about 6 ms on 2 threads); on a VM it includes waking the idle vCPU.
+void BM_SecondThreadJoin(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+  using Clock = std::chrono::steady_clock;
+  for (auto _ : state) {
+    if (state.range(0) > 0) std::this_thread::sleep_for(std::chrono::milliseconds(state.range(0)));
+    const auto caller = std::this_thread::get_id();
+    const auto t0 = Clock::now();
+    std::atomic<double> joined{-1.0};
+    tbb::parallel_for(
+        0, 2,
+        [&](int) {
+          const auto begin = Clock::now();
+          if (std::this_thread::get_id() != caller) joined = std::chrono::duration<double>(begin - t0).count();
+          while (Clock::now() - begin < std::chrono::milliseconds(2)) {
+          }
+        },
+        tbb::static_partitioner());
+    // Never joined: the caller ran both slots, the second after the first.
+    state.SetIterationTime(joined >= 0.0 ? joined.load() : 2e-3);
+  }
+}
+
 BENCHMARK(BM_TawsAllPairs)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})->Args({5000, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TawsFloydWarshall)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})
@@ -114,6 +144,8 @@ BENCHMARK(BM_TawsFloydWarshall)->ArgNames({"nodes", "threads"})->Args({1000, 1})
 BENCHMARK(BM_BoostDijkstraAllSources)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BoostJohnson)->ArgNames({"nodes"})->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SecondThreadJoin)->ArgName("idle_ms")->Arg(0)->Arg(20)->Iterations(100)->Unit(benchmark::kMicrosecond)
+    ->UseManualTime();
 
 }  // namespace
 

@@ -389,6 +389,14 @@ std::string write_plots(const std::filesystem::path& dir) {
   thread_series("segment checks, house", "BM_EngineCheckMotions");
   thread_series("scoring 10 000 nodes", "BM_ScoreRoadmap/nodes:10000");
   md << "\n";
+  // A fixed cost of every parallel call (bench_apsp): how late the second thread starts.
+  const Result* join_now = find("BM_SecondThreadJoin/idle_ms:0/iterations:100/manual_time");
+  const Result* join_idle = find("BM_SecondThreadJoin/idle_ms:20/iterations:100/manual_time");
+  if (join_now && join_idle) {
+    md << "The second thread joins a fresh parallel region " << num(1e3 * join_now->real_ms, 0)
+       << " us after it opens when the previous region just ended, " << num(1e3 * join_idle->real_ms, 0)
+       << " us after 20 ms of idling (mean of 100).\n\n";
+  }
   save(threads, "scaling_threads.svg", "speed-up from 1 to 2 threads");
   return md.str();
 }
