@@ -41,7 +41,7 @@ std::size_t reuse_limit(std::size_t k) {
 }
 // Spins of a thread waiting for an earlier source before it sleeps on it.
 constexpr unsigned kSpinsBeforeSleep = 256;
-// Sources that are neighbours in space run back to back (see source_order).
+// Sources that are neighbours in space run back to back on one thread (see source_order).
 constexpr std::size_t kSourcesPerGroup = 4;
 
 // The order in which sources run: groups of kSourcesPerGroup nodes that are
@@ -194,11 +194,13 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     // surround every later source. (Following the node numbering would leave
     // them on one side for roadmaps numbered in growth order, several times slower.)
     //
-    // Each thread claims the next source in order, waits until every source
-    // below reuse_limit(k) is finished (rarely: the window is wider than the
-    // sources in flight), and computes the row; no round barriers. A claimed
-    // source is always being computed by a running thread, and it waits only on
-    // sources claimed before it, so the waits end.
+    // Each thread claims the next group of sources in order (neighbours in
+    // space, so it reads mostly the same finished rows for all of them, from
+    // its own cache), and for each waits until every source below
+    // reuse_limit(k) is finished (rarely: the window is wider than the sources
+    // in flight) and computes the row; no round barriers. A claimed source is
+    // computed by a running thread, which waits only on sources claimed
+    // before it, so the waits end.
     const kernels::CsrView g = csr_view(roadmap);
     const std::vector<NodeId> order = source_order(roadmap);
     std::vector<std::uint32_t> rank(n_);
@@ -211,13 +213,31 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     tbb::parallel_for(
         0, slots,
         [&](int) {
-          std::size_t k = n_;  // the source in hand, released to its waiters if this thread fails
+          // Claimed sources k .. claimed_end - 1 are not computed yet. However
+          // this thread leaves (done, interrupted, another thread failed, or
+          // throwing), they are marked finished so that no waiter sleeps on
+          // them for ever; their rows are not used then (the build is abandoned).
+          std::size_t k = 0, claimed_end = 0;
+          struct Release {
+            std::size_t& k;
+            std::size_t& end;
+            std::atomic<bool>* finished;
+            ~Release() {
+              for (; k < end; ++k) {
+                finished[k].store(true, std::memory_order_release);
+                finished[k].notify_all();
+              }
+            }
+          } release{k, claimed_end, finished.get()};
           try {
             kernels::DijkstraWorkspace ws;
             std::size_t seen = 0;  // sources below this one are known to be finished
             while (!interrupt_requested() && !failed.load(std::memory_order_relaxed)) {
-              k = next.fetch_add(1, std::memory_order_relaxed);
-              if (k >= n_) break;
+              if (k >= claimed_end) {
+                k = next.fetch_add(kSourcesPerGroup, std::memory_order_relaxed);
+                claimed_end = std::min(n_, k + kSourcesPerGroup);
+                if (k >= n_) break;
+              }
               const std::size_t limit = reuse_limit(k);
               for (unsigned spins = 0; seen < limit;) {
                 if (finished[seen].load(std::memory_order_acquire)) {
@@ -237,13 +257,10 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
                                              std::uint32_t(limit), matrix_.data(), n_);
               finished[k].store(true, std::memory_order_release);
               finished[k].notify_all();
+              ++k;
             }
           } catch (...) {
             failed.store(true);
-            if (k < n_) {
-              finished[k].store(true, std::memory_order_release);
-              finished[k].notify_all();
-            }
             throw;
           }
         },

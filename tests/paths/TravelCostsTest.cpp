@@ -5,11 +5,14 @@
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <cmath>
 #include <limits>
+#include <chrono>
+#include <thread>
 
 #include "core/Error.h"
 #include "core/Interrupt.h"
 #include "core/Random.h"
 #include "paths/TravelCosts.h"
+#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -159,6 +162,33 @@ TEST(TravelCosts, AnInterruptStopsTheComputation) {
   EXPECT_THROW(TravelCosts{r}, Interrupted);
   interrupt_flag().store(false);
   EXPECT_NO_THROW(TravelCosts{r});
+}
+
+// Raised while the sources run, on more threads than cores (threads then
+// sleep on sources that others hold): every thread leaves and the build throws
+// instead of hanging, and the next build is whole.
+TEST(TravelCosts, AnInterruptMidwayReleasesEveryWaiter) {
+  const Roadmap r = random_graph(9, 6000, 18000, true);
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 8);
+  TravelCostOptions o;
+  o.method = ApspMethod::dijkstra;
+  for (const double delay_ms : {20.0, 60.0, 150.0}) {
+    std::thread raiser([delay_ms] {
+      std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(delay_ms * test::kTimeScale));
+      interrupt_flag().store(true);
+    });
+    bool interrupted = false;
+    try {
+      TravelCosts c(r, o);
+    } catch (const Interrupted&) {
+      interrupted = true;
+    }
+    raiser.join();
+    interrupt_flag().store(false);
+    EXPECT_TRUE(interrupted) << "finished before the interrupt at " << delay_ms << " ms";
+  }
+  const TravelCosts whole(random_graph(10, 300, 900, true), o);
+  EXPECT_TRUE(std::isfinite(whole.cost(0, 299)));
 }
 
 TEST(TravelCosts, SubmatrixGathersRowsAndColumns) {
