@@ -1,7 +1,5 @@
 #include "collision/CollisionChecker.h"
 
-#include <cmath>
-
 namespace taws {
 
 bool Bounds::contains(const double* q) const {
@@ -9,15 +7,6 @@ bool Bounds::contains(const double* q) const {
     if (!(q[d] >= lower[d] && q[d] <= upper[d])) return false;
   }
   return true;
-}
-
-double euclidean_distance(const double* a, const double* b, std::size_t dim) {
-  double s = 0.0;
-  for (std::size_t d = 0; d < dim; ++d) {
-    const double t = a[d] - b[d];
-    s += t * t;
-  }
-  return std::sqrt(s);
 }
 
 double CollisionChecker::distance(const double* a, const double* b) const {

@@ -3,6 +3,7 @@
 // straight motions between them, in any dimension. The roadmap builders only
 // ever see this interface; Embree 2-D / 3-D scenes, plugins and the OMPL bridge
 // implement it.
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -53,6 +54,14 @@ class CollisionChecker {
   bool motion_valid(const double* a, const double* b) const;
 };
 
-double euclidean_distance(const double* a, const double* b, std::size_t dim);
+// Inline: the batched motion costs of the back ends call it for every motion.
+inline double euclidean_distance(const double* a, const double* b, std::size_t dim) {
+  double s = 0.0;
+  for (std::size_t d = 0; d < dim; ++d) {
+    const double t = a[d] - b[d];
+    s += t * t;
+  }
+  return std::sqrt(s);
+}
 
 }  // namespace taws

@@ -180,13 +180,7 @@ void GridCollisionChecker::check_motions(std::span<const double> from, std::span
 void GridCollisionChecker::motion_costs(std::span<const double> from, std::span<const double> to,
                                         std::span<const std::uint8_t> valid, std::span<float> cost) const {
   for (std::size_t i = 0; i < valid.size(); ++i) {
-    if (!valid[i]) continue;
-    // The same operations as euclidean_distance in two dimensions (equal bits).
-    const double dx = from[2 * i] - to[2 * i], dy = from[2 * i + 1] - to[2 * i + 1];
-    double s = 0.0;
-    s += dx * dx;
-    s += dy * dy;
-    cost[i] = static_cast<float>(std::sqrt(s));
+    if (valid[i]) cost[i] = static_cast<float>(euclidean_distance(from.data() + 2 * i, to.data() + 2 * i, 2));
   }
 }
 

@@ -3,9 +3,9 @@
 
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
+#include <chrono>
 #include <cmath>
 #include <limits>
-#include <chrono>
 #include <thread>
 
 #include "core/Error.h"
@@ -164,9 +164,9 @@ TEST(TravelCosts, AnInterruptStopsTheComputation) {
   EXPECT_NO_THROW(TravelCosts{r});
 }
 
-// Raised while the sources run, on more threads than cores (threads then
-// sleep on sources that others hold): every thread leaves and the build throws
-// instead of hanging, and the next build is whole.
+// Raised while the sources run on 8 threads (more than a 2-core machine has,
+// so threads also sleep on sources that others hold): every thread leaves and
+// the build throws instead of hanging, and the next build is whole.
 TEST(TravelCosts, AnInterruptMidwayReleasesEveryWaiter) {
   const Roadmap r = random_graph(9, 6000, 18000, true);
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 8);
