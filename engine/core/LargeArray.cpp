@@ -2,9 +2,9 @@
 
 #include <sys/mman.h>
 #include <tbb/parallel_for.h>
-#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -16,6 +16,10 @@ namespace taws::detail {
 
 namespace {
 constexpr std::size_t kHugePage = std::size_t(2) << 20;
+// Faulting pages in is bound by the memory system, not the core: two threads
+// gain on big stretches but lose on a few huge pages (measured on a 2-core VM:
+// 100 MB in 3.3 ms on 2 threads vs 4.5 ms on 1; 4 MB fastest as one call).
+constexpr std::size_t kPopulateChunk = std::size_t(16) << 20;
 }
 
 void* map_large(std::size_t bytes, std::size_t* mapped) {
@@ -45,20 +49,30 @@ void* map_large(std::size_t bytes, std::size_t* mapped) {
   return reinterpret_cast<void*>(aligned);
 }
 
-void populate_large(void* data, std::size_t mapped) {
-  if (!data || mapped == 0) return;
-  const std::size_t page = std::size_t(::sysconf(_SC_PAGESIZE) > 0 ? ::sysconf(_SC_PAGESIZE) : 4096);
-  auto* bytes = static_cast<volatile unsigned char*>(data);
-  const std::size_t chunks = (mapped + kHugePage - 1) / kHugePage;
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, chunks, 1),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t c = r.begin(); c < r.end(); ++c) {
-          const std::size_t end = std::min(mapped, (c + 1) * kHugePage);
-          for (std::size_t at = c * kHugePage; at < end; at += page) bytes[at] = 0;
-        }
-      },
-      tbb::simple_partitioner());
+bool populate_large(void* data, std::size_t mapped, bool parallel) {
+  if (!data || mapped == 0) return true;
+#ifdef MADV_POPULATE_WRITE
+  auto* bytes = static_cast<unsigned char*>(data);
+  const std::size_t chunks = (mapped + kPopulateChunk - 1) / kPopulateChunk;
+  std::atomic<bool> ok{true};
+  const auto fault_in = [&](std::size_t c) {
+    const std::size_t begin = c * kPopulateChunk, end = std::min(mapped, begin + kPopulateChunk);
+    if (::madvise(bytes + begin, end - begin, MADV_POPULATE_WRITE) != 0) ok.store(false, std::memory_order_relaxed);
+  };
+  if (!parallel || chunks == 1) {
+    for (std::size_t c = 0; c < chunks; ++c) fault_in(c);
+  } else {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, chunks, 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t c = r.begin(); c < r.end(); ++c) fault_in(c);
+        },
+        tbb::simple_partitioner());
+  }
+  return ok.load();
+#else
+  return false;
+#endif
 }
 
 void unmap_large(void* data, std::size_t mapped) noexcept {

@@ -4,19 +4,24 @@
 // offers transparent huge pages, backed by 2 MiB pages. A 100 MB matrix on 4 KiB
 // pages takes 25 000 page faults before the first cost is written; on huge
 // pages about 50. The caller writes every element before reading it;
-// populate() faults the pages in beforehand, in parallel.
+// populate() faults the pages in beforehand.
 #include <cstddef>
 #include <type_traits>
 #include <utility>
 
 namespace taws {
 
+// Who faults the pages in: all threads, or only the calling one (from inside
+// a parallel region, where nested parallelism would only get in the way).
+enum class FaultIn { parallel, on_this_thread };
+
 namespace detail {
 // Returns page-aligned memory of at least `bytes` (nullptr for 0); throws Error when the mapping fails.
 void* map_large(std::size_t bytes, std::size_t* mapped);
 void unmap_large(void* data, std::size_t mapped) noexcept;
-// Faults in every page of a mapping from map_large, one huge page per task.
-void populate_large(void* data, std::size_t mapped);
+// Faults in every page of a mapping from map_large without changing its
+// contents, 16 MiB per task when `parallel`; false where the kernel cannot.
+bool populate_large(void* data, std::size_t mapped, bool parallel);
 }  // namespace detail
 
 template <class T>
@@ -46,11 +51,15 @@ class LargeArray {
   LargeArray& operator=(const LargeArray&) = delete;
   ~LargeArray() { detail::unmap_large(data_, mapped_); }
 
-  // Faults every page in now, in parallel, one 2 MiB stretch per task. Threads
+  // Faults every page in now, as a write would, without changing the
+  // contents, so it may run while other threads write the array. Threads
   // that then write rows scattered over the array (the all-pairs sources) no
-  // longer stall on one another's faults in the same huge page. The contents
-  // stay unspecified.
-  void populate() { detail::populate_large(data_, mapped_); }
+  // longer stall on one another's faults in the same huge page. Returns false
+  // where the kernel cannot (Linux before 5.14): the pages then fault in on
+  // first touch.
+  bool populate(FaultIn how = FaultIn::parallel) {
+    return detail::populate_large(data_, mapped_, how == FaultIn::parallel);
+  }
 
   T* data() { return data_; }
   const T* data() const { return data_; }

@@ -40,18 +40,32 @@ std::size_t resident_pages(const void* data, std::size_t bytes) {
 
 TEST(LargeArray, PopulateFaultsInEveryPageAndKeepsTheArrayWritable) {
   const auto page = std::size_t(::sysconf(_SC_PAGESIZE));
-  // One page, less than a huge page, and several huge pages and a bit.
-  for (const std::size_t count : {std::size_t(10), std::size_t(300000), (std::size_t(5) << 20) + 12345}) {
-    LargeArray<float> a(count);
-    const std::size_t bytes = count * sizeof(float), pages = (bytes + page - 1) / page;
-    a.populate();
-    EXPECT_EQ(resident_pages(a.data(), bytes), pages) << count << " floats";
-    std::fill(a.data(), a.data() + count, 2.5f);
-    EXPECT_EQ(a[count - 1], 2.5f);
+  // One page, less than a huge page, and more than one 16 MiB stretch, on all threads and on this one.
+  for (const FaultIn how : {FaultIn::parallel, FaultIn::on_this_thread}) {
+    for (const std::size_t count : {std::size_t(10), std::size_t(300000), (std::size_t(5) << 20) + 12345}) {
+      LargeArray<float> a(count);
+      const std::size_t bytes = count * sizeof(float), pages = (bytes + page - 1) / page;
+      if (!a.populate(how)) GTEST_SKIP() << "this kernel cannot fault pages in without writing them (Linux < 5.14)";
+      EXPECT_EQ(resident_pages(a.data(), bytes), pages) << count << " floats";
+      std::fill(a.data(), a.data() + count, 2.5f);
+      EXPECT_EQ(a[count - 1], 2.5f);
+    }
   }
   LargeArray<float> none;
-  none.populate();  // nothing mapped: nothing to do
+  EXPECT_TRUE(none.populate());  // nothing mapped: nothing to do
   EXPECT_TRUE(none.empty());
+}
+
+TEST(LargeArray, PopulateKeepsWhatIsAlreadyWritten) {
+  // The all-pairs sources publish rows while one thread still faults the rest in.
+  const std::size_t count = (std::size_t(5) << 20) + 12345;
+  LargeArray<float> a(count);
+  for (std::size_t i = 0; i < count; i += 1024) a[i] = float(i);
+  if (!a.populate(FaultIn::on_this_thread)) GTEST_SKIP() << "this kernel cannot fault pages in without writing them";
+  ASSERT_TRUE(a.populate());
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < count; i += 1024) kept += a[i] == float(i);
+  EXPECT_EQ(kept, (count + 1023) / 1024);
 }
 
 TEST(LargeArray, EmptyByDefaultAndForZeroElements) {
