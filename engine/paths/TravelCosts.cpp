@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <limits>
+#include <thread>
 
 #include "core/Error.h"
 #include "core/Interrupt.h"
@@ -39,10 +40,34 @@ std::size_t reuse_limit(std::size_t k) {
   const std::size_t window = std::clamp(k / kWindowDivisor, kMinWindow, kMaxWindow);
   return k > window ? k - window : 0;
 }
-// Spins of a thread waiting for an earlier source before it sleeps on it.
-constexpr unsigned kSpinsBeforeSleep = 256;
+// Spins of a thread waiting for an earlier source before it computes that source itself.
+constexpr unsigned kSpinsBeforeHelping = 256;
+// The bits of a source's state: its owner computes it, another thread does,
+// one of them writes the row, the row is complete.
+enum SourceState : std::uint8_t { kRunning = 1, kHelped = 2, kPublishing = 4, kFinished = 8 };
 // Sources that are neighbours in space run back to back on one thread (see source_order).
 constexpr std::size_t kSourcesPerGroup = 4;
+
+// Bits 0..31 of x to the even bits of the result.
+inline std::uint64_t spread_bits_by_1(std::uint64_t x) {
+  x &= 0xffffffffu;
+  x = (x | x << 16) & 0x0000ffff0000ffffull;
+  x = (x | x << 8) & 0x00ff00ff00ff00ffull;
+  x = (x | x << 4) & 0x0f0f0f0f0f0f0f0full;
+  x = (x | x << 2) & 0x3333333333333333ull;
+  x = (x | x << 1) & 0x5555555555555555ull;
+  return x;
+}
+// Bits 0..20 of x to every third bit of the result.
+inline std::uint64_t spread_bits_by_2(std::uint64_t x) {
+  x &= 0x1fffffu;
+  x = (x | x << 32) & 0x001f00000000ffffull;
+  x = (x | x << 16) & 0x001f0000ff0000ffull;
+  x = (x | x << 8) & 0x100f00f00f00f00full;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+  x = (x | x << 2) & 0x1249249249249249ull;
+  return x;
+}
 
 // The order in which sources run: groups of kSourcesPerGroup nodes that are
 // neighbours in space (consecutive along a Morton curve of the first two or
@@ -61,14 +86,15 @@ std::vector<NodeId> source_order(const Roadmap& r) {
     }
   const unsigned bits = dim == 3 ? 21 : dim == 2 ? 31 : 62;
   for (NodeId i = 0; i < n; ++i) {
-    std::uint64_t key = 0;
     std::uint64_t q[3] = {0, 0, 0};
     for (std::size_t d = 0; d < dim; ++d) {
       const double t = hi[d] > lo[d] ? (r.coord(i, d) - lo[d]) / (hi[d] - lo[d]) : 0.0;
       q[d] = static_cast<std::uint64_t>(t * double((std::uint64_t(1) << bits) - 1));
     }
-    for (unsigned b = 0; b < bits; ++b)
-      for (std::size_t d = 0; d < dim; ++d) key |= ((q[d] >> b) & 1u) << (b * dim + d);
+    // Bit b of coordinate d goes to bit b * dim + d.
+    const std::uint64_t key = dim == 3   ? spread_bits_by_2(q[0]) | spread_bits_by_2(q[1]) << 1 | spread_bits_by_2(q[2]) << 2
+                              : dim == 2 ? spread_bits_by_1(q[0]) | spread_bits_by_1(q[1]) << 1
+                                         : q[0];
     keys[i] = {key, i};
   }
   std::sort(keys.begin(), keys.end());
@@ -96,6 +122,127 @@ inline void cpu_relax() {
 
 kernels::CsrView csr_view(const Roadmap& r) {
   return {r.size(), r.offsets().data(), r.targets().data(), r.weights().data()};
+}
+
+// Every row of `matrix` by the row-reusing Dijkstra on all threads.
+void dijkstra_all_sources(const Roadmap& roadmap, LargeArray<float>& matrix) {
+  // Why reusing rows is exact: take any shortest path from s to v and its
+  // first node u whose row is complete. The nodes before u are expanded as in
+  // plain Dijkstra, so u is popped with its exact cost and the row pass sets
+  // dist[v] <= d(s, u) + d(u, v) = d(s, v). Without such a u the whole path is
+  // expanded as in plain Dijkstra. A node lowered by a row pass but not pushed
+  // lies on a shortest path through a complete node, which covers its successors.
+  //
+  // Sources run in scattered groups (source_order): finished rows then
+  // surround every later source. (Following the node numbering would leave
+  // them on one side for roadmaps numbered in growth order, several times slower.)
+  //
+  // Each thread claims the next group of sources in order (neighbours in
+  // space, so it reads mostly the same finished rows for all of them, from
+  // its own cache), and for each waits until every source below
+  // reuse_limit(k) is finished (rarely: the window is wider than the sources
+  // in flight), computes the row in its own buffer and publishes it; no
+  // round barriers. A thread that waits longer than a short spin on the
+  // first unfinished source (its owner was preempted, or there are more
+  // threads than cores) computes that source itself: every source below it
+  // is finished, so this never waits, and the row is the same bits whoever
+  // computes it. The first of the two to publish writes the row. So no
+  // thread sleeps, and a late thread delays the others by one source at
+  // most.
+  const kernels::CsrView g = csr_view(roadmap);
+  const std::size_t n = roadmap.size();
+  std::vector<NodeId> order;
+  std::vector<std::uint32_t> rank;
+  // The set-up runs in the parallel region: the first thread in puts the
+  // sources in order and starts on them; the second faults the matrix in
+  // first (rows published meanwhile are kept), so that two threads writing
+  // their first rows into one fresh huge page do not wait on each other's
+  // fault. One thread alone faults the pages in as it writes them.
+  std::atomic<bool> ordering_taken{false}, populating_taken{false}, ordered{false};
+  const auto set_up = [&] {
+    if (!ordering_taken.exchange(true)) {
+      order = source_order(roadmap);
+      rank.resize(n);
+      for (std::size_t k = 0; k < n; ++k) rank[order[k]] = std::uint32_t(k);
+      ordered.store(true, std::memory_order_release);
+    } else if (!populating_taken.exchange(true)) {
+      matrix.populate(FaultIn::on_this_thread);
+    }
+  };
+  // Per source (in run order): bits of SourceState, set once each. A group's
+  // states share one cache line and no other group's: the line then stays
+  // with the thread computing the group, where a line shared by the sources
+  // of both threads would travel between their cores at every update (about
+  // 240 ns each way between the two vCPUs of the benchmark machine).
+  struct alignas(64) GroupState {
+    std::atomic<std::uint8_t> source[kSourcesPerGroup];
+  };
+  const std::size_t groups = (n + kSourcesPerGroup - 1) / kSourcesPerGroup;
+  std::unique_ptr<GroupState[]> group_state(new GroupState[groups]);
+  for (std::size_t k = 0; k < groups * kSourcesPerGroup; ++k)
+    group_state[k / kSourcesPerGroup].source[k % kSourcesPerGroup].store(0, std::memory_order_relaxed);
+  const auto state = [&](std::size_t k) -> std::atomic<std::uint8_t>& {
+    return group_state[k / kSourcesPerGroup].source[k % kSourcesPerGroup];
+  };
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};  // a thread threw (out of memory): the others stop
+  const auto stop = [&] { return interrupt_requested() || failed.load(std::memory_order_relaxed); };
+  const int slots = std::max(1, tbb::this_task_arena::max_concurrency());
+  tbb::parallel_for(
+      0, slots,
+      [&](int) {
+        try {
+          set_up();
+          while (!ordered.load(std::memory_order_acquire)) {
+            if (stop()) return;
+            std::this_thread::yield();
+          }
+          kernels::DijkstraWorkspace ws;
+          std::vector<float> row(n);
+          const auto compute = [&](std::size_t k) {
+            const NodeId s = order[k];
+            kernels::dijkstra_reusing_rows(g, s, row.data(), ws, rank.data(), std::uint32_t(reuse_limit(k)),
+                                           matrix.data(), n);
+            if (state(k).fetch_or(kPublishing, std::memory_order_acq_rel) & kPublishing) return;  // the other was first
+            std::copy(row.begin(), row.end(), matrix.data() + std::size_t(s) * n);
+            state(k).fetch_or(kFinished, std::memory_order_release);
+          };
+          std::size_t seen = 0;  // sources below this one are known to be finished
+          // Until every source below `limit` is finished; false to stop.
+          const auto wait_below = [&](std::size_t limit) {
+            for (unsigned spins = 0; seen < limit;) {
+              const std::uint8_t st = state(seen).load(std::memory_order_acquire);
+              if (st & kFinished) {
+                ++seen;
+                spins = 0;
+              } else if (stop()) {
+                return false;
+              } else if (++spins < kSpinsBeforeHelping) {
+                cpu_relax();
+              } else if (!(st & (kHelped | kPublishing)) &&
+                         !(state(seen).fetch_or(kHelped, std::memory_order_relaxed) & (kHelped | kPublishing))) {
+                compute(seen);
+              } else {
+                std::this_thread::yield();  // another thread is on it
+              }
+            }
+            return true;
+          };
+          while (!stop()) {
+            const std::size_t first = next.fetch_add(kSourcesPerGroup, std::memory_order_relaxed);
+            if (first >= n) break;
+            for (std::size_t k = first; k < std::min(n, first + kSourcesPerGroup) && !stop(); ++k) {
+              if (!wait_below(reuse_limit(k))) return;
+              if (state(k).fetch_or(kRunning, std::memory_order_relaxed) == 0) compute(k);  // else a helper has it
+            }
+          }
+        } catch (...) {
+          failed.store(true);
+          throw;
+        }
+      },
+      tbb::static_partitioner());
+  throw_if_interrupted();
 }
 
 }  // namespace
@@ -141,10 +288,10 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     return;
   }
   matrix_ = LargeArray<float>(n_ * n_);
-  // All pages faulted in at once, in parallel: sources on several threads
+  // Fills the matrix on all threads, its pages faulted in first: threads
   // writing rows in one fresh huge page would otherwise wait on each other.
-  matrix_.populate();
   const auto fill_rows = [&](float value) {
+    matrix_.populate();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, 64), [&](const tbb::blocked_range<std::size_t>& r) {
       std::fill(matrix_.data() + r.begin() * n_, matrix_.data() + r.end() * n_, value);
     });
@@ -183,89 +330,7 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
                return kernels::multi_source_shortest_paths_cuda(csr_view(roadmap), sources.data(), n_,
                                                                 matrix_.data(), n_, error);
              })) {
-    // Why reusing rows is exact: take any shortest path from s to v and its
-    // first node u whose row is complete. The nodes before u are expanded as in
-    // plain Dijkstra, so u is popped with its exact cost and the row pass sets
-    // dist[v] <= d(s, u) + d(u, v) = d(s, v). Without such a u the whole path is
-    // expanded as in plain Dijkstra. A node lowered by a row pass but not pushed
-    // lies on a shortest path through a complete node, which covers its successors.
-    //
-    // Sources run in scattered groups (source_order): finished rows then
-    // surround every later source. (Following the node numbering would leave
-    // them on one side for roadmaps numbered in growth order, several times slower.)
-    //
-    // Each thread claims the next group of sources in order (neighbours in
-    // space, so it reads mostly the same finished rows for all of them, from
-    // its own cache), and for each waits until every source below
-    // reuse_limit(k) is finished (rarely: the window is wider than the sources
-    // in flight) and computes the row; no round barriers. A claimed source is
-    // computed by a running thread, which waits only on sources claimed
-    // before it, so the waits end.
-    const kernels::CsrView g = csr_view(roadmap);
-    const std::vector<NodeId> order = source_order(roadmap);
-    std::vector<std::uint32_t> rank(n_);
-    for (std::size_t k = 0; k < n_; ++k) rank[order[k]] = std::uint32_t(k);
-    std::unique_ptr<std::atomic<bool>[]> finished(new std::atomic<bool>[n_]);
-    for (std::size_t k = 0; k < n_; ++k) finished[k].store(false, std::memory_order_relaxed);
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> failed{false};  // a thread threw (out of memory): the others stop waiting
-    const int slots = std::max(1, tbb::this_task_arena::max_concurrency());
-    tbb::parallel_for(
-        0, slots,
-        [&](int) {
-          // Claimed sources k .. claimed_end - 1 are not computed yet. However
-          // this thread leaves (done, interrupted, another thread failed, or
-          // throwing), they are marked finished so that no waiter sleeps on
-          // them for ever; their rows are not used then (the build is abandoned).
-          std::size_t k = 0, claimed_end = 0;
-          struct Release {
-            std::size_t& k;
-            std::size_t& end;
-            std::atomic<bool>* finished;
-            ~Release() {
-              for (; k < end; ++k) {
-                finished[k].store(true, std::memory_order_release);
-                finished[k].notify_all();
-              }
-            }
-          } release{k, claimed_end, finished.get()};
-          try {
-            kernels::DijkstraWorkspace ws;
-            std::size_t seen = 0;  // sources below this one are known to be finished
-            while (!interrupt_requested() && !failed.load(std::memory_order_relaxed)) {
-              if (k >= claimed_end) {
-                k = next.fetch_add(kSourcesPerGroup, std::memory_order_relaxed);
-                claimed_end = std::min(n_, k + kSourcesPerGroup);
-                if (k >= n_) break;
-              }
-              const std::size_t limit = reuse_limit(k);
-              for (unsigned spins = 0; seen < limit;) {
-                if (finished[seen].load(std::memory_order_acquire)) {
-                  ++seen;
-                } else if (failed.load(std::memory_order_relaxed)) {
-                  return;
-                } else if (++spins < kSpinsBeforeSleep) {
-                  cpu_relax();
-                } else {
-                  // Sleep until it is done: with more threads than free cores the
-                  // thread computing it may be waiting for this core.
-                  finished[seen].wait(false, std::memory_order_acquire);
-                }
-              }
-              const NodeId s = order[k];
-              kernels::dijkstra_reusing_rows(g, s, matrix_.data() + std::size_t(s) * n_, ws, rank.data(),
-                                             std::uint32_t(limit), matrix_.data(), n_);
-              finished[k].store(true, std::memory_order_release);
-              finished[k].notify_all();
-              ++k;
-            }
-          } catch (...) {
-            failed.store(true);
-            throw;
-          }
-        },
-        tbb::static_partitioner());
-    throw_if_interrupted();
+    dijkstra_all_sources(roadmap, matrix_);
   }
   seconds_ = clock.seconds();
 }

@@ -137,7 +137,9 @@ TEST(TravelCosts, UnreachableNodesCostInfinityAndHaveNoPath) {
 }
 
 TEST(TravelCosts, BitIdenticalMatrixWithOneTwoOrEightThreads) {
-  // Eight threads on a smaller machine also exercise the waits for earlier sources.
+  // Eight threads on a smaller machine also exercise the waits for earlier
+  // sources and the sources computed by a waiting thread for a preempted one
+  // (repeated: which thread computes which source changes from run to run).
   const Roadmap r = random_graph(3, 700, 2000, true);
   const auto matrix = [&](std::size_t threads) {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
@@ -152,8 +154,10 @@ TEST(TravelCosts, BitIdenticalMatrixWithOneTwoOrEightThreads) {
   const std::vector<float> one = matrix(1);
   const std::vector<float> boost = boost_all_pairs(r);
   for (std::size_t k = 0; k < one.size(); k += 97) expect_close(one[k], boost[k], "entry " + std::to_string(k));
-  EXPECT_EQ(one, matrix(2));
-  EXPECT_EQ(one, matrix(8));
+  for (int run = 0; run < 3; ++run) {
+    EXPECT_EQ(one, matrix(2)) << "run " << run;
+    EXPECT_EQ(one, matrix(8)) << "run " << run;
+  }
 }
 
 TEST(TravelCosts, AnInterruptStopsTheComputation) {
@@ -167,7 +171,7 @@ TEST(TravelCosts, AnInterruptStopsTheComputation) {
 // Raised while the sources run on 8 threads (more than a 2-core machine has,
 // so threads also sleep on sources that others hold): every thread leaves and
 // the build throws instead of hanging, and the next build is whole.
-TEST(TravelCosts, AnInterruptMidwayReleasesEveryWaiter) {
+TEST(TravelCosts, AnInterruptMidwayStopsEveryThread) {
   const Roadmap r = random_graph(9, 6000, 18000, true);
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 8);
   TravelCostOptions o;
