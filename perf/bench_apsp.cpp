@@ -15,6 +15,7 @@
 
 #include "PerfSupport.h"
 #include "collision/GridCollisionChecker.h"
+#include "core/LargeArray.h"
 #include "map/MapIO.h"
 #include "paths/TravelCosts.h"
 #include "roadmap/RoadmapBuilder.h"
@@ -137,6 +138,54 @@ void BM_SecondThreadJoin(benchmark::State& state) {
   }
 }
 
+// The memory floor of an all-pairs matrix: a fresh n x n mapping, every row
+// written once by the threads (page faults, zeroing and first writes), and
+// unmapped, as TravelCosts does around its sources. What does not shrink
+// here from 1 to 2 threads bounds the speed-up of the whole computation.
+void BM_MatrixFirstWrite(benchmark::State& state) {
+  const std::size_t n = std::size_t(state.range(0));
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
+  for (auto _ : state) {
+    LargeArray<float> m(n * n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4), [&](const tbb::blocked_range<std::size_t>& rows) {
+      std::fill(m.data() + rows.begin() * n, m.data() + rows.end() * n, 1.0f);
+    });
+    benchmark::DoNotOptimize(m.data());
+  }
+}
+
+// How long one cache line takes to travel from one thread to the other and
+// back (two threads bouncing a counter). Every line one thread writes and the
+// other reads (finished rows, source states) pays half of it.
+void BM_CacheLineRoundTrip(benchmark::State& state) {
+  constexpr int kTrips = 100000;
+  alignas(64) std::atomic<int> ball{0};
+  std::atomic<bool> done{false};
+  std::thread partner([&] {
+    int seen = 0;
+    while (!done.load(std::memory_order_relaxed)) {
+      const int v = ball.load(std::memory_order_acquire);
+      if (v != seen && v % 2 == 1) {
+        ball.store(v + 1, std::memory_order_release);
+        seen = v + 1;
+      }
+    }
+  });
+  int v = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < kTrips; ++i) {
+      ball.store(++v, std::memory_order_release);
+      while (ball.load(std::memory_order_acquire) != v + 1) {
+      }
+      ++v;
+    }
+    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / kTrips);
+  }
+  done = true;
+  partner.join();
+}
+
 BENCHMARK(BM_TawsAllPairs)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})->Args({5000, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TawsFloydWarshall)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})
@@ -144,6 +193,9 @@ BENCHMARK(BM_TawsFloydWarshall)->ArgNames({"nodes", "threads"})->Args({1000, 1})
 BENCHMARK(BM_BoostDijkstraAllSources)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BoostJohnson)->ArgNames({"nodes"})->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MatrixFirstWrite)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})
+    ->Args({5000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CacheLineRoundTrip)->Iterations(20)->Unit(benchmark::kNanosecond)->UseManualTime();
 BENCHMARK(BM_SecondThreadJoin)->ArgName("idle_ms")->Arg(0)->Arg(20)->Iterations(100)->Unit(benchmark::kMicrosecond)
     ->UseManualTime();
 

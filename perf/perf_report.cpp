@@ -397,6 +397,17 @@ std::string write_plots(const std::filesystem::path& dir) {
        << " us after it opens when the previous region just ended, " << num(1e3 * join_idle->real_ms, 0)
        << " us after 20 ms of idling (mean of 100).\n\n";
   }
+  // What the all-pairs speed-up cannot beat: the fresh matrix, and lines moving between the cores.
+  for (const char* n : {"1000", "5000"}) {
+    const Result* one = find(std::string("BM_MatrixFirstWrite/nodes:") + n + "/threads:1/real_time");
+    const Result* two = find(std::string("BM_MatrixFirstWrite/nodes:") + n + "/threads:2/real_time");
+    if (one && two)
+      md << "A fresh " << n << " x " << n << " matrix written once and unmapped (the memory floor of all-pairs costs): "
+         << num(one->real_ms, 3) << " ms on 1 thread, " << num(two->real_ms, 3) << " ms on 2.\n";
+  }
+  if (const Result* trip = find("BM_CacheLineRoundTrip/iterations:20/manual_time"))
+    md << "A cache line goes from one thread to the other and back in " << num(1e6 * trip->real_ms, 0) << " ns.\n";
+  md << "\n";
   save(threads, "scaling_threads.svg", "speed-up from 1 to 2 threads");
   return md.str();
 }
