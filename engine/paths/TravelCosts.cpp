@@ -48,24 +48,22 @@ enum SourceState : std::uint8_t { kRunning = 1, kHelped = 2, kPublishing = 4, kF
 // Sources that are neighbours in space run back to back on one thread (see source_order).
 constexpr std::size_t kSourcesPerGroup = 4;
 
-// Bits 0..31 of x to the even bits of the result.
-inline std::uint64_t spread_bits_by_1(std::uint64_t x) {
-  x &= 0xffffffffu;
-  x = (x | x << 16) & 0x0000ffff0000ffffull;
-  x = (x | x << 8) & 0x00ff00ff00ff00ffull;
-  x = (x | x << 4) & 0x0f0f0f0f0f0f0f0full;
-  x = (x | x << 2) & 0x3333333333333333ull;
-  x = (x | x << 1) & 0x5555555555555555ull;
-  return x;
-}
-// Bits 0..20 of x to every third bit of the result.
-inline std::uint64_t spread_bits_by_2(std::uint64_t x) {
-  x &= 0x1fffffu;
-  x = (x | x << 32) & 0x001f00000000ffffull;
-  x = (x | x << 16) & 0x001f0000ff0000ffull;
-  x = (x | x << 8) & 0x100f00f00f00f00full;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ull;
-  x = (x | x << 2) & 0x1249249249249249ull;
+// Morton keys: the bits of a coordinate spread apart so that another
+// coordinate's bits fit in between, by shifts and masks that each double the
+// gaps (the classic "part by 1" and "part by 2").
+struct SpreadStep {
+  unsigned shift;
+  std::uint64_t mask;
+};
+// Bits 0..31 to the even bits.
+constexpr SpreadStep kSpreadBy1[] = {{16, 0x0000ffff0000ffffull}, {8, 0x00ff00ff00ff00ffull}, {4, 0x0f0f0f0f0f0f0f0full},
+                                     {2, 0x3333333333333333ull}, {1, 0x5555555555555555ull}};
+// Bits 0..20 to every third bit.
+constexpr SpreadStep kSpreadBy2[] = {{32, 0x001f00000000ffffull}, {16, 0x001f0000ff0000ffull}, {8, 0x100f00f00f00f00full},
+                                     {4, 0x10c30c30c30c30c3ull}, {2, 0x1249249249249249ull}};
+template <std::size_t N>
+std::uint64_t spread_bits(std::uint64_t x, const SpreadStep (&steps)[N]) {
+  for (const auto& [shift, mask] : steps) x = (x | x << shift) & mask;
   return x;
 }
 
@@ -92,9 +90,10 @@ std::vector<NodeId> source_order(const Roadmap& r) {
       q[d] = static_cast<std::uint64_t>(t * double((std::uint64_t(1) << bits) - 1));
     }
     // Bit b of coordinate d goes to bit b * dim + d.
-    const std::uint64_t key = dim == 3   ? spread_bits_by_2(q[0]) | spread_bits_by_2(q[1]) << 1 | spread_bits_by_2(q[2]) << 2
-                              : dim == 2 ? spread_bits_by_1(q[0]) | spread_bits_by_1(q[1]) << 1
-                                         : q[0];
+    const std::uint64_t key =
+        dim == 3   ? spread_bits(q[0], kSpreadBy2) | spread_bits(q[1], kSpreadBy2) << 1 | spread_bits(q[2], kSpreadBy2) << 2
+        : dim == 2 ? spread_bits(q[0], kSpreadBy1) | spread_bits(q[1], kSpreadBy1) << 1
+                   : q[0];
     keys[i] = {key, i};
   }
   std::sort(keys.begin(), keys.end());
