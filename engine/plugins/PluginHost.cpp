@@ -485,6 +485,43 @@ taws_status owned_call(const Context& context, const char* callback, void (*dest
     throw Error(context() + ": " + callback + " threw an exception across the C boundary");
   }
 }
+
+// Reads the entries a new instance declares (its activities or preferences):
+// `count` and `info_at(i, info, error)` are its callbacks, `check` the
+// family's own checks of one entry (throws Error), `take` keeps it. Every
+// entry needs an id and a name, ids are unique; on any failure the instance
+// is destroyed and the Error names the plugin, the callback or the entry.
+template <class Info, class Context, class Count, class InfoAt, class Check, class Take>
+void read_entries(const Context& context, const std::string& noun, const std::string& nouns, void (*destroy)(void*),
+                  void* instance, Count&& count, InfoAt&& info_at, Check&& check, Take&& take) {
+  PluginError error;
+  std::uint64_t n = 0;
+  if (owned_call(context, (noun + "_count").c_str(), destroy, instance, [&] { return count(&n, error.handle()); }) !=
+      TAWS_STATUS_OK) {
+    destroy_quietly(destroy, instance, context);
+    throw Error(context() + ": " + noun + "_count failed: " + error.message());
+  }
+  std::set<std::string> ids;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    Info info{};
+    info.struct_size = sizeof info;
+    if (owned_call(context, (noun + "_info").c_str(), destroy, instance,
+                   [&] { return info_at(i, &info, error.handle()); }) != TAWS_STATUS_OK) {
+      destroy_quietly(destroy, instance, context);
+      throw Error(context() + ": " + noun + "_info(" + std::to_string(i) + ") failed: " + error.message());
+    }
+    try {
+      check_text(info.id, noun + " " + std::to_string(i) + " id", context());
+      check_text(info.name, noun + " " + std::to_string(i) + " name", context());
+      check(info);
+      if (!ids.insert(info.id).second) throw Error(context() + ": two " + nouns + " with id '" + std::string(info.id) + "'");
+      take(info);
+    } catch (...) {
+      destroy_quietly(destroy, instance, context);
+      throw;
+    }
+  }
+}
 }  // namespace
 
 ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
@@ -495,44 +532,26 @@ ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instanc
   activity_ = true;
   create(host);
   const auto* t = static_cast<const taws_activity_template*>(ref_.table);
-  const auto ctx = [this] { return context(); };
-  PluginError error;
-  std::uint64_t n = 0;
-  if (owned_call(ctx, "activity_count", t->destroy, instance_,
-                 [&] { return t->activity_count(instance_, &n, error.handle()); }) != TAWS_STATUS_OK) {
-    destroy_quietly(t->destroy, instance_, ctx);
-    throw Error(context() + ": activity_count failed: " + error.message());
-  }
-  std::set<std::string> ids;
-  for (std::uint64_t i = 0; i < n; ++i) {
-    taws_activity_info info{};
-    info.struct_size = sizeof info;
-    if (owned_call(ctx, "activity_info", t->destroy, instance_,
-                   [&] { return t->activity_info(instance_, i, &info, error.handle()); }) != TAWS_STATUS_OK) {
-      destroy_quietly(t->destroy, instance_, ctx);
-      throw Error(context() + ": activity_info(" + std::to_string(i) + ") failed: " + error.message());
-    }
-    try {
-      check_text(info.id, "activity " + std::to_string(i) + " id", context());
-      check_text(info.name, "activity " + std::to_string(i) + " name", context());
-      if (!std::isfinite(info.duration) || info.duration < 0) {
-        throw Error(context() + ": activity '" + std::string(info.id) + "' has duration " +
-                    format_double(info.duration) + ", expected a finite number >= 0");
-      }
-      if (!ids.insert(info.id).second) throw Error(context() + ": two activities with id '" + std::string(info.id) + "'");
-    } catch (...) {
-      destroy_quietly(t->destroy, instance_, ctx);
-      throw;
-    }
-    ActivityInstance a{info.id, info.name, info.duration, {}};
-    if (TAWS_HAS_FIELD(&info, taws_activity_info, anchor) && info.anchor) {
-      taws_map_info map{};
-      map.struct_size = sizeof map;
-      PluginHost::api()->map_info(host.handle(), &map);
-      a.anchor.assign(info.anchor, info.anchor + map.dimension);
-    }
-    activities_.push_back(std::move(a));
-  }
+  read_entries<taws_activity_info>(
+      [this] { return context(); }, "activity", "activities", t->destroy, instance_,
+      [&](std::uint64_t* n, taws_error* e) { return t->activity_count(instance_, n, e); },
+      [&](std::uint64_t i, taws_activity_info* info, taws_error* e) { return t->activity_info(instance_, i, info, e); },
+      [&](const taws_activity_info& info) {
+        if (!std::isfinite(info.duration) || info.duration < 0) {
+          throw Error(context() + ": activity '" + std::string(info.id) + "' has duration " +
+                      format_double(info.duration) + ", expected a finite number >= 0");
+        }
+      },
+      [&](const taws_activity_info& info) {
+        ActivityInstance a{info.id, info.name, info.duration, {}};
+        if (TAWS_HAS_FIELD(&info, taws_activity_info, anchor) && info.anchor) {
+          taws_map_info map{};
+          map.struct_size = sizeof map;
+          PluginHost::api()->map_info(host.handle(), &map);
+          a.anchor.assign(info.anchor, info.anchor + map.dimension);
+        }
+        activities_.push_back(std::move(a));
+      });
   functions_ = activities_.size();
 }
 
@@ -550,36 +569,18 @@ PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& ins
   activity_ = false;
   create(host);
   const auto* t = static_cast<const taws_preference_template*>(ref_.table);
-  const auto ctx = [this] { return context(); };
-  PluginError error;
-  std::uint64_t n = 0;
-  if (owned_call(ctx, "preference_count", t->destroy, instance_,
-                 [&] { return t->preference_count(instance_, &n, error.handle()); }) != TAWS_STATUS_OK) {
-    destroy_quietly(t->destroy, instance_, ctx);
-    throw Error(context() + ": preference_count failed: " + error.message());
-  }
-  std::set<std::string> ids;
-  for (std::uint64_t i = 0; i < n; ++i) {
-    taws_preference_info info{};
-    info.struct_size = sizeof info;
-    if (owned_call(ctx, "preference_info", t->destroy, instance_,
-                   [&] { return t->preference_info(instance_, i, &info, error.handle()); }) != TAWS_STATUS_OK) {
-      destroy_quietly(t->destroy, instance_, ctx);
-      throw Error(context() + ": preference_info(" + std::to_string(i) + ") failed: " + error.message());
-    }
-    try {
-      check_text(info.id, "preference " + std::to_string(i) + " id", context());
-      check_text(info.name, "preference " + std::to_string(i) + " name", context());
-      if (info.kind != TAWS_PREFERENCE_HARD && info.kind != TAWS_PREFERENCE_SOFT) {
-        throw Error(context() + ": preference '" + std::string(info.id) + "' is neither hard nor soft");
-      }
-      if (!ids.insert(info.id).second) throw Error(context() + ": two preferences with id '" + std::string(info.id) + "'");
-    } catch (...) {
-      destroy_quietly(t->destroy, instance_, ctx);
-      throw;
-    }
-    preferences_.push_back({info.id, info.name, info.kind == TAWS_PREFERENCE_HARD});
-  }
+  read_entries<taws_preference_info>(
+      [this] { return context(); }, "preference", "preferences", t->destroy, instance_,
+      [&](std::uint64_t* n, taws_error* e) { return t->preference_count(instance_, n, e); },
+      [&](std::uint64_t i, taws_preference_info* info, taws_error* e) { return t->preference_info(instance_, i, info, e); },
+      [&](const taws_preference_info& info) {
+        if (info.kind != TAWS_PREFERENCE_HARD && info.kind != TAWS_PREFERENCE_SOFT) {
+          throw Error(context() + ": preference '" + std::string(info.id) + "' is neither hard nor soft");
+        }
+      },
+      [&](const taws_preference_info& info) {
+        preferences_.push_back({info.id, info.name, info.kind == TAWS_PREFERENCE_HARD});
+      });
   functions_ = preferences_.size();
 }
 
