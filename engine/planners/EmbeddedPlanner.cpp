@@ -42,10 +42,7 @@ PlannerResult EmbeddedPlanner::solve(const TaskModel& model, const Deadline& dea
   Stopwatch clock;
   PlannerResult result;
   const auto done = [&](PlanStatus status, std::string message = {}) {
-    result.status = status;
-    result.message = std::move(message);
-    result.seconds = clock.seconds();
-    return result;
+    return result.finish(status, std::move(message), clock.seconds());
   };
   try {
     validate_model(model);

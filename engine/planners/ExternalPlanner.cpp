@@ -297,10 +297,7 @@ PlannerResult ExternalPlanner::solve(const TaskModel& model, const Deadline& dea
   Stopwatch clock;
   PlannerResult result;
   const auto done = [&](PlanStatus status, std::string message = {}) {
-    result.status = status;
-    result.message = std::move(message);
-    result.seconds = clock.seconds();
-    return result;
+    return result.finish(status, std::move(message), clock.seconds());
   };
   const std::string who = std::string("external planner ") + to_string(options_.preset);
   ++calls_;

@@ -3,6 +3,7 @@
 // solved(plan) | unsolvable | timeout | error out. The embedded planner,
 // external PDDL planners and planner plugins all implement it.
 #include <string>
+#include <utility>
 
 #include "core/Stopwatch.h"
 #include "task/TaskModel.h"
@@ -19,6 +20,14 @@ struct PlannerResult {
   std::string message;     // why, for unsolvable / timeout / error
   double seconds = 0.0;    // wall time spent
   std::uint64_t expanded = 0;  // search effort (states, iterations), for reports
+
+  // Sets the outcome and returns a copy: `return result.finish(status, message, clock.seconds());`.
+  PlannerResult finish(PlanStatus outcome, std::string why, double wall_seconds) {
+    status = outcome;
+    message = std::move(why);
+    seconds = wall_seconds;
+    return *this;
+  }
 };
 
 class Planner {
