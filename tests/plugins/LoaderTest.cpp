@@ -52,12 +52,63 @@ std::string expected(const fs::path& file, const std::string& message) {
   return file.string() + ": " + message;
 }
 
-// ------------------------------------------------------------ the file --
+// A library that fails one way, and the whole message the loader gives.
+struct BrokenLibrary {
+  const char* name;     // the test's name
+  const char* module;   // built from tests/plugins/bad/
+  const char* message;  // after "FILE: "
+};
 
-TEST(PluginLoaderFailure, MissingFile) {
-  const fs::path file = bad_plugin("does_not_exist");
-  EXPECT_EQ(open_error(file), expected(file, "plugin library not found"));
+const BrokenLibrary kBrokenLibraries[] = {
+    // the file
+    {"MissingFile", "does_not_exist", "plugin library not found"},
+    {"ASharedObjectWithoutTheEntryPoint", "bad_no_entry",
+     "not a taws plugin: no exported taws_plugin_entry entry point"},
+    // the entry point
+    {"APluginThatRefusesTheHostVersion", "bad_refuses_host",
+     "plugin ABI version mismatch: this taws speaks version 1 "
+     "(bad-entry was built for ABI version 2, the host speaks 1)"},
+    {"ALibraryDeclaringAnotherVersion", "bad_declares_v2",
+     "plugin ABI version mismatch: the library was built for version 2, "
+     "this taws speaks version 1"},
+    {"AFailingInitWithAMessage", "bad_init_fails",
+     "plugin initialisation failed: licence file /etc/bad-entry.lic not found"},
+    {"AFailingInitWithoutAMessage", "bad_init_fails_silently", "plugin initialisation failed"},
+    {"AnEntryPointThatThrows", "bad_throwing_entry",
+     "plugin entry point threw an exception across the C boundary"},
+    // the library table
+    {"NoLibraryTable", "bad_no_table", "plugin returned no library table or a truncated one"},
+    {"ATruncatedLibraryTable", "bad_truncated_table",
+     "plugin returned no library table or a truncated one"},
+    {"ALibraryWithoutAName", "bad_no_name", "plugin library table has no name"},
+    {"ATemplateMissingACallback", "bad_missing_callback",
+     "malformed plugin table: activity template 0 is incomplete"},
+    {"ANullTemplate", "bad_null_template",
+     "malformed plugin table: activity template 0 is incomplete"},
+    {"ATruncatedTemplate", "bad_truncated_template",
+     "malformed plugin table: collision back end 0 is incomplete"},
+    {"ATemplateCountWithoutAList", "bad_count_without_list",
+     "malformed plugin table: preference template list missing"},
+    {"TwoTemplatesOfOneName", "bad_duplicate_names",
+     "malformed plugin table: two activity templates named 'bad_activity'"},
+    {"AnOptionCountWithoutAList", "bad_options_without_list",
+     "malformed plugin table: template 'bad_preference' has no option list"},
+};
+
+class BrokenLibraryTest : public testing::TestWithParam<BrokenLibrary> {};
+
+TEST_P(BrokenLibraryTest, IsRefusedWithItsReason) {
+  const fs::path file = bad_plugin(GetParam().module);
+  EXPECT_EQ(open_error(file), expected(file, GetParam().message));
 }
+
+INSTANTIATE_TEST_SUITE_P(PluginLoaderFailure, BrokenLibraryTest,
+                         testing::ValuesIn(kBrokenLibraries),
+                         [](const testing::TestParamInfo<BrokenLibrary>& info) {
+                           return std::string(info.param.name);
+                         });
+
+// ------------------------------------------------------------ the file --
 
 TEST(PluginLoaderFailure, ADirectory) {
   EXPECT_EQ(open_error(TAWS_BAD_PLUGIN_DIR),
@@ -91,104 +142,6 @@ TEST(PluginLoaderFailure, ATruncatedSharedObject) {
   }
   const std::string msg = open_error(file);
   EXPECT_EQ(msg.rfind(expected(file, "cannot load plugin library"), 0), 0u) << msg;
-}
-
-TEST(PluginLoaderFailure, ASharedObjectWithoutTheEntryPoint) {
-  const fs::path file = bad_plugin("bad_no_entry");
-  EXPECT_EQ(open_error(file),
-            expected(file, "not a taws plugin: no exported taws_plugin_entry entry point"));
-}
-
-// ------------------------------------------------------ the entry point --
-
-TEST(PluginLoaderFailure, APluginThatRefusesTheHostVersion) {
-  const fs::path file = bad_plugin("bad_refuses_host");
-  EXPECT_EQ(
-      open_error(file),
-      expected(file,
-               "plugin ABI version mismatch: this taws speaks version 1 (bad-entry was built for "
-               "ABI version 2, the host speaks 1)"));
-}
-
-TEST(PluginLoaderFailure, ALibraryDeclaringAnotherVersion) {
-  const fs::path file = bad_plugin("bad_declares_v2");
-  EXPECT_EQ(open_error(file),
-            expected(file,
-                     "plugin ABI version mismatch: the library was built for version 2, "
-                     "this taws speaks version 1"));
-}
-
-TEST(PluginLoaderFailure, AFailingInitWithAMessage) {
-  const fs::path file = bad_plugin("bad_init_fails");
-  EXPECT_EQ(
-      open_error(file),
-      expected(file, "plugin initialisation failed: licence file /etc/bad-entry.lic not found"));
-}
-
-TEST(PluginLoaderFailure, AFailingInitWithoutAMessage) {
-  const fs::path file = bad_plugin("bad_init_fails_silently");
-  EXPECT_EQ(open_error(file), expected(file, "plugin initialisation failed"));
-}
-
-TEST(PluginLoaderFailure, AnEntryPointThatThrows) {
-  const fs::path file = bad_plugin("bad_throwing_entry");
-  EXPECT_EQ(open_error(file),
-            expected(file, "plugin entry point threw an exception across the C boundary"));
-}
-
-// ---------------------------------------------------- the library table --
-
-TEST(PluginLoaderFailure, NoLibraryTable) {
-  const fs::path file = bad_plugin("bad_no_table");
-  EXPECT_EQ(open_error(file),
-            expected(file, "plugin returned no library table or a truncated one"));
-}
-
-TEST(PluginLoaderFailure, ATruncatedLibraryTable) {
-  const fs::path file = bad_plugin("bad_truncated_table");
-  EXPECT_EQ(open_error(file),
-            expected(file, "plugin returned no library table or a truncated one"));
-}
-
-TEST(PluginLoaderFailure, ALibraryWithoutAName) {
-  const fs::path file = bad_plugin("bad_no_name");
-  EXPECT_EQ(open_error(file), expected(file, "plugin library table has no name"));
-}
-
-TEST(PluginLoaderFailure, ATemplateMissingACallback) {
-  const fs::path file = bad_plugin("bad_missing_callback");
-  EXPECT_EQ(open_error(file),
-            expected(file, "malformed plugin table: activity template 0 is incomplete"));
-}
-
-TEST(PluginLoaderFailure, ANullTemplate) {
-  const fs::path file = bad_plugin("bad_null_template");
-  EXPECT_EQ(open_error(file),
-            expected(file, "malformed plugin table: activity template 0 is incomplete"));
-}
-
-TEST(PluginLoaderFailure, ATruncatedTemplate) {
-  const fs::path file = bad_plugin("bad_truncated_template");
-  EXPECT_EQ(open_error(file),
-            expected(file, "malformed plugin table: collision back end 0 is incomplete"));
-}
-
-TEST(PluginLoaderFailure, ATemplateCountWithoutAList) {
-  const fs::path file = bad_plugin("bad_count_without_list");
-  EXPECT_EQ(open_error(file),
-            expected(file, "malformed plugin table: preference template list missing"));
-}
-
-TEST(PluginLoaderFailure, TwoTemplatesOfOneName) {
-  const fs::path file = bad_plugin("bad_duplicate_names");
-  EXPECT_EQ(open_error(file),
-            expected(file, "malformed plugin table: two activity templates named 'bad_activity'"));
-}
-
-TEST(PluginLoaderFailure, AnOptionCountWithoutAList) {
-  const fs::path file = bad_plugin("bad_options_without_list");
-  EXPECT_EQ(open_error(file),
-            expected(file, "malformed plugin table: template 'bad_preference' has no option list"));
 }
 
 // ----------------------------------------------------- the search path --
