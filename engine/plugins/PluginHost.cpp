@@ -658,20 +658,12 @@ std::string PluginCollisionChecker::describe() const {
   return ref_.name() + " (" + std::to_string(dimension()) + "-D, " + ref_.library->path().filename().string() + ")";
 }
 
-void PluginCollisionChecker::check_points(std::span<const double> configs, std::span<std::uint8_t> valid) const {
-  const std::size_t dim = dimension(), n = valid.size();
-  if (configs.size() != n * dim) throw Error(context() + ": check_points: batch has the wrong size");
-  const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
+template <class Prepare>
+void PluginCollisionChecker::run_validity(const char* callback, std::span<std::uint8_t> valid, Prepare&& prepare) const {
+  const std::size_t n = valid.size();
   const auto run = [&](std::size_t b, std::size_t e) {
-    thread_local SoaBatch soa;
-    soa.fill(configs.subspan(b * dim, (e - b) * dim), dim);
     PluginError error;
-    taws_validity_args args{};
-    args.struct_size = sizeof args;
-    args.instance = instance_;
-    args.configs = &soa.batch;
-    args.valid = valid.data() + b;
-    args.error = error.handle();
+    const auto invoke = prepare(b, e, error.handle());
     std::fill(valid.begin() + std::ptrdiff_t(b), valid.begin() + std::ptrdiff_t(e), std::uint8_t(2));
     taws_status status;
     {
@@ -679,19 +671,36 @@ void PluginCollisionChecker::check_points(std::span<const double> configs, std::
       if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
       try {
         const auto who = [this] { return context(); };
-        const PluginCallWatch watch("check_points", who);
-        status = t->check_points(&args);
+        const PluginCallWatch watch(callback, who);
+        status = invoke();
       } catch (...) {
-        throw Error(context() + ": check_points threw an exception across the C boundary");
+        throw Error(context() + ": " + callback + " threw an exception across the C boundary");
       }
     }
-    if (status != TAWS_STATUS_OK) throw Error(context() + ": check_points failed: " + error.message());
+    if (status != TAWS_STATUS_OK) throw Error(context() + ": " + callback + " failed: " + error.message());
     for (std::size_t i = b; i < e; ++i)
-      if (valid[i] > 1) throw Error(context() + ": check_points returned a value other than 0 or 1");
+      if (valid[i] > 1) throw Error(context() + ": " + callback + " returned a value other than 0 or 1");
   };
   if (n <= kCollisionGrain || (ref_.flags() & TAWS_FLAG_SERIAL)) return run(0, n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kCollisionGrain),
                     [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
+}
+
+void PluginCollisionChecker::check_points(std::span<const double> configs, std::span<std::uint8_t> valid) const {
+  const std::size_t dim = dimension(), n = valid.size();
+  if (configs.size() != n * dim) throw Error(context() + ": check_points: batch has the wrong size");
+  const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
+  run_validity("check_points", valid, [&](std::size_t b, std::size_t e, taws_error* error) {
+    thread_local SoaBatch soa;
+    soa.fill(configs.subspan(b * dim, (e - b) * dim), dim);
+    taws_validity_args args{};
+    args.struct_size = sizeof args;
+    args.instance = instance_;
+    args.configs = &soa.batch;
+    args.valid = valid.data() + b;
+    args.error = error;
+    return [t, args] { return t->check_points(&args); };
+  });
 }
 
 void PluginCollisionChecker::check_motions(std::span<const double> from, std::span<const double> to,
@@ -699,38 +708,19 @@ void PluginCollisionChecker::check_motions(std::span<const double> from, std::sp
   const std::size_t dim = dimension(), n = valid.size();
   if (from.size() != n * dim || to.size() != n * dim) throw Error(context() + ": check_motions: batch has the wrong size");
   const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
-  const auto run = [&](std::size_t b, std::size_t e) {
+  run_validity("check_motions", valid, [&](std::size_t b, std::size_t e, taws_error* error) {
     thread_local SoaBatch sa, sb;
     sa.fill(from.subspan(b * dim, (e - b) * dim), dim);
     sb.fill(to.subspan(b * dim, (e - b) * dim), dim);
-    PluginError error;
     taws_motion_args args{};
     args.struct_size = sizeof args;
     args.instance = instance_;
     args.from = &sa.batch;
     args.to = &sb.batch;
     args.valid = valid.data() + b;
-    args.error = error.handle();
-    std::fill(valid.begin() + std::ptrdiff_t(b), valid.begin() + std::ptrdiff_t(e), std::uint8_t(2));
-    taws_status status;
-    {
-      std::unique_lock lock(serial_, std::defer_lock);
-      if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
-      try {
-        const auto who = [this] { return context(); };
-        const PluginCallWatch watch("check_motions", who);
-        status = t->check_motions(&args);
-      } catch (...) {
-        throw Error(context() + ": check_motions threw an exception across the C boundary");
-      }
-    }
-    if (status != TAWS_STATUS_OK) throw Error(context() + ": check_motions failed: " + error.message());
-    for (std::size_t i = b; i < e; ++i)
-      if (valid[i] > 1) throw Error(context() + ": check_motions returned a value other than 0 or 1");
-  };
-  if (n <= kCollisionGrain || (ref_.flags() & TAWS_FLAG_SERIAL)) return run(0, n);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kCollisionGrain),
-                    [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
+    args.error = error;
+    return [t, args] { return t->check_motions(&args); };
+  });
 }
 
 double PluginCollisionChecker::distance(const double* a, const double* b) const {

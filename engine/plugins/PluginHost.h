@@ -161,6 +161,13 @@ class PluginCollisionChecker final : public CollisionChecker {
 
  private:
   std::string context() const;
+  // One validity callback over `valid.size()` items, in parallel chunks
+  // unless the plugin is serial: `prepare(b, e, error)` lays out items
+  // b .. e - 1 and returns the call that asks the plugin about them (writing
+  // valid[b .. e)); answers other than 0 or 1, a failed status and exceptions
+  // escaping the plugin become Errors naming the callback.
+  template <class Prepare>
+  void run_validity(const char* callback, std::span<std::uint8_t> valid, Prepare&& prepare) const;
   PluginTemplateRef ref_;
   std::string instance_name_;
   PluginOptions options_;
