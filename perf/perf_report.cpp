@@ -385,6 +385,8 @@ std::string write_plots(const std::filesystem::path& dir) {
     thread_series(std::string("all-pairs ") + n + " nodes", std::string("BM_TawsAllPairs/nodes:") + n);
     thread_series(std::string("batch roadmap ") + n + " nodes", std::string("BM_TawsBatchRoadmap/nodes:") + n);
   }
+  // The same step for the library a user would pick instead, in the same run.
+  thread_series("Boost n x Dijkstra, all-pairs 1000 nodes", "BM_BoostDijkstraAllSources/nodes:1000");
   thread_series("Floyd–Warshall 1000 nodes", "BM_TawsFloydWarshall/nodes:1000");
   thread_series("segment checks, house", "BM_EngineCheckMotions");
   thread_series("scoring 10 000 nodes", "BM_ScoreRoadmap/nodes:10000");
