@@ -186,12 +186,17 @@ void BM_CacheLineRoundTrip(benchmark::State& state) {
   partner.join();
 }
 
+// The 1 -> 2 thread ratios compare cases run one after the other: five short
+// repetitions each, of which perf_report reads the median, so that a burst of
+// other work on the VM in one window does not decide a ratio.
 BENCHMARK(BM_TawsAllPairs)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})->Args({5000, 2})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.1)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_TawsFloydWarshall)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_BoostDijkstraAllSources)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BoostDijkstraAllSources)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.1)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_BoostDijkstraAllSources)->ArgNames({"nodes", "threads"})->Args({5000, 1})->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_BoostJohnson)->ArgNames({"nodes"})->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_MatrixFirstWrite)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})
     ->Args({5000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -28,6 +28,20 @@ std::map<std::string, Result> results;
 std::set<std::string> medians;  // names whose median aggregate was read
 std::map<std::string, std::string> skipped;  // name -> the benchmark's error message (e.g. no CUDA device)
 std::string context_text;
+
+// A benchmark's name without the "/min_time:..." and "/repeats:..." parts
+// that per-benchmark settings add, so that lookups do not depend on them.
+std::string plain_name(const std::string& name) {
+  std::string out;
+  std::size_t at = 0;
+  while (at <= name.size()) {
+    const std::size_t end = std::min(name.find('/', at), name.size());
+    const std::string part = name.substr(at, end - at);
+    if (part.rfind("min_time:", 0) != 0 && part.rfind("repeats:", 0) != 0) out += (out.empty() ? "" : "/") + part;
+    at = end + 1;
+  }
+  return out;
+}
 std::string gpu_text;  // the GPU bench_cuda ran on (its peak benchmark's label)
 
 double to_ms(double t, const std::string& unit) {
@@ -67,7 +81,7 @@ void load(const std::string& path) {
     // Repeated benchmarks report their median; one repetition's own row never replaces it.
     const bool median = b.value("run_type", "") == "aggregate" && b.value("aggregate_name", "") == "median";
     if (b.value("run_type", "") == "aggregate" && !median) continue;
-    std::string name = b.value("run_name", b.value("name", ""));
+    std::string name = plain_name(b.value("run_name", b.value("name", "")));
     if (!median && medians.count(name)) continue;
     if (median) medians.insert(name);
     if (b.contains("error_occurred") && b["error_occurred"].get<bool>()) {
