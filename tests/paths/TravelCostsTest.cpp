@@ -169,8 +169,9 @@ TEST(TravelCosts, AnInterruptStopsTheComputation) {
 }
 
 // Raised while the sources run on 8 threads (more than a 2-core machine has,
-// so threads also sleep on sources that others hold): every thread leaves and
-// the build throws instead of hanging, and the next build is whole.
+// so threads also wait on, and compute, sources that preempted ones hold):
+// every thread leaves and the build throws instead of hanging, and the next
+// build is whole.
 TEST(TravelCosts, AnInterruptMidwayStopsEveryThread) {
   const Roadmap r = random_graph(9, 6000, 18000, true);
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 8);
