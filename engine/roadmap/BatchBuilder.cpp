@@ -146,15 +146,17 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   if (p.connect == ConnectRule::k_nearest) {
     stride = p.k;
     lists.resize(n * stride, std::numeric_limits<NodeId>::max());
-    index.all_nearest(stride, lists.data(), list_size.data());
+    index.all_nearest(stride, lists.data(), list_size.data());  // throws on an interrupt
   } else {
     within.resize(n);
     for_blocks(n, 256, [&](std::size_t b, std::size_t e) {
+      if (interrupt_requested()) return;  // thrown below
       for (std::size_t i = b; i < e; ++i) {
         index.within(NodeId(i), p.radius, within[i]);
         list_size[i] = std::uint32_t(within[i].size());
       }
     });
+    throw_if_interrupted();
   }
   const auto list_of = [&](std::size_t i) -> const NodeId* {
     return stride ? lists.data() + i * stride : within[i].data();
@@ -167,6 +169,7 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   ScratchVector<std::uint8_t> emits(stride ? n * stride : 0);
   ScratchVector<std::uint64_t> pair_begin(n + 1, 0);
   for_blocks(n, 512, [&](std::size_t b, std::size_t e) {
+    if (interrupt_requested()) return;  // thrown below
     // Locals, not captures: the byte stores below could otherwise alias them.
     const NodeId* const all = lists.data();
     const std::uint32_t* const sizes = list_size.data();
@@ -192,9 +195,11 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
       pair_begin[i + 1] = c;
     }
   });
+  throw_if_interrupted();  // between the heavy stages: a large build stops within a stage
   for (std::size_t i = 0; i < n; ++i) pair_begin[i + 1] += pair_begin[i];
   ScratchVector<std::pair<NodeId, NodeId>> pairs(pair_begin[n]);
   for_blocks(n, 512, [&](std::size_t b, std::size_t e) {
+    if (interrupt_requested()) return;  // the motion checks skip too, and the builder throws after them
     for (std::size_t i = b; i < e; ++i) {
       const NodeId* li = list_of(i);
       std::uint64_t at = pair_begin[i];

@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/Error.h"
+#include "core/Interrupt.h"
 #include "core/Scratch.h"
 
 namespace taws {
@@ -522,9 +523,10 @@ class StaticNeighbors::Impl {
         }
       };
       if (n_ < kSerialPoints) return run(0, n_);
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, 256),
-                        [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
-      return;
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, 256), [&](const tbb::blocked_range<std::size_t>& r) {
+        if (!interrupt_requested()) run(r.begin(), r.end());
+      });
+      return throw_if_interrupted();
     }
     const std::size_t cells = cell_start_.size() - 1;
     const auto run = [&](std::size_t b, std::size_t e) {
@@ -533,8 +535,12 @@ class StaticNeighbors::Impl {
       else grid_all_nearest<3>(k, out, count, b, e);
     };
     if (n_ < kSerialPoints) return run(0, cells);
+    // Chunks of about n / 64 points: an interrupt stops the rest.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, std::max<std::size_t>(1, cells / 64)),
-                      [&](const tbb::blocked_range<std::size_t>& r) { run(r.begin(), r.end()); });
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        if (!interrupt_requested()) run(r.begin(), r.end());
+                      });
+    throw_if_interrupted();
   }
 
   void tree_nearest(const double* q, std::size_t k, NodeId exclude, std::vector<std::pair<double, NodeId>>& best) const {

@@ -50,7 +50,8 @@ class StaticNeighbors {
   std::size_t nearest(NodeId i, std::size_t k, NodeId* out) const;
   // The k nearest other points of every point: out[i * k ..] and count[i]
   // (each list nearest first). Equal to calling nearest() for each point, but
-  // batched cell by cell in 1-3 dimensions; parallel for large sets.
+  // batched cell by cell in 1-3 dimensions; parallel for large sets, which
+  // throw Interrupted (the lists then incomplete) on an interrupt request.
   void all_nearest(std::size_t k, NodeId* out, std::uint32_t* count) const;
   // The k nearest points of an arbitrary query.
   void nearest(const double* q, std::size_t k, std::vector<NodeId>& out) const;

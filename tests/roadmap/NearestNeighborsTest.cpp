@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/Interrupt.h"
 #include "core/Random.h"
 #include "roadmap/NearestNeighbors.h"
 
@@ -137,6 +138,28 @@ TEST(IncrementalNeighbors, AnswersEqualBruteForceWhilePointsAreAdded) {
       ASSERT_EQ(nn.any_within(q.data(), 0.7), any);
       coords.insert(coords.end(), q.begin(), q.end());
       nn.add(id);
+    }
+  }
+}
+
+TEST(StaticNeighbors, AllNearestStopsOnAnInterruptAndWorksAfterwards) {
+  // Large sets run in parallel chunks, each of which skips its work once an
+  // interrupt is requested; the call then throws. Grid (2-D) and tree (5-D) paths.
+  Rng rng(5);
+  for (const std::size_t dim : {std::size_t(2), std::size_t(5)}) {
+    const std::size_t n = 20000, k = 8;
+    std::vector<double> c(n * dim);
+    for (double& x : c) x = rng.uniform(0, 50);
+    const StaticNeighbors nn(dim, c, k);
+    std::vector<NodeId> all(n * k);
+    std::vector<std::uint32_t> count(n);
+    interrupt_flag().store(true);
+    EXPECT_THROW(nn.all_nearest(k, all.data(), count.data()), Interrupted) << dim << "-D";
+    interrupt_flag().store(false);
+    nn.all_nearest(k, all.data(), count.data());
+    for (NodeId i = 0; i < n; i += 997) {
+      std::vector<NodeId> got(all.begin() + std::ptrdiff_t(i * k), all.begin() + std::ptrdiff_t(i * k + count[i]));
+      expect_same_distances(c, dim, i, got, brute_nearest(c, dim, i, k));
     }
   }
 }
