@@ -16,9 +16,9 @@ namespace taws::detail {
 
 namespace {
 constexpr std::size_t kHugePage = std::size_t(2) << 20;
-// Faulting pages in is bound by the memory system, not the core: two threads
-// gain on big stretches but lose on a few huge pages (measured on a 2-core VM:
-// 100 MB in 3.3 ms on 2 threads vs 4.5 ms on 1; 4 MB fastest as one call).
+// Faulting pages in is bound by the memory system, not the core: threads
+// gain on big mappings but only get in each other's way over a few huge
+// pages, so a mapping up to this size is faulted in by one call.
 constexpr std::size_t kPopulateChunk = std::size_t(16) << 20;
 }
 

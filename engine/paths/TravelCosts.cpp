@@ -157,22 +157,24 @@ void dijkstra_all_sources(const Roadmap& roadmap, LargeArray<float>& matrix) {
   // first (rows published meanwhile are kept), so that two threads writing
   // their first rows into one fresh huge page do not wait on each other's
   // fault. One thread alone faults the pages in as it writes them.
-  std::atomic<bool> ordering_taken{false}, populating_taken{false}, ordered{false};
+  std::atomic<int> arrived{0};
+  std::atomic<bool> ordered{false};
   const auto set_up = [&] {
-    if (!ordering_taken.exchange(true)) {
+    const int place = arrived.fetch_add(1);
+    if (place == 0) {
       order = source_order(roadmap);
       rank.resize(n);
       for (std::size_t k = 0; k < n; ++k) rank[order[k]] = std::uint32_t(k);
       ordered.store(true, std::memory_order_release);
-    } else if (!populating_taken.exchange(true)) {
+    } else if (place == 1) {
       matrix.populate(FaultIn::on_this_thread);
     }
   };
   // Per source (in run order): bits of SourceState, set once each. A group's
   // states share one cache line and no other group's: the line then stays
   // with the thread computing the group, where a line shared by the sources
-  // of both threads would travel between their cores at every update (about
-  // 240 ns each way between the two vCPUs of the benchmark machine).
+  // of both threads would travel between their cores at every update (half
+  // of bench_apsp's BM_CacheLineRoundTrip each time).
   struct alignas(64) GroupState {
     std::atomic<std::uint8_t> source[kSourcesPerGroup];
   };

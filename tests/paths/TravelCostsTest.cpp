@@ -138,7 +138,7 @@ TEST(TravelCosts, UnreachableNodesCostInfinityAndHaveNoPath) {
 
 TEST(TravelCosts, BitIdenticalMatrixWithOneTwoOrEightThreads) {
   // Eight threads on a smaller machine also exercise the waits for earlier
-  // sources and the sources computed by a waiting thread for a preempted one
+  // sources, and may have a waiting thread compute a preempted one's source
   // (repeated: which thread computes which source changes from run to run).
   const Roadmap r = random_graph(3, 700, 2000, true);
   const auto matrix = [&](std::size_t threads) {
