@@ -544,6 +544,13 @@ SweepSummary run_sweep(const BenchConfig& c, const std::vector<BenchJob>& jobs, 
   validate(c);
   SweepSummary summary;
   summary.jobs = jobs.size();
+  // One finished run in the summary, by the status it was recorded with.
+  const auto count = [&](const std::string& status) {
+    if (status == kRunDone) ++summary.done;
+    else if (status == kRunOverrun) ++summary.overrun;
+    else if (status == kRunError) ++summary.errors;
+    else ++summary.crashed;
+  };
   std::set<std::pair<std::string, std::string>> finished;
   {
     ResultsDb db(c.out);
@@ -623,6 +630,10 @@ SweepSummary run_sweep(const BenchConfig& c, const std::vector<BenchJob>& jobs, 
       }
       if (stopped) {
         summary.interrupted = true;
+        // The child may have recorded its result just before it was killed:
+        // the summary counts what the database holds.
+        const auto now = ResultsDb(c.out).run(row.approach, row.problem);
+        if (now && now->status != kRunRunning) count(now->status);
         break;
       }
       if (failure.empty() && WIFSIGNALED(status)) {
@@ -651,10 +662,7 @@ SweepSummary run_sweep(const BenchConfig& c, const std::vector<BenchJob>& jobs, 
                  clock_text(clock.seconds()) + ")" + (failure.empty() ? "" : ": " + message));
       }
     }
-    if (final_status == kRunDone) ++summary.done;
-    else if (final_status == kRunOverrun) ++summary.overrun;
-    else if (final_status == kRunError) ++summary.errors;
-    else ++summary.crashed;
+    count(final_status);
     progress.finished(clock.seconds());
   }
   return summary;
