@@ -1,13 +1,18 @@
 // All-pairs travel costs over batch roadmaps of the reference house: the
 // engine against Boost Graph (Johnson, and one Dijkstra per source).
 #include <benchmark/benchmark.h>
+#ifdef __linux__
+#include <sched.h>
+#endif
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <boost/graph/johnson_all_pairs_shortest.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <map>
@@ -95,6 +100,133 @@ void BM_BoostDijkstraAllSources(benchmark::State& state) {
     });
     benchmark::DoNotOptimize(matrix.data());
   }
+  set_counters(state, *r);
+}
+
+// A 1 -> 2 thread speed-up measured in pairs: every iteration runs the same
+// computation on 1 thread and then on 2, one right after the other, so that
+// both see the same state of the machine (the cases of a thread sweep run
+// seconds apart, and on a VM phases of a few seconds are up to 30 % slower).
+//
+// The two cores of a VM need not be equally fast (another guest may share
+// one), and a 1-thread run is then faster on one than on the other. So the
+// 1-thread run is made on each of the first two cores in turn, pinned, and
+// the speed-up is taken over the faster: the median 1-thread time on the
+// faster core over the median 2-thread time. The two 1-thread times also give
+// the most any computation could gain from the second core in this run
+// (ceiling = 1 + faster / slower, with no overhead at all), and the share of
+// it the 2-thread run reached (efficiency).
+//
+// Each run starts as it would in a sweep of back-to-back iterations: the
+// 1-thread runs with the second thread asleep (a short pause first), the
+// 2-thread run with both threads already in the region. The second thread's
+// wake-up from sleep is a cost of the machine, reported on its own
+// (BM_SecondThreadJoin).
+constexpr int kSettleMs = 10;
+template <class Compute>
+void paired_thread_steps(benchmark::State& state, Compute&& compute) {
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); };
+  std::vector<int> cores;  // the first two this process may run on; none where pinning is not possible
+#ifdef __linux__
+  cpu_set_t allowed;
+  if (sched_getaffinity(0, sizeof allowed, &allowed) == 0)
+    for (int c = 0; c < CPU_SETSIZE && cores.size() < 2; ++c)
+      if (CPU_ISSET(c, &allowed)) cores.push_back(c);
+  if (cores.size() < 2) cores.clear();
+  const auto run_on = [&](const cpu_set_t& set) { return sched_setaffinity(0, sizeof set, &set) == 0; };
+#endif
+  tbb::task_arena one(1), two(2);
+  std::vector<double> t1[2], t2;
+  for (auto _ : state) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(kSettleMs));
+    double spent = 0.0;
+    for (std::size_t c = 0; c < std::max<std::size_t>(1, cores.size()); ++c) {
+#ifdef __linux__
+      if (!cores.empty()) {
+        cpu_set_t only;
+        CPU_ZERO(&only);
+        CPU_SET(cores[c], &only);
+        if (!run_on(only)) return state.SkipWithError("cannot pin the benchmark thread to a core");
+      }
+#endif
+      one.execute([&] {
+        const auto t0 = Clock::now();
+        compute();
+        t1[c].push_back(seconds(t0));
+      });
+      spent += t1[c].back();
+    }
+#ifdef __linux__
+    if (!cores.empty() && !run_on(allowed)) return state.SkipWithError("cannot unpin the benchmark thread");
+#endif
+    two.execute([&] {
+      // Both threads in a region once (up to 50 ms), then the timed run.
+      std::atomic<int> in{0};
+      const auto since = Clock::now();
+      tbb::parallel_for(
+          0, 2,
+          [&](int) {
+            in.fetch_add(1);
+            while (in.load() < 2 && seconds(since) < 0.05) std::this_thread::yield();
+          },
+          tbb::static_partitioner());
+      const auto t0 = Clock::now();
+      compute();
+      t2.push_back(seconds(t0));
+    });
+    state.SetIterationTime(spent + t2.back());
+  }
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t h = v.size() / 2;
+    return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+  };
+  if (t2.empty()) return;
+  const double two_threads = median(t2);
+  double faster = median(t1[0]), slower = faster;
+  if (!t1[1].empty()) {
+    const double other = median(t1[1]);
+    state.counters["core_a_ms"] = 1e3 * faster;
+    state.counters["core_b_ms"] = 1e3 * other;
+    faster = std::min(faster, other);
+    slower = std::max(slower, other);
+    // The 2-thread time if the cores' speeds simply added up.
+    const double ideal = faster * slower / (faster + slower);
+    state.counters["ceiling"] = 1.0 + faster / slower;
+    state.counters["efficiency"] = ideal / two_threads;
+  }
+  state.counters["one_thread_ms"] = 1e3 * faster;
+  state.counters["two_threads_ms"] = 1e3 * two_threads;
+  state.counters["speedup"] = faster / two_threads;
+}
+
+void BM_TawsAllPairsThreadPairs(benchmark::State& state) {
+  const Roadmap* r = roadmap(std::size_t(state.range(0)));
+  if (!r) return state.SkipWithError("reference dataset absent: ../shared/data/robis not found");
+  TravelCostOptions o;
+  o.method = ApspMethod::dijkstra;
+  paired_thread_steps(state, [&] {
+    TravelCosts costs(*r, o);
+    benchmark::DoNotOptimize(costs.cost(0, NodeId(r->size() - 1)));
+  });
+  set_counters(state, *r);
+}
+
+void BM_BoostDijkstraThreadPairs(benchmark::State& state) {
+  const Roadmap* r = roadmap(std::size_t(state.range(0)));
+  if (!r) return state.SkipWithError("reference dataset absent: ../shared/data/robis not found");
+  const BoostGraph g = to_boost(*r);
+  const std::size_t n = r->size();
+  std::vector<float> matrix(n * n);
+  paired_thread_steps(state, [&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t s = range.begin(); s < range.end(); ++s) {
+        boost::dijkstra_shortest_paths(g, boost::vertex(s, g), boost::distance_map(matrix.data() + s * n));
+      }
+    });
+    benchmark::DoNotOptimize(matrix.data());
+  });
   set_counters(state, *r);
 }
 
@@ -186,14 +318,20 @@ void BM_CacheLineRoundTrip(benchmark::State& state) {
   partner.join();
 }
 
-// The 1 -> 2 thread ratios compare cases run one after the other: five short
-// repetitions each, of which perf_report reads the median, so that a burst of
-// other work on the VM in one window does not decide a ratio.
-BENCHMARK(BM_TawsAllPairs)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})->Args({5000, 2})
+// The ratios against Boost read five short repetitions, of which perf_report
+// takes the median, so that a burst of other work on the VM in one window
+// does not decide a ratio; the 1 -> 2 thread ratios read the pairs.
+BENCHMARK(BM_TawsAllPairs)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({5000, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.1)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_TawsAllPairsThreadPairs)->ArgName("nodes")->Arg(1000)->Iterations(40)->Unit(benchmark::kMillisecond)
+    ->UseManualTime();
+BENCHMARK(BM_TawsAllPairsThreadPairs)->ArgName("nodes")->Arg(5000)->Iterations(7)->Unit(benchmark::kMillisecond)
+    ->UseManualTime();
+BENCHMARK(BM_BoostDijkstraThreadPairs)->ArgName("nodes")->Arg(1000)->Iterations(9)->Unit(benchmark::kMillisecond)
+    ->UseManualTime();
 BENCHMARK(BM_TawsFloydWarshall)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_BoostDijkstraAllSources)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})
+BENCHMARK(BM_BoostDijkstraAllSources)->ArgNames({"nodes", "threads"})->Args({1000, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.1)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_BoostDijkstraAllSources)->ArgNames({"nodes", "threads"})->Args({5000, 1})->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -131,6 +131,26 @@ void speedup(const std::string& title, const std::string& engine, const std::str
                   ">= " + num(min_ratio, 2) + "x", ratio >= min_ratio ? "met" : "missed"});
 }
 
+// A 1 -> 2 thread speed-up measured in pairs (bench_apsp's *ThreadPairs):
+// the median 1-thread time on the faster of the two cores over the median
+// 2-thread time.
+const Result* thread_pairs(const std::string& name) {
+  const Result* r = find(name);
+  if (!r || !r->counters.count("one_thread_ms") || !r->counters.count("two_threads_ms")) return nullptr;
+  return r;
+}
+void paired_speedup(const std::string& title, const std::string& name, double min_ratio) {
+  const Result* r = thread_pairs(name);
+  if (!r) {
+    rows.push_back({title, "not run", "not run", "-", ">= " + num(min_ratio, 2) + "x", "not measured"});
+    return;
+  }
+  const double one = r->counters.at("one_thread_ms"), two = r->counters.at("two_threads_ms");
+  const double ratio = one / two;
+  rows.push_back({title, num(two, 3) + " ms", num(one, 3) + " ms", num(ratio, 2) + "x", ">= " + num(min_ratio, 2) + "x",
+                  ratio >= min_ratio ? "met" : "missed"});
+}
+
 // ratio = engine counter / anchor counter (e.g. throughput share).
 void share(const std::string& title, const std::string& engine, const std::string& anchor, const std::string& counter,
            double min_ratio, const std::string& unit, double scale) {
@@ -385,6 +405,7 @@ std::string write_plots(const std::filesystem::path& dir) {
 
   SvgPlot threads("Thread scaling: speed-up over 1 thread", "threads", "speed-up", false, false);
   md << "| benchmark | 1 thread | 2 threads | speed-up |\n|---|---|---|---|\n";
+  std::string core_lines;  // the paired benchmarks' core speeds, printed below the table
   threads.add(Series{"ideal", {{1.0, 1.0}, {2.0, 2.0}}, true});
   const auto thread_series = [&](const std::string& title, const std::string& prefix) {
     const Result* one = find(prefix + "/threads:1/real_time");
@@ -395,16 +416,37 @@ std::string write_plots(const std::filesystem::path& dir) {
        << num(speedup, 2) << "x |\n";
     threads.add(Series{title, {{1.0, 1.0}, {2.0, speedup}}});
   };
-  for (const char* n : {"1000", "5000"}) {
-    thread_series(std::string("all-pairs ") + n + " nodes", std::string("BM_TawsAllPairs/nodes:") + n);
+  // The same rows for a speed-up measured in pairs (1 thread, then 2, in every iteration).
+  const auto paired_series = [&](const std::string& title, const std::string& name) {
+    const Result* r = thread_pairs(name);
+    if (!r) return;
+    const double one = r->counters.at("one_thread_ms"), two = r->counters.at("two_threads_ms");
+    md << "| " << title << " (in pairs, 1 thread on the faster core) | " << num(one, 2) << " ms | " << num(two, 2)
+       << " ms | " << num(one / two, 2) << "x |\n";
+    threads.add(Series{title, {{1.0, 1.0}, {2.0, one / two}}});
+    // How far apart the cores were, and what share of their combined speed the 2-thread run reached.
+    if (r->counters.count("core_a_ms") && r->counters.count("ceiling") && r->counters.count("efficiency")) {
+      char line[512];
+      std::snprintf(line, sizeof line,
+                    "%s: 1 thread %.2f ms on one core and %.2f ms on the other, so at most %.2fx from the second "
+                    "core; the 2-thread run reached %.0f %% of the two cores' combined speed.\n",
+                    title.c_str(), r->counters.at("core_a_ms"), r->counters.at("core_b_ms"), r->counters.at("ceiling"),
+                    100.0 * r->counters.at("efficiency"));
+      core_lines += line;
+    }
+  };
+  paired_series("all-pairs 1000 nodes", "BM_TawsAllPairsThreadPairs/nodes:1000/iterations:40/manual_time");
+  paired_series("all-pairs 5000 nodes", "BM_TawsAllPairsThreadPairs/nodes:5000/iterations:7/manual_time");
+  for (const char* n : {"1000", "5000"})
     thread_series(std::string("batch roadmap ") + n + " nodes", std::string("BM_TawsBatchRoadmap/nodes:") + n);
-  }
   // The same step for the library a user would pick instead, in the same run.
-  thread_series("Boost n x Dijkstra, all-pairs 1000 nodes", "BM_BoostDijkstraAllSources/nodes:1000");
+  paired_series("Boost n x Dijkstra, all-pairs 1000 nodes",
+                "BM_BoostDijkstraThreadPairs/nodes:1000/iterations:9/manual_time");
   thread_series("Floyd–Warshall 1000 nodes", "BM_TawsFloydWarshall/nodes:1000");
   thread_series("segment checks, house", "BM_EngineCheckMotions");
   thread_series("scoring 10 000 nodes", "BM_ScoreRoadmap/nodes:10000");
   md << "\n";
+  if (!core_lines.empty()) md << core_lines << "\n";
   // A fixed cost of every parallel call (bench_apsp): how late the second thread starts.
   const Result* join_now = find("BM_SecondThreadJoin/idle_ms:0/iterations:100/manual_time");
   const Result* join_idle = find("BM_SecondThreadJoin/idle_ms:20/iterations:100/manual_time");
@@ -504,10 +546,11 @@ int main(int argc, char** argv) {
     speedup(std::string("all-pairs costs ") + n + " nodes vs Boost n x Dijkstra, 1 thread each",
             std::string("BM_TawsAllPairs/nodes:") + n + "/threads:1/real_time",
             std::string("BM_BoostDijkstraAllSources/nodes:") + n + "/threads:1/real_time", 3.0);
-    speedup(std::string("all-pairs costs ") + n + " nodes, 1 -> 2 threads",
-            std::string("BM_TawsAllPairs/nodes:") + n + "/threads:2/real_time",
-            std::string("BM_TawsAllPairs/nodes:") + n + "/threads:1/real_time", 1.8);
   }
+  paired_speedup("all-pairs costs 1000 nodes, 1 -> 2 threads (in pairs, over the faster core)",
+                 "BM_TawsAllPairsThreadPairs/nodes:1000/iterations:40/manual_time", 1.8);
+  paired_speedup("all-pairs costs 5000 nodes, 1 -> 2 threads (in pairs, over the faster core)",
+                 "BM_TawsAllPairsThreadPairs/nodes:5000/iterations:7/manual_time", 1.8);
   speedup("all-pairs costs 1000 nodes vs Boost Johnson, 1 thread", "BM_TawsAllPairs/nodes:1000/threads:1/real_time",
           "BM_BoostJohnson/nodes:1000/real_time", 3.0);
   for (const char* isa : {"avx512", "avx2"}) {
