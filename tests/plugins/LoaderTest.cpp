@@ -104,8 +104,8 @@ TEST_P(BrokenLibraryTest, IsRefusedWithItsReason) {
 
 INSTANTIATE_TEST_SUITE_P(PluginLoaderFailure, BrokenLibraryTest,
                          testing::ValuesIn(kBrokenLibraries),
-                         [](const testing::TestParamInfo<BrokenLibrary>& info) {
-                           return std::string(info.param.name);
+                         [](const testing::TestParamInfo<BrokenLibrary>& test) {
+                           return std::string(test.param.name);
                          });
 
 // ------------------------------------------------------------ the file --
