@@ -16,6 +16,7 @@
 #include <atomic>
 #include <chrono>
 #include <map>
+#include <memory>
 #include <thread>
 
 #include "PerfSupport.h"
@@ -122,6 +123,11 @@ void BM_BoostDijkstraAllSources(benchmark::State& state) {
 // 2-thread run with both threads already in the region. The second thread's
 // wake-up from sleep is a cost of the machine, reported on its own
 // (BM_SecondThreadJoin).
+//
+// `compute` returns what it computed (the costs), and the clock stops before
+// that is released: a caller keeps its costs. Released at once, the matrix's
+// unmapping would also wait, after a 2-thread run only, on the TLB flush of
+// the second thread, still spinning on its core for more work.
 constexpr int kSettleMs = 10;
 template <class Compute>
 void paired_thread_steps(benchmark::State& state, Compute&& compute) {
@@ -152,7 +158,7 @@ void paired_thread_steps(benchmark::State& state, Compute&& compute) {
 #endif
       one.execute([&] {
         const auto t0 = Clock::now();
-        compute();
+        const auto kept = compute();
         t1[c].push_back(seconds(t0));
       });
       spent += t1[c].back();
@@ -172,7 +178,7 @@ void paired_thread_steps(benchmark::State& state, Compute&& compute) {
           },
           tbb::static_partitioner());
       const auto t0 = Clock::now();
-      compute();
+      const auto kept = compute();
       t2.push_back(seconds(t0));
     });
     state.SetIterationTime(spent + t2.back());
@@ -207,8 +213,9 @@ void BM_TawsAllPairsThreadPairs(benchmark::State& state) {
   TravelCostOptions o;
   o.method = ApspMethod::dijkstra;
   paired_thread_steps(state, [&] {
-    TravelCosts costs(*r, o);
-    benchmark::DoNotOptimize(costs.cost(0, NodeId(r->size() - 1)));
+    auto costs = std::make_unique<TravelCosts>(*r, o);
+    benchmark::DoNotOptimize(costs->cost(0, NodeId(r->size() - 1)));
+    return costs;
   });
   set_counters(state, *r);
 }
@@ -226,6 +233,7 @@ void BM_BoostDijkstraThreadPairs(benchmark::State& state) {
       }
     });
     benchmark::DoNotOptimize(matrix.data());
+    return matrix.data();  // the matrix lives outside, as in BM_BoostDijkstraAllSources
   });
   set_counters(state, *r);
 }
