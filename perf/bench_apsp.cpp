@@ -55,6 +55,16 @@ BoostGraph to_boost(const Roadmap& r) {
   return g;
 }
 
+// Boost's n x Dijkstra: one dijkstra_shortest_paths per source into row s of
+// `matrix` (n x n), the sources split over the threads.
+void boost_all_sources(const BoostGraph& g, float* matrix) {
+  const std::size_t n = boost::num_vertices(g);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t s = range.begin(); s < range.end(); ++s)
+      boost::dijkstra_shortest_paths(g, boost::vertex(s, g), boost::distance_map(matrix + s * n));
+  });
+}
+
 void set_counters(benchmark::State& state, const Roadmap& r) {
   state.counters["nodes"] = double(r.size());
   state.counters["edges"] = double(r.edge_count());
@@ -94,11 +104,7 @@ void BM_BoostDijkstraAllSources(benchmark::State& state) {
   const std::size_t n = r->size();
   std::vector<float> matrix(n * n);
   for (auto _ : state) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8), [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t s = range.begin(); s < range.end(); ++s) {
-        boost::dijkstra_shortest_paths(g, boost::vertex(s, g), boost::distance_map(matrix.data() + s * n));
-      }
-    });
+    boost_all_sources(g, matrix.data());
     benchmark::DoNotOptimize(matrix.data());
   }
   set_counters(state, *r);
@@ -227,11 +233,7 @@ void BM_BoostDijkstraThreadPairs(benchmark::State& state) {
   const std::size_t n = r->size();
   std::vector<float> matrix(n * n);
   paired_thread_steps(state, [&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8), [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t s = range.begin(); s < range.end(); ++s) {
-        boost::dijkstra_shortest_paths(g, boost::vertex(s, g), boost::distance_map(matrix.data() + s * n));
-      }
-    });
+    boost_all_sources(g, matrix.data());
     benchmark::DoNotOptimize(matrix.data());
     return matrix.data();  // the matrix lives outside, as in BM_BoostDijkstraAllSources
   });
