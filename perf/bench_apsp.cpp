@@ -122,7 +122,9 @@ void BM_BoostDijkstraAllSources(benchmark::State& state) {
 // faster core over the median 2-thread time. The two 1-thread times also give
 // the most any computation could gain from the second core in this run
 // (ceiling = 1 + faster / slower, with no overhead at all), and the share of
-// it the 2-thread run reached (efficiency).
+// it the 2-thread run reached (efficiency). The 2-thread run itself is not
+// pinned: on a machine with more than two cores its threads may run on
+// others than the two measured, and the ceiling is then only a guide.
 //
 // Each run starts as it would in a sweep of back-to-back iterations: the
 // 1-thread runs with the second thread asleep (a short pause first), the
