@@ -9,9 +9,14 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+// GCC 12 warns inside Boost Graph's edge iterators as Johnson inlines them
+// (-Wmaybe-uninitialized on Boost's optional storage); not this file's code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #include <boost/graph/johnson_all_pairs_shortest.hpp>
+#pragma GCC diagnostic pop
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -166,7 +171,7 @@ void paired_thread_steps(benchmark::State& state, Compute&& compute) {
 #endif
       one.execute([&] {
         const auto t0 = Clock::now();
-        const auto kept = compute();
+        [[maybe_unused]] const auto kept = compute();
         t1[c].push_back(seconds(t0));
       });
       spent += t1[c].back();
@@ -186,7 +191,7 @@ void paired_thread_steps(benchmark::State& state, Compute&& compute) {
           },
           tbb::static_partitioner());
       const auto t0 = Clock::now();
-      const auto kept = compute();
+      [[maybe_unused]] const auto kept = compute();
       t2.push_back(seconds(t0));
     });
     state.SetIterationTime(spent + t2.back());

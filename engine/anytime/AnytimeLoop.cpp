@@ -131,7 +131,7 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
     const std::ptrdiff_t best_before = result.best;
     result.calls.push_back({clock.seconds(), k, nodes.size(), r.status, r.seconds});
     if (r.status == PlanStatus::solved) {
-      record_solution(result, Solution{clock.seconds(), std::move(r.plan), nodes, result.calls.size() - 1, r.optimal, {}},
+      record_solution(result, Solution{clock.seconds(), std::move(r.plan), nodes, result.calls.size() - 1, r.optimal, {}, {}},
                       preferences, options);
       if (set.stop_when_optimal && covers_all && r.optimal) {
         result.proven_optimal = true;
@@ -243,7 +243,7 @@ AnytimeResult run_reference(Workspace& ws, Planner& planner, double time_limit, 
   result.status = r.status;
   result.message = r.message;
   if (r.status == PlanStatus::solved) {
-    result.solutions.push_back({ws.clock().seconds(), std::move(r.plan), nodes, 0, r.optimal, {}});
+    result.solutions.push_back({ws.clock().seconds(), std::move(r.plan), nodes, 0, r.optimal, {}, {}});
     result.best = 0;
     result.proven_optimal = r.optimal;
     result.stop_reason = r.optimal ? "optimal" : "time limit";

@@ -333,7 +333,7 @@ AnytimeResult run_fwpg(Workspace& ws, Planner& planner, const BaselineOptions& o
   result.calls.push_back({clock.seconds(), K - 1, K, r.status, r.seconds});
   result.stop_reason = "one call";
   if (r.status == PlanStatus::solved) {
-    record_solution(result, Solution{clock.seconds(), std::move(r.plan), {}, 0, r.optimal, std::move(configs)},
+    record_solution(result, Solution{clock.seconds(), std::move(r.plan), {}, 0, r.optimal, std::move(configs), {}},
                     ws.has_preferences(), o.anytime);
   } else {
     result.status = r.status;
@@ -397,7 +397,7 @@ AnytimeResult run_pprm(Workspace& ws, Planner& planner, const BaselineOptions& o
       std::vector<double> configs;
       for (NodeId n : order) configs.insert(configs.end(), prm.config(n).begin(), prm.config(n).end());
       record_solution(result, Solution{clock.seconds(), std::move(r.plan), {}, result.calls.size() - 1, r.optimal,
-                                       std::move(configs)},
+                                       std::move(configs), {}},
                       preferences, o.anytime);
     } else if (r.status == PlanStatus::timeout && o.anytime.interrupt && o.anytime.interrupt->load()) {
       result.stop_reason = "interrupted";

@@ -91,7 +91,10 @@ std::vector<Sexpr> parse_sexprs(std::string_view text, const std::string& name) 
 std::string to_string(const Sexpr& e) {
   if (!e.is_list) return e.atom;
   std::string s = "(";
-  for (std::size_t i = 0; i < e.items.size(); ++i) s += (i ? " " : "") + to_string(e.items[i]);
+  for (std::size_t i = 0; i < e.items.size(); ++i) {
+    if (i) s += ' ';
+    s += to_string(e.items[i]);
+  }
   return s + ")";
 }
 

@@ -7,7 +7,9 @@
 // GCC 12 warns inside its own _mm512_min_ps (PR 105593, _mm512_undefined_ps); not our code.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <immintrin.h>
 
 #include <cstddef>

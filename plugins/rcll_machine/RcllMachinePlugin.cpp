@@ -171,13 +171,13 @@ taws_status create(const taws_create_args* args, void** instance) noexcept {
       m.yaw = record.real("yaw");
       m.width = record.real("width");
       m.depth = record.real("depth");
-      const std::string input = record.string("input");
-      if (input == "+y")
+      const std::string input_side = record.string("input");
+      if (input_side == "+y")
         m.input_sign = +1;
-      else if (input == "-y")
+      else if (input_side == "-y")
         m.input_sign = -1;
       else
-        record.fail("input", "expected +y or -y, got '" + input + "'");
+        record.fail("input", "expected +y or -y, got '" + input_side + "'");
       set->machines.push_back(m);
       for (const bool input : {true, false}) {
         Activity act{m.name + (input ? ".input" : ".output"),

@@ -312,8 +312,12 @@ TEST(Cuda, DeviceScoringOnTheGpuEqualsTheCpuTwins) {
     ASSERT_TRUE(gpu.evaluate(*plugin, coords, got.data(), &error)) << error;
     for (std::size_t k = 0; k < values; ++k) {
       // Soft zone values may differ by one float ulp (CUDA's exp is not glibc's); all else exactly.
-      if (got[k] != want[k]) ASSERT_EQ(std::nextafter(want[k], got[k]), got[k]) << plugin->template_name() << " " << k;
-      if (plugin == &ring) ASSERT_EQ(got[k], want[k]) << "ring value " << k;
+      if (got[k] != want[k]) {
+        ASSERT_EQ(std::nextafter(want[k], got[k]), got[k]) << plugin->template_name() << " " << k;
+      }
+      if (plugin == &ring) {
+        ASSERT_EQ(got[k], want[k]) << "ring value " << k;
+      }
     }
   }
 }

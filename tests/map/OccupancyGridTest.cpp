@@ -23,7 +23,7 @@ TEST(OccupancyGrid, WorldAndGridCoordinatesAreInverseWithoutRotation) {
 
 TEST(OccupancyGrid, WorldToCellRejectsPointsOutsideTheMap) {
   OccupancyGrid g(4, 3, 1.0, {0.0, 0.0, 0.0});
-  std::uint32_t cx, cy;
+  std::uint32_t cx = 99, cy = 99;  // not a cell of this map
   EXPECT_TRUE(g.world_to_cell(0.0, 0.0, cx, cy));
   EXPECT_EQ(cx, 0u);
   EXPECT_TRUE(g.world_to_cell(3.99, 2.99, cx, cy));

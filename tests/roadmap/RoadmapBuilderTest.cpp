@@ -119,8 +119,9 @@ TEST(BatchRoadmap, SatisfiesTheRoadmapInvariantsForEverySamplerAndRule) {
       EXPECT_DOUBLE_EQ(r.coord(r.start(), 0), 2.0);
       EXPECT_TRUE(r.connected());
       expect_edges_valid(cc, r);
-      if (rule == ConnectRule::radius)
+      if (rule == ConnectRule::radius) {
         for (const Edge& e : r.edges()) EXPECT_LE(e.weight, 0.6 + 1e-6);
+      }
     }
   }
 }
