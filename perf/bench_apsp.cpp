@@ -118,7 +118,8 @@ void BM_BoostDijkstraAllSources(benchmark::State& state) {
 // A 1 -> 2 thread speed-up measured in pairs: every iteration runs the same
 // computation on 1 thread and then on 2, one right after the other, so that
 // both see the same state of the machine (the cases of a thread sweep run
-// seconds apart, and on a VM phases of a few seconds are up to 30 % slower).
+// seconds apart, and a VM's speed changes from one stretch of seconds to the
+// next).
 //
 // The two cores of a VM need not be equally fast (another guest may share
 // one), and a 1-thread run is then faster on one than on the other. So the

@@ -274,7 +274,10 @@ void Workspace::build_roadmap() {
   const std::string params = scenario_.strategy == "expansion" ? describe(scenario_.expansion) : describe(scenario_.batch);
   std::string source = grid ? grid->source_key() : checker_->describe();
   source += " start";
-  for (double v : scenario_.start) (source += ' ') += std::to_string(v);
+  for (double v : scenario_.start) {
+    source += ' ';
+    source += std::to_string(v);
+  }
   if (options_.reuse_cache && !scenario_.roadmap_cache.empty() && std::filesystem::exists(scenario_.roadmap_cache)) {
     try {
       Roadmap cached = load_roadmap(scenario_.roadmap_cache);
