@@ -100,3 +100,8 @@ add_test(NAME sdk_example_out_of_tree
     -DNM=${CMAKE_NM}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/OutOfTreeExample.cmake)
 set_tests_properties(sdk_example_out_of_tree PROPERTIES LABELS sdk TIMEOUT 300)
+
+# Recorded results (tests/golden/data): roadmaps, plans, exports and bench
+# outcomes byte for byte. Release builds only; not part of the sanitizer runs.
+taws_add_test(test_golden golden/GoldenTest.cpp bench/TinyDataset.cpp)
+add_dependencies(test_golden taws taws_ring taws_zone taws_rcll_machine)
