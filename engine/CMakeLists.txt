@@ -42,8 +42,8 @@ add_library(taws_engine STATIC
   scenario/ExampleScenario.cpp
   scenario/RobisConverter.cpp
   scenario/Scenario.cpp
-  scenario/Workspace.cpp
-  scenario/WaypointFile.cpp
+  pipeline/Workspace.cpp
+  pddl/WaypointFile.cpp
   anytime/AnytimeLoop.cpp
   anytime/Baselines.cpp
   anytime/Refinement.cpp
@@ -63,7 +63,7 @@ add_library(taws_engine STATIC
 add_library(taws::engine ALIAS taws_engine)
 set_source_files_properties(plugins/PluginLoader.cpp PROPERTIES COMPILE_DEFINITIONS
   "TAWS_BUILD_PLUGIN_DIR=\"${PROJECT_BINARY_DIR}/plugins\";TAWS_INSTALL_PLUGIN_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/taws/plugins\"")
-target_include_directories(taws_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(taws_engine PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(taws_engine
   PUBLIC taws::kernels taws::sdk embree TBB::tbb TBB::tbbmalloc yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE taws_warnings nanoflann::nanoflann ZLIB::ZLIB ${CMAKE_DL_LIBS})

@@ -1,7 +1,7 @@
 // The ROS map reader: map_server YAML metadata and the PGM image it names.
 // Input: YAML text, a NUL byte, then the PGM bytes.
 #include "fuzz/FuzzSupport.h"
-#include "map/MapIO.h"
+#include "taws/map/MapIO.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace taws;

@@ -1,6 +1,6 @@
 // The PDDL domain reader.
 #include "fuzz/FuzzSupport.h"
-#include "pddl/PddlDomain.h"
+#include "taws/pddl/PddlDomain.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace taws;

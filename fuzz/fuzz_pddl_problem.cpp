@@ -1,6 +1,6 @@
 // The PDDL problem reader (ROB-IS problems, taws validate's model side).
 #include "fuzz/FuzzSupport.h"
-#include "pddl/PddlProblem.h"
+#include "taws/pddl/PddlProblem.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace taws;

@@ -1,7 +1,7 @@
 // The plan parser: planners' console output and plan files (POPF, OPTIC,
 // LPG-td, ENHSP, Fast Downward's sas_plan).
 #include "fuzz/FuzzSupport.h"
-#include "pddl/PlanParser.h"
+#include "taws/pddl/PlanParser.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace taws;

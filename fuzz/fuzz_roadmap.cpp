@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cstring>
 
-#include "core/Checksum.h"
+#include "taws/core/Checksum.h"
 #include "fuzz/FuzzSupport.h"
-#include "roadmap/RoadmapIO.h"
+#include "taws/roadmap/RoadmapIO.h"
 
 namespace {
 

@@ -2,8 +2,8 @@
 // the task groups taken from a PDDL problem over those objects.
 // Input: objects YAML, NUL, preferences YAML, NUL, PDDL problem.
 #include "fuzz/FuzzSupport.h"
-#include "pddl/PddlProblem.h"
-#include "scenario/RobisConverter.h"
+#include "taws/pddl/PddlProblem.h"
+#include "taws/scenario/RobisConverter.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace taws;

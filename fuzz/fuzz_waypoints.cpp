@@ -1,6 +1,6 @@
 // ROSPlan waypoint files (YAML and the older text form).
 #include "fuzz/FuzzSupport.h"
-#include "scenario/WaypointFile.h"
+#include "taws/pddl/WaypointFile.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace taws;

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "map/OccupancyGrid.h"
+#include "taws/map/OccupancyGrid.h"
 
 namespace taws::perf {
 

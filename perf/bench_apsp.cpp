@@ -25,11 +25,11 @@
 #include <thread>
 
 #include "PerfSupport.h"
-#include "collision/GridCollisionChecker.h"
-#include "core/LargeArray.h"
-#include "map/MapIO.h"
-#include "paths/TravelCosts.h"
-#include "roadmap/RoadmapBuilder.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/core/LargeArray.h"
+#include "taws/map/MapIO.h"
+#include "taws/paths/TravelCosts.h"
+#include "taws/roadmap/RoadmapBuilder.h"
 
 namespace {
 

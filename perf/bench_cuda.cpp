@@ -23,15 +23,15 @@
 #include <vector>
 
 #include "PerfSupport.h"
-#include "collision/GridCollisionChecker.h"
-#include "core/Random.h"
-#include "kernels/Device.h"
-#include "kernels/MinPlus.h"
-#include "map/MapGenerator.h"
-#include "paths/TravelCosts.h"
-#include "plugins/PluginHost.h"
-#include "plugins/PluginLoader.h"
-#include "roadmap/RoadmapBuilder.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/core/Random.h"
+#include "taws/kernels/Device.h"
+#include "taws/kernels/MinPlus.h"
+#include "taws/map/MapGenerator.h"
+#include "taws/paths/TravelCosts.h"
+#include "taws/plugins/PluginHost.h"
+#include "taws/plugins/PluginLoader.h"
+#include "taws/roadmap/RoadmapBuilder.h"
 
 namespace {
 

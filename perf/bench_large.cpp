@@ -5,9 +5,9 @@
 #include <tbb/global_control.h>
 
 #include "PerfSupport.h"
-#include "collision/GridCollisionChecker.h"
-#include "map/MapGenerator.h"
-#include "roadmap/RoadmapBuilder.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/map/MapGenerator.h"
+#include "taws/roadmap/RoadmapBuilder.h"
 
 namespace {
 

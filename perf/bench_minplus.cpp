@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "kernels/MinPlus.h"
+#include "taws/kernels/MinPlus.h"
 
 namespace {
 

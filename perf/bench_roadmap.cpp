@@ -7,10 +7,10 @@
 #include <ompl/geometric/planners/prm/PRM.h>
 
 #include "PerfSupport.h"
-#include "collision/GridCollisionChecker.h"
-#include "map/MapIO.h"
-#include "paths/TravelCosts.h"
-#include "roadmap/RoadmapBuilder.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/map/MapIO.h"
+#include "taws/paths/TravelCosts.h"
+#include "taws/roadmap/RoadmapBuilder.h"
 
 namespace {
 

@@ -6,11 +6,11 @@
 #include <tbb/global_control.h>
 
 #include "PerfSupport.h"
-#include "collision/GridCollisionChecker.h"
-#include "map/MapIO.h"
-#include "plugins/PluginHost.h"
-#include "plugins/RoadmapScores.h"
-#include "roadmap/RoadmapBuilder.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/map/MapIO.h"
+#include "taws/plugins/PluginHost.h"
+#include "taws/plugins/RoadmapScores.h"
+#include "taws/roadmap/RoadmapBuilder.h"
 
 namespace {
 

@@ -8,9 +8,9 @@
 #include <cstdio>
 
 #include "PerfSupport.h"
-#include "collision/GridCollisionChecker.h"
-#include "core/Random.h"
-#include "map/MapIO.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/core/Random.h"
+#include "taws/map/MapIO.h"
 
 namespace {
 

@@ -17,9 +17,9 @@
 #include <unistd.h>
 
 #include "PerfSupport.h"
-#include "bench/BenchReport.h"
-#include "bench/BenchRunner.h"
-#include "core/Error.h"
+#include "taws/bench/BenchReport.h"
+#include "taws/bench/BenchRunner.h"
+#include "taws/core/Error.h"
 
 namespace {
 

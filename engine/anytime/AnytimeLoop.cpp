@@ -1,11 +1,11 @@
-#include "anytime/AnytimeLoop.h"
+#include "taws/anytime/AnytimeLoop.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "anytime/Refinement.h"
-#include "core/Log.h"
-#include "sampling/WaypointSampler.h"
+#include "taws/anytime/Refinement.h"
+#include "taws/core/Log.h"
+#include "taws/sampling/WaypointSampler.h"
 
 namespace taws {
 

@@ -1,4 +1,4 @@
-#include "anytime/Baselines.h"
+#include "taws/anytime/Baselines.h"
 
 #include <algorithm>
 #include <bit>
@@ -7,11 +7,11 @@
 #include <limits>
 #include <optional>
 
-#include "core/Format.h"
-#include "core/Random.h"
-#include "kernels/ShortestPaths.h"
-#include "roadmap/NearestNeighbors.h"
-#include "roadmap/RoadmapBuilder.h"
+#include "taws/core/Format.h"
+#include "taws/core/Random.h"
+#include "taws/kernels/ShortestPaths.h"
+#include "taws/roadmap/NearestNeighbors.h"
+#include "taws/roadmap/RoadmapBuilder.h"
 
 namespace taws {
 

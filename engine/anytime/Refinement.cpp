@@ -1,12 +1,12 @@
-#include "anytime/Refinement.h"
+#include "taws/anytime/Refinement.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "core/Random.h"
-#include "plugins/RoadmapScores.h"
-#include "roadmap/NearestNeighbors.h"
+#include "taws/core/Random.h"
+#include "taws/plugins/RoadmapScores.h"
+#include "taws/roadmap/NearestNeighbors.h"
 
 namespace taws {
 

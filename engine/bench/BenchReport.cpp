@@ -1,4 +1,4 @@
-#include "bench/BenchReport.h"
+#include "taws/bench/BenchReport.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 #include <set>
 #include <sstream>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/Format.h"
-#include "report/Svg.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
+#include "taws/report/Svg.h"
 
 namespace taws {
 

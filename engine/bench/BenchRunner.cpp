@@ -1,4 +1,4 @@
-#include "bench/BenchRunner.h"
+#include "taws/bench/BenchRunner.h"
 
 #include <fcntl.h>
 #include <sys/prctl.h>
@@ -18,17 +18,17 @@
 #include <set>
 #include <thread>
 
-#include "anytime/Baselines.h"
-#include "core/Error.h"
-#include "core/Format.h"
-#include "core/Log.h"
-#include "core/Stopwatch.h"
-#include "pddl/PddlExport.h"
-#include "planners/EmbeddedPlanner.h"
-#include "planners/ExternalPlanner.h"
-#include "scenario/RobisConverter.h"
-#include "scenario/Scenario.h"
-#include "scenario/Workspace.h"
+#include "taws/anytime/Baselines.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
+#include "taws/core/Log.h"
+#include "taws/core/Stopwatch.h"
+#include "taws/pddl/PddlExport.h"
+#include "taws/planners/EmbeddedPlanner.h"
+#include "taws/planners/ExternalPlanner.h"
+#include "taws/scenario/RobisConverter.h"
+#include "taws/scenario/Scenario.h"
+#include "taws/pipeline/Workspace.h"
 
 namespace taws {
 

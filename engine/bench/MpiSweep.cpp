@@ -10,7 +10,7 @@
 #include <set>
 #include <thread>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

@@ -7,7 +7,7 @@
 #include <atomic>
 #include <cstdlib>
 
-#include "bench/BenchRunner.h"
+#include "taws/bench/BenchRunner.h"
 
 namespace taws {
 

@@ -1,10 +1,10 @@
-#include "bench/ResultsDb.h"
+#include "taws/bench/ResultsDb.h"
 
 #include <sqlite3.h>
 
 #include <utility>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

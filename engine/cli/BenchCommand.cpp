@@ -5,12 +5,12 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "bench/BenchRunner.h"
+#include "taws/bench/BenchRunner.h"
 #include "bench/MpiSweep.h"
 #include "cli/Commands.h"
-#include "core/Error.h"
-#include "core/Interrupt.h"
-#include "core/Log.h"
+#include "taws/core/Error.h"
+#include "taws/core/Interrupt.h"
+#include "taws/core/Log.h"
 
 namespace taws::cli {
 

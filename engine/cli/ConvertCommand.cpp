@@ -3,10 +3,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/Commands.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "scenario/RobisConverter.h"
-#include "scenario/Scenario.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/scenario/RobisConverter.h"
+#include "taws/scenario/Scenario.h"
 
 namespace taws::cli {
 

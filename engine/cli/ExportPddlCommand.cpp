@@ -4,13 +4,13 @@
 #include <iostream>
 
 #include "cli/Commands.h"
-#include "core/Error.h"
-#include "core/Log.h"
-#include "core/Random.h"
-#include "pddl/PddlExport.h"
-#include "sampling/WaypointSampler.h"
-#include "scenario/Scenario.h"
-#include "scenario/Workspace.h"
+#include "taws/core/Error.h"
+#include "taws/core/Log.h"
+#include "taws/core/Random.h"
+#include "taws/pddl/PddlExport.h"
+#include "taws/sampling/WaypointSampler.h"
+#include "taws/scenario/Scenario.h"
+#include "taws/pipeline/Workspace.h"
 
 namespace taws::cli {
 

@@ -7,15 +7,15 @@
 #include <iostream>
 
 #include "cli/Commands.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/Format.h"
-#include "core/Log.h"
-#include "core/Stopwatch.h"
-#include "map/MapGenerator.h"
-#include "scenario/ExampleScenario.h"
-#include "scenario/Scenario.h"
-#include "map/MapIO.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
+#include "taws/core/Log.h"
+#include "taws/core/Stopwatch.h"
+#include "taws/map/MapGenerator.h"
+#include "taws/scenario/ExampleScenario.h"
+#include "taws/scenario/Scenario.h"
+#include "taws/map/MapIO.h"
 
 namespace taws::cli {
 

@@ -7,10 +7,10 @@
 #include <tbb/global_control.h>
 
 #include "cli/Commands.h"
-#include "core/Error.h"
-#include "core/Interrupt.h"
-#include "core/Format.h"
-#include "core/Log.h"
+#include "taws/core/Error.h"
+#include "taws/core/Interrupt.h"
+#include "taws/core/Format.h"
+#include "taws/core/Log.h"
 
 namespace taws::cli {
 

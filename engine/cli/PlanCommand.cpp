@@ -2,18 +2,18 @@
 // run the anytime sampling loop with a task planner, and report the best plan.
 #include <iostream>
 
-#include "anytime/AnytimeLoop.h"
+#include "taws/anytime/AnytimeLoop.h"
 #include "cli/Commands.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/Interrupt.h"
-#include "core/Log.h"
-#include "pddl/PddlExport.h"
-#include "planners/EmbeddedPlanner.h"
-#include "planners/ExternalPlanner.h"
-#include "report/PlanReport.h"
-#include "scenario/Scenario.h"
-#include "scenario/Workspace.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/core/Interrupt.h"
+#include "taws/core/Log.h"
+#include "taws/pddl/PddlExport.h"
+#include "taws/planners/EmbeddedPlanner.h"
+#include "taws/planners/ExternalPlanner.h"
+#include "taws/report/PlanReport.h"
+#include "taws/scenario/Scenario.h"
+#include "taws/pipeline/Workspace.h"
 
 namespace taws::cli {
 

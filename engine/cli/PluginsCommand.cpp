@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "cli/Commands.h"
-#include "core/Error.h"
-#include "plugins/PluginLoader.h"
-#include "plugins/PluginOptions.h"
+#include "taws/core/Error.h"
+#include "taws/plugins/PluginLoader.h"
+#include "taws/plugins/PluginOptions.h"
 
 namespace taws::cli {
 

@@ -2,10 +2,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "bench/BenchReport.h"
-#include "bench/BenchRunner.h"
+#include "taws/bench/BenchReport.h"
+#include "taws/bench/BenchRunner.h"
 #include "cli/Commands.h"
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws::cli {
 

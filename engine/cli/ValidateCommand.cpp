@@ -5,10 +5,10 @@
 #include <iostream>
 
 #include "cli/Commands.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "pddl/PddlExport.h"
-#include "pddl/PlanParser.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/pddl/PddlExport.h"
+#include "taws/pddl/PlanParser.h"
 
 namespace taws::cli {
 

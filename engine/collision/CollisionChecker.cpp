@@ -1,4 +1,4 @@
-#include "collision/CollisionChecker.h"
+#include "taws/collision/CollisionChecker.h"
 
 namespace taws {
 

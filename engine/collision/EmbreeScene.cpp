@@ -1,6 +1,6 @@
-#include "collision/EmbreeScene.h"
+#include "taws/collision/EmbreeScene.h"
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

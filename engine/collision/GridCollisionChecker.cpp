@@ -1,14 +1,14 @@
-#include "collision/GridCollisionChecker.h"
+#include "taws/collision/GridCollisionChecker.h"
 
 #include <tbb/parallel_for.h>
 
 #include <cmath>
 
-#include "core/Checksum.h"
-#include "core/Error.h"
-#include "core/Format.h"
-#include "core/Log.h"
-#include "map/Inflation.h"
+#include "taws/core/Checksum.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
+#include "taws/core/Log.h"
+#include "taws/map/Inflation.h"
 
 namespace taws {
 

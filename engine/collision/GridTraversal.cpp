@@ -1,6 +1,6 @@
-#include "collision/GridTraversal.h"
+#include "taws/collision/GridTraversal.h"
 
-#include "kernels/GridWalk.h"
+#include "taws/kernels/GridWalk.h"
 
 namespace taws {
 

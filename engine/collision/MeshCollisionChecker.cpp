@@ -1,4 +1,4 @@
-#include "collision/MeshCollisionChecker.h"
+#include "taws/collision/MeshCollisionChecker.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -8,9 +8,9 @@
 #include <limits>
 #include <utility>
 
-#include "core/Checksum.h"
-#include "core/Error.h"
-#include "core/Format.h"
+#include "taws/core/Checksum.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
 
 namespace taws {
 

@@ -1,4 +1,4 @@
-#include "collision/MeshIO.h"
+#include "taws/collision/MeshIO.h"
 
 #include <algorithm>
 #include <bit>
@@ -10,8 +10,8 @@
 #include <string>
 #include <string_view>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

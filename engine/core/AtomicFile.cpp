@@ -1,4 +1,4 @@
-#include "core/AtomicFile.h"
+#include "taws/core/AtomicFile.h"
 
 #include <unistd.h>
 
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

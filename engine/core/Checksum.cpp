@@ -1,4 +1,4 @@
-#include "core/Checksum.h"
+#include "taws/core/Checksum.h"
 
 #include <zlib.h>
 

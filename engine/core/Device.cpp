@@ -1,7 +1,7 @@
-#include "core/Device.h"
+#include "taws/core/Device.h"
 
-#include "core/Error.h"
-#include "core/Log.h"
+#include "taws/core/Error.h"
+#include "taws/core/Log.h"
 
 namespace taws {
 

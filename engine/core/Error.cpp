@@ -1,4 +1,4 @@
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

@@ -1,4 +1,4 @@
-#include "core/LargeArray.h"
+#include "taws/core/LargeArray.h"
 
 #include <sys/mman.h>
 #include <tbb/parallel_for.h>
@@ -10,7 +10,7 @@
 #include <cstring>
 #include <string>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws::detail {
 

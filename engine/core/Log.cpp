@@ -1,4 +1,4 @@
-#include "core/Log.h"
+#include "taws/core/Log.h"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-#include "core/MemoryBudget.h"
+#include "taws/core/MemoryBudget.h"
 
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <limits>
 
-#include "core/Format.h"
+#include "taws/core/Format.h"
 
 namespace taws {
 

@@ -1,4 +1,4 @@
-#include "map/BoxDecomposition.h"
+#include "taws/map/BoxDecomposition.h"
 
 namespace taws {
 

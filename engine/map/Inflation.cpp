@@ -1,4 +1,4 @@
-#include "map/Inflation.h"
+#include "taws/map/Inflation.h"
 
 #include <tbb/parallel_for.h>
 

@@ -1,4 +1,4 @@
-#include "map/MapGenerator.h"
+#include "taws/map/MapGenerator.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,10 +7,10 @@
 #include <numbers>
 #include <numeric>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/Format.h"
-#include "core/Random.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
+#include "taws/core/Random.h"
 
 namespace taws {
 

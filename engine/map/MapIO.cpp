@@ -1,4 +1,4 @@
-#include "map/MapIO.h"
+#include "taws/map/MapIO.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,10 +7,10 @@
 #include <cstring>
 #include <sstream>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/Format.h"
-#include "core/Yaml.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
+#include "taws/core/Yaml.h"
 
 namespace taws {
 

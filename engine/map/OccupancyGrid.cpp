@@ -1,9 +1,9 @@
-#include "map/OccupancyGrid.h"
+#include "taws/map/OccupancyGrid.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

@@ -1,4 +1,4 @@
-#include "ompl/OmplChecker.h"
+#include "taws/ompl/OmplChecker.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -10,7 +10,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SO2StateSpace.h>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

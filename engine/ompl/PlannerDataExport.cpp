@@ -1,10 +1,10 @@
-#include "ompl/PlannerDataExport.h"
+#include "taws/ompl/PlannerDataExport.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

@@ -1,4 +1,4 @@
-#include "paths/TravelCosts.h"
+#include "taws/paths/TravelCosts.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -10,15 +10,15 @@
 #include <limits>
 #include <thread>
 
-#include "core/Error.h"
-#include "core/Interrupt.h"
-#include "core/LargeArray.h"
-#include "core/MemoryBudget.h"
-#include "core/Log.h"
-#include "core/Random.h"
-#include "core/Stopwatch.h"
-#include "kernels/MinPlus.h"
-#include "kernels/ShortestPaths.h"
+#include "taws/core/Error.h"
+#include "taws/core/Interrupt.h"
+#include "taws/core/LargeArray.h"
+#include "taws/core/MemoryBudget.h"
+#include "taws/core/Log.h"
+#include "taws/core/Random.h"
+#include "taws/core/Stopwatch.h"
+#include "taws/kernels/MinPlus.h"
+#include "taws/kernels/ShortestPaths.h"
 
 namespace taws {
 

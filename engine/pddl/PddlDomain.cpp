@@ -1,8 +1,8 @@
-#include "pddl/PddlDomain.h"
+#include "taws/pddl/PddlDomain.h"
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "pddl/PddlProblem.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/pddl/PddlProblem.h"
 
 namespace taws {
 

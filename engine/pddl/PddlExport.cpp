@@ -1,14 +1,14 @@
-#include "pddl/PddlExport.h"
+#include "taws/pddl/PddlExport.h"
 
 #include <cmath>
 #include <limits>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "pddl/PddlDomain.h"
-#include "pddl/PddlModel.h"
-#include "pddl/PddlProblem.h"
-#include "scenario/Workspace.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/pddl/PddlDomain.h"
+#include "taws/pddl/PddlModel.h"
+#include "taws/pddl/PddlProblem.h"
+#include "taws/pipeline/Workspace.h"
 
 namespace taws {
 

@@ -1,4 +1,4 @@
-#include "pddl/PddlModel.h"
+#include "taws/pddl/PddlModel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <set>
 #include <unordered_set>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

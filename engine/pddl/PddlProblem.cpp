@@ -1,10 +1,10 @@
-#include "pddl/PddlProblem.h"
+#include "taws/pddl/PddlProblem.h"
 
 #include <cmath>
 #include <cstdlib>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

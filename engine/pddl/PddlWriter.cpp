@@ -1,4 +1,4 @@
-#include "pddl/PddlWriter.h"
+#include "taws/pddl/PddlWriter.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,7 +7,7 @@
 #include <set>
 #include <sstream>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

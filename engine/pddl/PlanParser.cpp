@@ -1,4 +1,4 @@
-#include "pddl/PlanParser.h"
+#include "taws/pddl/PlanParser.h"
 
 #include <algorithm>
 #include <cctype>
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

@@ -1,8 +1,8 @@
-#include "pddl/Sexpr.h"
+#include "taws/pddl/Sexpr.h"
 
 #include <cctype>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "task/TaskModel.h"
+#include "taws/task/TaskModel.h"
 
 namespace taws::embedded {
 

@@ -1,9 +1,9 @@
-#include "planners/EmbeddedPlanner.h"
+#include "taws/planners/EmbeddedPlanner.h"
 
 #include <utility>
 #include <vector>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 #include "planners/EmbeddedInstance.h"
 #include "planners/SubsetDp.h"
 #include "planners/VisitSearch.h"

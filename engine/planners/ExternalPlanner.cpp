@@ -1,4 +1,4 @@
-#include "planners/ExternalPlanner.h"
+#include "taws/planners/ExternalPlanner.h"
 
 #include <signal.h>
 #include <stdlib.h>
@@ -9,13 +9,13 @@
 #include <fstream>
 #include <map>
 
-#include "core/Error.h"
-#include "core/Log.h"
-#include "core/Yaml.h"
-#include "pddl/PlanParser.h"
-#include "planners/EmbeddedPlanner.h"
+#include "taws/core/Error.h"
+#include "taws/core/Log.h"
+#include "taws/core/Yaml.h"
+#include "taws/pddl/PlanParser.h"
+#include "taws/planners/EmbeddedPlanner.h"
 #include "planners/Subprocess.h"
-#include "scenario/Scenario.h"
+#include "taws/scenario/Scenario.h"
 
 namespace taws {
 

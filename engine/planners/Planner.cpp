@@ -1,4 +1,4 @@
-#include "planners/Planner.h"
+#include "taws/planners/Planner.h"
 
 namespace taws {
 

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "core/Stopwatch.h"
+#include "taws/core/Stopwatch.h"
 
 namespace taws {
 

@@ -17,8 +17,8 @@
 #include <numeric>
 #include <vector>
 
-#include "core/Stopwatch.h"
-#include "kernels/MinPlus.h"
+#include "taws/core/Stopwatch.h"
+#include "taws/kernels/MinPlus.h"
 #include "planners/EmbeddedInstance.h"
 
 namespace taws::embedded {

@@ -20,8 +20,8 @@
 #include <numeric>
 #include <vector>
 
-#include "core/Random.h"
-#include "core/Stopwatch.h"
+#include "taws/core/Random.h"
+#include "taws/core/Stopwatch.h"
 #include "planners/EmbeddedInstance.h"
 
 namespace taws::embedded {

@@ -1,11 +1,11 @@
-#include "plugins/DeviceScoring.h"
+#include "taws/plugins/DeviceScoring.h"
 
 #include <cmath>
 #include <optional>
 #include <variant>
 #include <vector>
 
-#include "collision/GridCollisionChecker.h"
+#include "taws/collision/GridCollisionChecker.h"
 
 namespace taws {
 

@@ -1,4 +1,4 @@
-#include "plugins/PluginHost.h"
+#include "taws/plugins/PluginHost.h"
 
 #include <tbb/parallel_for.h>
 
@@ -8,14 +8,14 @@
 #include <cstring>
 #include <set>
 
-#include "collision/GridCollisionChecker.h"
-#include "collision/GridTraversal.h"
-#include "core/Error.h"
-#include "core/Format.h"
-#include "core/Log.h"
-#include "core/Stopwatch.h"
-#include "map/Inflation.h"
-#include "map/MapIO.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/collision/GridTraversal.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
+#include "taws/core/Log.h"
+#include "taws/core/Stopwatch.h"
+#include "taws/map/Inflation.h"
+#include "taws/map/MapIO.h"
 #include "plugins/PluginWatchdog.h"
 
 namespace taws {

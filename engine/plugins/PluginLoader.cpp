@@ -1,4 +1,4 @@
-#include "plugins/PluginLoader.h"
+#include "taws/plugins/PluginLoader.h"
 
 #include <dlfcn.h>
 #include <unistd.h>
@@ -8,8 +8,8 @@
 #include <cstring>
 #include <set>
 
-#include "core/Error.h"
-#include "plugins/PluginHost.h"
+#include "taws/core/Error.h"
+#include "taws/plugins/PluginHost.h"
 
 namespace taws {
 

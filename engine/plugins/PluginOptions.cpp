@@ -1,4 +1,4 @@
-#include "plugins/PluginOptions.h"
+#include "taws/plugins/PluginOptions.h"
 
 #include <cerrno>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <set>
 #include <sstream>
 
-#include "core/Error.h"
-#include "core/Yaml.h"
-#include "core/Format.h"
+#include "taws/core/Error.h"
+#include "taws/core/Yaml.h"
+#include "taws/core/Format.h"
 
 namespace taws {
 

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <thread>
 
-#include "core/Format.h"
+#include "taws/core/Format.h"
 
 namespace taws {
 

@@ -1,15 +1,15 @@
-#include "plugins/RoadmapScores.h"
+#include "taws/plugins/RoadmapScores.h"
 
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <map>
 
-#include "core/Error.h"
-#include "core/Log.h"
-#include "core/MemoryBudget.h"
-#include "core/Interrupt.h"
-#include "core/Stopwatch.h"
+#include "taws/core/Error.h"
+#include "taws/core/Log.h"
+#include "taws/core/MemoryBudget.h"
+#include "taws/core/Interrupt.h"
+#include "taws/core/Stopwatch.h"
 
 namespace taws {
 

@@ -1,8 +1,8 @@
-#include "report/MapDrawing.h"
+#include "taws/report/MapDrawing.h"
 
 #include <algorithm>
 
-#include "map/BoxDecomposition.h"
+#include "taws/map/BoxDecomposition.h"
 
 namespace taws {
 

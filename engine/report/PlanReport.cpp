@@ -1,11 +1,11 @@
-#include "report/PlanReport.h"
+#include "taws/report/PlanReport.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "collision/GridCollisionChecker.h"
-#include "report/MapDrawing.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/report/MapDrawing.h"
 
 namespace taws {
 

@@ -1,4 +1,4 @@
-#include "report/Svg.h"
+#include "taws/report/Svg.h"
 
 #include <cstdio>
 

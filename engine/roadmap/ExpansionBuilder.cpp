@@ -1,15 +1,15 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/Error.h"
-#include "core/Format.h"
-#include "core/Interrupt.h"
-#include "core/MemoryBudget.h"
-#include "core/Random.h"
-#include "core/Stopwatch.h"
-#include "roadmap/NearestNeighbors.h"
-#include "roadmap/RoadmapBuilder.h"
-#include "roadmap/StartCheck.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
+#include "taws/core/Interrupt.h"
+#include "taws/core/MemoryBudget.h"
+#include "taws/core/Random.h"
+#include "taws/core/Stopwatch.h"
+#include "taws/roadmap/NearestNeighbors.h"
+#include "taws/roadmap/RoadmapBuilder.h"
+#include "taws/roadmap/StartCheck.h"
 
 namespace taws {
 

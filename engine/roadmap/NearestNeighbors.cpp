@@ -1,4 +1,4 @@
-#include "roadmap/NearestNeighbors.h"
+#include "taws/roadmap/NearestNeighbors.h"
 
 #include <algorithm>
 #include <bit>
@@ -8,8 +8,8 @@
 
 #include <tbb/parallel_for.h>
 
-#include "core/Error.h"
-#include "core/Interrupt.h"
+#include "taws/core/Error.h"
+#include "taws/core/Interrupt.h"
 #include "core/Scratch.h"
 
 namespace taws {

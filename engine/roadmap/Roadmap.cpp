@@ -1,10 +1,10 @@
-#include "roadmap/Roadmap.h"
+#include "taws/roadmap/Roadmap.h"
 
 #include <algorithm>
 #include <limits>
 #include <numeric>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

@@ -1,4 +1,4 @@
-#include "roadmap/RoadmapIO.h"
+#include "taws/roadmap/RoadmapIO.h"
 
 #include <bit>
 #include <charconv>
@@ -7,10 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/AtomicFile.h"
-#include "core/Checksum.h"
-#include "core/Error.h"
-#include "core/Format.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Checksum.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
 
 namespace taws {
 

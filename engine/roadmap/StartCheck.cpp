@@ -1,9 +1,9 @@
-#include "roadmap/StartCheck.h"
+#include "taws/roadmap/StartCheck.h"
 
 #include <cmath>
 
-#include "core/Error.h"
-#include "core/Format.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
 
 namespace taws {
 

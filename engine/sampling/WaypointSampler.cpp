@@ -1,9 +1,9 @@
-#include "sampling/WaypointSampler.h"
+#include "taws/sampling/WaypointSampler.h"
 
 #include <bit>
 #include <cmath>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

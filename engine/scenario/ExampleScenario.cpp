@@ -1,11 +1,11 @@
-#include "scenario/ExampleScenario.h"
+#include "taws/scenario/ExampleScenario.h"
 
 #include <cmath>
 #include <sstream>
 
-#include "collision/GridCollisionChecker.h"
-#include "core/Error.h"
-#include "core/Format.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
 
 namespace taws {
 

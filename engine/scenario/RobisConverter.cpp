@@ -1,4 +1,4 @@
-#include "scenario/RobisConverter.h"
+#include "taws/scenario/RobisConverter.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,11 +7,11 @@
 #include <set>
 #include <sstream>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/Format.h"
-#include "core/Yaml.h"
-#include "pddl/PddlProblem.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/core/Format.h"
+#include "taws/core/Yaml.h"
+#include "taws/pddl/PddlProblem.h"
 
 namespace taws {
 

@@ -1,13 +1,13 @@
-#include "scenario/Scenario.h"
+#include "taws/scenario/Scenario.h"
 
 #include <cctype>
 #include <cmath>
 #include <set>
 
-#include "core/AtomicFile.h"
-#include "core/MemoryBudget.h"
-#include "core/Error.h"
-#include "core/Yaml.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/MemoryBudget.h"
+#include "taws/core/Error.h"
+#include "taws/core/Yaml.h"
 
 namespace taws {
 

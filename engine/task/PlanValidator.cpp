@@ -1,6 +1,6 @@
 // Deliberately shares no code with the planners: it re-derives every condition
 // from the model alone, so a planner bug cannot hide behind a shared helper.
-#include "task/PlanValidator.h"
+#include "taws/task/PlanValidator.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,10 +1,10 @@
-#include "task/TaskModel.h"
+#include "taws/task/TaskModel.h"
 
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include "core/Error.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 

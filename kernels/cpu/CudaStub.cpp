@@ -1,6 +1,6 @@
 // The GPU entry points of a build without the CUDA back end: they exist so
 // that callers link either way, and always fail with the same reason.
-#include "kernels/Device.h"
+#include "taws/kernels/Device.h"
 
 namespace taws::kernels {
 

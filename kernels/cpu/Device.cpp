@@ -1,5 +1,5 @@
 // Device selection and the CPU twins of the GPU entry points (Device.h).
-#include "kernels/Device.h"
+#include "taws/kernels/Device.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/blocked_range2d.h>
@@ -8,7 +8,7 @@
 
 #include <algorithm>
 
-#include "kernels/ScoreRules.h"
+#include "taws/kernels/ScoreRules.h"
 
 namespace taws::kernels {
 

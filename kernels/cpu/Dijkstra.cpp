@@ -1,8 +1,8 @@
 #include <bit>
 #include <limits>
 
-#include "kernels/MinPlus.h"
-#include "kernels/ShortestPaths.h"
+#include "taws/kernels/MinPlus.h"
+#include "taws/kernels/ShortestPaths.h"
 
 namespace taws::kernels {
 

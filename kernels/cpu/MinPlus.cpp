@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "cpu/MinPlusImpl.h"
-#include "kernels/MinPlus.h"
+#include "taws/kernels/MinPlus.h"
 
 namespace taws::kernels {
 

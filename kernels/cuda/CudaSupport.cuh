@@ -9,7 +9,7 @@
 #include <mutex>
 #include <string>
 
-#include "kernels/Device.h"
+#include "taws/kernels/Device.h"
 
 namespace taws::kernels::cuda {
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "cuda/CudaSupport.cuh"
-#include "kernels/ScoreRules.h"
+#include "taws/kernels/ScoreRules.h"
 
 namespace taws::kernels {
 

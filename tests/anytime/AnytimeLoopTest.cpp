@@ -5,14 +5,14 @@
 #include <cmath>
 #include <deque>
 
-#include "anytime/AnytimeLoop.h"
-#include "anytime/Baselines.h"
-#include "anytime/Refinement.h"
-#include "map/MapIO.h"
-#include "planners/EmbeddedPlanner.h"
-#include "plugins/RoadmapScores.h"
-#include "report/PlanReport.h"
-#include "scenario/Scenario.h"
+#include "taws/anytime/AnytimeLoop.h"
+#include "taws/anytime/Baselines.h"
+#include "taws/anytime/Refinement.h"
+#include "taws/map/MapIO.h"
+#include "taws/planners/EmbeddedPlanner.h"
+#include "taws/plugins/RoadmapScores.h"
+#include "taws/report/PlanReport.h"
+#include "taws/scenario/Scenario.h"
 #include "support/TestSupport.h"
 
 namespace taws {

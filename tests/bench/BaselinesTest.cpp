@@ -2,11 +2,11 @@
 
 #include <cmath>
 
-#include "anytime/Baselines.h"
+#include "taws/anytime/Baselines.h"
 #include "bench/TinyDataset.h"
-#include "planners/EmbeddedPlanner.h"
-#include "scenario/RobisConverter.h"
-#include "scenario/Scenario.h"
+#include "taws/planners/EmbeddedPlanner.h"
+#include "taws/scenario/RobisConverter.h"
+#include "taws/scenario/Scenario.h"
 #include "support/TestSupport.h"
 
 namespace taws {

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "bench/ResultsDb.h"
+#include "taws/bench/ResultsDb.h"
 #include "bench/TinyDataset.h"
 #include "support/ChildProcess.h"
 #include "support/TestSupport.h"

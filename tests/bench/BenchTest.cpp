@@ -10,9 +10,9 @@
 #include <sstream>
 #include <thread>
 
-#include "bench/BenchReport.h"
-#include "bench/BenchRunner.h"
-#include "bench/ResultsDb.h"
+#include "taws/bench/BenchReport.h"
+#include "taws/bench/BenchRunner.h"
+#include "taws/bench/ResultsDb.h"
 #include "bench/TinyDataset.h"
 #include "support/TestSupport.h"
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 
-#include "map/MapIO.h"
+#include "taws/map/MapIO.h"
 #include "support/TestSupport.h"
 
 namespace taws {

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "map/MapIO.h"
+#include "taws/map/MapIO.h"
 #include "support/TestSupport.h"
 
 namespace taws {

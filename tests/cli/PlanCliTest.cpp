@@ -2,7 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/AtomicFile.h"
+#include "taws/core/AtomicFile.h"
 #include "support/TestSupport.h"
 
 namespace taws {

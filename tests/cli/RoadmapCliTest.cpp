@@ -3,7 +3,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "map/MapIO.h"
+#include "taws/map/MapIO.h"
 #include "support/TestSupport.h"
 
 namespace taws {

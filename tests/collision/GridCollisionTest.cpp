@@ -3,11 +3,11 @@
 
 #include <cmath>
 
-#include "collision/GridCollisionChecker.h"
-#include "collision/GridTraversal.h"
-#include "core/Random.h"
-#include "map/Inflation.h"
-#include "map/MapIO.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/collision/GridTraversal.h"
+#include "taws/core/Random.h"
+#include "taws/map/Inflation.h"
+#include "taws/map/MapIO.h"
 #include "support/TestSupport.h"
 
 namespace taws {

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "collision/MeshCollisionChecker.h"
-#include "collision/MeshIO.h"
-#include "core/Error.h"
-#include "core/Random.h"
+#include "taws/collision/MeshCollisionChecker.h"
+#include "taws/collision/MeshIO.h"
+#include "taws/core/Error.h"
+#include "taws/core/Random.h"
 #include "support/TestSupport.h"
 
 namespace taws {

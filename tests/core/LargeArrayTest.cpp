@@ -9,7 +9,7 @@
 #include <numeric>
 #include <vector>
 
-#include "core/LargeArray.h"
+#include "taws/core/LargeArray.h"
 
 namespace taws {
 namespace {

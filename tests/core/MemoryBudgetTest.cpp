@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <limits>
 
-#include "core/Interrupt.h"
-#include "core/MemoryBudget.h"
+#include "taws/core/Interrupt.h"
+#include "taws/core/MemoryBudget.h"
 
 namespace taws {
 namespace {

@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "bench/BenchReport.h"
-#include "bench/ResultsDb.h"
+#include "taws/bench/BenchReport.h"
+#include "taws/bench/ResultsDb.h"
 #include "bench/TinyDataset.h"
 #include "support/TestSupport.h"
 

@@ -16,16 +16,16 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "collision/GridCollisionChecker.h"
-#include "kernels/Device.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/kernels/Device.h"
 #include "kernels/DeviceInputs.h"
-#include "kernels/MinPlus.h"
-#include "map/MapGenerator.h"
-#include "paths/TravelCosts.h"
-#include "plugins/DeviceScoring.h"
-#include "plugins/PluginHost.h"
-#include "plugins/PluginLoader.h"
-#include "roadmap/RoadmapBuilder.h"
+#include "taws/kernels/MinPlus.h"
+#include "taws/map/MapGenerator.h"
+#include "taws/paths/TravelCosts.h"
+#include "taws/plugins/DeviceScoring.h"
+#include "taws/plugins/PluginHost.h"
+#include "taws/plugins/PluginLoader.h"
+#include "taws/roadmap/RoadmapBuilder.h"
 
 namespace taws {
 namespace {

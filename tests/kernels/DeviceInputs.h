@@ -9,9 +9,9 @@
 #include <numbers>
 #include <vector>
 
-#include "core/Random.h"
-#include "kernels/Device.h"
-#include "kernels/ShortestPaths.h"
+#include "taws/core/Random.h"
+#include "taws/kernels/Device.h"
+#include "taws/kernels/ShortestPaths.h"
 
 namespace taws::test {
 

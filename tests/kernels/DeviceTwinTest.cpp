@@ -18,16 +18,16 @@
 #include <string>
 #include <vector>
 
-#include "collision/GridCollisionChecker.h"
-#include "collision/GridTraversal.h"
-#include "core/Device.h"
-#include "core/Error.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/collision/GridTraversal.h"
+#include "taws/core/Device.h"
+#include "taws/core/Error.h"
 #include "kernels/DeviceInputs.h"
-#include "kernels/MinPlus.h"
-#include "map/MapIO.h"
-#include "plugins/DeviceScoring.h"
-#include "plugins/PluginHost.h"
-#include "plugins/PluginLoader.h"
+#include "taws/kernels/MinPlus.h"
+#include "taws/map/MapIO.h"
+#include "taws/plugins/DeviceScoring.h"
+#include "taws/plugins/PluginHost.h"
+#include "taws/plugins/PluginLoader.h"
 #include "support/TestSupport.h"
 
 namespace taws {

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "kernels/MinPlus.h"
-#include "kernels/ShortestPaths.h"
+#include "taws/kernels/MinPlus.h"
+#include "taws/kernels/ShortestPaths.h"
 
 namespace taws::kernels {
 

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <limits>
 
-#include "core/Random.h"
-#include "map/BoxDecomposition.h"
-#include "map/Inflation.h"
+#include "taws/core/Random.h"
+#include "taws/map/BoxDecomposition.h"
+#include "taws/map/Inflation.h"
 
 namespace taws {
 namespace {

@@ -1,4 +1,4 @@
-#include "map/MapGenerator.h"
+#include "taws/map/MapGenerator.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,9 +7,9 @@
 #include <queue>
 #include <set>
 
-#include "core/Error.h"
-#include "core/Stopwatch.h"
-#include "map/MapIO.h"
+#include "taws/core/Error.h"
+#include "taws/core/Stopwatch.h"
+#include "taws/map/MapIO.h"
 #include "support/TestSupport.h"
 
 namespace taws {

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "core/Error.h"
-#include "map/MapIO.h"
+#include "taws/core/Error.h"
+#include "taws/map/MapIO.h"
 #include "support/TestSupport.h"
 
 namespace taws {

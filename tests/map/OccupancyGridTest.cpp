@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/Error.h"
-#include "map/OccupancyGrid.h"
+#include "taws/core/Error.h"
+#include "taws/map/OccupancyGrid.h"
 #include "support/TestSupport.h"
 
 namespace taws {

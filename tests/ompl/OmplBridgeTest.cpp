@@ -22,10 +22,10 @@
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/util/Console.h>
 
-#include "core/Error.h"
-#include "ompl/OmplChecker.h"
-#include "ompl/PlannerDataExport.h"
-#include "roadmap/RoadmapBuilder.h"
+#include "taws/core/Error.h"
+#include "taws/ompl/OmplChecker.h"
+#include "taws/ompl/PlannerDataExport.h"
+#include "taws/roadmap/RoadmapBuilder.h"
 
 namespace taws {
 namespace {

@@ -8,10 +8,10 @@
 #include <limits>
 #include <thread>
 
-#include "core/Error.h"
-#include "core/Interrupt.h"
-#include "core/Random.h"
-#include "paths/TravelCosts.h"
+#include "taws/core/Error.h"
+#include "taws/core/Interrupt.h"
+#include "taws/core/Random.h"
+#include "taws/paths/TravelCosts.h"
 #include "support/TestSupport.h"
 
 namespace taws {

@@ -3,14 +3,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/AtomicFile.h"
-#include "map/MapIO.h"
-#include "pddl/PddlDomain.h"
-#include "pddl/PddlExport.h"
-#include "pddl/PddlProblem.h"
-#include "pddl/PlanParser.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/map/MapIO.h"
+#include "taws/pddl/PddlDomain.h"
+#include "taws/pddl/PddlExport.h"
+#include "taws/pddl/PddlProblem.h"
+#include "taws/pddl/PlanParser.h"
 #include "pddl/TestModels.h"
-#include "planners/EmbeddedPlanner.h"
+#include "taws/planners/EmbeddedPlanner.h"
 
 namespace taws {
 namespace {

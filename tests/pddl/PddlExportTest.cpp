@@ -4,14 +4,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/Error.h"
-#include "pddl/PddlDomain.h"
-#include "pddl/PddlExport.h"
-#include "pddl/PddlModel.h"
-#include "pddl/PddlProblem.h"
-#include "pddl/PlanParser.h"
+#include "taws/core/Error.h"
+#include "taws/pddl/PddlDomain.h"
+#include "taws/pddl/PddlExport.h"
+#include "taws/pddl/PddlModel.h"
+#include "taws/pddl/PddlProblem.h"
+#include "taws/pddl/PlanParser.h"
 #include "pddl/TestModels.h"
-#include "planners/EmbeddedPlanner.h"
+#include "taws/planners/EmbeddedPlanner.h"
 
 namespace taws {
 namespace {

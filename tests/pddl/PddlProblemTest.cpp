@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "core/Error.h"
-#include "pddl/PddlProblem.h"
+#include "taws/core/Error.h"
+#include "taws/pddl/PddlProblem.h"
 #include "support/TestSupport.h"
 
 namespace taws {

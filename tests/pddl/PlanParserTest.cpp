@@ -3,14 +3,14 @@
 // broken plan.
 #include <gtest/gtest.h>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "pddl/PddlDomain.h"
-#include "pddl/PddlModel.h"
-#include "pddl/PddlProblem.h"
-#include "pddl/PlanParser.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/pddl/PddlDomain.h"
+#include "taws/pddl/PddlModel.h"
+#include "taws/pddl/PddlProblem.h"
+#include "taws/pddl/PlanParser.h"
 #include "pddl/TestModels.h"
-#include "planners/EmbeddedPlanner.h"
+#include "taws/planners/EmbeddedPlanner.h"
 
 namespace taws {
 namespace {

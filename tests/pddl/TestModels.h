@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "core/AtomicFile.h"
-#include "pddl/PddlWriter.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/pddl/PddlWriter.h"
 #include "support/TestSupport.h"
-#include "task/TaskModel.h"
+#include "taws/task/TaskModel.h"
 
 namespace taws::test {
 

@@ -3,19 +3,19 @@
 // separate planner process solves the samples.
 #include <gtest/gtest.h>
 
-#include "anytime/AnytimeLoop.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "map/MapIO.h"
-#include "pddl/PddlExport.h"
-#include "pddl/PddlProblem.h"
+#include "taws/anytime/AnytimeLoop.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/map/MapIO.h"
+#include "taws/pddl/PddlExport.h"
+#include "taws/pddl/PddlProblem.h"
 #include "pddl/TestModels.h"
-#include "planners/EmbeddedPlanner.h"
-#include "planners/ExternalPlanner.h"
-#include "scenario/Scenario.h"
-#include "scenario/WaypointFile.h"
-#include "scenario/Workspace.h"
-#include "task/PlanValidator.h"
+#include "taws/planners/EmbeddedPlanner.h"
+#include "taws/planners/ExternalPlanner.h"
+#include "taws/scenario/Scenario.h"
+#include "taws/pddl/WaypointFile.h"
+#include "taws/pipeline/Workspace.h"
+#include "taws/task/PlanValidator.h"
 
 namespace taws {
 namespace {

@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "core/Random.h"
-#include "core/Stopwatch.h"
-#include "planners/EmbeddedPlanner.h"
+#include "taws/core/Random.h"
+#include "taws/core/Stopwatch.h"
+#include "taws/planners/EmbeddedPlanner.h"
 #include "support/TestSupport.h"
-#include "task/PlanValidator.h"
-#include "task/TaskModel.h"
+#include "taws/task/PlanValidator.h"
+#include "taws/task/TaskModel.h"
 
 namespace taws {
 namespace {

@@ -11,17 +11,17 @@
 #include <fstream>
 #include <thread>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "pddl/PddlDomain.h"
-#include "pddl/PddlModel.h"
-#include "pddl/PddlProblem.h"
-#include "pddl/PlanParser.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Error.h"
+#include "taws/pddl/PddlDomain.h"
+#include "taws/pddl/PddlModel.h"
+#include "taws/pddl/PddlProblem.h"
+#include "taws/pddl/PlanParser.h"
 #include "pddl/TestModels.h"
-#include "planners/EmbeddedPlanner.h"
-#include "planners/ExternalPlanner.h"
+#include "taws/planners/EmbeddedPlanner.h"
+#include "taws/planners/ExternalPlanner.h"
 #include "planners/Subprocess.h"
-#include "scenario/Scenario.h"
+#include "taws/scenario/Scenario.h"
 
 namespace taws {
 namespace {

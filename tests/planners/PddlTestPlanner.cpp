@@ -11,11 +11,11 @@
 #include <exception>
 #include <string>
 
-#include "pddl/PddlDomain.h"
-#include "pddl/PddlModel.h"
-#include "pddl/PddlProblem.h"
-#include "pddl/PlanParser.h"
-#include "planners/EmbeddedPlanner.h"
+#include "taws/pddl/PddlDomain.h"
+#include "taws/pddl/PddlModel.h"
+#include "taws/pddl/PddlProblem.h"
+#include "taws/pddl/PlanParser.h"
+#include "taws/planners/EmbeddedPlanner.h"
 
 namespace {
 

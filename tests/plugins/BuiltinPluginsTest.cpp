@@ -16,13 +16,13 @@
 #include <thread>
 #include <vector>
 
-#include "collision/GridCollisionChecker.h"
-#include "collision/GridTraversal.h"
-#include "core/Error.h"
-#include "core/Random.h"
-#include "map/MapIO.h"
-#include "plugins/PluginHost.h"
-#include "plugins/PluginLoader.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/collision/GridTraversal.h"
+#include "taws/core/Error.h"
+#include "taws/core/Random.h"
+#include "taws/map/MapIO.h"
+#include "taws/plugins/PluginHost.h"
+#include "taws/plugins/PluginLoader.h"
 #include "support/TestSupport.h"
 
 namespace taws {

@@ -15,12 +15,12 @@
 #include <thread>
 #include <vector>
 
-#include "collision/GridCollisionChecker.h"
-#include "core/Error.h"
-#include "core/Random.h"
-#include "plugins/PluginHost.h"
-#include "plugins/PluginLoader.h"
-#include "roadmap/RoadmapBuilder.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/core/Error.h"
+#include "taws/core/Random.h"
+#include "taws/plugins/PluginHost.h"
+#include "taws/plugins/PluginLoader.h"
+#include "taws/roadmap/RoadmapBuilder.h"
 #include "support/TestSupport.h"
 
 namespace taws {

@@ -13,10 +13,10 @@
 #include <typeinfo>
 #include <vector>
 
-#include "collision/GridCollisionChecker.h"
-#include "core/Error.h"
-#include "plugins/PluginHost.h"
-#include "plugins/PluginLoader.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/core/Error.h"
+#include "taws/plugins/PluginHost.h"
+#include "taws/plugins/PluginLoader.h"
 #include "support/TestSupport.h"
 
 namespace taws {

@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "map/MapIO.h"
+#include "taws/map/MapIO.h"
 #include "plugins/PluginWatchdog.h"
 #include "support/TestSupport.h"
 

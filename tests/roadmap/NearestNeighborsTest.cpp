@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/Interrupt.h"
-#include "core/Random.h"
-#include "roadmap/NearestNeighbors.h"
+#include "taws/core/Interrupt.h"
+#include "taws/core/Random.h"
+#include "taws/roadmap/NearestNeighbors.h"
 
 namespace taws {
 namespace {

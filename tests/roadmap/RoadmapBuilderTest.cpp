@@ -3,12 +3,12 @@
 
 #include <cmath>
 
-#include "collision/GridCollisionChecker.h"
-#include "collision/GridTraversal.h"
-#include "core/Error.h"
-#include "core/Random.h"
-#include "map/MapIO.h"
-#include "roadmap/RoadmapBuilder.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/collision/GridTraversal.h"
+#include "taws/core/Error.h"
+#include "taws/core/Random.h"
+#include "taws/map/MapIO.h"
+#include "taws/roadmap/RoadmapBuilder.h"
 #include "support/TestSupport.h"
 
 namespace taws {

@@ -4,12 +4,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "collision/GridCollisionChecker.h"
-#include "core/AtomicFile.h"
-#include "core/Checksum.h"
-#include "core/Error.h"
-#include "roadmap/RoadmapBuilder.h"
-#include "roadmap/RoadmapIO.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/core/AtomicFile.h"
+#include "taws/core/Checksum.h"
+#include "taws/core/Error.h"
+#include "taws/roadmap/RoadmapBuilder.h"
+#include "taws/roadmap/RoadmapIO.h"
 #include "support/TestSupport.h"
 
 namespace taws {

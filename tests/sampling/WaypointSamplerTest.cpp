@@ -3,8 +3,8 @@
 #include <cmath>
 #include <map>
 
-#include "core/Random.h"
-#include "sampling/WaypointSampler.h"
+#include "taws/core/Random.h"
+#include "taws/sampling/WaypointSampler.h"
 
 namespace taws {
 namespace {

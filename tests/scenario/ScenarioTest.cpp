@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "core/Error.h"
-#include "scenario/RobisConverter.h"
-#include "scenario/Scenario.h"
+#include "taws/core/Error.h"
+#include "taws/scenario/RobisConverter.h"
+#include "taws/scenario/Scenario.h"
 #include "support/TestSupport.h"
 
 namespace taws {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "map/OccupancyGrid.h"
+#include "taws/map/OccupancyGrid.h"
 
 namespace taws::test {
 

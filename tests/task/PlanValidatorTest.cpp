@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "core/Error.h"
-#include "task/PlanValidator.h"
-#include "task/TaskModel.h"
+#include "taws/core/Error.h"
+#include "taws/task/PlanValidator.h"
+#include "taws/task/TaskModel.h"
 
 namespace taws {
 namespace {

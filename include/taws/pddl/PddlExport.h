@@ -1,0 +1,60 @@
+#pragma once
+// One sample's task as a folder (what `taws export-pddl` writes and `taws
+// validate` reads): domain.pddl + problem.pddl (temporal: POPF, OPTIC,
+// LPG-td), domain_classical.pddl + problem_classical.pddl (Fast Downward),
+// domain_numeric.pddl + problem_numeric.pddl (ENHSP), waypoints.yaml (ROSPlan
+// waypoint file of wp0..), and model.json (the exact task model and PDDL
+// vocabulary, so plans are checked against the numbers planning used).
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "taws/pddl/PddlWriter.h"
+#include "taws/pddl/WaypointFile.h"
+#include "taws/task/TaskModel.h"
+
+namespace taws {
+
+class Workspace;
+
+// The workspace's robot name and, per model activity, its plugin's pddl_action.
+PddlVocabulary pddl_vocabulary(const Workspace& ws);
+
+// The ROSPlan waypoint file of a model's waypoints (wp0.. at their roadmap configurations;
+// on planar roadmaps the heading is 0, or the one the scenario's waypoint file gives there).
+WaypointFile model_waypoints(const Workspace& ws, const std::vector<std::uint32_t>& nodes);
+
+nlohmann::json task_model_json(const TaskModel& model);
+// Throws Error naming `where` and the field.
+TaskModel task_model_from_json(const nlohmann::json& j, const std::string& where);
+
+struct TaskExport {
+  TaskModel model;
+  PddlVocabulary vocabulary;
+  WaypointFile waypoints;
+  nlohmann::json meta = nlohmann::json::object();  // provenance (scenario, seed, roadmap nodes)
+};
+
+inline constexpr const char* kModelFile = "model.json";
+
+// Writes every file into `dir` (created when missing); returns (file name, bytes) in writing order.
+std::vector<std::pair<std::string, std::uintmax_t>> write_task_export(
+    const std::filesystem::path& dir, const TaskExport& task);
+
+struct LoadedTask {
+  TaskModel model;
+  PddlNames names;
+  std::string source;  // what the model was read from
+};
+
+// From dir/model.json when present (and no explicit PDDL files are given),
+// else from the PDDL domain + problem (default dir/domain.pddl, dir/problem.pddl)
+// through model_from_pddl. Throws Error naming the file.
+LoadedTask load_task_export(const std::filesystem::path& dir,
+                            const std::filesystem::path& domain = {},
+                            const std::filesystem::path& problem = {});
+
+}  // namespace taws

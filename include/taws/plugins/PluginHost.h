@@ -1,0 +1,180 @@
+#pragma once
+// The engine side of the plugin boundary: the host handle and API table given
+// to plugins, and C++ wrappers around plugin instances that check everything
+// a plugin returns.
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <memory>
+#include <atomic>
+#include <mutex>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "taws/collision/CollisionChecker.h"
+#include "taws/plugins/PluginLoader.h"
+#include "taws/plugins/PluginOptions.h"
+#include "taws/plugin.h"
+
+namespace taws {
+
+class GridCollisionChecker;
+class OccupancyGrid;
+
+// What plugins may query: the map, the collision scene, line of sight.
+class PluginHost {
+ public:
+  // Either a 2-D grid scene or a bare configuration space (bounds only).
+  PluginHost(const GridCollisionChecker* grid_scene, std::filesystem::path base_dir);
+  PluginHost(const CollisionChecker* space, std::filesystem::path base_dir);
+  ~PluginHost();
+
+  const taws_host* handle() const { return reinterpret_cast<const taws_host*>(this); }
+  static const PluginHost* from_handle(const taws_host* h) { return reinterpret_cast<const PluginHost*>(h); }
+  static const taws_host_api* api();
+
+  const std::filesystem::path& base_dir() const { return base_dir_; }
+  const GridCollisionChecker* grid_scene() const { return grid_; }
+  const CollisionChecker* space() const { return space_; }
+  // The occupied-cells mask used for line of sight (2-D scenes).
+  const std::vector<std::uint8_t>& sight_mask() const { return sight_; }
+  // Line of sight between two world points: no occupied cell on the segment
+  // (unknown cells do not block); with `exempt_target`, the cell holding `to`
+  // does not count. Exact grid traversal, sped up by stepping through free
+  // space with the distance field where it is open.
+  bool sight_clear(double x0, double y0, double x1, double y1, bool exempt_target) const;
+
+  // Grids read for plugins (read_grid) live as long as the host.
+  struct LoadedGrid;
+  const LoadedGrid& keep_grid(std::unique_ptr<LoadedGrid> grid) const;
+
+ private:
+  const GridCollisionChecker* grid_ = nullptr;
+  const CollisionChecker* space_ = nullptr;
+  std::filesystem::path base_dir_;
+  std::vector<std::uint8_t> sight_;
+  std::vector<float> sight_clearance_;  // per cell, cells of free space around any point of it
+  std::vector<double> lower_, upper_;
+  mutable std::mutex grids_mutex_;
+  mutable std::vector<std::unique_ptr<LoadedGrid>> grids_;
+  friend struct HostApiImpl;
+};
+
+// Collects the message a plugin writes through set_error.
+class PluginError {
+ public:
+  taws_error* handle() { return reinterpret_cast<taws_error*>(this); }
+  static PluginError* from_handle(taws_error* e) { return reinterpret_cast<PluginError*>(e); }
+  void set(std::string message) { message_ = std::move(message); }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string message_;
+};
+
+struct ActivityInstance {
+  std::string id;
+  std::string name;
+  double duration = 0.0;
+  std::vector<double> anchor;  // empty when the plugin gives none
+};
+
+struct PreferenceInstance {
+  std::string id;
+  std::string name;
+  bool hard = false;
+};
+
+// Shared parts of an activity or preference plugin instance.
+class ScoringPlugin {
+ public:
+  virtual ~ScoringPlugin();
+  const std::string& instance_name() const { return instance_name_; }
+  const std::string& template_name() const { return template_name_; }
+  std::string library_path() const { return ref_.library->path().string(); }
+  // The library's own name (e.g. taws-builtin-ring) and the validated options: DeviceScoring reads them.
+  std::string library_name() const { return ref_.library->name(); }
+  const PluginOptions& options() const { return options_; }
+  std::size_t function_count() const { return functions_; }
+  // out[j * stride + i] for functions [first, first + count) at configuration i
+  // of `configs` (configuration-major, `dimension` per configuration). Checks
+  // every value; throws Error naming the library, the instance and the problem.
+  void evaluate(std::span<const double> configs, std::size_t dimension, std::size_t first, std::size_t count,
+                float* out, std::size_t stride) const;
+  // Seconds spent in the plugin's evaluate so far (all threads).
+  double evaluate_seconds() const;
+
+ protected:
+  ScoringPlugin(PluginTemplateRef ref, std::string instance_name, PluginOptions options);
+  void create(const PluginHost& host);
+  std::string context() const;  // "plugin 'ring' (instance 'doughnuts', /path/libtaws_ring.so)"
+
+  PluginTemplateRef ref_;
+  std::string instance_name_;
+  std::string template_name_;
+  PluginOptions options_;
+  void* instance_ = nullptr;
+  std::size_t functions_ = 0;
+  bool activity_ = true;
+  mutable std::mutex serial_;  // held around evaluate when the plugin sets TAWS_FLAG_SERIAL
+  mutable std::atomic<std::uint64_t> evaluate_ns_{0};
+};
+
+class ActivityPlugin final : public ScoringPlugin {
+ public:
+  // Validates `options` against the template and creates the instance.
+  ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
+                 const PluginHost& host, const std::string& where);
+  ~ActivityPlugin() override;
+  const std::vector<ActivityInstance>& activities() const { return activities_; }
+
+ private:
+  std::vector<ActivityInstance> activities_;
+};
+
+class PreferencePlugin final : public ScoringPlugin {
+ public:
+  PreferencePlugin(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
+                   const PluginHost& host, const std::string& where);
+  ~PreferencePlugin() override;
+  const std::vector<PreferenceInstance>& preferences() const { return preferences_; }
+
+ private:
+  std::vector<PreferenceInstance> preferences_;
+};
+
+// A collision back end plugin as the engine's CollisionChecker.
+class PluginCollisionChecker final : public CollisionChecker {
+ public:
+  PluginCollisionChecker(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
+                         const std::filesystem::path& base_dir, const std::string& where);
+  ~PluginCollisionChecker() override;
+
+  std::size_t dimension() const override { return bounds_.dimension(); }
+  const Bounds& bounds() const override { return bounds_; }
+  void check_points(std::span<const double> configs, std::span<std::uint8_t> valid) const override;
+  void check_motions(std::span<const double> from, std::span<const double> to,
+                     std::span<std::uint8_t> valid) const override;
+  double distance(const double* a, const double* b) const override;
+  std::string describe() const override;
+
+ private:
+  std::string context() const;
+  // One validity callback over `valid.size()` items, in parallel chunks
+  // unless the plugin is serial: `prepare(b, e, error)` lays out items
+  // b .. e - 1 and returns the call that asks the plugin about them (writing
+  // valid[b .. e)); answers other than 0 or 1, a failed status and exceptions
+  // escaping the plugin become Errors naming the callback.
+  template <class Prepare>
+  void run_validity(const char* callback, std::span<std::uint8_t> valid, Prepare&& prepare) const;
+  PluginTemplateRef ref_;
+  std::string instance_name_;
+  PluginOptions options_;
+  std::unique_ptr<PluginHost> host_;
+  void* instance_ = nullptr;
+  Bounds bounds_;
+  mutable std::mutex serial_;
+};
+
+}  // namespace taws
