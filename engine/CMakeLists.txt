@@ -7,6 +7,10 @@ add_library(taws_engine STATIC
   core/LargeArray.cpp
   core/Log.cpp
   core/MemoryBudget.cpp
+  core/Parse.cpp
+  core/StopToken.cpp
+  core/Value.cpp
+  core/Yaml.cpp
   map/BoxDecomposition.cpp
   map/Inflation.cpp
   map/MapGenerator.cpp
@@ -26,10 +30,12 @@ add_library(taws_engine STATIC
   roadmap/StartCheck.cpp
   paths/TravelCosts.cpp
   task/TaskModel.cpp
+  task/TaskSpec.cpp
   task/PlanValidator.cpp
   planners/EmbeddedPlanner.cpp
   planners/Planner.cpp
   planners/ExternalPlanner.cpp
+  planners/PlannerFactory.cpp
   planners/Subprocess.cpp
   pddl/PddlProblem.cpp
   pddl/PddlDomain.cpp
@@ -42,9 +48,11 @@ add_library(taws_engine STATIC
   scenario/ExampleScenario.cpp
   scenario/RobisConverter.cpp
   scenario/Scenario.cpp
+  pipeline/Approach.cpp
   pipeline/Workspace.cpp
   pddl/WaypointFile.cpp
   anytime/AnytimeLoop.cpp
+  anytime/TaskSpace.cpp
   anytime/Baselines.cpp
   anytime/Refinement.cpp
   plugins/PluginHost.cpp
@@ -90,6 +98,7 @@ add_executable(taws
   cli/PluginsCommand.cpp
   cli/RoadmapCommand.cpp
   cli/ValidateCommand.cpp
+  cli/Signals.cpp
 )
 target_link_libraries(taws PRIVATE taws::engine taws_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The MPI mode of `taws bench`, where MPI is installed.

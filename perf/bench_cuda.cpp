@@ -29,6 +29,7 @@
 #include "taws/kernels/MinPlus.h"
 #include "taws/map/MapGenerator.h"
 #include "taws/paths/TravelCosts.h"
+#include "taws/core/Yaml.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/plugins/PluginLoader.h"
 #include "taws/roadmap/RoadmapBuilder.h"
@@ -339,9 +340,9 @@ const ScoringSetup& scoring_setup() {
     };
     for (auto* v : {&out->ring_x, &out->ring_y, &out->zone_x, &out->zone_y}) reparse(*v);
     out->rings = std::make_unique<ActivityPlugin>(out->registry->find(PluginKind::activity, "ring"), "doughnuts",
-                                                  YAML::Load(rings + "]"), *out->host, "bench");
+                                                  value_from_yaml(YAML::Load(rings + "]")), *out->host, "bench");
     out->zones = std::make_unique<PreferencePlugin>(out->registry->find(PluginKind::preference, "zone"), "doors",
-                                                    YAML::Load("{" + hard + "], " + soft + "]}"), *out->host, "bench");
+                                                    value_from_yaml(YAML::Load("{" + hard + "], " + soft + "]}")), *out->host, "bench");
     for (std::size_t i = 0; i < kScoreNodes; ++i) {
       double x, y;
       free_point(x, y);

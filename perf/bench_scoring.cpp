@@ -8,6 +8,7 @@
 #include "PerfSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/map/MapIO.h"
+#include "taws/core/Yaml.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/plugins/RoadmapScores.h"
 #include "taws/roadmap/RoadmapBuilder.h"
@@ -36,8 +37,8 @@ const Setup* setup() {
     out->checker = std::make_unique<GridCollisionChecker>(out->map->grid);
     out->registry = std::make_unique<PluginRegistry>();
     out->host = std::make_unique<PluginHost>(out->checker.get(), robis);
-    YAML::Node ring_options = YAML::Load("{instances: {file: object_config/simple_house_40doughnuts_variant00.yaml}}");
-    YAML::Node zone_options = YAML::Load("{hard_regions: {file: prefs/prefs_doors.yaml}, soft_regions: {file: prefs/prefs_doors.yaml}}");
+    const Value ring_options = value_from_yaml(YAML::Load("{instances: {file: object_config/simple_house_40doughnuts_variant00.yaml}}"));
+    const Value zone_options = value_from_yaml(YAML::Load("{hard_regions: {file: prefs/prefs_doors.yaml}, soft_regions: {file: prefs/prefs_doors.yaml}}"));
     out->rings = std::make_unique<ActivityPlugin>(out->registry->find(PluginKind::activity, "ring"), "doughnuts",
                                                   ring_options, *out->host, "bench");
     out->zones = std::make_unique<PreferencePlugin>(out->registry->find(PluginKind::preference, "zone"), "doors",

@@ -17,7 +17,7 @@ function(taws_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
-taws_add_test(test_core core/MemoryBudgetTest.cpp core/LargeArrayTest.cpp)
+taws_add_test(test_core core/MemoryBudgetTest.cpp core/LargeArrayTest.cpp core/StopTokenTest.cpp core/ValueTest.cpp)
 taws_add_test(test_map map/OccupancyGridTest.cpp map/MapIOTest.cpp map/InflationTest.cpp map/MapGeneratorTest.cpp)
 taws_add_test(test_collision collision/GridCollisionTest.cpp collision/MeshCollisionTest.cpp)
 taws_add_test(test_roadmap roadmap/RoadmapBuilderTest.cpp roadmap/RoadmapIOTest.cpp roadmap/NearestNeighborsTest.cpp)

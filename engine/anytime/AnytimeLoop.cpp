@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "taws/anytime/Refinement.h"
+#include "taws/core/EnumNames.h"
 #include "taws/core/Log.h"
-#include "taws/sampling/WaypointSampler.h"
 
 namespace taws {
 
@@ -16,7 +16,109 @@ constexpr double kPenaltyTie = 1e-9;
 constexpr std::size_t kMaxErrorsInARow = 3;
 // Distinct plans refined off the roadmap at the end of the loop.
 constexpr std::size_t kRefinedPlans = 4;
+
+constexpr EnumName<StopReason> kStopReasons[] = {
+    {StopReason::time_limit, "time limit"},
+    {StopReason::optimal, "optimal"},
+    {StopReason::interrupted, "interrupted"},
+    {StopReason::infeasible, "infeasible"},
+    {StopReason::error, "error"},
+    {StopReason::fixed_waypoints, "fixed waypoints"},
+    {StopReason::call_limit, "call limit"},
+    {StopReason::unsolvable_everywhere, "unsolvable on every candidate"},
+    {StopReason::planner_errors, "planner errors"},
+    {StopReason::stagnated, "stagnated"},
+    {StopReason::one_call, "one call"},
+    {StopReason::unsolvable, "unsolvable"},
+    {StopReason::timeout, "timeout"},
+};
+
+// The infeasible result: nothing to sample or plan.
+AnytimeResult infeasible(std::string why) {
+  AnytimeResult result;
+  result.status = PlanStatus::unsolvable;
+  result.message = std::move(why);
+  result.stop_reason = StopReason::infeasible;
+  return result;
+}
+
+// Fixed waypoints only (scenario waypoints.mode: only): nothing to sample, so
+// one planner call over the start and the fixed waypoints with all the time left.
+AnytimeResult run_fixed_only(const TaskSpace& space, Planner& planner, const AnytimeOptions& set,
+                             const StopToken& stop, const AnytimeHooks& hooks) {
+  AnytimeResult result;
+  const Stopwatch& clock = space.clock();
+  Stopwatch phase;
+  const std::vector<NodeId> nodes = space.with_fixed_nodes({});
+  const TaskModel model = space.build_model(nodes);
+  result.phases.sampling += phase.seconds();
+  phase.restart();
+  PlannerResult r = planner.solve(model, stop.with_timeout(std::max(0.0, set.time_limit - clock.seconds())));
+  result.phases.planning += phase.seconds();
+  stop.count_call();
+  result.calls.push_back({clock.seconds(), nodes.size() - 1, nodes.size(), r.status, r.seconds});
+  if (hooks.on_call) hooks.on_call(result.calls.back(), result);
+  result.status = r.status;
+  result.message = r.message;
+  result.stop_reason = StopReason::fixed_waypoints;
+  if (r.status == PlanStatus::solved) {
+    Solution s;
+    s.seconds = clock.seconds();
+    s.plan = std::move(r.plan);
+    s.nodes = nodes;
+    s.optimal = r.optimal;
+    record_solution(result, std::move(s), space.has_preferences(), hooks);
+  }
+  return result;
+}
+
+// The best few distinct plans found, refined in turn (a plan with another
+// order or other stops can come out shorter once off the roadmap), best first,
+// while time is left.
+void refine_best(const TaskSpace& space, const AnytimeOptions& set, std::uint64_t seed, const StopToken& stop,
+                 const AnytimeHooks& hooks, AnytimeResult& result) {
+  const bool preferences = space.has_preferences();
+  const Stopwatch& clock = space.clock();
+  std::vector<std::size_t> order(result.solutions.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return better_solution(result.solutions[a].plan, result.solutions[b].plan, preferences);
+  });
+  std::vector<const Solution*> starts;
+  for (std::size_t i : order) {
+    if (starts.size() >= kRefinedPlans) break;
+    const Solution& s = result.solutions[i];
+    const bool seen = std::any_of(starts.begin(), starts.end(), [&](const Solution* t) {
+      return std::abs(t->plan.duration - s.plan.duration) <= 1e-9 * std::max(1.0, s.plan.duration) &&
+             std::abs(t->plan.penalty - s.plan.penalty) <= 1e-9 * std::max(1.0, s.plan.penalty);
+    });
+    if (!seen) starts.push_back(&s);
+  }
+  std::vector<Solution> refined;
+  Stopwatch phase;
+  // Refining is not a planner call: the call budget does not stop it.
+  const StopToken refine_stop = stop.without_call_limit();
+  for (const Solution* s : starts) {
+    const double left = set.time_limit - clock.seconds();
+    if (left <= 0.0 || stop.interrupted()) break;
+    RefineOptions ro;
+    ro.seed = seed;
+    if (std::optional<Solution> r = refine_solution(space, *s, ro, refine_stop.with_timeout(left))) {
+      r->seconds = clock.seconds();
+      refined.push_back(std::move(*r));
+    }
+  }
+  result.phases.planning += phase.seconds();
+  for (Solution& r : refined) {
+    record_solution(result, std::move(r), preferences, hooks);
+    if (result.best == std::ptrdiff_t(result.solutions.size() - 1)) result.refined = true;
+  }
+}
+
 }  // namespace
+
+const char* to_string(StopReason reason) { return enum_text<StopReason>(kStopReasons, reason); }
+std::optional<StopReason> parse_stop_reason(std::string_view text) { return enum_parse<StopReason>(kStopReasons, text); }
 
 bool better_solution(const Plan& a, const Plan& b, bool preferences) {
   if (preferences) {
@@ -27,16 +129,16 @@ bool better_solution(const Plan& a, const Plan& b, bool preferences) {
   return a.duration < b.duration;
 }
 
-void record_solution(AnytimeResult& result, Solution s, bool preferences, const AnytimeOptions& options) {
+void record_solution(AnytimeResult& result, Solution s, bool preferences, const AnytimeHooks& hooks) {
   result.solutions.push_back(std::move(s));
   const auto idx = static_cast<std::ptrdiff_t>(result.solutions.size() - 1);
   if (result.best < 0 || better_solution(result.solutions.back().plan, result.best_solution()->plan, preferences)) {
     result.best = idx;
-    if (options.on_improvement) options.on_improvement(result);
+    if (hooks.on_improvement) hooks.on_improvement(result);
   }
 }
 
-std::size_t next_sample_size(std::size_t k, PlanStatus status, const AnytimeSettings& set) {
+std::size_t next_sample_size(std::size_t k, PlanStatus status, const AnytimeOptions& set) {
   switch (status) {
     case PlanStatus::solved:
     case PlanStatus::unsolvable: return k + set.step;
@@ -46,108 +148,80 @@ std::size_t next_sample_size(std::size_t k, PlanStatus status, const AnytimeSett
   return k;
 }
 
-AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions& options) {
+AnytimeResult run_anytime(const TaskSpace& space, Planner& planner, const AnytimeOptions& set,
+                          const SamplerOptions& sampler_options, const StopToken& stop, const AnytimeHooks& hooks) {
+  const Stopwatch& clock = space.clock();
+  if (const std::string why = space.infeasibility(); !why.empty()) return infeasible(why);
+  if (space.fixed_only()) return run_fixed_only(space, planner, set, stop, hooks);
   AnytimeResult result;
-  const AnytimeSettings& set = options.settings;
-  const Stopwatch& clock = ws.clock();
-  if (const std::string why = ws.infeasibility(); !why.empty()) {
-    result.status = PlanStatus::unsolvable;
-    result.message = why;
-    result.stop_reason = "infeasible";
-    return result;
-  }
-  if (ws.fixed_only()) {
-    // Fixed waypoints only (scenario waypoints.mode: only): nothing to sample, so one
-    // planner call over the start and the fixed waypoints with all the time left.
-    const std::vector<NodeId> nodes = ws.with_fixed_nodes({});
-    const TaskModel model = ws.build_model(nodes);
-    PlannerResult r =
-        planner.solve(model, Deadline::after(std::max(0.0, set.time_limit - clock.seconds()))
-                                 .with_interrupt(options.interrupt));
-    result.calls.push_back({clock.seconds(), nodes.size() - 1, nodes.size(), r.status, r.seconds});
-    result.status = r.status;
-    result.message = r.message;
-    result.stop_reason = "fixed waypoints";
-    if (r.status == PlanStatus::solved) {
-      Solution s;
-      s.seconds = clock.seconds();
-      s.plan = std::move(r.plan);
-      s.nodes = nodes;
-      s.optimal = r.optimal;
-      record_solution(result, std::move(s), ws.has_preferences(), options);
-    }
-    return result;
-  }
   Stopwatch phase;
-  SamplerOptions so;
-  so.separation_radius = options.sampler.separation_radius;
-  so.suppression = options.sampler.suppression;
-  so.uniform_fallback = options.sampler.uniform_fallback;
-  WaypointSampler sampler(ws.roadmap(), ws.combined_score(), so);
-  ws.phases().sampling += phase.seconds();
+  WaypointSampler sampler(space.roadmap(), space.combined_score(), sampler_options);
+  result.phases.sampling += phase.seconds();
   if (sampler.positive_count() == 0) {
-    result.status = PlanStatus::unsolvable;
-    result.message = "no roadmap node has a positive combined score (every node is forbidden or enables no task "
-                     "activity); set sampler.uniform_fallback to sample uniformly anyway";
-    result.stop_reason = "infeasible";
-    return result;
+    return infeasible(
+        "no roadmap node has a positive combined score (every node is forbidden or enables no task "
+        "activity); set sampler.uniform_fallback to sample uniformly anyway");
   }
   // With no suppression radius, a draw of every positive node is the whole candidate set.
-  const bool full_draw_possible = options.sampler.separation_radius == 0.0 || options.sampler.suppression > 0.0;
-  const bool preferences = ws.has_preferences();
-  Rng rng(options.sampler.seed);
+  const bool full_draw_possible = sampler_options.separation_radius == 0.0 || sampler_options.suppression > 0.0;
+  const bool preferences = space.has_preferences();
+  Rng rng(sampler_options.seed);
   // The last refine_share of the time is kept for the refinement when the loop runs to the limit.
   const double loop_limit = set.refine ? set.time_limit * (1.0 - set.refine_share) : set.time_limit;
   std::size_t k = set.initial_size;
   std::size_t unsolvable_at_full = 0;
   std::size_t since_improvement = 0;
   std::size_t errors_in_a_row = 0;
-  result.stop_reason = "time limit";
+  result.stop_reason = StopReason::time_limit;
   while (true) {
     const double now = clock.seconds();
     const double left = loop_limit - now;
     if (left <= 0.0) break;
-    if (options.interrupt && options.interrupt->load()) {
-      result.stop_reason = "interrupted";
+    if (const StopCause cause = stop.cause(); cause != StopCause::none) {
+      result.stop_reason = cause == StopCause::requested    ? StopReason::interrupted
+                           : cause == StopCause::call_limit ? StopReason::call_limit
+                                                            : StopReason::time_limit;
       break;
     }
     if (set.max_calls > 0 && result.calls.size() >= set.max_calls) {
-      result.stop_reason = "call limit";
+      result.stop_reason = StopReason::call_limit;
       break;
     }
     phase.restart();
     const std::vector<NodeId> drawn = sampler.draw(k, rng);
     // Fixed waypoints (scenario `waypoints:`) join every sample; the size rules
     // below look at the draw.
-    const std::vector<NodeId> nodes = ws.with_fixed_nodes(drawn);
-    const TaskModel model = ws.build_model(nodes);
-    ws.phases().sampling += phase.seconds();
+    const std::vector<NodeId> nodes = space.with_fixed_nodes(drawn);
+    const TaskModel model = space.build_model(nodes);
+    result.phases.sampling += phase.seconds();
     phase.restart();
     const double limit = std::min(set.call_limit, left);
-    PlannerResult r = planner.solve(model, Deadline::after(limit).with_interrupt(options.interrupt));
-    ws.phases().planning += phase.seconds();
+    PlannerResult r = planner.solve(model, stop.with_timeout(limit));
+    result.phases.planning += phase.seconds();
+    stop.count_call();
     const bool covers_all = full_draw_possible && drawn.size() == sampler.positive_count() + 1;
     const bool exhausted = drawn.size() < k + 1;  // the draw ran out of drawable nodes
     const std::ptrdiff_t best_before = result.best;
     result.calls.push_back({clock.seconds(), k, nodes.size(), r.status, r.seconds});
+    if (hooks.on_call) hooks.on_call(result.calls.back(), result);
     if (r.status == PlanStatus::solved) {
       record_solution(result, Solution{clock.seconds(), std::move(r.plan), nodes, result.calls.size() - 1, r.optimal, {}, {}},
-                      preferences, options);
+                      preferences, hooks);
       if (set.stop_when_optimal && covers_all && r.optimal) {
         result.proven_optimal = true;
-        result.stop_reason = "optimal";
+        result.stop_reason = StopReason::optimal;
         break;
       }
     } else if (r.status == PlanStatus::timeout) {
-      if (options.interrupt && options.interrupt->load()) {
-        result.stop_reason = "interrupted";
+      if (stop.interrupted()) {
+        result.stop_reason = StopReason::interrupted;
         break;
       }
     } else if (r.status == PlanStatus::unsolvable) {
       // Unsolvable on every candidate at once cannot happen after the
       // feasibility check unless the planner disagrees; stop rather than spin.
       if (covers_all && ++unsolvable_at_full >= 2) {
-        result.stop_reason = "unsolvable on every candidate";
+        result.stop_reason = StopReason::unsolvable_everywhere;
         break;
       }
     } else {
@@ -156,7 +230,7 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
       log_warning("planner call " + std::to_string(result.calls.size()) + ": " + r.message);
       if (++errors_in_a_row >= kMaxErrorsInARow) {
         result.message = r.message;
-        result.stop_reason = "planner errors";
+        result.stop_reason = StopReason::planner_errors;
         if (result.best < 0) {
           result.status = PlanStatus::error;
           return result;
@@ -168,51 +242,15 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
     // k beyond the roadmap: every draw is already the whole candidate set.
     k = std::min(next_sample_size(k, r.status, set), std::max<std::size_t>(1, sampler.positive_count()));
     // The start and the fixed waypoints join every draw; the model must fit the memory budget.
-    const std::size_t others = 1 + ws.fixed_nodes().size();
-    k = std::min(k, ws.max_model_waypoints() > others + 1 ? ws.max_model_waypoints() - others : std::size_t(1));
+    const std::size_t others = 1 + space.fixed_nodes().size();
+    k = std::min(k, space.max_model_waypoints() > others + 1 ? space.max_model_waypoints() - others : std::size_t(1));
     since_improvement = result.best != best_before ? 0 : since_improvement + 1;
     if (set.stagnation_calls > 0 && exhausted && result.best >= 0 && since_improvement >= set.stagnation_calls) {
-      result.stop_reason = "stagnated";
+      result.stop_reason = StopReason::stagnated;
       break;
     }
   }
-  if (set.refine && result.best >= 0 && !(options.interrupt && options.interrupt->load())) {
-    // The best few distinct plans found are refined in turn (a plan with
-    // another order or other stops can come out shorter once off the roadmap),
-    // best first, while time is left.
-    std::vector<std::size_t> order(result.solutions.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return better_solution(result.solutions[a].plan, result.solutions[b].plan, preferences);
-    });
-    std::vector<const Solution*> starts;
-    for (std::size_t i : order) {
-      if (starts.size() >= kRefinedPlans) break;
-      const Solution& s = result.solutions[i];
-      const bool seen = std::any_of(starts.begin(), starts.end(), [&](const Solution* t) {
-        return std::abs(t->plan.duration - s.plan.duration) <= 1e-9 * std::max(1.0, s.plan.duration) &&
-               std::abs(t->plan.penalty - s.plan.penalty) <= 1e-9 * std::max(1.0, s.plan.penalty);
-      });
-      if (!seen) starts.push_back(&s);
-    }
-    std::vector<Solution> refined;
-    phase.restart();
-    for (const Solution* s : starts) {
-      const double left = set.time_limit - clock.seconds();
-      if (left <= 0.0 || (options.interrupt && options.interrupt->load())) break;
-      RefineOptions ro;
-      ro.seed = options.sampler.seed;
-      if (std::optional<Solution> r = refine_solution(ws, *s, ro, Deadline::after(left).with_interrupt(options.interrupt))) {
-        r->seconds = clock.seconds();
-        refined.push_back(std::move(*r));
-      }
-    }
-    ws.phases().planning += phase.seconds();
-    for (Solution& r : refined) {
-      record_solution(result, std::move(r), preferences, options);
-      if (result.best == std::ptrdiff_t(result.solutions.size() - 1)) result.refined = true;
-    }
-  }
+  if (set.refine && result.best >= 0 && !stop.interrupted()) refine_best(space, set, sampler_options.seed, stop, hooks, result);
   if (result.best >= 0) {
     result.status = PlanStatus::solved;
   } else {
@@ -223,34 +261,33 @@ AnytimeResult run_anytime(Workspace& ws, Planner& planner, const AnytimeOptions&
   return result;
 }
 
-AnytimeResult run_reference(Workspace& ws, Planner& planner, double time_limit, const std::atomic<bool>* interrupt) {
+AnytimeResult run_reference(const TaskSpace& space, Planner& planner, double time_limit, const StopToken& stop) {
+  if (const std::string why = space.infeasibility(); !why.empty()) return infeasible(why);
   AnytimeResult result;
-  if (const std::string why = ws.infeasibility(); !why.empty()) {
-    result.status = PlanStatus::unsolvable;
-    result.message = why;
-    result.stop_reason = "infeasible";
-    return result;
-  }
+  const Stopwatch& clock = space.clock();
   Stopwatch phase;
-  const std::vector<NodeId> nodes = ws.candidate_nodes();
-  const TaskModel model = ws.build_model(nodes);
-  ws.phases().sampling += phase.seconds();
+  const std::vector<NodeId> nodes = space.candidate_nodes();
+  const TaskModel model = space.build_model(nodes);
+  result.phases.sampling += phase.seconds();
   phase.restart();
-  const double left = std::max(0.0, time_limit - ws.clock().seconds());
-  PlannerResult r = planner.solve(model, Deadline::after(left).with_interrupt(interrupt));
-  ws.phases().planning += phase.seconds();
-  result.calls.push_back({ws.clock().seconds(), nodes.size() - 1, nodes.size(), r.status, r.seconds});
+  const double left = std::max(0.0, time_limit - clock.seconds());
+  PlannerResult r = planner.solve(model, stop.with_timeout(left));
+  result.phases.planning += phase.seconds();
+  stop.count_call();
+  result.calls.push_back({clock.seconds(), nodes.size() - 1, nodes.size(), r.status, r.seconds});
   result.status = r.status;
   result.message = r.message;
   if (r.status == PlanStatus::solved) {
-    result.solutions.push_back({ws.clock().seconds(), std::move(r.plan), nodes, 0, r.optimal, {}, {}});
+    result.solutions.push_back({clock.seconds(), std::move(r.plan), nodes, 0, r.optimal, {}, {}});
     result.best = 0;
     result.proven_optimal = r.optimal;
-    result.stop_reason = r.optimal ? "optimal" : "time limit";
+    result.stop_reason = r.optimal ? StopReason::optimal : StopReason::time_limit;
   } else {
-    result.stop_reason = to_string(r.status);
+    result.stop_reason = r.status == PlanStatus::unsolvable ? StopReason::unsolvable
+                         : r.status == PlanStatus::timeout  ? StopReason::timeout
+                                                            : StopReason::error;
   }
-  if (interrupt && interrupt->load() && !result.proven_optimal) result.stop_reason = "interrupted";
+  if (stop.interrupted() && !result.proven_optimal) result.stop_reason = StopReason::interrupted;
   return result;
 }
 

@@ -35,11 +35,11 @@ struct PreferenceValues {
   std::vector<std::uint8_t> may_dwell;
 };
 
-PreferenceValues evaluate_preferences(const Workspace& ws, std::span<const double> configs) {
+PreferenceValues evaluate_preferences(const TaskSpace& ws, std::span<const double> configs) {
   const std::size_t dim = ws.roadmap().dimension(), m = configs.size() / dim;
   PreferenceValues out{std::vector<float>(m, 1.0f), std::vector<std::uint8_t>(m, 1)};
   std::vector<float> values;
-  for (const auto& plugin : ws.preference_plugins()) {
+  for (const PreferencePlugin* plugin : ws.preference_plugins()) {
     const std::size_t count = plugin->function_count();
     values.resize(count * m);
     plugin->evaluate(configs, dim, 0, count, values.data(), m);
@@ -56,7 +56,7 @@ PreferenceValues evaluate_preferences(const Workspace& ws, std::span<const doubl
 }
 
 // Omega of scored activity `a` at each configuration.
-void evaluate_activity(const Workspace& ws, std::size_t a, std::span<const double> configs, std::vector<float>& out) {
+void evaluate_activity(const TaskSpace& ws, std::size_t a, std::span<const double> configs, std::vector<float>& out) {
   const ScoredActivity& act = ws.scores().activities()[a];
   const ActivityPlugin& plugin = *ws.activity_plugins()[act.plugin];
   std::size_t index = 0;
@@ -70,18 +70,18 @@ void evaluate_activity(const Workspace& ws, std::size_t a, std::span<const doubl
 // by `scores`), `order[0]` being the start, with travel costs in metres: the
 // activities each waypoint enables, its dwell flag and penalty rate are taken
 // from the plugins exactly as TAWS takes them for DPRM nodes.
-TaskModel model_over(const Workspace& ws, const RoadmapScores& scores, std::span<const NodeId> order,
+TaskModel model_over(const TaskSpace& ws, const RoadmapScores& scores, std::span<const NodeId> order,
                      std::vector<float> travel_metres) {
   const NodeId start = ws.roadmap().start();
   TaskModel m = ws.build_model(std::span<const NodeId>(&start, 1));  // activities, goal, precedence, objective
   const std::size_t K = order.size();
-  const float inv_speed = static_cast<float>(1.0 / ws.scenario().speed);
+  const float inv_speed = static_cast<float>(1.0 / ws.speed());
   for (float& t : travel_metres) t *= inv_speed;
   m.travel = std::move(travel_metres);
   std::vector<int> position(scores.node_count(), -1);
   for (std::size_t w = 0; w < K; ++w) position[order[w]] = static_cast<int>(w);
   m.enabled.assign(K, {});
-  const double threshold = ws.scenario().sampler.enable_threshold;
+  const double threshold = ws.enable_threshold();
   for (std::size_t r = 0; r < ws.task().relevant.size(); ++r) {
     for (const NodeValue& v : scores.activity_nodes(ws.task().relevant[r])) {
       if (v.value > threshold && position[v.node] >= 0) m.enabled[std::size_t(position[v.node])].push_back(ActivityId(r));
@@ -96,8 +96,8 @@ TaskModel model_over(const Workspace& ws, const RoadmapScores& scores, std::span
   return m;
 }
 
-bool out_of_time(const AnytimeOptions& o, double now) {
-  return now >= o.settings.time_limit || (o.interrupt && o.interrupt->load());
+bool out_of_time(const AnytimeOptions& o, const StopToken& stop, double now) {
+  return now >= o.time_limit || stop.stop_requested();
 }
 
 // Nothing decided yet: a run that ends without a plan, an error or a proof of
@@ -129,11 +129,11 @@ void finish(AnytimeResult& result, double time_limit) {
 
 // The box FWPG draws an activity's waypoint from: around the DPRM nodes that
 // enable it, else around its anchor, else the whole space.
-Bounds region_box(const Workspace& ws, std::size_t a) {
+Bounds region_box(const TaskSpace& ws, std::size_t a) {
   const Roadmap& dprm = ws.roadmap();
   const Bounds& all = ws.checker().bounds();
   const std::size_t dim = dprm.dimension();
-  const double threshold = ws.scenario().sampler.enable_threshold;
+  const double threshold = ws.enable_threshold();
   Bounds box{std::vector<double>(dim, std::numeric_limits<double>::infinity()),
              std::vector<double>(dim, -std::numeric_limits<double>::infinity())};
   bool any = false;
@@ -169,13 +169,13 @@ struct FixedWaypoint {
 // Draws one configuration of activity `a` in `box` (valid, omega above the
 // threshold, the robot may stop there, accepted with probability equal to the
 // preference product) that joins the DPRM; nullopt after `draws` candidates.
-std::optional<FixedWaypoint> draw_fixed_waypoint(const Workspace& ws, std::size_t a, const Bounds& box,
+std::optional<FixedWaypoint> draw_fixed_waypoint(const TaskSpace& ws, std::size_t a, const Bounds& box,
                                                  std::uint64_t draws, std::size_t neighbours,
                                                  const StaticNeighbors& index, Rng& rng) {
   const Roadmap& dprm = ws.roadmap();
   const CollisionChecker& checker = ws.checker();
   const std::size_t dim = dprm.dimension();
-  const double threshold = ws.scenario().sampler.enable_threshold;
+  const double threshold = ws.enable_threshold();
   const bool preferences = ws.has_preferences();
   std::vector<double> batch(kCandidateBatch * dim), configs, from, to;
   std::vector<std::uint8_t> valid(kCandidateBatch), ok;
@@ -234,14 +234,16 @@ double hash_uniform(const double* q, std::size_t dim, std::uint64_t salt) {
   return static_cast<double>(h >> 11) * 0x1.0p-53;
 }
 
-// The workspace's collision checker, thinned by the preference product: a valid
+// The task space's collision checker, thinned by the preference product: a valid
 // configuration counts as valid with probability equal to its product, so a
 // batch roadmap built on it casts its nodes where preferences are high (the
 // paper's PPRM preference variant). Motions are the base checker's. The start
 // is always valid: the plan begins there whatever the preferences.
 class PreferenceCastChecker final : public CollisionChecker {
  public:
-  PreferenceCastChecker(const Workspace& ws, std::uint64_t salt) : ws_(ws), base_(ws.checker()), salt_(salt) {}
+  PreferenceCastChecker(const TaskSpace& ws, std::uint64_t salt)
+      : ws_(ws), base_(ws.checker()), salt_(salt), start_(ws.roadmap().config(ws.roadmap().start()).begin(),
+                                                           ws.roadmap().config(ws.roadmap().start()).end()) {}
   void set_salt(std::uint64_t salt) { salt_ = salt; }
   std::size_t dimension() const override { return base_.dimension(); }
   const Bounds& bounds() const override { return base_.bounds(); }
@@ -249,7 +251,7 @@ class PreferenceCastChecker final : public CollisionChecker {
     base_.check_points(configs, valid);
     const std::size_t dim = dimension();
     const PreferenceValues pref = evaluate_preferences(ws_, configs);
-    const std::vector<double>& start = ws_.scenario().start;
+    const std::vector<double>& start = start_;
     for (std::size_t i = 0; i < valid.size(); ++i) {
       if (!valid[i]) continue;
       const double* q = configs.data() + i * dim;
@@ -265,21 +267,23 @@ class PreferenceCastChecker final : public CollisionChecker {
   std::string describe() const override { return base_.describe() + " (cast by preference)"; }
 
  private:
-  const Workspace& ws_;
+  const TaskSpace& ws_;
   const CollisionChecker& base_;
   std::uint64_t salt_;
+  std::vector<double> start_;  // the roadmap's start: always valid
 };
 
 }  // namespace
 
-AnytimeResult run_fwpg(Workspace& ws, Planner& planner, const BaselineOptions& o) {
+AnytimeResult run_fwpg(const TaskSpace& ws, Planner& planner, const BaselineOptions& o, const StopToken& stop,
+                       const AnytimeHooks& hooks) {
   AnytimeResult result = undecided();
   const Stopwatch& clock = ws.clock();
   const Roadmap& dprm = ws.roadmap();
   const std::size_t dim = dprm.dimension();
   Stopwatch phase;
   // 1. One waypoint per activity of the scenario (task and distractors), joined to the DPRM.
-  Rng rng = Rng::stream(o.anytime.sampler.seed, kFwpgSalt);
+  Rng rng = Rng::stream(o.seed, kFwpgSalt);
   const StaticNeighbors index(dim, dprm.coords(), o.neighbours);
   std::vector<double> coords = dprm.coords();
   std::vector<Edge> edges = dprm.edges();
@@ -288,7 +292,7 @@ AnytimeResult run_fwpg(Workspace& ws, Planner& planner, const BaselineOptions& o
   std::vector<NodeId> graph_ids{dprm.start()};
   std::string missing;
   for (std::size_t a = 0; a < ws.scores().activities().size(); ++a) {
-    if (out_of_time(o.anytime, clock.seconds())) break;
+    if (out_of_time(o.anytime, stop, clock.seconds())) break;
     std::optional<FixedWaypoint> w =
         draw_fixed_waypoint(ws, a, region_box(ws, a), o.draws_per_activity, o.neighbours, index, rng);
     if (!w) w = draw_fixed_waypoint(ws, a, ws.checker().bounds(), o.draws_per_activity, o.neighbours, index, rng);
@@ -319,39 +323,42 @@ AnytimeResult run_fwpg(Workspace& ws, Planner& planner, const BaselineOptions& o
   std::vector<NodeId> order(K);
   for (std::size_t w = 0; w < K; ++w) order[w] = NodeId(w);
   const TaskModel model = model_over(ws, scores, order, std::move(travel));
-  ws.phases().sampling += phase.seconds();
+  result.phases.sampling += phase.seconds();
   // 4. One planner call with the whole time left.
-  const double left = o.anytime.settings.time_limit - clock.seconds();
-  if (left <= 0.0 || (o.anytime.interrupt && o.anytime.interrupt->load())) {
-    result.stop_reason = left <= 0.0 ? "time limit" : "interrupted";
-    finish(result, o.anytime.settings.time_limit);
+  const double left = o.anytime.time_limit - clock.seconds();
+  if (left <= 0.0 || stop.stop_requested()) {
+    result.stop_reason = left <= 0.0 || !stop.interrupted() ? StopReason::time_limit : StopReason::interrupted;
+    finish(result, o.anytime.time_limit);
     return result;
   }
   phase.restart();
-  PlannerResult r = planner.solve(model, Deadline::after(left).with_interrupt(o.anytime.interrupt));
-  ws.phases().planning += phase.seconds();
+  PlannerResult r = planner.solve(model, stop.with_timeout(left));
+  result.phases.planning += phase.seconds();
+  stop.count_call();
   result.calls.push_back({clock.seconds(), K - 1, K, r.status, r.seconds});
-  result.stop_reason = "one call";
+  if (hooks.on_call) hooks.on_call(result.calls.back(), result);
+  result.stop_reason = StopReason::one_call;
   if (r.status == PlanStatus::solved) {
     record_solution(result, Solution{clock.seconds(), std::move(r.plan), {}, 0, r.optimal, std::move(configs), {}},
-                    ws.has_preferences(), o.anytime);
+                    ws.has_preferences(), hooks);
   } else {
     result.status = r.status;
     result.message = r.message;
     if (!missing.empty()) result.message += " (no waypoint could be placed for: " + missing + ")";
-    if (r.status == PlanStatus::error) result.stop_reason = "error";
+    if (r.status == PlanStatus::error) result.stop_reason = StopReason::error;
   }
-  finish(result, o.anytime.settings.time_limit);
+  finish(result, o.anytime.time_limit);
   return result;
 }
 
-AnytimeResult run_pprm(Workspace& ws, Planner& planner, const BaselineOptions& o) {
+AnytimeResult run_pprm(const TaskSpace& ws, Planner& planner, const BaselineOptions& o, const StopToken& stop,
+                       const AnytimeHooks& hooks) {
   // PPRM does not use the DPRM: its clock starts here.
   const Stopwatch clock;
   AnytimeResult result = undecided();
-  const AnytimeSettings& set = o.anytime.settings;
+  const AnytimeOptions& set = o.anytime;
   const bool preferences = ws.has_preferences();
-  const std::uint64_t seed = o.anytime.sampler.seed;
+  const std::uint64_t seed = o.seed;
   PreferenceCastChecker cast(ws, seed);
   const CollisionChecker& caster = preferences ? static_cast<const CollisionChecker&>(cast) : ws.checker();
   // The same size rules as TAWS, cap included: k never exceeds TAWS's largest
@@ -359,11 +366,11 @@ AnytimeResult run_pprm(Workspace& ws, Planner& planner, const BaselineOptions& o
   // model is larger than a TAWS model can be.
   const std::size_t cap = std::max<std::size_t>(1, ws.candidate_nodes().size() - 1);
   std::size_t k = std::min(std::max<std::size_t>(1, set.initial_size), cap);
-  result.stop_reason = "time limit";
+  result.stop_reason = StopReason::time_limit;
   Stopwatch phase;
   for (std::uint64_t iteration = 0;; ++iteration) {
-    if (out_of_time(o.anytime, clock.seconds())) {
-      if (o.anytime.interrupt && o.anytime.interrupt->load()) result.stop_reason = "interrupted";
+    if (out_of_time(o.anytime, stop, clock.seconds())) {
+      if (stop.interrupted()) result.stop_reason = StopReason::interrupted;
       break;
     }
     phase.restart();
@@ -377,8 +384,8 @@ AnytimeResult run_pprm(Workspace& ws, Planner& planner, const BaselineOptions& o
     Rng stream = Rng::stream(seed ^ kPprmSalt, iteration);
     bp.seed = stream.next();
     cast.set_salt(Rng::stream(seed ^ kCastSalt, iteration).next());
-    const Roadmap prm = build_batch_roadmap(caster, ws.scenario().start, bp);
-    const TravelCosts costs(prm);
+    const Roadmap prm = build_batch_roadmap(caster, ws.roadmap().config(ws.roadmap().start()), bp, stop.without_deadline());
+    const TravelCosts costs(prm, {}, stop.without_deadline());
     const RoadmapScores scores = ws.score_points(prm);
     std::vector<NodeId> order{prm.start()};
     for (NodeId i = 0; i < prm.size(); ++i)
@@ -386,26 +393,28 @@ AnytimeResult run_pprm(Workspace& ws, Planner& planner, const BaselineOptions& o
     std::vector<float> travel(order.size() * order.size());
     costs.submatrix(order, travel.data());
     const TaskModel model = model_over(ws, scores, order, std::move(travel));
-    ws.phases().sampling += phase.seconds();
+    result.phases.sampling += phase.seconds();
     const double left = set.time_limit - clock.seconds();
     if (left <= 0.0) break;
     phase.restart();
-    PlannerResult r = planner.solve(model, Deadline::after(std::min(set.call_limit, left)).with_interrupt(o.anytime.interrupt));
-    ws.phases().planning += phase.seconds();
+    PlannerResult r = planner.solve(model, stop.with_timeout(std::min(set.call_limit, left)));
+    result.phases.planning += phase.seconds();
+    stop.count_call();
     result.calls.push_back({clock.seconds(), k, order.size(), r.status, r.seconds});
+    if (hooks.on_call) hooks.on_call(result.calls.back(), result);
     if (r.status == PlanStatus::solved) {
       std::vector<double> configs;
       for (NodeId n : order) configs.insert(configs.end(), prm.config(n).begin(), prm.config(n).end());
       record_solution(result, Solution{clock.seconds(), std::move(r.plan), {}, result.calls.size() - 1, r.optimal,
                                        std::move(configs), {}},
-                      preferences, o.anytime);
-    } else if (r.status == PlanStatus::timeout && o.anytime.interrupt && o.anytime.interrupt->load()) {
-      result.stop_reason = "interrupted";
+                      preferences, hooks);
+    } else if (r.status == PlanStatus::timeout && stop.interrupted()) {
+      result.stop_reason = StopReason::interrupted;
       break;
     } else if (r.status == PlanStatus::error) {
       result.status = PlanStatus::error;
       result.message = r.message;
-      result.stop_reason = "error";
+      result.stop_reason = StopReason::error;
       return result;
     }
     k = std::min(next_sample_size(k, r.status, set), cap);
@@ -414,14 +423,14 @@ AnytimeResult run_pprm(Workspace& ws, Planner& planner, const BaselineOptions& o
   return result;
 }
 
-std::vector<double> solution_configs(const Workspace& ws, const Solution& s) {
+std::vector<double> solution_configs(const TaskSpace& ws, const Solution& s) {
   if (!s.configs.empty()) return s.configs;
   std::vector<double> out;
   for (NodeId n : s.nodes) out.insert(out.end(), ws.roadmap().config(n).begin(), ws.roadmap().config(n).end());
   return out;
 }
 
-std::size_t hard_violations(const Workspace& ws, const Solution& s) {
+std::size_t hard_violations(const TaskSpace& ws, const Solution& s) {
   const std::size_t dim = ws.roadmap().dimension();
   const std::vector<double> all = solution_configs(ws, s);
   std::vector<double> at;  // where each activity step is done
@@ -434,11 +443,11 @@ std::size_t hard_violations(const Workspace& ws, const Solution& s) {
   return static_cast<std::size_t>(std::count(pref.may_dwell.begin(), pref.may_dwell.end(), std::uint8_t(0)));
 }
 
-double travel_distance(const Workspace& ws, const Plan& plan) {
+double travel_distance(const TaskSpace& ws, const Plan& plan) {
   double seconds = 0.0;
   for (const PlanStep& step : plan.steps)
     if (step.kind == PlanStep::Kind::go) seconds += step.duration;
-  return seconds * ws.scenario().speed;
+  return seconds * ws.speed();
 }
 
 }  // namespace taws

@@ -47,7 +47,7 @@ struct Leg {
 
 class Refiner {
  public:
-  Refiner(const Workspace& ws, const RefineOptions& o)
+  Refiner(const TaskSpace& ws, const RefineOptions& o)
       : ws_(ws), o_(o), dim_(ws.roadmap().dimension()), index_(dim_, ws.roadmap().coords(), o.anchors) {}
 
   std::size_t dim() const { return dim_; }
@@ -179,7 +179,7 @@ class Refiner {
   }
 
  private:
-  const Workspace& ws_;
+  const TaskSpace& ws_;
   const RefineOptions& o_;
   std::size_t dim_;
   StaticNeighbors index_;
@@ -213,13 +213,13 @@ double mean_edge_length(const Roadmap& r) {
 
 }  // namespace
 
-std::optional<Solution> refine_solution(const Workspace& ws, const Solution& best, const RefineOptions& o,
-                                        const Deadline& deadline) {
-  if (best.nodes.empty() || best.plan.steps.empty() || deadline.expired()) return std::nullopt;
+std::optional<Solution> refine_solution(const TaskSpace& ws, const Solution& best, const RefineOptions& o,
+                                        const StopToken& stop) {
+  if (best.nodes.empty() || best.plan.steps.empty() || stop.stop_requested()) return std::nullopt;
   const Roadmap& roadmap = ws.roadmap();
   Refiner refiner(ws, o);
   const std::size_t dim = refiner.dim();
-  const double speed = ws.scenario().speed;
+  const double speed = ws.speed();
   const bool preferences = ws.has_preferences();
 
   // 1. The plan's stops in visiting order: the start, then one per goto.
@@ -256,7 +256,7 @@ std::optional<Solution> refine_solution(const Workspace& ws, const Solution& bes
   for (std::size_t i = 1; i < m; ++i) legs[i] = refiner.leg(stops[i - 1], stops[i]);
 
   // 2. Coordinate descent: move one stop at a time to the best candidate around it.
-  const double threshold = ws.scenario().sampler.enable_threshold;
+  const double threshold = ws.enable_threshold();
   Rng rng = Rng::stream(o.seed, kRefineSalt);
   double radius = mean_edge_length(roadmap);
   // Per stop, the box of the roadmap nodes enabling its first activity, widened
@@ -276,10 +276,10 @@ std::optional<Solution> refine_solution(const Workspace& ws, const Solution& bes
     }
     if (!(box_lo[i][0] <= box_hi[i][0])) box_lo[i].clear();
   }
-  for (std::size_t level = 0; level <= o.halvings && radius > 0.0 && !deadline.expired(); ++level, radius *= 0.5) {
-    for (int sweep = 0; sweep < kSweepsPerRadius && !deadline.expired(); ++sweep) {
+  for (std::size_t level = 0; level <= o.halvings && radius > 0.0 && !stop.stop_requested(); ++level, radius *= 0.5) {
+    for (int sweep = 0; sweep < kSweepsPerRadius && !stop.stop_requested(); ++sweep) {
       bool improved = false;
-      for (std::size_t i = 1; i < m && !deadline.expired(); ++i) {
+      for (std::size_t i = 1; i < m && !stop.stop_requested(); ++i) {
         if (!movable[i]) continue;
         Stop& s = stops[i];
         std::vector<double> cand = draw_around(s.config, radius, o.candidates, rng);

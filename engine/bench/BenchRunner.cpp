@@ -28,6 +28,7 @@
 #include "taws/planners/ExternalPlanner.h"
 #include "taws/scenario/RobisConverter.h"
 #include "taws/scenario/Scenario.h"
+#include "taws/pipeline/Approach.h"
 #include "taws/pipeline/Workspace.h"
 
 namespace taws {
@@ -212,9 +213,9 @@ Scenario problem_scenario(const BenchConfig& c, const ProblemId& p) {
   std::string text = convert_robis(in, c.dataset);
   if (!c.roadmap.empty()) text = with_roadmap_overrides(text, c.roadmap);
   Scenario sc = parse_scenario(text, scenario_file);
-  sc.anytime.time_limit = c.time_limit;
-  sc.anytime.call_limit = c.call_limit;
-  sc.sampler.seed = c.seed;
+  sc.run.anytime.time_limit = c.time_limit;
+  sc.run.anytime.call_limit = c.call_limit;
+  sc.run.sampler.seed = c.seed;
   return sc;
 }
 
@@ -226,10 +227,10 @@ SolutionRow solution_row(const Workspace& ws, const BenchJob& job, const Solutio
   r.seconds = s.seconds;
   r.duration = s.plan.duration;
   r.penalty = s.plan.penalty;
-  r.distance = travel_distance(ws, s.plan);
+  r.distance = travel_distance(ws.space(), s.plan);
   r.waypoints = static_cast<long long>(s.configs.empty() ? s.nodes.size() : s.configs.size() / ws.roadmap().dimension());
   r.call = static_cast<long long>(s.call);
-  r.hard_violations = static_cast<long long>(hard_violations(ws, s));
+  r.hard_violations = static_cast<long long>(hard_violations(ws.space(), s));
   return r;
 }
 
@@ -363,7 +364,7 @@ void validate(const BenchConfig& c) {
   if (c.approaches.empty()) throw Error("--approaches: expected at least one of taws, fwpg, pprm, reference");
   std::set<std::string> seen;
   for (const std::string& a : c.approaches) {
-    if (std::find(std::begin(kApproaches), std::end(kApproaches), a) == std::end(kApproaches)) {
+    if (!parse_approach(a)) {
       throw Error("--approaches: unknown approach '" + a + "' (expected taws, fwpg, pprm or reference)");
     }
     if (!seen.insert(a).second) throw Error("--approaches: '" + a + "' is listed twice");
@@ -459,23 +460,17 @@ void run_job(const BenchConfig& c, const BenchJob& job, ResultsDb& db) {
   }
   if (row.started_at.empty()) row.started_at = utc_now();
   try {
-    Workspace ws(problem_scenario(c, job.problem), WorkspaceOptions{false});
+    const Approach approach = *parse_approach(job.approach);  // validate() checked it
+    Workspace ws(problem_scenario(c, job.problem).run, {}, WorkspaceOptions{false});
     row.roadmap_nodes = static_cast<long long>(ws.roadmap().size());
     row.roadmap_seconds = ws.phases().roadmap + ws.phases().apsp;
-    std::unique_ptr<Planner> chosen;
-    if (c.planner == "embedded") {
-      chosen = std::make_unique<EmbeddedPlanner>();
-    } else {
-      PlannerSettings settings;
-      settings.kind = "external";
-      settings.preset = c.planner;
-      settings.command = c.planner_command;
-      chosen = make_planner(settings, pddl_vocabulary(ws), "--planner", std::filesystem::current_path());
+    PlannerOptions po;
+    if (c.planner != "embedded") {
+      po.kind = PlannerKind::external;
+      po.preset = *parse_planner_preset(c.planner);  // validate() checked it
+      po.command = resolve_planner_command(po.preset, c.planner_command, std::filesystem::current_path());
     }
-    Planner& planner = *chosen;
-    AnytimeOptions ao;
-    ao.settings = ws.scenario().anytime;
-    ao.sampler = ws.scenario().sampler;
+    const std::unique_ptr<Planner> planner = make_planner(po, ws.pddl_vocabulary(), "--planner");
     // The anytime trace goes to the database as it is found (an overrun keeps
     // it): the first solution and every one better than all before it (SPEC §7
     // order). PPRM finds a plan on most of its thousands of iterations; the
@@ -491,24 +486,14 @@ void run_job(const BenchConfig& c, const BenchJob& job, ResultsDb& db) {
         db.add_solution(solution_row(ws, job, s, seen));
       }
     };
-    ao.on_improvement = flush;
-    AnytimeResult r;
-    if (job.approach == "taws") {
-      r = run_anytime(ws, planner, ao);
-    } else if (job.approach == "fwpg" || job.approach == "pprm") {
-      BaselineOptions bo;
-      bo.anytime = ao;
-      r = job.approach == "fwpg" ? run_fwpg(ws, planner, bo) : run_pprm(ws, planner, bo);
-    } else if (job.approach == "reference") {
-      r = run_reference(ws, planner, ws.scenario().anytime.time_limit);
-    } else {
-      throw Error("approach: unknown '" + job.approach + "'");
-    }
+    AnytimeHooks hooks;
+    hooks.on_improvement = flush;
+    const AnytimeResult r = run_approach(approach, ws, *planner, {}, hooks);
     flush(r);
     row.status = kRunDone;
     row.result = to_string(r.status);
     row.message = r.message;
-    row.stop_reason = r.stop_reason;
+    row.stop_reason = to_string(r.stop_reason);
     row.planner_calls = static_cast<long long>(r.calls.size());
     double waypoints = 0.0;
     for (const PlannerCall& call : r.calls) waypoints += double(call.waypoints);
@@ -539,7 +524,7 @@ void run_job(const BenchConfig& c, const BenchJob& job, ResultsDb& db) {
   db.finish_run(row);
 }
 
-SweepSummary run_sweep(const BenchConfig& c, const std::vector<BenchJob>& jobs, const std::atomic<bool>* interrupt,
+SweepSummary run_sweep(const BenchConfig& c, const std::vector<BenchJob>& jobs, const StopToken& stop,
                        const std::vector<std::filesystem::path>& also_finished) {
   validate(c);
   SweepSummary summary;
@@ -577,7 +562,7 @@ SweepSummary run_sweep(const BenchConfig& c, const std::vector<BenchJob>& jobs, 
   SweepProgress progress(jobs.size(), summary.skipped, c.progress);
   const std::string host = host_name();
   for (const BenchJob& job : todo) {
-    if (interrupt && interrupt->load()) {
+    if (stop.stop_requested()) {
       summary.interrupted = true;
       break;
     }
@@ -618,7 +603,7 @@ SweepSummary run_sweep(const BenchConfig& c, const std::vector<BenchJob>& jobs, 
                     " s plus margin); killed";
           break;
         }
-        if (interrupt && interrupt->load()) {
+        if (stop.stop_requested()) {
           // Left `running`: a resumed sweep redoes it.
           ::kill(pid, SIGKILL);
           ::waitpid(pid, &status, 0);

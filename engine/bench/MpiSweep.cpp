@@ -43,7 +43,7 @@ std::vector<std::filesystem::path> rank_files(const std::filesystem::path& out) 
 
 }  // namespace
 
-int run_mpi_sweep(BenchConfig c, const std::atomic<bool>* interrupt) {
+int run_mpi_sweep(BenchConfig c, const StopToken& stop) {
   MPI_Init(nullptr, nullptr);
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -61,7 +61,7 @@ int run_mpi_sweep(BenchConfig c, const std::atomic<bool>* interrupt) {
     std::vector<std::filesystem::path> elsewhere{merged};
     for (const auto& f : rank_files(merged))
       if (f != c.out) elsewhere.push_back(f);
-    const SweepSummary s = run_sweep(c, shard_jobs(jobs, c.shard_index, c.shard_count), interrupt, elsewhere);
+    const SweepSummary s = run_sweep(c, shard_jobs(jobs, c.shard_index, c.shard_count), stop, elsewhere);
     counts[kJobs] = (long long)s.jobs;
     counts[kSkipped] = (long long)s.skipped;
     counts[kDone] = (long long)s.done;

@@ -18,6 +18,6 @@ inline bool mpi_launch_detected() {
 
 // Runs the sweep over the ranks; returns this rank's exit code (0 when the
 // sweep finished and was merged, 130 when interrupted, 2 on bad input).
-int run_mpi_sweep(BenchConfig config, const std::atomic<bool>* interrupt);
+int run_mpi_sweep(BenchConfig config, const StopToken& stop);
 
 }  // namespace taws

@@ -8,17 +8,14 @@
 #include "taws/bench/BenchRunner.h"
 #include "bench/MpiSweep.h"
 #include "cli/Commands.h"
+#include "cli/Signals.h"
 #include "taws/core/Error.h"
-#include "taws/core/Interrupt.h"
 #include "taws/core/Log.h"
 
 namespace taws::cli {
 
 namespace {
 
-// SIGINT / SIGTERM: the run in flight is stopped and left `running` (a
-// resumed sweep redoes it); every finished run is already in the database.
-std::atomic<bool>& interrupted = interrupt_flag();
 
 struct BenchOptions {
   std::string dataset, approaches = "taws,fwpg,pprm", problems = "1-40", variants = "0-9";
@@ -84,18 +81,21 @@ int run_bench(const BenchOptions& o) {
     c.worker = "shard " + o.shard;
   }
   validate(c);
-  install_interrupt_handlers();
+  // SIGINT / SIGTERM: the run in flight is stopped and left `running` (a
+  // resumed sweep redoes it); every finished run is already in the database.
+  install_stop_signals();
+  const StopToken stop = process_stop().token();
   const bool mpi = o.mpi || mpi_launch_detected();
   if (mpi) {
     if (!o.shard.empty()) throw Error("--shard: not with MPI (each rank takes shard rank/size)");
 #ifdef TAWS_HAVE_MPI
-    return run_mpi_sweep(c, &interrupted);
+    return run_mpi_sweep(c, stop);
 #else
     throw Error("--mpi: this taws was built without MPI (install libopenmpi-dev and rebuild), and each rank would "
                 "run the whole sweep");
 #endif
   }
-  const SweepSummary s = run_sweep(c, shard_jobs(all_jobs(c), c.shard_index, c.shard_count), &interrupted);
+  const SweepSummary s = run_sweep(c, shard_jobs(all_jobs(c), c.shard_index, c.shard_count), stop);
   std::cout << nlohmann::json{{"out", c.out.string()},  {"jobs", s.jobs},       {"skipped", s.skipped},
                               {"done", s.done},         {"crashed", s.crashed}, {"overrun", s.overrun},
                               {"errors", s.errors},     {"interrupted", s.interrupted}}

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/Commands.h"
+#include "cli/Signals.h"
 #include "taws/core/Error.h"
 #include "taws/core/Log.h"
 #include "taws/core/Random.h"
@@ -31,46 +32,48 @@ struct ExportOptions {
 int run_export(const ExportOptions& o) {
   set_thread_limit(o.threads);
   Scenario sc = load_scenario(o.scenario);
-  if (o.seed_given) sc.sampler.seed = o.seed;
+  if (o.seed_given) sc.run.sampler.seed = o.seed;
+  sc.run.plugins.calls = exiting_call_policy(sc.run.plugins.calls.call_limit);
   if (o.out.empty()) throw Error("-o: expected the output directory");
-  Workspace ws(sc, WorkspaceOptions{!o.no_cache});
-  if (const std::string why = ws.infeasibility(); !why.empty())
+  const Workspace ws(sc.run, {}, WorkspaceOptions{!o.no_cache});
+  const TaskSpace& space = ws.space();
+  if (const std::string why = space.infeasibility(); !why.empty())
     log_warning(why + " (the exported problem has no plan)");
 
   // The same draw the anytime loop's first call makes for this seed and size.
   std::vector<NodeId> nodes;
-  if (ws.fixed_only()) {
-    nodes = ws.with_fixed_nodes({});
+  if (space.fixed_only()) {
+    nodes = space.with_fixed_nodes({});
   } else if (o.waypoints == 0) {
-    nodes = ws.with_fixed_nodes(ws.candidate_nodes());
+    nodes = space.with_fixed_nodes(space.candidate_nodes());
   } else {
-    SamplerOptions so;
-    so.separation_radius = sc.sampler.separation_radius;
-    so.suppression = sc.sampler.suppression;
-    so.uniform_fallback = sc.sampler.uniform_fallback;
-    const WaypointSampler sampler(ws.roadmap(), ws.combined_score(), so);
-    if (sampler.positive_count() == 0 && ws.fixed_nodes().empty())
+    const WaypointSampler sampler(ws.roadmap(), space.combined_score(), sc.run.sampler);
+    if (sampler.positive_count() == 0 && space.fixed_nodes().empty())
       throw Error(sc.file.string() +
                   ": no roadmap node has a positive combined score; nothing to sample");
-    Rng rng(sc.sampler.seed);
-    nodes = ws.with_fixed_nodes(sampler.draw(o.waypoints, rng));
+    Rng rng(sc.run.sampler.seed);
+    nodes = space.with_fixed_nodes(sampler.draw(o.waypoints, rng));
   }
   TaskExport task;
-  task.model = ws.build_model(nodes);
-  task.vocabulary = pddl_vocabulary(ws);
-  task.waypoints = model_waypoints(ws, nodes);
+  task.model = space.build_model(nodes);
+  task.vocabulary = ws.pddl_vocabulary();
+  // Planar roadmaps keep no heading: a fixed waypoint keeps the one its file gives.
+  std::vector<RosWaypoint> given;
+  if (!sc.run.waypoints.file.empty() && ws.roadmap().dimension() == 2)
+    given = load_waypoint_file(sc.run.waypoints.file).waypoints;
+  task.waypoints = model_waypoints(ws.roadmap(), nodes, given);
   task.meta = {{"scenario", std::filesystem::absolute(sc.file).string()},
-               {"seed", sc.sampler.seed},
+               {"seed", sc.run.sampler.seed},
                {"requested_waypoints", o.waypoints},
                {"roadmap_nodes", nodes},
-               {"robot_speed", sc.speed}};
+               {"robot_speed", sc.run.robot.speed}};
   const auto files = write_task_export(o.out, task);
   nlohmann::json written = nlohmann::json::object();
   for (const auto& [name, bytes] : files) written[name] = bytes;
   const nlohmann::json out = {{"status", "written"},
                               {"dir", o.out},
                               {"waypoints", nodes.size()},
-                              {"fixed_waypoints", ws.fixed_nodes().size()},
+                              {"fixed_waypoints", space.fixed_nodes().size()},
                               {"activities", task.model.activities.size()},
                               {"files", written}};
   std::cout << out.dump() << std::endl;

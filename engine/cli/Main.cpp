@@ -8,8 +8,9 @@
 
 #include "cli/Commands.h"
 #include "taws/core/Error.h"
-#include "taws/core/Interrupt.h"
+#include "taws/core/StopToken.h"
 #include "taws/core/Format.h"
+#include "taws/core/Parse.h"
 #include "taws/core/Log.h"
 
 namespace taws::cli {
@@ -30,12 +31,9 @@ std::vector<double> parse_point(const std::string& text, const std::string& fiel
   while (pos <= text.size()) {
     const std::size_t comma = text.find(',', pos);
     const std::string part = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    char* end = nullptr;
-    const double v = std::strtod(part.c_str(), &end);
-    if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(v)) {
-      throw Error(field + ": expected numbers separated by commas (e.g. 6.61,5.41), got '" + text + "'");
-    }
-    out.push_back(v);
+    const std::optional<double> v = parse_finite(part);
+    if (!v) throw Error(field + ": expected numbers separated by commas (e.g. 6.61,5.41), got '" + text + "'");
+    out.push_back(*v);
     if (comma == std::string::npos) break;
     pos = comma + 1;
   }

@@ -2,24 +2,19 @@
 // run the anytime sampling loop with a task planner, and report the best plan.
 #include <iostream>
 
-#include "taws/anytime/AnytimeLoop.h"
 #include "cli/Commands.h"
+#include "cli/Signals.h"
 #include "taws/core/AtomicFile.h"
 #include "taws/core/Error.h"
-#include "taws/core/Interrupt.h"
 #include "taws/core/Log.h"
-#include "taws/pddl/PddlExport.h"
-#include "taws/planners/EmbeddedPlanner.h"
-#include "taws/planners/ExternalPlanner.h"
+#include "taws/pipeline/Approach.h"
+#include "taws/pipeline/Workspace.h"
 #include "taws/report/PlanReport.h"
 #include "taws/scenario/Scenario.h"
-#include "taws/pipeline/Workspace.h"
 
 namespace taws::cli {
 
 namespace {
-
-std::atomic<bool>& interrupted = interrupt_flag();
 
 struct PlanOptions {
   std::string scenario, json, svg, plan, device;
@@ -28,6 +23,7 @@ struct PlanOptions {
   bool seed_given = false;
   bool reference = false;
   bool no_cache = false;
+  bool print_scenario = false;
   std::size_t threads = 0;
   std::string planner, planner_command, planner_pddl;  // override the scenario's planner: section
 };
@@ -39,69 +35,78 @@ void print_error_json(const std::string& message) {
 
 // --planner / --planner-command / --planner-pddl replace the scenario's planner: section.
 void apply_planner_options(const PlanOptions& o, Scenario& sc) {
+  PlannerOptions& p = sc.run.planner;
   if (!o.planner.empty()) {
     if (o.planner == "embedded") {
-      sc.planner = PlannerSettings{};
+      p = PlannerOptions{};
     } else {
-      if (!parse_planner_preset(o.planner))
+      const auto preset = parse_planner_preset(o.planner);
+      if (!preset)
         throw Error("--planner: expected embedded, popf, optic, lpg, fast-downward, enhsp or custom, got '" +
                     o.planner + "'");
-      sc.planner.kind = "external";
-      sc.planner.preset = o.planner;
+      p.kind = PlannerKind::external;
+      p.preset = *preset;
     }
   }
   if (!o.planner_command.empty()) {
-    if (sc.planner.kind != "external")
+    if (p.kind != PlannerKind::external)
       throw Error("--planner-command: needs an external planner (--planner popf, ...)");
     // A path given on the command line is relative to the current directory, not the scenario's.
-    const bool binary_only =
-        sc.planner.preset != "custom" && o.planner_command.find('{') == std::string::npos;
-    sc.planner.command =
-        binary_only && o.planner_command.find('/') != std::string::npos
-            ? std::filesystem::absolute(o.planner_command).lexically_normal().string()
-            : o.planner_command;
+    p.command = resolve_planner_command(p.preset, o.planner_command, std::filesystem::current_path());
   }
   if (!o.planner_pddl.empty()) {
-    if (sc.planner.kind != "external")
+    if (p.kind != PlannerKind::external)
       throw Error("--planner-pddl: needs an external planner (--planner popf, ...)");
-    YAML::Node options = sc.planner.options && sc.planner.options.IsMap()
-                             ? YAML::Clone(sc.planner.options)
-                             : YAML::Node(YAML::NodeType::Map);
-    options["pddl"] = o.planner_pddl;
-    sc.planner.options = options;
+    p.flavour = parse_pddl_flavour(o.planner_pddl);
+    if (!p.flavour)
+      fail(sc.file.string(), "planner.options.pddl",
+           "expected temporal, classical or numeric, got '" + o.planner_pddl + "'");
   }
+}
+
+// The scenario with the command line's overrides applied.
+Scenario scenario_for(const PlanOptions& o, const CLI::App& sub) {
+  Scenario sc = load_scenario(o.scenario);
+  if (sub.count("--time-limit")) {
+    if (!(o.time_limit > 0)) throw Error("--time-limit: expected a positive number of seconds");
+    sc.run.anytime.time_limit = o.time_limit;
+  }
+  if (o.seed_given) sc.run.sampler.seed = o.seed;
+  if (sub.count("--device")) sc.run.device = *parse_device_request(o.device);
+  if (!o.json.empty()) sc.output.json = o.json;
+  if (!o.svg.empty()) sc.output.svg = o.svg;
+  if (!o.plan.empty()) sc.output.plan = o.plan;
+  require_output_dir(sc.output.json.string(), "output.json");
+  require_output_dir(sc.output.svg.string(), "output.svg");
+  require_output_dir(sc.output.plan.string(), "output.plan");
+  apply_planner_options(o, sc);
+  // A plugin call over plugins.call_limit ends the process (it cannot be stopped otherwise).
+  sc.run.plugins.calls = exiting_call_policy(sc.run.plugins.calls.call_limit);
+  return sc;
 }
 
 int run_plan(PlanOptions o, const CLI::App& sub) {
   set_thread_limit(o.threads);
   Scenario sc;
   try {
-    sc = load_scenario(o.scenario);
-    if (sub.count("--time-limit")) {
-      if (!(o.time_limit > 0)) throw Error("--time-limit: expected a positive number of seconds");
-      sc.anytime.time_limit = o.time_limit;
-    }
-    if (o.seed_given) sc.sampler.seed = o.seed;
-    if (sub.count("--device")) sc.device = o.device;
-    if (!o.json.empty()) sc.output.json = o.json;
-    if (!o.svg.empty()) sc.output.svg = o.svg;
-    if (!o.plan.empty()) sc.output.plan = o.plan;
-    require_output_dir(sc.output.json.string(), "output.json");
-    require_output_dir(sc.output.svg.string(), "output.svg");
-    require_output_dir(sc.output.plan.string(), "output.plan");
-    apply_planner_options(o, sc);
+    sc = scenario_for(o, sub);
   } catch (const Error& e) {
     print_error_json(e.what());
     throw;
   }
+  if (o.print_scenario) {
+    std::cout << scenario_yaml(sc);
+    return kExitOk;
+  }
   // From here on SIGINT / SIGTERM stop the run: the roadmap, costs and scores
   // at their next check (nothing is written yet), the anytime loop and the
   // planner at theirs, with the best plan so far written below.
-  install_interrupt_handlers();
+  install_stop_signals();
+  const StopToken stop = process_stop().token();
 
   std::unique_ptr<Workspace> ws;
   try {
-    ws = std::make_unique<Workspace>(sc, WorkspaceOptions{!o.no_cache});
+    ws = std::make_unique<Workspace>(sc.run, stop, WorkspaceOptions{!o.no_cache});
   } catch (const Interrupted&) {
     std::cout << nlohmann::json{{"status", "interrupted"}, {"message", "interrupted before the first plan"}}.dump()
               << std::endl;
@@ -110,40 +115,32 @@ int run_plan(PlanOptions o, const CLI::App& sub) {
     print_error_json(e.what());
     throw;
   }
-  std::unique_ptr<Planner> chosen;
+  std::unique_ptr<Planner> planner;
   try {
-    chosen = make_planner(sc.planner, pddl_vocabulary(*ws), sc.file.string(), sc.base_dir);
+    planner = make_planner(*ws);
   } catch (const Error& e) {
     print_error_json(e.what());
     throw;
   }
-  Planner& planner = *chosen;
-  AnytimeResult result;
+  const char* mode = o.reference ? "reference" : "taws";
   // The best plan so far stays on disk, so an interrupted run loses nothing.
-  const auto keep_best = [&](const AnytimeResult& r) {
+  AnytimeHooks hooks;
+  hooks.on_improvement = [&](const AnytimeResult& r) {
     const Solution* best = r.best_solution();
     if (!best) return;
     if (!sc.output.plan.empty()) write_file_atomic(sc.output.plan, plan_popf_text(*ws, *best));
-    if (!sc.output.json.empty()) write_file_atomic(sc.output.json, run_json(*ws, r, o.reference ? "reference" : "taws").dump(2) + "\n");
+    if (!sc.output.json.empty()) write_file_atomic(sc.output.json, run_json(*ws, r, mode).dump(2) + "\n");
   };
-  if (o.reference) {
-    result = run_reference(*ws, planner, sc.anytime.time_limit, &interrupted);
-  } else {
-    AnytimeOptions ao;
-    ao.settings = sc.anytime;
-    ao.sampler = sc.sampler;
-    ao.on_improvement = keep_best;
-    ao.interrupt = &interrupted;
-    result = run_anytime(*ws, planner, ao);
-  }
-  const nlohmann::json out = run_json(*ws, result, o.reference ? "reference" : "taws");
+  const AnytimeResult result =
+      run_approach(o.reference ? Approach::reference : Approach::taws, *ws, *planner, stop, hooks);
+  const nlohmann::json out = run_json(*ws, result, mode);
   if (const Solution* best = result.best_solution(); best && !sc.output.plan.empty()) {
     write_file_atomic(sc.output.plan, plan_popf_text(*ws, *best));
   }
   if (!sc.output.json.empty()) write_file_atomic(sc.output.json, out.dump(2) + "\n");
   if (!sc.output.svg.empty()) write_file_atomic(sc.output.svg, plan_svg(*ws, result));
   std::cout << out.dump() << std::endl;
-  if (interrupted.load()) {
+  if (stop.interrupted()) {
     log_warning("interrupted; the best plan found so far was kept");
     return kExitInterrupted;
   }
@@ -167,6 +164,8 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("--plan", o->plan, "Write the plan in POPF text form");
   sub->add_flag("--reference", o->reference, "Solve over the whole roadmap instead of samples (the optimality yardstick)");
   sub->add_flag("--no-cache", o->no_cache, "Ignore roadmap.cache");
+  sub->add_flag("--print-scenario", o->print_scenario,
+                "Print the scenario with every option resolved (defaults and overrides applied) as YAML, and exit");
   sub->add_option("--threads", o->threads, "Worker threads (0 = all cores)");
   sub->add_option(
       "--planner", o->planner,

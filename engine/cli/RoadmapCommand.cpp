@@ -6,12 +6,12 @@
 #include <iostream>
 
 #include "cli/Commands.h"
+#include "cli/Signals.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/core/AtomicFile.h"
 #include "taws/core/Device.h"
 #include "taws/core/Error.h"
 #include "taws/core/Format.h"
-#include "taws/core/Interrupt.h"
 #include "taws/core/Log.h"
 #include "taws/core/MemoryBudget.h"
 #include "taws/kernels/MinPlus.h"
@@ -49,7 +49,8 @@ int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
                                      : kRadiusDegreeEstimate;
     if (const std::string why = roadmap_size_problem(o.nodes, 2, degree); !why.empty()) throw Error("--nodes: " + why);
   }
-  install_interrupt_handlers();  // builds and all-pairs costs stop at the next check; nothing is written
+  install_stop_signals();  // builds and all-pairs costs stop at the next check; nothing is written
+  const StopToken stop = process_stop().token();
   const RosMap map = load_ros_map(o.map);
   GridCollisionChecker checker(map.grid, {o.robot_radius, o.unknown_free, device});
 
@@ -84,21 +85,21 @@ int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
     p.connect_radius = o.connect_radius;
     p.attempts = o.attempts;
     p.seed = o.seed;
-    roadmap = build_expansion_roadmap(checker, start, p);
+    roadmap = build_expansion_roadmap(checker, start, p, stop);
   } else if (o.strategy == "batch") {
     BatchParams p;
     p.nodes = o.nodes;
     p.seed = o.seed;
     p.k = o.k;
     p.radius = o.connect_radius;
-    if (o.sampler == "uniform") p.sampler = SampleSequence::uniform;
-    else if (o.sampler == "halton") p.sampler = SampleSequence::halton;
-    else throw Error("--sampler: expected uniform or halton, got '" + o.sampler + "'");
-    if (o.connect == "knn") p.connect = ConnectRule::k_nearest;
-    else if (o.connect == "radius") p.connect = ConnectRule::radius;
-    else throw Error("--connect: expected knn or radius, got '" + o.connect + "'");
+    const auto sampler = parse_sample_sequence(o.sampler);
+    if (!sampler) throw Error("--sampler: expected uniform or halton, got '" + o.sampler + "'");
+    p.sampler = *sampler;
+    const auto connect = parse_connect_rule(o.connect);
+    if (!connect) throw Error("--connect: expected knn or radius, got '" + o.connect + "'");
+    p.connect = *connect;
     if (sub.count("--connect-radius") && !sub.count("--connect")) p.connect = ConnectRule::radius;
-    roadmap = build_batch_roadmap(checker, start, p);
+    roadmap = build_batch_roadmap(checker, start, p, stop);
   } else {
     throw Error("--strategy: expected expansion or batch, got '" + o.strategy + "'");
   }
@@ -110,7 +111,7 @@ int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
   if (!(o.memory_budget_mib > 0)) throw Error("--memory-budget: expected a positive number of MiB");
   topt.memory_budget_bytes = static_cast<std::size_t>(o.memory_budget_mib * 1024.0 * 1024.0);
   topt.device = device;
-  const TravelCosts costs(roadmap, topt);
+  const TravelCosts costs(roadmap, topt, stop);
   progress.update(2);
   progress.finish();
 

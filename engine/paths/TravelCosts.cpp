@@ -11,7 +11,6 @@
 #include <thread>
 
 #include "taws/core/Error.h"
-#include "taws/core/Interrupt.h"
 #include "taws/core/LargeArray.h"
 #include "taws/core/MemoryBudget.h"
 #include "taws/core/Log.h"
@@ -124,7 +123,7 @@ kernels::CsrView csr_view(const Roadmap& r) {
 }
 
 // Every row of `matrix` by the row-reusing Dijkstra on all threads.
-void dijkstra_all_sources(const Roadmap& roadmap, LargeArray<float>& matrix) {
+void dijkstra_all_sources(const Roadmap& roadmap, LargeArray<float>& matrix, const StopToken& token) {
   // Why reusing rows is exact: take any shortest path from s to v and its
   // first node u whose row is complete. The nodes before u are expanded as in
   // plain Dijkstra, so u is popped with its exact cost and the row pass sets
@@ -187,7 +186,7 @@ void dijkstra_all_sources(const Roadmap& roadmap, LargeArray<float>& matrix) {
   };
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};  // a thread threw (out of memory): the others stop
-  const auto stop = [&] { return interrupt_requested() || failed.load(std::memory_order_relaxed); };
+  const auto stop = [&] { return token.stop_requested() || failed.load(std::memory_order_relaxed); };
   const int slots = std::max(1, tbb::this_task_arena::max_concurrency());
   tbb::parallel_for(
       0, slots,
@@ -243,7 +242,7 @@ void dijkstra_all_sources(const Roadmap& roadmap, LargeArray<float>& matrix) {
         }
       },
       tbb::static_partitioner());
-  throw_if_interrupted();
+  token.throw_if_stopped();
 }
 
 }  // namespace
@@ -264,7 +263,7 @@ ApspMethod parse_apsp_method(const std::string& text) {
   throw Error("apsp: expected auto, dijkstra or floyd-warshall, got '" + text + "'");
 }
 
-TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& options)
+TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& options, const StopToken& stop)
     : roadmap_(roadmap), n_(roadmap.size()) {
   Stopwatch clock;
   const double matrix_bytes = 4.0 * double(n_) * double(n_);
@@ -317,11 +316,15 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
       const auto w = roadmap.neighbor_weights(i);
       for (std::size_t k = 0; k < nb.size(); ++k) row[nb[k]] = std::min(row[nb[k]], w[k]);
     }
+    // Minutes on a big dense graph: both devices stop between rounds, like the Dijkstra sources below.
+    const kernels::StopCheck check{[](const void* t) { return static_cast<const StopToken*>(t)->stop_requested(); },
+                                   &stop};
     if (!on_device(options.device, [&](std::string* error) {
-          return kernels::floyd_warshall_cuda(matrix_.data(), n_, n_, error);
+          const bool done = kernels::floyd_warshall_cuda(matrix_.data(), n_, n_, error, nullptr, check);
+          stop.throw_if_stopped();  // stopped on the GPU: no CPU fallback
+          return done;
         })) {
-      // Minutes on a big dense graph: stop on an interrupt like the Dijkstra sources below.
-      if (!kernels::floyd_warshall(matrix_.data(), n_, n_, kernels::best_isa(), &interrupt_flag())) throw Interrupted();
+      if (!kernels::floyd_warshall(matrix_.data(), n_, n_, kernels::best_isa(), check)) stop.throw_if_stopped();
     }
   } else if (!on_device(options.device, [&](std::string* error) {
                fill_rows(std::numeric_limits<float>::infinity());
@@ -331,7 +334,7 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
                return kernels::multi_source_shortest_paths_cuda(csr_view(roadmap), sources.data(), n_,
                                                                 matrix_.data(), n_, error);
              })) {
-    dijkstra_all_sources(roadmap, matrix_);
+    dijkstra_all_sources(roadmap, matrix_, stop);
   }
   seconds_ = clock.seconds();
 }

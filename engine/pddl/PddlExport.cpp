@@ -8,7 +8,6 @@
 #include "taws/pddl/PddlDomain.h"
 #include "taws/pddl/PddlModel.h"
 #include "taws/pddl/PddlProblem.h"
-#include "taws/pipeline/Workspace.h"
 
 namespace taws {
 
@@ -31,23 +30,9 @@ T field(const nlohmann::json& j, const char* key, const std::string& where) {
 
 }  // namespace
 
-PddlVocabulary pddl_vocabulary(const Workspace& ws) {
-  PddlVocabulary v;
-  v.robot = ws.scenario().robot_name;
-  for (std::size_t a : ws.task().relevant) {
-    const ScoredActivity& act = ws.scores().activities()[a];
-    v.actions.push_back(ws.scenario().activities[act.plugin].pddl_action);
-  }
-  return v;
-}
-
-WaypointFile model_waypoints(const Workspace& ws, const std::vector<std::uint32_t>& nodes) {
+WaypointFile model_waypoints(const Roadmap& r, const std::vector<std::uint32_t>& nodes,
+                             const std::vector<RosWaypoint>& given) {
   WaypointFile f;
-  const Roadmap& r = ws.roadmap();
-  // Planar roadmaps keep no heading: a fixed waypoint keeps the one its file gives.
-  std::vector<RosWaypoint> given;
-  if (!ws.scenario().waypoints.file.empty() && r.dimension() == 2)
-    given = load_waypoint_file(ws.scenario().waypoints.file).waypoints;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     RosWaypoint w;
     w.name = "wp" + std::to_string(i);

@@ -2,80 +2,260 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-#include <limits>
-#include <map>
 
 #include "taws/collision/GridCollisionChecker.h"
+#include "taws/core/EnumNames.h"
 #include "taws/core/Error.h"
-#include "taws/core/Format.h"
-#include "taws/core/Interrupt.h"
 #include "taws/core/Log.h"
 #include "taws/core/Random.h"
-#include "plugins/PluginWatchdog.h"
+#include "taws/pddl/WaypointFile.h"
 #include "taws/roadmap/NearestNeighbors.h"
 #include "taws/roadmap/RoadmapBuilder.h"
 #include "taws/roadmap/RoadmapIO.h"
-#include "taws/pddl/WaypointFile.h"
 
 namespace taws {
 
-Workspace::Workspace(Scenario scenario, WorkspaceOptions options) : scenario_(std::move(scenario)), options_(options) {
-  device_ = resolve_device(scenario_.device, scenario_.file.string() + ": device");
-  set_plugin_call_limit(scenario_.plugin_call_limit);  // plugins.call_limit, for every callback from here on
-  Stopwatch phase;
-  build_scene();
-  build_roadmap();
-  phases_.roadmap = phase.seconds();
-  phase.restart();
-  load_plugins();
-  score();
-  resolve_task();
-  phases_.scoring = phase.seconds();
-  phase.restart();
-  densify();
-  add_fixed_waypoints();
-  phases_.roadmap += phase.seconds();
-  phase.restart();
-  TravelCostOptions topt;
-  topt.method = parse_apsp_method(scenario_.apsp);
-  topt.memory_budget_bytes = static_cast<std::size_t>(scenario_.memory_budget_mib * 1024.0 * 1024.0);
-  topt.device = device_;
-  costs_ = std::make_unique<TravelCosts>(roadmap_, topt);
-  phases_.apsp = phase.seconds();
-  phase.restart();
-  index_enabled();
-  phases_.scoring += phase.seconds();
-}
-
 namespace {
+
+constexpr EnumName<WaypointMode> kWaypointModes[] = {{WaypointMode::force, "force"}, {WaypointMode::only, "only"}};
+
+// Nodes a new node (densification, a fixed waypoint) is joined to.
+constexpr std::size_t kJoinNeighbours = 10;
+
 template <class Plugin>
 std::vector<const Plugin*> views(const std::vector<std::unique_ptr<Plugin>>& plugins) {
   std::vector<const Plugin*> out;
   for (const auto& x : plugins) out.push_back(x.get());
   return out;
 }
-}  // namespace
 
-void Workspace::score() {
-  // On the GPU the built-in ring and zone instances are scored by its kernels.
-  const DeviceScoring gpu(device_, *host_);
-  scores_ = RoadmapScores::compute(roadmap_, views(activities_), views(preferences_),
-                                   device_ == DeviceKind::cuda ? &gpu : nullptr);
+// A roadmap with nodes and edges added, keeping the provenance of the one it extends.
+std::shared_ptr<const Roadmap> extended(const Roadmap& base, std::vector<double> coords, const std::vector<Edge>& edges) {
+  auto out = std::make_shared<Roadmap>(base.dimension(), std::move(coords), edges, base.start());
+  out->provenance = base.provenance;
+  return out;
 }
 
-RoadmapScores Workspace::score_points(const Roadmap& points) const {
-  return RoadmapScores::compute(points, views(activities_), views(preferences_));
+// Edges joining configuration q to those of `near` it reaches by a valid straight motion.
+std::vector<Edge> join(const CollisionChecker& checker, const double* q, NodeId id, const std::vector<NodeId>& near,
+                       const std::vector<double>& coords, std::size_t dim) {
+  std::vector<double> from(near.size() * dim), to;
+  for (std::size_t j = 0; j < near.size(); ++j) {
+    std::copy_n(q, dim, from.begin() + std::ptrdiff_t(j * dim));
+    to.insert(to.end(), coords.begin() + std::ptrdiff_t(std::size_t(near[j]) * dim),
+              coords.begin() + std::ptrdiff_t((std::size_t(near[j]) + 1) * dim));
+  }
+  std::vector<std::uint8_t> ok(near.size());
+  checker.check_motions(from, to, ok);
+  std::vector<Edge> out;
+  for (std::size_t j = 0; j < near.size(); ++j) {
+    if (!ok[j] || near[j] >= id) continue;
+    out.push_back({near[j], id, static_cast<float>(checker.distance(q, coords.data() + std::size_t(near[j]) * dim))});
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* to_string(WaypointMode mode) { return enum_text<WaypointMode>(kWaypointModes, mode); }
+std::optional<WaypointMode> parse_waypoint_mode(std::string_view t) { return enum_parse<WaypointMode>(kWaypointModes, t); }
+
+// ------------------------------------------------------------------ stages --
+
+Scene load_scene(const RunOptions& o, DeviceKind device) {
+  Scene scene;
+  if (o.collision) {
+    PluginRegistry registry({o.plugins.paths, o.plugins.use_environment, o.plugins.use_builtin});
+    const PluginSpec& spec = *o.collision;
+    scene.checker = std::make_shared<PluginCollisionChecker>(
+        registry.find(PluginKind::collision, spec.plugin, spec.library), spec.instance_name(), spec.options, o.base_dir,
+        spec.where, o.plugins.calls);
+  } else {
+    if (o.map.empty()) fail(o.origin, "map", "missing, expected a ROS map YAML (or a collision plugin)");
+    auto map = std::make_shared<RosMap>(load_ros_map(o.map));
+    scene.checker = std::make_shared<GridCollisionChecker>(
+        map->grid, GridCollisionOptions{o.robot.radius, o.robot.unknown_is_free, device});
+    scene.map = std::move(map);
+  }
+  if (o.robot.start.size() != scene.checker->dimension()) {
+    fail(o.origin, "robot.start", "expected " + std::to_string(scene.checker->dimension()) + " coordinates, got " +
+                                      std::to_string(o.robot.start.size()));
+  }
+  return scene;
+}
+
+std::string roadmap_source(const CollisionChecker& checker, std::span<const double> start) {
+  const auto* grid = dynamic_cast<const GridCollisionChecker*>(&checker);
+  std::string source = grid ? grid->source_key() : checker.describe();
+  source += " start";
+  for (double v : start) {
+    source += ' ';
+    source += std::to_string(v);
+  }
+  return source;
+}
+
+Roadmap load_or_build_roadmap(const CollisionChecker& checker, const RunOptions& o, const StopToken& stop,
+                              bool use_cache, bool* from_cache) {
+  if (from_cache) *from_cache = false;
+  const std::string params = describe(o.roadmap);
+  const std::string source = roadmap_source(checker, o.robot.start);
+  const std::filesystem::path& cache = o.roadmap_cache;
+  if (use_cache && !cache.empty() && std::filesystem::exists(cache)) {
+    try {
+      Roadmap cached = load_roadmap(cache);
+      if (cached.provenance.source == source && cached.provenance.parameters == params &&
+          cached.dimension() == checker.dimension()) {
+        if (from_cache) *from_cache = true;
+        return cached;
+      }
+      log_info(cache.string() + ": built for another map or parameters; rebuilding it");
+    } catch (const Error& e) {
+      log_warning(std::string(e.what()) + "; rebuilding the roadmap");
+    }
+  }
+  Roadmap roadmap;
+  try {
+    roadmap = build_roadmap(checker, o.robot.start, o.roadmap, stop);
+  } catch (const Interrupted&) {
+    throw;  // not an options error: the caller reports it
+  } catch (const Error& e) {
+    // Builder messages name the parameter ("start: ...", "nodes: ..."); place them in the options.
+    const std::string what = e.what();
+    const std::string field = what.rfind("start:", 0) == 0 ? "robot" : "roadmap";
+    throw Error(format_location(o.origin, field, what));
+  }
+  roadmap.provenance.source = source;
+  if (use_cache && !cache.empty()) save_roadmap(roadmap, cache);
+  return roadmap;
+}
+
+PluginSet::PluginSet(const RunOptions& o, const CollisionChecker& checker)
+    : registry_(std::make_unique<PluginRegistry>(
+          PluginSearchOptions{o.plugins.paths, o.plugins.use_environment, o.plugins.use_builtin})) {
+  if (const auto* grid = dynamic_cast<const GridCollisionChecker*>(&checker)) {
+    host_ = std::make_unique<PluginHost>(grid, o.base_dir, o.plugins.calls);
+  } else {
+    host_ = std::make_unique<PluginHost>(&checker, o.base_dir, o.plugins.calls);
+  }
+  for (const PluginSpec& spec : o.activities) {
+    activities_.push_back(std::make_unique<ActivityPlugin>(registry_->find(PluginKind::activity, spec.plugin, spec.library),
+                                                           spec.instance_name(), spec.options, *host_, spec.where));
+  }
+  for (const PluginSpec& spec : o.preferences) {
+    preferences_.push_back(std::make_unique<PreferencePlugin>(
+        registry_->find(PluginKind::preference, spec.plugin, spec.library), spec.instance_name(), spec.options, *host_,
+        spec.where));
+  }
+}
+
+PluginSet::~PluginSet() {
+  // The instances before the host they query.
+  activities_.clear();
+  preferences_.clear();
+}
+
+std::vector<const ActivityPlugin*> PluginSet::activity_views() const { return views(activities_); }
+std::vector<const PreferencePlugin*> PluginSet::preference_views() const { return views(preferences_); }
+
+RoadmapScores score_roadmap(const Roadmap& roadmap, const PluginSet& plugins, DeviceKind device, const StopToken& stop) {
+  // On the GPU the built-in ring and zone instances are scored by its kernels.
+  const DeviceScoring gpu(device, plugins.host());
+  return RoadmapScores::compute(roadmap, plugins.activity_views(), plugins.preference_views(),
+                                device == DeviceKind::cuda ? &gpu : nullptr, stop);
+}
+
+std::vector<ActivityName> activity_names(const RoadmapScores& scores) {
+  std::vector<ActivityName> out;
+  for (const ScoredActivity& a : scores.activities())
+    out.push_back({a.info.id, a.qualified_id(), a.info.name, a.info.duration});
+  return out;
+}
+
+// --------------------------------------------------------------- workspace --
+
+Workspace::Workspace(RunOptions options, const StopToken& stop, WorkspaceOptions ws, WorkspaceParts parts)
+    : options_(std::move(options)) {
+  device_ = resolve_device(options_.device, options_.origin + ": device");
+  Stopwatch phase;
+  scene_ = parts.scene.checker ? std::move(parts.scene) : load_scene(options_, device_);
+  if (parts.roadmap) {
+    roadmap_ = std::move(parts.roadmap);
+  } else {
+    roadmap_ = std::make_shared<const Roadmap>(
+        load_or_build_roadmap(*scene_.checker, options_, stop, ws.reuse_cache, &from_cache_));
+  }
+  phases_.roadmap = phase.seconds();
+  phase.restart();
+  plugins_ = parts.plugins ? std::move(parts.plugins) : std::make_shared<const PluginSet>(options_, *scene_.checker);
+  // From here on a plugin call over its limit stops the run too.
+  stop_ = stop.combined(plugins_->host().stop_token());
+  rescore();
+  task_ = resolve_task(options_.task, activity_names(*scores_), options_.origin);
+  phases_.scoring = phase.seconds();
+  phase.restart();
+  const Roadmap* before = roadmap_.get();
+  densify();
+  add_fixed_waypoints();
+  phases_.roadmap += phase.seconds();
+  phase.restart();
+  if (!(parts.costs && roadmap_.get() == before && &parts.costs->roadmap() == before)) {
+    TravelCostOptions topt;
+    topt.method = options_.apsp;
+    topt.memory_budget_bytes = static_cast<std::size_t>(options_.memory_budget_mib * 1024.0 * 1024.0);
+    topt.device = device_;
+    costs_ = std::make_shared<const TravelCosts>(*roadmap_, topt, stop_.without_deadline());
+  } else {
+    costs_ = std::move(parts.costs);
+  }
+  phases_.apsp = phase.seconds();
+  phase.restart();
+  TaskSpace::Parts sp;
+  sp.checker = scene_.checker.get();
+  sp.roadmap = roadmap_.get();
+  sp.costs = costs_.get();
+  sp.activity_plugins = plugins_->activity_views();
+  sp.preference_plugins = plugins_->preference_views();
+  sp.scores = scores_.get();
+  sp.task = &task_;
+  sp.fixed_nodes = fixed_;
+  sp.fixed_only = !options_.waypoints.file.empty() && options_.waypoints.mode == WaypointMode::only;
+  sp.speed = options_.robot.speed;
+  sp.enable_threshold = options_.sampler.enable_threshold;
+  sp.score_activities = options_.sampler.score_activities;
+  sp.memory_budget_mib = options_.memory_budget_mib;
+  sp.origin = options_.origin;
+  sp.clock = clock_;
+  space_ = std::make_unique<TaskSpace>(std::move(sp));
+  phases_.scoring += phase.seconds();
+}
+
+Workspace::~Workspace() = default;
+
+void Workspace::rescore() {
+  scores_ = std::make_shared<const RoadmapScores>(score_roadmap(*roadmap_, *plugins_, device_, stop_.without_deadline()));
+}
+
+PddlVocabulary Workspace::pddl_vocabulary() const {
+  PddlVocabulary v;
+  v.robot = options_.robot.name;
+  for (std::size_t a : task_.relevant) {
+    const ScoredActivity& act = scores_->activities()[a];
+    v.actions.push_back(options_.activities[act.plugin].action());
+  }
+  return v;
 }
 
 void Workspace::densify() {
-  if (scenario_.densify_nodes == 0) return;
-  const double threshold = scenario_.sampler.enable_threshold;
+  if (options_.densify.nodes == 0) return;
+  const RoadmapScores& scores = *scores_;
+  const CollisionChecker& checker = *scene_.checker;
+  const double threshold = options_.sampler.enable_threshold;
   const std::size_t R = task_.relevant.size();
   std::vector<std::uint8_t> covered(R, 0);
   for (std::size_t r = 0; r < R; ++r) {
-    for (const NodeValue& v : scores_.activity_nodes(task_.relevant[r])) {
-      if (v.value > threshold && scores_.may_dwell(v.node)) {
+    for (const NodeValue& v : scores.activity_nodes(task_.relevant[r])) {
+      if (v.value > threshold && scores.may_dwell(v.node)) {
         covered[r] = 1;
         break;
       }
@@ -86,23 +266,22 @@ void Workspace::densify() {
   // Draw free configurations, keep those enabling an uncovered task activity at
   // a place the robot may stop, and join each to its nearest roadmap nodes.
   constexpr std::size_t kBatch = 2048;
-  constexpr std::size_t kJoinNeighbours = 10;
-  const std::size_t dim = roadmap_.dimension();
-  const Bounds& bounds = checker_->bounds();
-  std::vector<double> coords = roadmap_.coords();
-  std::vector<Edge> edges = roadmap_.edges();
-  Rng rng = Rng::stream(scenario_.sampler.seed, 0x64656e73ULL);  // "dens"
+  const std::size_t dim = roadmap_->dimension();
+  const Bounds& bounds = checker.bounds();
+  std::vector<double> coords = roadmap_->coords();
+  std::vector<Edge> edges = roadmap_->edges();
+  Rng rng = Rng::stream(options_.sampler.seed, 0x64656e73ULL);  // "dens"
   std::vector<double> block(kBatch * dim);
-  std::vector<std::uint8_t> valid(kBatch), ok;
+  std::vector<std::uint8_t> valid(kBatch);
   std::vector<float> values;
   std::vector<NodeId> near;
-  std::vector<double> from, to;
   std::size_t added = 0;
-  for (std::size_t drawn = 0; missing > 0 && added < scenario_.densify_nodes && drawn < scenario_.densify_draws;
+  for (std::size_t drawn = 0; missing > 0 && added < options_.densify.nodes && drawn < options_.densify.draws;
        drawn += kBatch) {
+    stop_.without_deadline().throw_if_stopped();
     for (std::size_t i = 0; i < kBatch; ++i)
       for (std::size_t d = 0; d < dim; ++d) block[i * dim + d] = rng.uniform(bounds.lower[d], bounds.upper[d]);
-    checker_->check_points(block, valid);
+    checker.check_points(block, valid);
     std::vector<double> configs;
     for (std::size_t i = 0; i < kBatch; ++i)
       if (valid[i]) configs.insert(configs.end(), block.begin() + std::ptrdiff_t(i * dim), block.begin() + std::ptrdiff_t((i + 1) * dim));
@@ -110,7 +289,7 @@ void Workspace::densify() {
     if (m == 0) continue;
     // Hard preferences first: only places where the robot may stop count.
     std::vector<std::uint8_t> allowed(m, 1);
-    for (const auto& pref : preferences_) {
+    for (const auto& pref : plugins_->preferences()) {
       values.resize(pref->function_count() * m);
       pref->evaluate(configs, dim, 0, pref->function_count(), values.data(), m);
       for (std::size_t f = 0; f < pref->function_count(); ++f) {
@@ -122,8 +301,8 @@ void Workspace::densify() {
     std::vector<std::vector<std::uint32_t>> enables(m);
     for (std::size_t r = 0; r < R; ++r) {
       if (covered[r]) continue;
-      const ScoredActivity& act = scores_.activities()[task_.relevant[r]];
-      const ActivityPlugin& plugin = *activities_[act.plugin];
+      const ScoredActivity& act = scores.activities()[task_.relevant[r]];
+      const ActivityPlugin& plugin = *plugins_->activities()[act.plugin];
       std::size_t index = 0;
       while (plugin.activities()[index].id != act.info.id) ++index;
       values.resize(m);
@@ -132,28 +311,16 @@ void Workspace::densify() {
         if (allowed[i] && values[i] > threshold) enables[i].push_back(static_cast<std::uint32_t>(r));
     }
     const StaticNeighbors index(dim, coords, kJoinNeighbours);
-    for (std::size_t i = 0; i < m && missing > 0 && added < scenario_.densify_nodes; ++i) {
+    for (std::size_t i = 0; i < m && missing > 0 && added < options_.densify.nodes; ++i) {
       bool useful = false;
       for (std::uint32_t r : enables[i]) useful = useful || !covered[r];
       if (!useful) continue;
       const double* q = configs.data() + i * dim;
       index.nearest(q, kJoinNeighbours, near);
-      from.assign(near.size() * dim, 0.0);
-      to.clear();
-      for (std::size_t j = 0; j < near.size(); ++j) {
-        std::copy_n(q, dim, from.begin() + std::ptrdiff_t(j * dim));
-        to.insert(to.end(), coords.begin() + std::ptrdiff_t(near[j] * dim), coords.begin() + std::ptrdiff_t((near[j] + 1) * dim));
-      }
-      ok.resize(near.size());
-      checker_->check_motions(from, to, ok);
       const auto id = static_cast<NodeId>(coords.size() / dim);
-      bool joined = false;
-      for (std::size_t j = 0; j < near.size(); ++j) {
-        if (!ok[j] || near[j] >= id) continue;
-        edges.push_back({near[j], id, static_cast<float>(checker_->distance(q, coords.data() + std::size_t(near[j]) * dim))});
-        joined = true;
-      }
-      if (!joined) continue;
+      const std::vector<Edge> joined = join(checker, q, id, near, coords, dim);
+      if (joined.empty()) continue;
+      edges.insert(edges.end(), joined.begin(), joined.end());
       coords.insert(coords.end(), q, q + dim);
       ++added;
       for (std::uint32_t r : enables[i]) {
@@ -165,31 +332,28 @@ void Workspace::densify() {
     }
   }
   if (added == 0) return;
-  RoadmapProvenance provenance = roadmap_.provenance;
-  roadmap_ = Roadmap(dim, std::move(coords), edges, roadmap_.start());
-  roadmap_.provenance = provenance;
+  roadmap_ = extended(*roadmap_, std::move(coords), edges);
   densified_ = added;
-  score();
+  rescore();
 }
 
 // Fixed waypoints become nodes of their own joined to their nearest roadmap
 // nodes (snapping them would move a waypoint the user placed on purpose); one
 // that coincides with a node is that node.
 void Workspace::add_fixed_waypoints() {
-  if (scenario_.waypoints.file.empty()) return;
-  const std::string file = scenario_.waypoints.file.string();
-  const WaypointFile wf = load_waypoint_file(scenario_.waypoints.file);
-  constexpr std::size_t kJoinNeighbours = 10;
+  if (options_.waypoints.file.empty()) return;
+  const std::string file = options_.waypoints.file.string();
+  const WaypointFile wf = load_waypoint_file(options_.waypoints.file);
   constexpr double kSameNode = 1e-9;
-  const std::size_t dim = roadmap_.dimension();
-  std::vector<double> coords = roadmap_.coords();
-  std::vector<Edge> edges = roadmap_.edges();
+  const CollisionChecker& checker = *scene_.checker;
+  const std::size_t dim = roadmap_->dimension();
+  std::vector<double> coords = roadmap_->coords();
+  std::vector<Edge> edges = roadmap_->edges();
   std::size_t added = 0;
   {
     // Over the roadmap as it was (the index must be gone before roadmap_ is replaced).
-    const StaticNeighbors index(dim, roadmap_.coords(), kJoinNeighbours);
+    const StaticNeighbors index(dim, roadmap_->coords(), kJoinNeighbours);
     std::vector<NodeId> near;
-    std::vector<double> from, to;
     std::vector<std::uint8_t> ok(1);
     for (const RosWaypoint& w : wf.waypoints) {
       // x, y (and theta for a 3-D configuration space; the heading is ignored on planar roadmaps).
@@ -200,323 +364,29 @@ void Workspace::add_fixed_waypoints() {
       const std::vector<double> q(w.pose.begin(), w.pose.begin() + std::ptrdiff_t(dim));
       index.nearest(q.data(), kJoinNeighbours, near);
       NodeId node = static_cast<NodeId>(coords.size() / dim);
-      if (!near.empty() &&
-          checker_->distance(q.data(), coords.data() + std::size_t(near[0]) * dim) < kSameNode) {
+      if (!near.empty() && checker.distance(q.data(), coords.data() + std::size_t(near[0]) * dim) < kSameNode) {
         node = near[0];
       } else {
-        checker_->check_points(q, ok);
+        checker.check_points(q, ok);
         if (!ok[0]) fail(file, w.name, "lies in an obstacle or outside the map");
-        from.clear();
-        to.clear();
-        for (NodeId j : near) {
-          from.insert(from.end(), q.begin(), q.end());
-          to.insert(to.end(), coords.begin() + std::ptrdiff_t(std::size_t(j) * dim),
-                    coords.begin() + std::ptrdiff_t((std::size_t(j) + 1) * dim));
-        }
-        std::vector<std::uint8_t> free(near.size());
-        checker_->check_motions(from, to, free);
-        bool joined = false;
-        for (std::size_t j = 0; j < near.size(); ++j) {
-          if (!free[j]) continue;
-          edges.push_back({near[j], node,
-                           static_cast<float>(checker_->distance(
-                               q.data(), coords.data() + std::size_t(near[j]) * dim))});
-          joined = true;
-        }
-        if (!joined)
+        // Joined to the roadmap's own nodes (the index holds no added waypoint).
+        std::vector<Edge> joined = join(checker, q.data(), NodeId(-1), near, coords, dim);
+        for (Edge& e : joined) e.b = node;
+        if (joined.empty())
           fail(file, w.name,
-               "cannot be joined to the roadmap (no free straight motion to its " +
-                   std::to_string(near.size()) + " nearest nodes)");
+               "cannot be joined to the roadmap (no free straight motion to its " + std::to_string(near.size()) +
+                   " nearest nodes)");
+        edges.insert(edges.end(), joined.begin(), joined.end());
         coords.insert(coords.end(), q.begin(), q.end());
         ++added;
       }
-      if (node != roadmap_.start() && std::find(fixed_.begin(), fixed_.end(), node) == fixed_.end())
+      if (node != roadmap_->start() && std::find(fixed_.begin(), fixed_.end(), node) == fixed_.end())
         fixed_.push_back(node);
     }
   }
   if (added == 0) return;
-  RoadmapProvenance provenance = roadmap_.provenance;
-  roadmap_ = Roadmap(dim, std::move(coords), edges, roadmap_.start());
-  roadmap_.provenance = provenance;
-  score();
-}
-
-std::vector<NodeId> Workspace::with_fixed_nodes(std::vector<NodeId> drawn) const {
-  if (fixed_only()) drawn.assign(1, roadmap_.start());
-  for (NodeId n : fixed_)
-    if (std::find(drawn.begin(), drawn.end(), n) == drawn.end()) drawn.push_back(n);
-  return drawn;
-}
-
-Workspace::~Workspace() = default;
-
-void Workspace::build_scene() {
-  const std::string file = scenario_.file.string();
-  if (scenario_.collision) {
-    PluginRegistry registry({scenario_.plugin_paths, true, true});
-    const PluginUse& use = *scenario_.collision;
-    checker_ = std::make_unique<PluginCollisionChecker>(registry.find(PluginKind::collision, use.plugin, use.library),
-                                                        use.name, use.options, scenario_.base_dir, use.where);
-  } else {
-    map_ = load_ros_map(scenario_.map);
-    checker_ = std::make_unique<GridCollisionChecker>(map_->grid, GridCollisionOptions{scenario_.robot_radius,
-                                                                                      scenario_.unknown_is_free, device_});
-  }
-  if (scenario_.start.size() != checker_->dimension()) {
-    fail(file, "robot.start", "expected " + std::to_string(checker_->dimension()) + " coordinates, got " +
-                                  std::to_string(scenario_.start.size()));
-  }
-}
-
-void Workspace::build_roadmap() {
-  const std::string file = scenario_.file.string();
-  const auto* grid = dynamic_cast<const GridCollisionChecker*>(checker_.get());
-  const std::string params = scenario_.strategy == "expansion" ? describe(scenario_.expansion) : describe(scenario_.batch);
-  std::string source = grid ? grid->source_key() : checker_->describe();
-  source += " start";
-  for (double v : scenario_.start) {
-    source += ' ';
-    source += std::to_string(v);
-  }
-  if (options_.reuse_cache && !scenario_.roadmap_cache.empty() && std::filesystem::exists(scenario_.roadmap_cache)) {
-    try {
-      Roadmap cached = load_roadmap(scenario_.roadmap_cache);
-      if (cached.provenance.source == source && cached.provenance.parameters == params &&
-          cached.dimension() == checker_->dimension()) {
-        roadmap_ = std::move(cached);
-        from_cache_ = true;
-        return;
-      }
-      log_info(scenario_.roadmap_cache.string() + ": built for another map or parameters; rebuilding it");
-    } catch (const Error& e) {
-      log_warning(std::string(e.what()) + "; rebuilding the roadmap");
-    }
-  }
-  try {
-    roadmap_ = scenario_.strategy == "expansion" ? build_expansion_roadmap(*checker_, scenario_.start, scenario_.expansion)
-                                                 : build_batch_roadmap(*checker_, scenario_.start, scenario_.batch);
-  } catch (const Interrupted&) {
-    throw;  // not a scenario error: the caller reports it and exits with 130
-  } catch (const Error& e) {
-    // Builder messages name the parameter ("start: ...", "nodes: ..."); place them in the scenario.
-    const std::string what = e.what();
-    const std::string field = what.rfind("start:", 0) == 0 ? "robot" : "roadmap";
-    throw Error(format_location(file, field, what));
-  }
-  roadmap_.provenance.source = source;
-  if (options_.reuse_cache && !scenario_.roadmap_cache.empty()) save_roadmap(roadmap_, scenario_.roadmap_cache);
-}
-
-void Workspace::load_plugins() {
-  registry_ = std::make_unique<PluginRegistry>(PluginSearchOptions{scenario_.plugin_paths, true, true});
-  if (const auto* grid = dynamic_cast<const GridCollisionChecker*>(checker_.get())) {
-    host_ = std::make_unique<PluginHost>(grid, scenario_.base_dir);
-  } else {
-    host_ = std::make_unique<PluginHost>(checker_.get(), scenario_.base_dir);
-  }
-  for (const PluginUse& use : scenario_.activities) {
-    activities_.push_back(std::make_unique<ActivityPlugin>(registry_->find(PluginKind::activity, use.plugin, use.library),
-                                                           use.name, use.options, *host_, use.where));
-  }
-  for (const PluginUse& use : scenario_.preferences) {
-    preferences_.push_back(std::make_unique<PreferencePlugin>(
-        registry_->find(PluginKind::preference, use.plugin, use.library), use.name, use.options, *host_, use.where));
-  }
-}
-
-void Workspace::resolve_task() {
-  const std::string file = scenario_.file.string();
-  const auto& acts = scores_.activities();
-  std::map<std::string, std::vector<std::size_t>> by_id;
-  std::map<std::string, std::size_t> by_qualified;
-  for (std::size_t i = 0; i < acts.size(); ++i) {
-    by_id[acts[i].info.id].push_back(i);
-    by_qualified[acts[i].qualified_id()] = i;
-  }
-  const auto lookup = [&](const std::string& ref, const std::string& field) -> std::size_t {
-    if (auto q = by_qualified.find(ref); q != by_qualified.end()) return q->second;
-    const auto it = by_id.find(ref);
-    if (it == by_id.end()) {
-      std::string known;
-      std::size_t shown = 0;
-      for (const auto& [id, _] : by_id) {
-        if (shown++ == 8) {
-          known += ", ...";
-          break;
-        }
-        known += (known.empty() ? "" : ", ") + id;
-      }
-      fail(file, field, "unknown activity '" + ref + "' (the activity plugins provide: " + known + ")");
-    }
-    if (it->second.size() > 1) {
-      fail(file, field, "activity '" + ref + "' is provided by several plugin instances; write it as instance:" + ref);
-    }
-    return it->second.front();
-  };
-  task_.durations.resize(acts.size());
-  for (std::size_t i = 0; i < acts.size(); ++i) task_.durations[i] = acts[i].info.duration;
-  for (const auto& [id, d] : scenario_.task.durations) task_.durations[lookup(id, "task.durations")] = d;
-  std::vector<int> owner(acts.size(), -1);
-  for (std::size_t g = 0; g < scenario_.task.groups.size(); ++g) {
-    const ScenarioGroup& sg = scenario_.task.groups[g];
-    const std::string field = "task.groups[" + std::to_string(g) + "].activities";
-    ResolvedTask::Group group;
-    group.name = sg.name;
-    for (const std::string& ref : sg.activities) {
-      const std::size_t a = lookup(ref, field);
-      if (owner[a] >= 0) {
-        fail(file, field, "activity '" + ref + "' already belongs to group '" + task_.groups[std::size_t(owner[a])].name +
-                              "' (groups must be disjoint)");
-      }
-      if (std::find(group.activities.begin(), group.activities.end(), a) != group.activities.end()) {
-        fail(file, field, "activity '" + ref + "' is listed twice");
-      }
-      owner[a] = static_cast<int>(g);
-      group.activities.push_back(a);
-    }
-    group.at_least = sg.at_least ? *sg.at_least : static_cast<std::uint32_t>(group.activities.size());
-    task_.groups.push_back(std::move(group));
-  }
-  for (std::size_t i = 0; i < scenario_.task.precedence.size(); ++i) {
-    const auto& [b, a] = scenario_.task.precedence[i];
-    const std::string field = "task.precedence[" + std::to_string(i) + "]";
-    task_.precedence.emplace_back(lookup(b, field), lookup(a, field));
-  }
-  // Relevant: group members plus the predecessor closure.
-  std::vector<std::uint8_t> relevant(acts.size(), 0);
-  for (const auto& g : task_.groups)
-    for (std::size_t a : g.activities) relevant[a] = 1;
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (const auto& [before, after] : task_.precedence) {
-      if (relevant[after] && !relevant[before]) relevant[before] = changed = true;
-    }
-  }
-  for (std::size_t a = 0; a < acts.size(); ++a)
-    if (relevant[a]) task_.relevant.push_back(a);
-}
-
-void Workspace::index_enabled() {
-  const std::size_t n = roadmap_.size();
-  const double threshold = scenario_.sampler.enable_threshold;
-  std::vector<std::vector<std::uint32_t>> per_node(n);
-  for (std::size_t r = 0; r < task_.relevant.size(); ++r) {
-    for (const NodeValue& v : scores_.activity_nodes(task_.relevant[r])) {
-      if (v.value > threshold) per_node[v.node].push_back(static_cast<std::uint32_t>(r));
-    }
-  }
-  enabled_offsets_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) enabled_offsets_[i + 1] = enabled_offsets_[i] + per_node[i].size();
-  enabled_.reserve(enabled_offsets_[n]);
-  for (auto& v : per_node) enabled_.insert(enabled_.end(), v.begin(), v.end());
-
-  // Combined score: product of preferences times the sum of omegas (SPEC Eq. 1).
-  combined_.assign(n, 0.0);
-  std::vector<std::size_t> scored;
-  if (scenario_.sampler.score_all_activities) {
-    for (std::size_t a = 0; a < scores_.activities().size(); ++a) scored.push_back(a);
-  } else {
-    scored = task_.relevant;
-  }
-  for (std::size_t a : scored)
-    for (const NodeValue& v : scores_.activity_nodes(a)) combined_[v.node] += v.value;
-  for (std::size_t i = 0; i < n; ++i) combined_[i] *= scores_.preference_product(static_cast<NodeId>(i));
-}
-
-std::size_t Workspace::max_model_waypoints() const {
-  const double budget = scenario_.memory_budget_mib * 1024.0 * 1024.0;
-  return static_cast<std::size_t>(std::sqrt(budget / sizeof(float)));
-}
-
-TaskModel Workspace::build_model(std::span<const NodeId> nodes) const {
-  TaskModel m;
-  const std::size_t K = nodes.size();
-  if (K > max_model_waypoints()) {
-    // Checked before the K x K matrix exists: a reference run over a huge roadmap must not exhaust memory.
-    fail(scenario_.file.string(), "roadmap.memory_budget_mib",
-         std::to_string(K) + " waypoints need a " + std::to_string(K) + " x " + std::to_string(K) + " travel matrix of " +
-             format_double(std::ceil(double(K) * double(K) * sizeof(float) / (1024.0 * 1024.0))) + " MiB, above the budget of " +
-             format_double(scenario_.memory_budget_mib) + " MiB");
-  }
-  const auto& acts = scores_.activities();
-  for (std::size_t r = 0; r < task_.relevant.size(); ++r) {
-    const std::size_t a = task_.relevant[r];
-    m.activities.push_back({acts[a].info.id, acts[a].info.name, task_.durations[a]});
-  }
-  std::vector<int> model_id(acts.size(), -1);
-  for (std::size_t r = 0; r < task_.relevant.size(); ++r) model_id[task_.relevant[r]] = static_cast<int>(r);
-  m.travel.resize(K * K);
-  costs_->submatrix(nodes, m.travel.data());
-  const float inv_speed = static_cast<float>(1.0 / scenario_.speed);
-  for (float& t : m.travel) t *= inv_speed;
-  m.enabled.resize(K);
-  m.may_dwell.resize(K);
-  m.penalty_rate.resize(K);
-  for (std::size_t w = 0; w < K; ++w) {
-    const auto en = enabled_at(nodes[w]);
-    m.enabled[w].assign(en.begin(), en.end());
-    m.may_dwell[w] = scores_.may_dwell(nodes[w]) ? 1 : 0;
-    m.penalty_rate[w] = scores_.penalty_rate(nodes[w]);
-  }
-  for (const auto& g : task_.groups) {
-    RequirementGroup rg;
-    rg.name = g.name;
-    for (std::size_t a : g.activities) rg.activities.push_back(static_cast<ActivityId>(model_id[a]));
-    rg.at_least = g.at_least;
-    m.goal.push_back(std::move(rg));
-  }
-  for (const auto& [b, a] : task_.precedence) {
-    m.precedence.push_back({static_cast<ActivityId>(model_id[b]), static_cast<ActivityId>(model_id[a])});
-  }
-  m.objective = has_preferences() ? Objective::penalty_then_duration : Objective::duration;
-  return m;
-}
-
-std::vector<NodeId> Workspace::candidate_nodes() const {
-  std::vector<NodeId> out{roadmap_.start()};
-  for (NodeId i = 0; i < roadmap_.size(); ++i) {
-    if (i != roadmap_.start() && !enabled_at(i).empty() && scores_.may_dwell(i)) out.push_back(i);
-  }
-  return out;
-}
-
-std::string Workspace::infeasibility() const {
-  const auto& acts = scores_.activities();
-  const std::size_t R = task_.relevant.size();
-  std::vector<std::uint8_t> somewhere(R, 0);
-  for (NodeId i = 0; i < roadmap_.size(); ++i) {
-    if (!scores_.may_dwell(i)) continue;
-    for (std::uint32_t r : enabled_at(i)) somewhere[r] = 1;
-  }
-  std::vector<int> model_id(acts.size(), -1);
-  for (std::size_t r = 0; r < R; ++r) model_id[task_.relevant[r]] = static_cast<int>(r);
-  // Doable: enabled somewhere and every predecessor doable (cycles are not).
-  std::vector<std::uint8_t> doable(R, 0);
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (std::size_t r = 0; r < R; ++r) {
-      if (doable[r] || !somewhere[r]) continue;
-      bool ready = true;
-      for (const auto& [b, a] : task_.precedence) {
-        if (std::size_t(model_id[a]) == r && !doable[std::size_t(model_id[b])]) ready = false;
-      }
-      if (ready) doable[r] = changed = true;
-    }
-  }
-  for (const auto& g : task_.groups) {
-    std::size_t ok = 0;
-    std::string missing;
-    for (std::size_t a : g.activities) {
-      if (doable[std::size_t(model_id[a])]) ++ok;
-      else if (missing.size() < 200) missing += (missing.empty() ? "" : ", ") + acts[a].info.name;
-    }
-    if (ok < g.at_least) {
-      return "group '" + g.name + "' needs " + std::to_string(g.at_least) + " activities but only " +
-             std::to_string(ok) + " can be done on this roadmap (not doable from any waypoint where the robot may stop: " +
-             missing + ")";
-    }
-  }
-  return {};
+  roadmap_ = extended(*roadmap_, std::move(coords), edges);
+  rescore();
 }
 
 }  // namespace taws

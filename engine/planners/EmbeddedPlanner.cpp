@@ -38,7 +38,7 @@ embedded::Cost cost_of(const Plan& plan) { return {plan.penalty, plan.duration};
 
 }  // namespace
 
-PlannerResult EmbeddedPlanner::solve(const TaskModel& model, const Deadline& deadline) {
+PlannerResult EmbeddedPlanner::solve(const TaskModel& model, const StopToken& stop) {
   Stopwatch clock;
   PlannerResult result;
   const auto done = [&](PlanStatus status, std::string message = {}) {
@@ -64,11 +64,11 @@ PlannerResult EmbeddedPlanner::solve(const TaskModel& model, const Deadline& dea
   embedded::VisitSearch search(instance, options_.seed);
   // Even when the exact search runs, a quick tour gives it a bound to prune with
   // and a fallback if the deadline stops it.
-  const bool have_tour = search.construct(deadline);
+  const bool have_tour = search.construct(stop);
 
   if (exact) {
     const embedded::Cost bound = search.best_cost();
-    const embedded::DpResult exact_result = dp.run(have_tour ? &bound : nullptr, deadline);
+    const embedded::DpResult exact_result = dp.run(have_tour ? &bound : nullptr, stop);
     result.expanded = exact_result.expanded + search.iterations();
     if (!exact_result.finished) {
       if (!have_tour) return done(PlanStatus::timeout, "the exact search did not finish by the deadline");
@@ -87,7 +87,7 @@ PlannerResult EmbeddedPlanner::solve(const TaskModel& model, const Deadline& dea
     return done(PlanStatus::solved);
   }
 
-  if (have_tour) search.search(deadline, options_.stagnation_iterations, options_.max_iterations);
+  if (have_tour) search.search(stop, options_.stagnation_iterations, options_.max_iterations);
   result.expanded = search.iterations();
   if (!search.has_tour()) return done(PlanStatus::timeout, "no plan found by the deadline");
   result.plan = make_plan(model, search.best_sequence());

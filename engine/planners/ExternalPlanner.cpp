@@ -11,11 +11,9 @@
 
 #include "taws/core/Error.h"
 #include "taws/core/Log.h"
-#include "taws/core/Yaml.h"
 #include "taws/pddl/PlanParser.h"
 #include "taws/planners/EmbeddedPlanner.h"
 #include "planners/Subprocess.h"
-#include "taws/scenario/Scenario.h"
 
 namespace taws {
 
@@ -293,7 +291,7 @@ PddlFlavour ExternalPlanner::flavour() const {
   return options_.flavour.value_or(preset_flavour(options_.preset));
 }
 
-PlannerResult ExternalPlanner::solve(const TaskModel& model, const Deadline& deadline) {
+PlannerResult ExternalPlanner::solve(const TaskModel& model, const StopToken& stop) {
   Stopwatch clock;
   PlannerResult result;
   const auto done = [&](PlanStatus status, std::string message = {}) {
@@ -347,7 +345,7 @@ PlannerResult ExternalPlanner::solve(const TaskModel& model, const Deadline& dea
   so.stderr_file = dir->path() / "stderr.txt";
   so.grace_seconds = options_.grace_seconds;
   so.output_limit_bytes = options_.output_limit_bytes;
-  const SubprocessResult run = run_subprocess(argv, deadline, so);
+  const SubprocessResult run = run_subprocess(argv, stop, so);
   if (!options_.keep_dir.empty()) {
     std::error_code ec;
     const auto target = options_.keep_dir / ("call-" + std::to_string(calls_));
@@ -432,7 +430,7 @@ PlannerResult ExternalPlanner::solve(const TaskModel& model, const Deadline& dea
                                        " MiB of output");
   if (run.killed_at_deadline) {
     std::string m =
-        who + (deadline.interrupted() ? ": interrupted" : ": no plan within the time limit");
+        who + (stop.interrupted() ? ": interrupted" : ": no plan within the time limit");
     if (!rejection.empty()) m += " (last printed plan rejected: " + rejection + ")";
     return done(PlanStatus::timeout, m);
   }
@@ -448,57 +446,6 @@ PlannerResult ExternalPlanner::solve(const TaskModel& model, const Deadline& dea
                                        (said.empty() ? "" : ": " + said));
   return done(PlanStatus::error,
               who + ": finished without a plan" + (said.empty() ? "" : ": " + said));
-}
-
-std::unique_ptr<Planner> make_planner(const PlannerSettings& settings,
-                                      const PddlVocabulary& vocabulary, const std::string& where,
-                                      const std::filesystem::path& base_dir) {
-  if (settings.kind == "embedded") return std::make_unique<EmbeddedPlanner>();
-  const auto preset = parse_planner_preset(settings.preset);
-  if (!preset)
-    fail(where, "planner.external",
-         "expected one of popf, optic, lpg, fast-downward, enhsp, custom, got '" + settings.preset +
-             "'");
-  ExternalPlannerOptions o;
-  o.preset = *preset;
-  o.command = settings.command;
-  const bool binary_only =
-      o.preset != PlannerPreset::custom && o.command.find('{') == std::string::npos;
-  if (binary_only && o.command.find('/') != std::string::npos &&
-      std::filesystem::path(o.command).is_relative() && !base_dir.empty())
-    o.command = (base_dir / o.command).lexically_normal().string();
-  o.vocabulary = vocabulary;
-  const YAML::Node& opt = settings.options;
-  if (opt && !opt.IsNull()) {
-    if (!opt.IsMap()) fail(where, "planner.options", "expected a mapping");
-    for (const auto& kv : opt) {
-      const std::string key = kv.first.Scalar();
-      const std::string field = "planner.options." + key;
-      const std::string value = kv.second.IsScalar() ? kv.second.Scalar() : "";
-      if (key == "pddl") {
-        o.flavour = parse_pddl_flavour(value);
-        if (!o.flavour)
-          fail(where, field, "expected temporal, classical or numeric, got '" + value + "'");
-      } else if (key == "grace") {
-        char* end = nullptr;
-        o.grace_seconds = std::strtod(value.c_str(), &end);
-        if (value.empty() || *end || !(o.grace_seconds >= 0))
-          fail(where, field, "expected seconds >= 0");
-      } else if (key == "keep_files") {
-        if (value.empty()) fail(where, field, "expected a folder");
-        o.keep_dir = std::filesystem::path(value).is_relative() && !base_dir.empty()
-                         ? base_dir / value
-                         : std::filesystem::path(value);
-      } else {
-        fail(where, field, "unknown field (expected one of: grace, keep_files, pddl)");
-      }
-    }
-  }
-  try {
-    return std::make_unique<ExternalPlanner>(std::move(o));
-  } catch (const Error& e) {
-    fail(where, "planner.command", e.what());
-  }
 }
 
 }  // namespace taws

@@ -130,7 +130,7 @@ bool process_group_alive(pid_t pgid) {
   return false;
 }
 
-SubprocessResult run_subprocess(const std::vector<std::string>& argv, const Deadline& deadline,
+SubprocessResult run_subprocess(const std::vector<std::string>& argv, const StopToken& stop,
                                 const SubprocessOptions& options) {
   Stopwatch clock;
   SubprocessResult r;
@@ -195,7 +195,7 @@ SubprocessResult run_subprocess(const std::vector<std::string>& argv, const Dead
       ended = true;
       break;
     }
-    if (deadline.expired()) {
+    if (stop.stop_requested()) {
       r.killed_at_deadline = true;
       break;
     }
@@ -206,7 +206,7 @@ SubprocessResult run_subprocess(const std::vector<std::string>& argv, const Dead
     }
     if (pidfd.valid()) {
       // Wakes the moment the program ends, else at the next check of deadline and output.
-      const double left_ms = deadline.remaining() * 1e3;
+      const double left_ms = stop.remaining() * 1e3;
       const auto step = std::chrono::duration_cast<std::chrono::milliseconds>(kLongestPoll).count();
       pidfd.wait_ms(int(std::clamp(std::ceil(left_ms), 1.0, double(step))));
       continue;

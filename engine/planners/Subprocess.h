@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "taws/core/StopToken.h"
 #include "taws/core/Stopwatch.h"
 
 namespace taws {
@@ -44,7 +45,7 @@ struct SubprocessResult {
 };
 
 // argv[0] is looked up in PATH when it holds no '/'.
-SubprocessResult run_subprocess(const std::vector<std::string>& argv, const Deadline& deadline,
+SubprocessResult run_subprocess(const std::vector<std::string>& argv, const StopToken& stop,
                                 const SubprocessOptions& options);
 
 // True while some process of group `pgid` is alive (zombies do not count).

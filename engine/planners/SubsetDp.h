@@ -17,6 +17,7 @@
 #include <numeric>
 #include <vector>
 
+#include "taws/core/StopToken.h"
 #include "taws/core/Stopwatch.h"
 #include "taws/kernels/MinPlus.h"
 #include "planners/EmbeddedInstance.h"
@@ -39,7 +40,7 @@ class SubsetDp {
   // 2^R x candidate waypoints, saturating.
   std::uint64_t states() const;
   // `bound`: a known plan's cost; only strictly better plans are searched for.
-  DpResult run(const Cost* bound, const Deadline& deadline);
+  DpResult run(const Cost* bound, const StopToken& stop);
 
  private:
   // Check the clock after about this much min-plus work (cells), or this many subsets.
@@ -269,7 +270,7 @@ inline std::uint32_t SubsetDp::previous_waypoint(std::uint32_t subset, std::uint
   return best;
 }
 
-inline DpResult SubsetDp::run(const Cost* bound, const Deadline& deadline) {
+inline DpResult SubsetDp::run(const Cost* bound, const StopToken& stop) {
   DpResult result;
   if (r_ > kMaxActivities) return result;
   prepare();
@@ -301,7 +302,7 @@ inline DpResult SubsetDp::run(const Cost* bound, const Deadline& deadline) {
   for (std::uint32_t s = 0; s < subsets; ++s) {
     if (work >= kWorkPerClockCheck || s % kSubsetsPerClockCheck == 0) {
       work = 0;
-      if (deadline.expired()) return result;
+      if (stop.stop_requested()) return result;
     }
     if (!table.touched[s]) continue;  // unreachable subset
     float* dur = table.dur.get() + std::size_t(s) * n_;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "taws/core/Random.h"
+#include "taws/core/StopToken.h"
 #include "taws/core/Stopwatch.h"
 #include "planners/EmbeddedInstance.h"
 
@@ -43,10 +44,10 @@ class VisitSearch {
   VisitSearch(const Instance& instance, std::uint64_t seed) : in_(instance), rng_(seed) {}
 
   // Greedy construction plus local search; false when no feasible tour was built (deadline or dead end).
-  bool construct(const Deadline& deadline);
-  // Large-neighbourhood search until the deadline, `stagnation` iterations without a better
+  bool construct(const StopToken& stop);
+  // Large-neighbourhood search until the stop, `stagnation` iterations without a better
   // tour (0: no such limit) or `max_iterations` (0: unbounded).
-  void search(const Deadline& deadline, std::uint64_t stagnation, std::uint64_t max_iterations);
+  void search(const StopToken& stop, std::uint64_t stagnation, std::uint64_t max_iterations);
 
   bool has_tour() const { return has_best_; }
   const Cost& best_cost() const { return best_.cost; }
@@ -90,10 +91,10 @@ class VisitSearch {
   void remove_activity(Tour& t, ActivityId a) const;
   void merge_neighbours(Tour& t) const;
   std::vector<ActivityId> missing_chain(const Tour& t, ActivityId a) const;
-  bool repair(Tour& t, double noise, const Deadline& deadline);
-  bool repair_by_place(Tour& t, double noise, const Deadline& deadline);
+  bool repair(Tour& t, double noise, const StopToken& stop);
+  bool repair_by_place(Tour& t, double noise, const StopToken& stop);
 
-  void improve(Tour& t, const Deadline& deadline);
+  void improve(Tour& t, const StopToken& stop);
   bool drop_unneeded(Tour& t) const;
   bool choose_waypoints(Tour& t) const;
   bool two_opt(Tour& t) const;
@@ -247,10 +248,10 @@ inline std::vector<ActivityId> VisitSearch::missing_chain(const Tour& t, Activit
 
 // Until every group is satisfied: add the member (with whatever it needs first) that is
 // cheapest to insert, costs perturbed by up to `noise`.
-inline bool VisitSearch::repair(Tour& t, double noise, const Deadline& deadline) {
+inline bool VisitSearch::repair(Tour& t, double noise, const StopToken& stop) {
   for (;;) {
     if (goal_ok(t)) return true;
-    if (deadline.expired()) return false;
+    if (stop.stop_requested()) return false;
     bool found = false;
     Cost best_score;
     std::vector<ActivityId> best_chain;
@@ -311,13 +312,13 @@ inline bool VisitSearch::repair(Tour& t, double noise, const Deadline& deadline)
 // Until every group is satisfied: add the waypoint (new visit, or joining a visit already
 // there) that does the most missing members per unit of cost. Sees what per-activity
 // insertion cannot: several members, of any groups, that become cheap together.
-inline bool VisitSearch::repair_by_place(Tour& t, double noise, const Deadline& deadline) {
+inline bool VisitSearch::repair_by_place(Tour& t, double noise, const StopToken& stop) {
   std::vector<char> listed(in_.k, 0);
   std::vector<WaypointId> places;
   std::vector<ActivityId> acts, best_acts;
   for (;;) {
     if (goal_ok(t)) return true;
-    if (deadline.expired()) return false;
+    if (stop.stop_requested()) return false;
     const auto ready = [&](ActivityId a) {
       return t.visit_of[a] < 0 && std::all_of(in_.preds[a].begin(), in_.preds[a].end(),
                                               [&](ActivityId p) { return t.visit_of[p] >= 0; });
@@ -336,7 +337,7 @@ inline bool VisitSearch::repair_by_place(Tour& t, double noise, const Deadline& 
     }
     for (WaypointId w : places) listed[w] = 0;
     // Members waiting on predecessors not yet done: per-activity insertion adds whole chains.
-    if (places.empty()) return repair(t, noise, deadline);
+    if (places.empty()) return repair(t, noise, stop);
     std::sort(places.begin(), places.end());
 
     const std::ptrdiff_t nv = std::ptrdiff_t(t.visits.size());
@@ -384,7 +385,7 @@ inline bool VisitSearch::repair_by_place(Tour& t, double noise, const Deadline& 
         best_acts = acts;
       }
     }
-    if (!found) return repair(t, noise, deadline);
+    if (!found) return repair(t, noise, stop);
     if (best_place.merge) {
       for (ActivityId a : best_acts) insert_sorted(t.visits[best_place.position].acts, a);
     } else {
@@ -397,7 +398,7 @@ inline bool VisitSearch::repair_by_place(Tour& t, double noise, const Deadline& 
   }
 }
 
-inline void VisitSearch::improve(Tour& t, const Deadline& deadline) {
+inline void VisitSearch::improve(Tour& t, const StopToken& stop) {
   drop_unneeded(t);
   for (std::size_t round = 0; round < kMaxImproveRounds; ++round) {
     bool changed = false;
@@ -405,13 +406,13 @@ inline void VisitSearch::improve(Tour& t, const Deadline& deadline) {
     changed |= choose_waypoints(t);
     changed |= two_opt(t);
     changed |= or_opt(t);
-    if (deadline.expired()) return;
+    if (stop.stop_requested()) return;
     if (!changed) changed |= relocate_activities(t);
     if (!changed) changed |= merge_visits(t);
-    if (deadline.expired()) return;
+    if (stop.stop_requested()) return;
     if (!changed) changed |= swap_members(t);
     changed |= drop_unneeded(t);
-    if (!changed || deadline.expired()) return;
+    if (!changed || stop.stop_requested()) return;
   }
 }
 
@@ -766,13 +767,13 @@ inline void VisitSearch::destroy(Tour& t) {
   for (ActivityId a : doomed) remove_with_successors(t, a);
 }
 
-inline bool VisitSearch::construct(const Deadline& deadline) {
+inline bool VisitSearch::construct(const StopToken& stop) {
   // Both greedy rules; keep the better tour.
   for (const bool by_place : {false, true}) {
     Tour t;
     refresh(t);
-    if (!(by_place ? repair_by_place(t, 0.0, deadline) : repair(t, 0.0, deadline))) continue;
-    improve(t, deadline);
+    if (!(by_place ? repair_by_place(t, 0.0, stop) : repair(t, 0.0, stop))) continue;
+    improve(t, stop);
     if (!goal_ok(t) || !precedence_ok(t)) continue;
     if (!has_best_ || better(t.cost, best_.cost)) {
       best_ = std::move(t);
@@ -782,11 +783,11 @@ inline bool VisitSearch::construct(const Deadline& deadline) {
   return has_best_;
 }
 
-inline void VisitSearch::search(const Deadline& deadline, std::uint64_t stagnation, std::uint64_t max_iterations) {
+inline void VisitSearch::search(const StopToken& stop, std::uint64_t stagnation, std::uint64_t max_iterations) {
   if (!has_best_) return;
   Tour current = best_;
   std::uint64_t since_best = 0;
-  while (!deadline.expired()) {
+  while (!stop.stop_requested()) {
     if (stagnation > 0 && since_best >= stagnation) break;
     if (max_iterations > 0 && iterations_ >= max_iterations) break;
     ++iterations_;
@@ -794,9 +795,9 @@ inline void VisitSearch::search(const Deadline& deadline, std::uint64_t stagnati
     Tour trial = current;
     destroy(trial);
     const double noise = kMaxNoise * rng_.uniform();
-    const bool repaired = rng_.below(2) == 0 ? repair(trial, noise, deadline) : repair_by_place(trial, noise, deadline);
+    const bool repaired = rng_.below(2) == 0 ? repair(trial, noise, stop) : repair_by_place(trial, noise, stop);
     if (!repaired) continue;
-    improve(trial, deadline);
+    improve(trial, stop);
     if (!goal_ok(trial) || !precedence_ok(trial)) continue;
     if (better(trial.cost, best_.cost)) {
       best_ = trial;

@@ -276,11 +276,12 @@ const taws_host_api* PluginHost::api() {
   return &table;
 }
 
-PluginHost::PluginHost(const GridCollisionChecker* grid_scene, std::filesystem::path base_dir)
-    : PluginHost(static_cast<const CollisionChecker*>(grid_scene), std::move(base_dir)) {}
+PluginHost::PluginHost(const GridCollisionChecker* grid_scene, std::filesystem::path base_dir, PluginCallPolicy policy)
+    : PluginHost(static_cast<const CollisionChecker*>(grid_scene), std::move(base_dir), std::move(policy)) {}
 
-PluginHost::PluginHost(const CollisionChecker* space, std::filesystem::path base_dir)
+PluginHost::PluginHost(const CollisionChecker* space, std::filesystem::path base_dir, PluginCallPolicy policy)
     : space_(space), base_dir_(std::move(base_dir)) {
+  if (policy.call_limit > 0.0) watchdog_ = std::make_unique<PluginWatchdog>(std::move(policy), overrun_);
   grid_ = dynamic_cast<const GridCollisionChecker*>(space);
   if (grid_) {
     const OccupancyGrid& g = grid_->grid();
@@ -376,6 +377,7 @@ std::string ScoringPlugin::context() const {
 }
 
 void ScoringPlugin::create(const PluginHost& host) {
+  host_ = &host;
   PluginError error;
   taws_create_args args{};
   args.struct_size = sizeof args;
@@ -385,13 +387,16 @@ void ScoringPlugin::create(const PluginHost& host) {
   args.instance_name = instance_name_.c_str();
   args.error = error.handle();
   taws_status status = TAWS_STATUS_ERROR;
-  try {
+  {
     const auto who = [this] { return context(); };
-    const PluginCallWatch watch("create", who);
-    if (activity_) status = static_cast<const taws_activity_template*>(ref_.table)->create(&args, &instance_);
-    else status = static_cast<const taws_preference_template*>(ref_.table)->create(&args, &instance_);
-  } catch (...) {
-    throw Error(context() + ": create threw an exception across the C boundary");
+    const PluginCallWatch watch(watchdog(), "create", who);
+    try {
+      if (activity_) status = static_cast<const taws_activity_template*>(ref_.table)->create(&args, &instance_);
+      else status = static_cast<const taws_preference_template*>(ref_.table)->create(&args, &instance_);
+    } catch (...) {
+      throw Error(context() + ": create threw an exception across the C boundary");
+    }
+    watch.check();
   }
   if (status != TAWS_STATUS_OK || !instance_) {
     instance_ = nullptr;
@@ -423,14 +428,15 @@ void ScoringPlugin::evaluate(std::span<const double> configs, std::size_t dim, s
   {
     std::unique_lock lock(serial_, std::defer_lock);
     if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
+    const auto who = [this] { return context(); };
+    const PluginCallWatch watch(watchdog(), "evaluate", who);
     try {
-      const auto who = [this] { return context(); };
-      const PluginCallWatch watch("evaluate", who);
       if (activity_) status = static_cast<const taws_activity_template*>(ref_.table)->evaluate(&args);
       else status = static_cast<const taws_preference_template*>(ref_.table)->evaluate(&args);
     } catch (...) {
       throw Error(context() + ": evaluate threw an exception across the C boundary");
     }
+    watch.check();
   }
   evaluate_ns_ += static_cast<std::uint64_t>(clock.seconds() * 1e9);
   if (status != TAWS_STATUS_OK) {
@@ -524,7 +530,7 @@ void read_entries(const Context& context, const std::string& noun, const std::st
 }
 }  // namespace
 
-ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
+ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const Value& options,
                                const PluginHost& host, const std::string& where)
     : ScoringPlugin(ref, instance_name,
                     PluginOptions::parse(ref.options(), ref.option_count(), options, ref.name(), where, host.base_dir())) {
@@ -561,7 +567,7 @@ ActivityPlugin::~ActivityPlugin() {
   }
 }
 
-PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
+PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& instance_name, const Value& options,
                                    const PluginHost& host, const std::string& where)
     : ScoringPlugin(ref, instance_name,
                     PluginOptions::parse(ref.options(), ref.option_count(), options, ref.name(), where, host.base_dir())) {
@@ -597,11 +603,11 @@ constexpr std::size_t kCollisionGrain = 256;  // configurations per parallel tas
 }
 
 PluginCollisionChecker::PluginCollisionChecker(PluginTemplateRef ref, const std::string& instance_name,
-                                               const YAML::Node& options, const std::filesystem::path& base_dir,
-                                               const std::string& where)
+                                               const Value& options, const std::filesystem::path& base_dir,
+                                               const std::string& where, PluginCallPolicy policy)
     : ref_(std::move(ref)), instance_name_(instance_name),
       options_(PluginOptions::parse(ref_.options(), ref_.option_count(), options, ref_.name(), where, base_dir)),
-      host_(std::make_unique<PluginHost>(static_cast<const CollisionChecker*>(nullptr), base_dir)) {
+      host_(std::make_unique<PluginHost>(static_cast<const CollisionChecker*>(nullptr), base_dir, std::move(policy))) {
   if (ref_.kind != PluginKind::collision) throw Error(context() + ": not a collision back end");
   const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
   PluginError error;
@@ -613,12 +619,15 @@ PluginCollisionChecker::PluginCollisionChecker(PluginTemplateRef ref, const std:
   args.instance_name = instance_name_.c_str();
   args.error = error.handle();
   taws_status status = TAWS_STATUS_ERROR;
-  try {
+  {
     const auto who = [this] { return context(); };
-    const PluginCallWatch watch("create", who);
-    status = t->create(&args, &instance_);
-  } catch (...) {
-    throw Error(context() + ": create threw an exception across the C boundary");
+    const PluginCallWatch watch(host_->watchdog(), "create", who);
+    try {
+      status = t->create(&args, &instance_);
+    } catch (...) {
+      throw Error(context() + ": create threw an exception across the C boundary");
+    }
+    watch.check();
   }
   if (status != TAWS_STATUS_OK || !instance_) {
     instance_ = nullptr;
@@ -669,13 +678,14 @@ void PluginCollisionChecker::run_validity(const char* callback, std::span<std::u
     {
       std::unique_lock lock(serial_, std::defer_lock);
       if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
+      const auto who = [this] { return context(); };
+      const PluginCallWatch watch(host_->watchdog(), callback, who);
       try {
-        const auto who = [this] { return context(); };
-        const PluginCallWatch watch(callback, who);
         status = invoke();
       } catch (...) {
         throw Error(context() + ": " + callback + " threw an exception across the C boundary");
       }
+      watch.check();
     }
     if (status != TAWS_STATUS_OK) throw Error(context() + ": " + callback + " failed: " + error.message());
     for (std::size_t i = b; i < e; ++i)

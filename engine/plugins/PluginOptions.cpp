@@ -35,25 +35,23 @@ struct Context {
   }
 };
 
-std::string describe_node(const YAML::Node& n) {
-  if (!n || n.IsNull()) return "nothing";
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
-  if (n.IsSequence()) return "a list";
-  return "a mapping";
-}
+std::string describe_node(const Value& n) { return describe(n); }
 
-bool parse_bool(const YAML::Node& n, const Context& c) {
-  if (n.IsScalar()) {
-    const std::string s = n.Scalar();
+// A default as the plugin declares it: YAML text ("0.5", "[1, 2]", "name").
+Value parse_default(const char* text) { return value_from_yaml(YAML::Load(text)); }
+
+bool parse_bool(const Value& n, const Context& c) {
+  if (n.is_scalar()) {
+    const std::string s = n.text();
     if (s == "true" || s == "True" || s == "yes" || s == "on" || s == "1") return true;
     if (s == "false" || s == "False" || s == "no" || s == "off" || s == "0") return false;
   }
   c.fail("expected true or false, got " + describe_node(n));
 }
 
-double parse_real(const YAML::Node& n, const Context& c) {
-  if (!n.IsScalar()) c.fail("expected a number, got " + describe_node(n));
-  const std::string s = n.Scalar();
+double parse_real(const Value& n, const Context& c) {
+  if (!n.is_scalar()) c.fail("expected a number, got " + describe_node(n));
+  const std::string s = n.text();
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || end != s.c_str() + s.size()) c.fail("expected a number, got '" + s + "'");
@@ -61,9 +59,9 @@ double parse_real(const YAML::Node& n, const Context& c) {
   return v;
 }
 
-std::int64_t parse_int(const YAML::Node& n, const Context& c) {
-  if (!n.IsScalar()) c.fail("expected an integer, got " + describe_node(n));
-  const std::string s = n.Scalar();
+std::int64_t parse_int(const Value& n, const Context& c) {
+  if (!n.is_scalar()) c.fail("expected an integer, got " + describe_node(n));
+  const std::string s = n.text();
   char* end = nullptr;
   errno = 0;
   const long long v = std::strtoll(s.c_str(), &end, 10);
@@ -77,15 +75,15 @@ void check_range(double v, double lo, double hi, const Context& c) {
   }
 }
 
-void flatten(const YAML::Node& n, std::vector<double>& out, const Context& c) {
-  if (n.IsSequence()) {
-    for (const auto& e : n) flatten(e, out, c);
+void flatten(const Value& n, std::vector<double>& out, const Context& c) {
+  if (n.is_list()) {
+    for (const Value& e : n.items()) flatten(e, out, c);
   } else {
     out.push_back(parse_real(n, c));
   }
 }
 
-OptionScalar parse_scalar(taws_option_type type, const YAML::Node& n, double lo, double hi, const char* choices,
+OptionScalar parse_scalar(taws_option_type type, const Value& n, double lo, double hi, const char* choices,
                           const std::filesystem::path& base_dir, const Context& c) {
   switch (type) {
     case TAWS_OPTION_BOOL: return parse_bool(n, c);
@@ -100,8 +98,8 @@ OptionScalar parse_scalar(taws_option_type type, const YAML::Node& n, double lo,
       return v;
     }
     case TAWS_OPTION_STRING: {
-      if (!n.IsScalar()) c.fail("expected text, got " + describe_node(n));
-      const std::string s = n.Scalar();
+      if (!n.is_scalar()) c.fail("expected text, got " + describe_node(n));
+      const std::string s = n.text();
       if (choices) {
         std::string all = choices;
         std::set<std::string> allowed;
@@ -112,15 +110,15 @@ OptionScalar parse_scalar(taws_option_type type, const YAML::Node& n, double lo,
       return s;
     }
     case TAWS_OPTION_PATH: {
-      if (!n.IsScalar() || n.Scalar().empty()) c.fail("expected a file name, got " + describe_node(n));
-      std::filesystem::path p = n.Scalar();
+      if (!n.is_scalar() || n.text().empty()) c.fail("expected a file name, got " + describe_node(n));
+      std::filesystem::path p = n.text();
       if (p.is_relative()) p = base_dir / p;
       std::error_code ec;
       if (!std::filesystem::exists(p, ec)) c.fail("file not found: " + p.string());
       return p.lexically_normal().string();
     }
     case TAWS_OPTION_REAL_LIST: {
-      if (!n.IsSequence()) c.fail("expected a list of numbers, got " + describe_node(n));
+      if (!n.is_list()) c.fail("expected a list of numbers, got " + describe_node(n));
       std::vector<double> v;
       flatten(n, v, c);
       if (v.size() > kMaxListValues) {
@@ -137,21 +135,21 @@ OptionScalar parse_scalar(taws_option_type type, const YAML::Node& n, double lo,
   c.fail("unsupported option type");
 }
 
-std::vector<OptionRecord> parse_records(const taws_option_decl& d, const YAML::Node& value,
+std::vector<OptionRecord> parse_records(const taws_option_decl& d, const Value& value,
                                         const std::filesystem::path& base_dir, Context c) {
-  YAML::Node list = value;
-  if (value.IsMap()) {
+  Value loaded;  // the records of a file
+  const Value* list = &value;
+  if (value.is_map()) {
     // {file: PATH, key: KEY}
-    const YAML::Node file = yaml_child(value, "file");
-    if (!file || !file.IsScalar()) c.fail("expected a list of records or {file: PATH, key: KEY}");
-    for (const auto& kv : value) {
-      const std::string k = kv.first.Scalar();
+    const Value* file = value.find("file");
+    if (!file || !file->is_scalar()) c.fail("expected a list of records or {file: PATH, key: KEY}");
+    for (const auto& [k, v] : value.entries()) {
       if (k != "file" && k != "key") c.fail("unknown key '" + k + "' (expected file and key)");
     }
-    std::filesystem::path path = file.Scalar();
+    std::filesystem::path path = file->text();
     if (path.is_relative()) path = base_dir / path;
-    const YAML::Node key_node = yaml_child(value, "key");
-    const std::string key = key_node ? key_node.Scalar() : str(d.default_key);
+    const Value* key_node = value.find("key");
+    const std::string key = key_node ? key_node->text() : str(d.default_key);
     if (key.empty()) c.fail("no key given for the records in " + path.string());
     std::error_code size_error;
     if (const auto bytes = std::filesystem::file_size(path, size_error); !size_error && bytes > kMaxRecordsFileBytes) {
@@ -166,29 +164,30 @@ std::vector<OptionRecord> parse_records(const taws_option_decl& d, const YAML::N
     } catch (const YAML::Exception& e) {
       c.fail(path.string() + ": invalid YAML: " + e.msg);
     }
-    list = yaml_child(doc, key);
-    if (!list) c.fail(path.string() + " has no key '" + key + "'");
+    const YAML::Node records = yaml_child(doc, key);
+    if (!records) c.fail(path.string() + " has no key '" + key + "'");
+    loaded = value_from_yaml(records);
+    list = &loaded;
     c.where = path.string();
   }
-  if (list.IsNull()) return {};
-  if (!list.IsSequence()) c.fail("expected a list of records, got " + describe_node(list));
-  if (list.size() > kMaxRecords) {
-    c.fail("expected at most " + std::to_string(kMaxRecords) + " records, got " + std::to_string(list.size()));
+  if (list->is_null()) return {};
+  if (!list->is_list()) c.fail("expected a list of records, got " + describe_node(*list));
+  if (list->size() > kMaxRecords) {
+    c.fail("expected at most " + std::to_string(kMaxRecords) + " records, got " + std::to_string(list->size()));
   }
   if (bounded(d.min_value, d.max_value) &&
-      (double(list.size()) < d.min_value || double(list.size()) > d.max_value)) {
+      (double(list->size()) < d.min_value || double(list->size()) > d.max_value)) {
     c.fail("expected " + format_double(d.min_value) + " to " + format_double(d.max_value) + " records, got " +
-           std::to_string(list.size()));
+           std::to_string(list->size()));
   }
   std::vector<OptionRecord> out;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const YAML::Node rec = list[i];
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const Value& rec = (*list)[i];
     Context rc = c;
     rc.record = "record " + std::to_string(i);
-    if (const YAML::Node n = yaml_child(rec, "name"); n && n.IsScalar()) rc.record += " (" + n.Scalar() + ")";
-    if (!rec.IsMap()) rc.fail("expected a mapping of fields, got " + describe_node(rec));
-    for (const auto& kv : rec) {
-      const std::string k = kv.first.Scalar();
+    if (const Value* n = rec.find("name"); n && n->is_scalar()) rc.record += " (" + n->text() + ")";
+    if (!rec.is_map()) rc.fail("expected a mapping of fields, got " + describe_node(rec));
+    for (const auto& [k, field_value] : rec.entries()) {
       bool known = false;
       for (std::uint32_t f = 0; f < d.field_count; ++f) known = known || k == str(d.fields[f].name);
       if (!known) {
@@ -202,10 +201,11 @@ std::vector<OptionRecord> parse_records(const taws_option_decl& d, const YAML::N
       const taws_field_decl& fd = d.fields[f];
       Context fc = rc;
       fc.field = str(fd.name);
-      YAML::Node v = yaml_child(rec, fd.name);
-      if (!v || v.IsNull()) {
+      const Value* given = rec.find(fd.name);
+      Value v = given ? *given : Value();
+      if (v.is_null()) {
         if (!fd.default_value) fc.fail("missing (required)");
-        v = YAML::Load(fd.default_value);
+        v = parse_default(fd.default_value);
       }
       r.fields[fd.name] = parse_scalar(fd.type, v, fd.min_value, fd.max_value, nullptr, base_dir, fc);
     }
@@ -229,14 +229,13 @@ const char* to_string(taws_option_type type) {
   return "?";
 }
 
-PluginOptions PluginOptions::parse(const taws_option_decl* decls, std::uint32_t count, const YAML::Node& values,
+PluginOptions PluginOptions::parse(const taws_option_decl* decls, std::uint32_t count, const Value& values,
                                    const std::string& plugin, const std::string& where,
                                    const std::filesystem::path& base_dir) {
   Context c{where, plugin, "", "", ""};
-  if (values && !values.IsNull() && !values.IsMap()) c.fail("options must be a mapping of name: value");
-  if (values && values.IsMap()) {
-    for (const auto& kv : values) {
-      const std::string k = kv.first.Scalar();
+  if (!values.is_null() && !values.is_map()) c.fail("options must be a mapping of name: value");
+  if (values.is_map()) {
+    for (const auto& [k, given] : values.entries()) {
       bool known = false;
       for (std::uint32_t i = 0; i < count; ++i) known = known || k == str(decls[i].name);
       if (!known) {
@@ -251,11 +250,12 @@ PluginOptions PluginOptions::parse(const taws_option_decl* decls, std::uint32_t 
     const taws_option_decl& d = decls[i];
     Context oc = c;
     oc.option = str(d.name);
-    YAML::Node v = yaml_child(values, d.name);
-    if (!v || v.IsNull()) {
+    const Value* given = values.find(d.name);
+    Value v = given ? *given : Value();
+    if (v.is_null()) {
       if (!d.default_value) oc.fail("missing (required)");
       try {
-        v = YAML::Load(d.default_value);
+        v = parse_default(d.default_value);
       } catch (const YAML::Exception&) {
         oc.fail("the plugin declares an invalid default '" + str(d.default_value) + "'");
       }

@@ -1,99 +1,89 @@
 #include "plugins/PluginWatchdog.h"
 
-#include <atomic>
 #include <cmath>
-#include <condition_variable>
-#include <cstdio>
-#include <cstdlib>
-#include <mutex>
-#include <thread>
 
+#include "taws/core/Error.h"
 #include "taws/core/Format.h"
+#include "taws/core/Log.h"
 
 namespace taws {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-std::atomic<double> call_limit{kDefaultPluginCallLimit};
 }  // namespace
 
-void set_plugin_call_limit(double seconds) { call_limit.store(seconds > 0.0 ? seconds : 0.0); }
-double plugin_call_limit() { return call_limit.load(); }
+PluginWatchdog::PluginWatchdog(PluginCallPolicy policy, StopSource overrun)
+    : policy_(std::move(policy)), overrun_(std::move(overrun)) {}
 
-// One thread for the process, started by the first watched call and never
-// joined (it may have to outlive static destructors; it sleeps when idle).
-class PluginWatchdog {
- public:
-  static PluginWatchdog& instance() {
-    static PluginWatchdog* dog = new PluginWatchdog;  // leaked on purpose, see above
-    return *dog;
-  }
-
-  void add(PluginCallWatch* w) {
+PluginWatchdog::~PluginWatchdog() {
+  {
     std::lock_guard lock(mutex_);
-    w->next_ = head_;
-    if (head_) head_->prev_ = w;
-    head_ = w;
-    if (!started_) {
-      started_ = true;
-      std::thread([this] { run(); }).detach();
-    }
-    // Calls share one limit, so only a call into an idle watchdog moves its wake-up earlier.
-    if (w->deadline_ < wake_at_) cv_.notify_one();
+    quit_ = true;
   }
+  cv_.notify_one();
+  if (thread_.joinable()) thread_.join();
+}
 
-  void remove(PluginCallWatch* w) {
-    std::lock_guard lock(mutex_);
-    if (w->prev_) w->prev_->next_ = w->next_;
-    else head_ = w->next_;
-    if (w->next_) w->next_->prev_ = w->prev_;
-  }
+void PluginWatchdog::add(PluginCallWatch* w) {
+  std::lock_guard lock(mutex_);
+  w->next_ = head_;
+  if (head_) head_->prev_ = w;
+  head_ = w;
+  if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
+  // Calls share one limit, so only a call into an idle watchdog moves its wake-up earlier.
+  if (w->deadline_ < wake_at_) cv_.notify_one();
+}
 
- private:
-  void run() {
-    std::unique_lock lock(mutex_);
-    while (true) {
-      const Clock::time_point now = Clock::now();
-      wake_at_ = Clock::time_point::max();
-      for (const PluginCallWatch* w = head_; w; w = w->next_) {
-        if (now >= w->deadline_) overrun(*w, now);
-        if (w->deadline_ < wake_at_) wake_at_ = w->deadline_;
+void PluginWatchdog::remove(PluginCallWatch* w) {
+  std::lock_guard lock(mutex_);
+  if (w->prev_) w->prev_->next_ = w->next_;
+  else head_ = w->next_;
+  if (w->next_) w->next_->prev_ = w->prev_;
+}
+
+void PluginWatchdog::run() {
+  std::unique_lock lock(mutex_);
+  while (!quit_) {
+    const Clock::time_point now = Clock::now();
+    wake_at_ = Clock::time_point::max();
+    for (PluginCallWatch* w = head_; w; w = w->next_) {
+      if (now >= w->deadline_ && !w->overran_.exchange(true)) {
+        overrun_.request_stop();
+        const std::string message = w->overrun_message(std::chrono::duration<double>(now - w->start_).count());
+        // The handler may end the process (the command line does); the call it
+        // reports stays registered meanwhile, so the lock is kept.
+        if (policy_.on_overrun) policy_.on_overrun(message);
+        else log_warning(message + "; the run stops");
       }
-      if (wake_at_ == Clock::time_point::max()) cv_.wait(lock);
-      else cv_.wait_until(lock, wake_at_);
+      if (!w->overran_.load() && w->deadline_ < wake_at_) wake_at_ = w->deadline_;
     }
+    if (wake_at_ == Clock::time_point::max()) cv_.wait(lock);
+    else cv_.wait_until(lock, wake_at_);
   }
+}
 
-  [[noreturn]] static void overrun(const PluginCallWatch& w, Clock::time_point now) {
-    const double ran = std::chrono::duration<double>(now - w.start_).count();
-    const std::string message = "taws: error: " + w.thunk_(w.describe_) + ": " + w.callback_ +
-                                " has been running for " + format_double(std::round(ran * 10.0) / 10.0) +
-                                " s, over its limit of " + format_double(w.limit_) +
-                                " s (plugins.call_limit); stopping the process\n";
-    std::fputs(message.c_str(), stderr);
-    std::fflush(stderr);
-    // The plugin's thread cannot be stopped safely; leave without running
-    // destructors that could wait on it.
-    std::_Exit(kExitPluginOverrun);
-  }
-
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  PluginCallWatch* head_ = nullptr;
-  Clock::time_point wake_at_ = Clock::time_point::max();
-  bool started_ = false;
-};
-
-PluginCallWatch::PluginCallWatch(const char* callback, const void* describe, Thunk thunk)
-    : callback_(callback), describe_(describe), thunk_(thunk), limit_(plugin_call_limit()) {
-  if (limit_ <= 0.0) return;
+PluginCallWatch::PluginCallWatch(PluginWatchdog* dog, const char* callback, const void* describe, Thunk thunk)
+    : dog_(dog && dog->limit() > 0.0 ? dog : nullptr), callback_(callback), describe_(describe), thunk_(thunk) {
+  if (!dog_) return;
   start_ = Clock::now();
-  deadline_ = start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit_));
-  PluginWatchdog::instance().add(this);
+  deadline_ = start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dog_->limit()));
+  dog_->add(this);
 }
 
 PluginCallWatch::~PluginCallWatch() {
-  if (limit_ > 0.0) PluginWatchdog::instance().remove(this);
+  if (dog_) dog_->remove(this);
+}
+
+std::string PluginCallWatch::overrun_message(double ran) const {
+  return thunk_(describe_) + ": " + callback_ + " has been running for " + format_double(std::round(ran * 10.0) / 10.0) +
+         " s, over its limit of " + format_double(dog_->limit()) + " s (plugins.call_limit)";
+}
+
+void PluginCallWatch::check() const {
+  if (!dog_ || !overran_.load()) return;
+  const double ran = std::chrono::duration<double>(Clock::now() - start_).count();
+  throw Error(thunk_(describe_) + ": " + callback_ + " ran for " + format_double(std::round(ran * 10.0) / 10.0) +
+              " s, over its limit of " + format_double(dog_->limit()) + " s (plugins.call_limit); its result is not used");
 }
 
 }  // namespace taws

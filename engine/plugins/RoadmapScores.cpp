@@ -8,7 +8,6 @@
 #include "taws/core/Error.h"
 #include "taws/core/Log.h"
 #include "taws/core/MemoryBudget.h"
-#include "taws/core/Interrupt.h"
 #include "taws/core/Stopwatch.h"
 
 namespace taws {
@@ -27,7 +26,7 @@ float RoadmapScores::omega(std::size_t a, NodeId node) const {
 
 RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const ActivityPlugin* const> activities,
                                      std::span<const PreferencePlugin* const> preferences,
-                                     const DeviceScoring* device) {
+                                     const DeviceScoring* device, const StopToken& stop) {
   Stopwatch clock;
   RoadmapScores s;
   const std::size_t n = roadmap.size(), dim = roadmap.dimension();
@@ -79,7 +78,7 @@ RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const Act
   // that the result does not depend on scheduling.
   std::vector<std::vector<std::vector<NodeValue>>> sparse(blocks, std::vector<std::vector<NodeValue>>(A));
   tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
-    if (interrupt_requested()) return;
+    if (stop.stop_requested()) return;
     const std::size_t begin = b * kScoreBlock, end = std::min(n, begin + kScoreBlock), m = end - begin;
     const std::span<const double> configs(roadmap.coords().data() + begin * dim, m * dim);
     std::vector<float> buffer;
@@ -108,7 +107,7 @@ RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const Act
       first_preference += count;
     }
   });
-  throw_if_interrupted();
+  stop.throw_if_stopped();
   s.activity_nodes_.resize(A);
   for (std::size_t a = 0; a < A; ++a)
     for (std::size_t b = 0; b < blocks; ++b) {

@@ -23,11 +23,11 @@ std::string fixed3(double v) {
 std::string action_text(const Workspace& ws, std::size_t relevant_index, std::size_t waypoint) {
   const std::size_t a = ws.task().relevant[relevant_index];
   const ScoredActivity& act = ws.scores().activities()[a];
-  const PluginUse& use = ws.scenario().activities[act.plugin];
+  const PluginSpec& use = ws.options().activities[act.plugin];
   std::string group;
   for (const auto& g : ws.task().groups)
     if (std::find(g.activities.begin(), g.activities.end(), a) != g.activities.end()) group = " " + g.name;
-  return "(" + use.pddl_action + " " + ws.scenario().robot_name + " " + wp(waypoint) + " " + act.info.id + group + ")";
+  return "(" + use.action() + " " + ws.options().robot.name + " " + wp(waypoint) + " " + act.info.id + group + ")";
 }
 
 double coord(const Workspace& ws, NodeId n, std::size_t d) {
@@ -71,7 +71,7 @@ double plan_distance(const Workspace& ws, const Solution& s) {
   for (const PlanStep& step : s.plan.steps) {
     if (step.kind != PlanStep::Kind::go) continue;
     if (s.routes.empty() && !s.configs.empty()) {
-      total += step.duration * ws.scenario().speed;  // legs of another roadmap (baselines)
+      total += step.duration * ws.options().robot.speed;  // legs of another roadmap (baselines)
     } else if (s.routes.empty()) {
       total += ws.costs().cost(s.nodes[step.from], s.nodes[step.to]);
     } else {
@@ -132,14 +132,17 @@ nlohmann::json run_json(const Workspace& ws, const AnytimeResult& r, const std::
   out["mean_waypoints_per_call"] = r.calls.empty() ? 0.0 : waypoints / double(r.calls.size());
   out["proven_optimal"] = r.proven_optimal;
   out["refined"] = r.refined;
-  out["stop_reason"] = r.stop_reason;
+  out["stop_reason"] = to_string(r.stop_reason);
   nlohmann::json sols = nlohmann::json::array();
   for (const Solution& s : r.solutions) {
     sols.push_back({{"seconds", s.seconds}, {"duration", s.plan.duration}, {"penalty", s.plan.penalty},
                     {"waypoints", waypoint_count(ws, s)}});
   }
   out["solutions"] = std::move(sols);
-  const PhaseTimes& p = ws.phases();
+  // The workspace's build phases, the run's sampling and planning.
+  PhaseTimes p = ws.phases();
+  p.sampling = r.phases.sampling;
+  p.planning = r.phases.planning;
   out["phases"] = {{"roadmap", p.roadmap}, {"apsp", p.apsp}, {"scoring", p.scoring}, {"sampling", p.sampling},
                    {"planning", p.planning}};
   out["roadmap"] = {{"nodes", ws.roadmap().size()},
@@ -156,7 +159,7 @@ std::string plan_popf_text(const Workspace& ws, const Solution& s) {
   std::string out = "; taws plan: duration " + fixed3(s.plan.duration) + " s, penalty " + fixed3(s.plan.penalty) + "\n";
   for (const PlanStep& step : s.plan.steps) {
     std::string action = step.kind == PlanStep::Kind::go
-                             ? "(goto_waypoint " + ws.scenario().robot_name + " " + wp(step.from) + " " + wp(step.to) + ")"
+                             ? "(goto_waypoint " + ws.options().robot.name + " " + wp(step.from) + " " + wp(step.to) + ")"
                              : action_text(ws, step.activity, step.to);
     out += fixed3(step.start) + ": " + action + "  [" + fixed3(step.duration) + "]\n";
   }
@@ -186,7 +189,7 @@ std::string plan_svg(const Workspace& ws, const AnytimeResult& r) {
   for (const Edge& e : rm.edges()) svg.line(x(e.a), y(e.a), x(e.b), y(e.b), "#8090b0", 0.5, 0.35);
   svg.end_group();
   // Score heat map: white (low) to red (high); forbidden nodes as small crosses.
-  const auto& cs = ws.combined_score();
+  const auto& cs = ws.space().combined_score();
   const double top = cs.empty() ? 1.0 : std::max(1e-12, *std::max_element(cs.begin(), cs.end()));
   svg.begin_group("scores");
   for (NodeId i = 0; i < rm.size(); ++i) {
@@ -223,7 +226,7 @@ std::string plan_svg(const Workspace& ws, const AnytimeResult& r) {
     std::vector<std::vector<std::size_t>> shows(count);
     if (best->configs.empty()) {
       for (std::size_t w = 0; w < count; ++w)
-        for (std::uint32_t rel : ws.enabled_at(best->nodes[w])) shows[w].push_back(rel);
+        for (std::uint32_t rel : ws.space().enabled_at(best->nodes[w])) shows[w].push_back(rel);
     } else {
       for (const PlanStep& step : best->plan.steps)
         if (step.kind == PlanStep::Kind::act) shows[step.to].push_back(step.activity);

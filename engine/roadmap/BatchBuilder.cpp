@@ -8,9 +8,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "taws/core/EnumNames.h"
 #include "taws/core/Error.h"
 #include "taws/core/Format.h"
-#include "taws/core/Interrupt.h"
 #include "taws/core/MemoryBudget.h"
 #include "taws/core/Random.h"
 #include "core/Scratch.h"
@@ -47,8 +47,29 @@ double radical_inverse(std::uint64_t i, unsigned base) {
 
 }  // namespace
 
-const char* to_string(SampleSequence s) { return s == SampleSequence::halton ? "halton" : "uniform"; }
-const char* to_string(ConnectRule c) { return c == ConnectRule::radius ? "radius" : "knn"; }
+namespace {
+constexpr EnumName<SampleSequence> kSequences[] = {{SampleSequence::uniform, "uniform"}, {SampleSequence::halton, "halton"}};
+constexpr EnumName<ConnectRule> kConnectRules[] = {{ConnectRule::k_nearest, "knn"}, {ConnectRule::radius, "radius"}};
+constexpr EnumName<RoadmapStrategy> kStrategies[] = {{RoadmapStrategy::expansion, "expansion"},
+                                                     {RoadmapStrategy::batch, "batch"}};
+}  // namespace
+
+const char* to_string(SampleSequence s) { return enum_text<SampleSequence>(kSequences, s); }
+const char* to_string(ConnectRule c) { return enum_text<ConnectRule>(kConnectRules, c); }
+const char* to_string(RoadmapStrategy s) { return enum_text<RoadmapStrategy>(kStrategies, s); }
+std::optional<SampleSequence> parse_sample_sequence(std::string_view t) { return enum_parse<SampleSequence>(kSequences, t); }
+std::optional<ConnectRule> parse_connect_rule(std::string_view t) { return enum_parse<ConnectRule>(kConnectRules, t); }
+std::optional<RoadmapStrategy> parse_roadmap_strategy(std::string_view t) { return enum_parse<RoadmapStrategy>(kStrategies, t); }
+
+Roadmap build_roadmap(const CollisionChecker& checker, std::span<const double> start, const RoadmapOptions& o,
+                      const StopToken& stop) {
+  return o.strategy == RoadmapStrategy::expansion ? build_expansion_roadmap(checker, start, o.expansion, stop)
+                                                  : build_batch_roadmap(checker, start, o.batch, stop);
+}
+
+std::string describe(const RoadmapOptions& o) {
+  return o.strategy == RoadmapStrategy::expansion ? describe(o.expansion) : describe(o.batch);
+}
 
 std::string describe(const BatchParams& p) {
   std::ostringstream s;
@@ -59,7 +80,8 @@ std::string describe(const BatchParams& p) {
   return s.str();
 }
 
-Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const double> start, const BatchParams& p) {
+Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const double> start, const BatchParams& p,
+                            const StopToken& stop) {
   Stopwatch clock;
   const std::size_t dim = checker.dimension();
   if (p.nodes == 0) throw Error("nodes: expected at least 1");
@@ -91,7 +113,7 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   ScratchVector<double> block;
   ScratchVector<std::uint8_t> ok;
   while (have < p.nodes && drawn < max_draws) {
-    throw_if_interrupted();
+    stop.throw_if_stopped();
     // Draw several blocks per round so that large requests use all threads.
     const std::size_t need = p.nodes - have;
     // About twice what is needed: most maps are at least half free.
@@ -146,17 +168,17 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   if (p.connect == ConnectRule::k_nearest) {
     stride = p.k;
     lists.resize(n * stride, std::numeric_limits<NodeId>::max());
-    index.all_nearest(stride, lists.data(), list_size.data());  // throws on an interrupt
+    index.all_nearest(stride, lists.data(), list_size.data(), stop);  // throws once stopped
   } else {
     within.resize(n);
     for_blocks(n, 256, [&](std::size_t b, std::size_t e) {
-      if (interrupt_requested()) return;  // thrown below
+      if (stop.stop_requested()) return;  // thrown below
       for (std::size_t i = b; i < e; ++i) {
         index.within(NodeId(i), p.radius, within[i]);
         list_size[i] = std::uint32_t(within[i].size());
       }
     });
-    throw_if_interrupted();
+    stop.throw_if_stopped();
   }
   const auto list_of = [&](std::size_t i) -> const NodeId* {
     return stride ? lists.data() + i * stride : within[i].data();
@@ -169,7 +191,7 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   ScratchVector<std::uint8_t> emits(stride ? n * stride : 0);
   ScratchVector<std::uint64_t> pair_begin(n + 1, 0);
   for_blocks(n, 512, [&](std::size_t b, std::size_t e) {
-    if (interrupt_requested()) return;  // thrown below
+    if (stop.stop_requested()) return;  // thrown below
     // Locals, not captures: the byte stores below could otherwise alias them.
     const NodeId* const all = lists.data();
     const std::uint32_t* const sizes = list_size.data();
@@ -195,11 +217,11 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
       pair_begin[i + 1] = c;
     }
   });
-  throw_if_interrupted();  // between the heavy stages: a large build stops within a stage
+  stop.throw_if_stopped();  // between the heavy stages: a large build stops within a stage
   for (std::size_t i = 0; i < n; ++i) pair_begin[i + 1] += pair_begin[i];
   ScratchVector<std::pair<NodeId, NodeId>> pairs(pair_begin[n]);
   for_blocks(n, 512, [&](std::size_t b, std::size_t e) {
-    if (interrupt_requested()) return;  // the motion checks skip too, and the builder throws after them
+    if (stop.stop_requested()) return;  // the motion checks skip too, and the builder throws after them
     for (std::size_t i = b; i < e; ++i) {
       const NodeId* li = list_of(i);
       std::uint64_t at = pair_begin[i];
@@ -220,7 +242,7 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   const std::size_t motion_block = std::max(kMotionBlock, checker.preferred_motion_batch());
   const std::size_t motion_blocks = (pairs.size() + motion_block - 1) / motion_block;
   const auto check_block = [&](std::size_t b) {
-    if (interrupt_requested()) return;  // the builder throws below
+    if (stop.stop_requested()) return;  // the builder throws below
     const std::size_t begin = b * motion_block, end = std::min(pairs.size(), begin + motion_block);
     thread_local std::vector<double> from, to;  // reused: no clearing, every entry is written
     from.resize((end - begin) * dim);
@@ -251,7 +273,7 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   } else {
     tbb::parallel_for(std::size_t(0), motion_blocks, check_block);
   }
-  throw_if_interrupted();
+  stop.throw_if_stopped();
 
   // 4. The CSR straight from the valid pairs, each adjacency sorted by
   // neighbour (the canonical layout): fill rows in pair order, then rebuild

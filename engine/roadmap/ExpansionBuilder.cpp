@@ -3,7 +3,6 @@
 
 #include "taws/core/Error.h"
 #include "taws/core/Format.h"
-#include "taws/core/Interrupt.h"
 #include "taws/core/MemoryBudget.h"
 #include "taws/core/Random.h"
 #include "taws/core/Stopwatch.h"
@@ -22,7 +21,7 @@ std::string describe(const ExpansionParams& p) {
 }
 
 Roadmap build_expansion_roadmap(const CollisionChecker& checker, std::span<const double> start,
-                                const ExpansionParams& p) {
+                                const ExpansionParams& p, const StopToken& stop) {
   Stopwatch clock;
   const std::size_t dim = checker.dimension();
   if (p.nodes == 0) throw Error("nodes: expected at least 1");
@@ -56,7 +55,7 @@ Roadmap build_expansion_roadmap(const CollisionChecker& checker, std::span<const
   // Attempts between checks for an interrupt.
   constexpr std::uint64_t kInterruptStride = 4096;
   while (n < p.nodes && attempts < p.attempts) {
-    if (++attempts % kInterruptStride == 0) throw_if_interrupted();
+    if (++attempts % kInterruptStride == 0) stop.throw_if_stopped();
     const auto parent = static_cast<NodeId>(rng.below(n));
     const double* base = coords.data() + std::size_t(parent) * dim;
     // Steer from the parent towards a uniform point, at most casting_distance.

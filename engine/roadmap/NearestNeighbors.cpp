@@ -9,7 +9,6 @@
 #include <tbb/parallel_for.h>
 
 #include "taws/core/Error.h"
-#include "taws/core/Interrupt.h"
 #include "core/Scratch.h"
 
 namespace taws {
@@ -515,7 +514,7 @@ class StaticNeighbors::Impl {
     }
   }
 
-  void all_nearest(std::size_t k, NodeId* out, std::uint32_t* count) const {
+  void all_nearest(std::size_t k, NodeId* out, std::uint32_t* count, const StopToken& stop) const {
     if (tree_ || dim_ > 3) {
       const auto run = [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
@@ -524,9 +523,9 @@ class StaticNeighbors::Impl {
       };
       if (n_ < kSerialPoints) return run(0, n_);
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-        if (!interrupt_requested()) run(r.begin(), r.end());
+        if (!stop.stop_requested()) run(r.begin(), r.end());
       });
-      return throw_if_interrupted();
+      return stop.throw_if_stopped();
     }
     const std::size_t cells = cell_start_.size() - 1;
     const auto run = [&](std::size_t b, std::size_t e) {
@@ -538,9 +537,9 @@ class StaticNeighbors::Impl {
     // Chunks of about n / 64 points: an interrupt stops the rest.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, std::max<std::size_t>(1, cells / 64)),
                       [&](const tbb::blocked_range<std::size_t>& r) {
-                        if (!interrupt_requested()) run(r.begin(), r.end());
+                        if (!stop.stop_requested()) run(r.begin(), r.end());
                       });
-    throw_if_interrupted();
+    stop.throw_if_stopped();
   }
 
   void tree_nearest(const double* q, std::size_t k, NodeId exclude, std::vector<std::pair<double, NodeId>>& best) const {
@@ -577,8 +576,8 @@ StaticNeighbors::~StaticNeighbors() = default;
 void StaticNeighbors::nearest(NodeId i, std::size_t k, std::vector<NodeId>& out) const {
   impl_->nearest(impl_->coords_.data() + std::size_t(i) * impl_->dim_, k, i, out);
 }
-void StaticNeighbors::all_nearest(std::size_t k, NodeId* out, std::uint32_t* count) const {
-  impl_->all_nearest(k, out, count);
+void StaticNeighbors::all_nearest(std::size_t k, NodeId* out, std::uint32_t* count, const StopToken& stop) const {
+  impl_->all_nearest(k, out, count, stop);
 }
 std::size_t StaticNeighbors::nearest(NodeId i, std::size_t k, NodeId* out) const {
   return impl_->nearest(impl_->coords_.data() + std::size_t(i) * impl_->dim_, k, i, out);

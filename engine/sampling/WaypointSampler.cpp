@@ -3,9 +3,20 @@
 #include <bit>
 #include <cmath>
 
+#include "taws/core/EnumNames.h"
 #include "taws/core/Error.h"
 
 namespace taws {
+
+namespace {
+constexpr EnumName<ScoredActivities> kScoredActivities[] = {{ScoredActivities::task, "task"},
+                                                            {ScoredActivities::all, "all"}};
+}  // namespace
+
+const char* to_string(ScoredActivities s) { return enum_text<ScoredActivities>(kScoredActivities, s); }
+std::optional<ScoredActivities> parse_scored_activities(std::string_view text) {
+  return enum_parse<ScoredActivities>(kScoredActivities, text);
+}
 
 FenwickTree::FenwickTree(const std::vector<double>& weights) : tree_(weights.size() + 1, 0.0), weights_(weights) {
   const std::size_t n = weights.size();

@@ -26,8 +26,10 @@ CudaGrid::CudaGrid(const GridMask& mask, std::string* error) : width_(mask.width
 }
 CudaGrid::~CudaGrid() = default;
 
-bool floyd_warshall_cuda(float*, std::size_t, std::size_t, std::string* error, CudaTiming*) { return no_cuda(error); }
-bool floyd_warshall_fixed_cuda(std::int32_t*, std::size_t, std::size_t, std::string* error, CudaTiming*) {
+bool floyd_warshall_cuda(float*, std::size_t, std::size_t, std::string* error, CudaTiming*, StopCheck) {
+  return no_cuda(error);
+}
+bool floyd_warshall_fixed_cuda(std::int32_t*, std::size_t, std::size_t, std::string* error, CudaTiming*, StopCheck) {
   return no_cuda(error);
 }
 bool multi_source_shortest_paths_cuda(const CsrView&, const std::uint32_t*, std::size_t, float*, std::size_t,

@@ -82,10 +82,10 @@ void minplus_vector(float* y, const float* x, const float* M, std::size_t ldm, s
   }
 }
 
-void floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa) { floyd_warshall(D, n, ld, isa, nullptr); }
+void floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa) { floyd_warshall(D, n, ld, isa, StopCheck{}); }
 
-bool floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa, const std::atomic<bool>* stop) {
-  const auto stopped = [stop] { return stop && stop->load(std::memory_order_relaxed); };
+bool floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa, StopCheck stop) {
+  const auto stopped = [stop] { return stop(); };
   const std::size_t B = kFloydBlock;
   const std::size_t nb = (n + B - 1) / B;
   const std::size_t chunks = (nb + kFloydChunkBlocks - 1) / kFloydChunkBlocks;

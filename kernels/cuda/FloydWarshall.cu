@@ -161,9 +161,12 @@ __global__ void __launch_bounds__(kThreadsX* kThreadsY) outer_kernel(typename Co
   }
 }
 
+// Rounds (diagonal blocks) between two looks at the stop check.
+constexpr std::size_t kStopCheckRounds = 16;
+
 template <class Cost>
 bool floyd_warshall_device(typename Cost::T* D, std::size_t n, std::size_t ld, std::string* error,
-                           CudaTiming* timing) {
+                           CudaTiming* timing, StopCheck stop) {
   using T = typename Cost::T;
   if (n == 0) return true;
   if (!cuda::device_ready(error)) return false;
@@ -183,6 +186,15 @@ bool floyd_warshall_device(typename Cost::T* D, std::size_t n, std::size_t ld, s
   const dim3 threads(kThreadsX, kThreadsY);
   timer.kernels_begin();
   for (std::size_t kb = 0; kb < nb; ++kb) {
+    // Launches run ahead of the GPU: wait for the queue every few rounds so that
+    // a stop request is honoured within those rounds, not after the whole run.
+    if (stop.fn && kb % kStopCheckRounds == 0 && kb > 0) {
+      if (!cuda::ok(cudaDeviceSynchronize(), "floyd_warshall kernels", error)) return false;
+      if (stop()) {
+        if (error) *error = "stopped";
+        return false;
+      }
+    }
     diagonal_kernel<Cost><<<1, threads>>>(d.get(), padded, int(kb));
     if (nb > 1) {
       panel_kernel<Cost><<<dim3(unsigned(nb), 2), threads>>>(d.get(), padded, int(kb));
@@ -202,14 +214,15 @@ bool floyd_warshall_device(typename Cost::T* D, std::size_t n, std::size_t ld, s
 
 }  // namespace
 
-bool floyd_warshall_cuda(float* D, std::size_t n, std::size_t ld, std::string* error, CudaTiming* timing) {
-  return floyd_warshall_device<FloatCost>(D, n, ld, error, timing);
+bool floyd_warshall_cuda(float* D, std::size_t n, std::size_t ld, std::string* error, CudaTiming* timing,
+                         StopCheck stop) {
+  return floyd_warshall_device<FloatCost>(D, n, ld, error, timing, stop);
 }
 
 bool floyd_warshall_fixed_cuda(std::int32_t* D, std::size_t n, std::size_t ld, std::string* error,
-                               CudaTiming* timing) {
+                               CudaTiming* timing, StopCheck stop) {
   static_assert(sizeof(int) == sizeof(std::int32_t));
-  return floyd_warshall_device<FixedCost>(reinterpret_cast<int*>(D), n, ld, error, timing);
+  return floyd_warshall_device<FixedCost>(reinterpret_cast<int*>(D), n, ld, error, timing, stop);
 }
 
 }  // namespace taws::kernels

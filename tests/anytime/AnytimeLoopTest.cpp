@@ -12,6 +12,7 @@
 #include "taws/planners/EmbeddedPlanner.h"
 #include "taws/plugins/RoadmapScores.h"
 #include "taws/report/PlanReport.h"
+#include "taws/pipeline/Workspace.h"
 #include "taws/scenario/Scenario.h"
 #include "support/TestSupport.h"
 
@@ -25,7 +26,7 @@ class AnytimeFixture : public ::testing::Test {
     save_ros_map(test::make_grid(200, 120, 0.05, {{0, 0, 200, 2}, {0, 118, 200, 120}, {0, 0, 2, 120}, {198, 0, 200, 120}}),
                  dir_ / "room.yaml");
   }
-  Scenario scenario(const std::string& extra = "", bool preferences = false) const {
+  RunOptions scenario(const std::string& extra = "", bool preferences = false) const {
     std::string text =
         "map: room.yaml\nrobot: {start: [1.0, 1.0]}\n"
         "roadmap: {strategy: batch, nodes: 800, k: 10, seed: 3}\n"
@@ -38,15 +39,12 @@ class AnytimeFixture : public ::testing::Test {
               "        - {name: keep_out, kind: hard, shape: disc, x: 3, y: 4.3, radius: 0.6}\n"
               "        - {name: quiet, kind: soft, shape: disc, x: 7, y: 0.8, radius: 0.5, profile: epsilon, epsilon: 0.4}\n";
     }
-    return parse_scenario(text + extra, dir_ / "s.yaml");
+    return parse_scenario(text + extra, dir_ / "s.yaml").run;
   }
   // The loop with the embedded planner and the scenario's settings.
-  static AnytimeResult run_loop(Workspace& ws) {
+  static AnytimeResult run_loop(const Workspace& ws) {
     EmbeddedPlanner planner;
-    AnytimeOptions o;
-    o.settings = ws.scenario().anytime;
-    o.sampler = ws.scenario().sampler;
-    return run_anytime(ws, planner, o);
+    return run_anytime(ws.space(), planner, ws.options().anytime, ws.options().sampler);
   }
   test::TempDir dir_;
 };
@@ -56,14 +54,14 @@ class ScriptedPlanner final : public Planner {
  public:
   explicit ScriptedPlanner(std::deque<PlanStatus> script) : script_(std::move(script)) {}
   std::string name() const override { return "scripted"; }
-  PlannerResult solve(const TaskModel& model, const Deadline& deadline) override {
+  PlannerResult solve(const TaskModel& model, const StopToken& stop) override {
     sizes.push_back(model.waypoint_count());
     PlannerResult r;
     r.status = script_.empty() ? PlanStatus::timeout : script_.front();
     if (!script_.empty()) script_.pop_front();
     if (r.status == PlanStatus::solved) {
       // Any valid plan will do: let the real planner make one.
-      r = EmbeddedPlanner().solve(model, deadline);
+      r = EmbeddedPlanner().solve(model, stop);
       if (r.status != PlanStatus::solved) r.status = PlanStatus::unsolvable;
       r.optimal = false;
     }
@@ -80,10 +78,7 @@ TEST_F(AnytimeFixture, SizeGrowsAfterPlansAndUnsolvableAndShrinksAfterTimeouts) 
   ScriptedPlanner planner({PlanStatus::unsolvable, PlanStatus::solved, PlanStatus::timeout, PlanStatus::timeout,
                            PlanStatus::timeout, PlanStatus::timeout, PlanStatus::solved, PlanStatus::error,
                            PlanStatus::error, PlanStatus::error});
-  AnytimeOptions o;
-  o.settings = ws.scenario().anytime;
-  o.sampler = ws.scenario().sampler;
-  const AnytimeResult r = run_anytime(ws, planner, o);
+  const AnytimeResult r = run_anytime(ws.space(), planner, ws.options().anytime, ws.options().sampler);
   // Requested k: 9 -> (unsolvable) 13 -> (solved) 17 -> (timeout) 13 -> 9 -> 5 -> 1 -> (solved) 5 -> error
   // (k kept) 5 -> error 5 -> error: three planner errors in a row end the loop.
   std::vector<std::size_t> requested;
@@ -93,7 +88,7 @@ TEST_F(AnytimeFixture, SizeGrowsAfterPlansAndUnsolvableAndShrinksAfterTimeouts) 
   for (std::size_t i = 0; i < r.calls.size(); ++i) EXPECT_EQ(planner.sizes[i], r.calls[i].waypoints);
   // The plans found before the errors are kept.
   EXPECT_EQ(r.status, PlanStatus::solved);
-  EXPECT_EQ(r.stop_reason, "planner errors");
+  EXPECT_STREQ(to_string(r.stop_reason), "planner errors");
   EXPECT_FALSE(r.solutions.empty());
 }
 
@@ -102,16 +97,13 @@ TEST_F(AnytimeFixture, OnePlannerErrorDoesNotEndTheRunButRepeatedErrorsDo) {
   // An error between good calls is passed over; three in a row with no plan end the run as an error.
   ScriptedPlanner planner({PlanStatus::error, PlanStatus::solved, PlanStatus::error, PlanStatus::error,
                            PlanStatus::unsolvable, PlanStatus::error, PlanStatus::error, PlanStatus::error});
-  AnytimeOptions o;
-  o.settings = ws.scenario().anytime;
-  o.sampler = ws.scenario().sampler;
-  const AnytimeResult r = run_anytime(ws, planner, o);
+  const AnytimeResult r = run_anytime(ws.space(), planner, ws.options().anytime, ws.options().sampler);
   EXPECT_EQ(r.calls.size(), 8u);
   ASSERT_EQ(r.calls[1].status, PlanStatus::solved);
   EXPECT_EQ(r.status, PlanStatus::solved);
-  EXPECT_EQ(r.stop_reason, "planner errors");
+  EXPECT_STREQ(to_string(r.stop_reason), "planner errors");
   ScriptedPlanner failing({PlanStatus::error, PlanStatus::error, PlanStatus::error});
-  const AnytimeResult f = run_anytime(ws, failing, o);
+  const AnytimeResult f = run_anytime(ws.space(), failing, ws.options().anytime, ws.options().sampler);
   EXPECT_EQ(f.calls.size(), 3u);
   EXPECT_EQ(f.status, PlanStatus::error);
   EXPECT_TRUE(f.solutions.empty());
@@ -121,10 +113,7 @@ TEST_F(AnytimeFixture, TimeoutsNeverShrinkBelowOne) {
   Workspace ws(scenario("anytime: {initial_size: 2, step: 4, time_limit: 30}\n"));
   ScriptedPlanner planner({PlanStatus::timeout, PlanStatus::timeout, PlanStatus::timeout, PlanStatus::error,
                            PlanStatus::error, PlanStatus::error});
-  AnytimeOptions o;
-  o.settings = ws.scenario().anytime;
-  o.sampler = ws.scenario().sampler;
-  const AnytimeResult r = run_anytime(ws, planner, o);
+  const AnytimeResult r = run_anytime(ws.space(), planner, ws.options().anytime, ws.options().sampler);
   std::vector<std::size_t> requested;
   for (const auto& c : r.calls) requested.push_back(c.requested);
   EXPECT_EQ(requested, (std::vector<std::size_t>{2, 1, 1, 1, 1, 1}));
@@ -133,12 +122,9 @@ TEST_F(AnytimeFixture, TimeoutsNeverShrinkBelowOne) {
 TEST_F(AnytimeFixture, SolutionsAreTimeStampedFromTheStartRoadmapIncluded) {
   Workspace ws(scenario("anytime: {time_limit: 5}\n"));
   EmbeddedPlanner planner;
-  AnytimeOptions o;
-  o.settings = ws.scenario().anytime;
-  o.sampler = ws.scenario().sampler;
-  const AnytimeResult r = run_anytime(ws, planner, o);
+  const AnytimeResult r = run_anytime(ws.space(), planner, ws.options().anytime, ws.options().sampler);
   ASSERT_EQ(r.status, PlanStatus::solved);
-  EXPECT_EQ(r.stop_reason, "optimal");
+  EXPECT_STREQ(to_string(r.stop_reason), "optimal");
   EXPECT_TRUE(r.proven_optimal);
   const double build = ws.phases().roadmap + ws.phases().apsp + ws.phases().scoring;
   double last = 0.0;
@@ -149,7 +135,7 @@ TEST_F(AnytimeFixture, SolutionsAreTimeStampedFromTheStartRoadmapIncluded) {
   }
   // Proven optimal on the whole candidate set: the reference can do no better
   // on the roadmap, and the refinement off the roadmap only shortens it.
-  const AnytimeResult ref = run_reference(ws, planner, ws.clock().seconds() + 10);
+  const AnytimeResult ref = run_reference(ws.space(), planner, ws.clock().seconds() + 10);
   ASSERT_EQ(ref.status, PlanStatus::solved);
   double best_on_roadmap = 1e300;
   for (const Solution& s : r.solutions)
@@ -161,7 +147,7 @@ TEST_F(AnytimeFixture, SolutionsAreTimeStampedFromTheStartRoadmapIncluded) {
 
 // The scores of a solution's waypoints, evaluated by the workspace's plugins at their configurations.
 RoadmapScores scores_at(const Workspace& ws, const Solution& s) {
-  return ws.score_points(Roadmap(ws.roadmap().dimension(), solution_configs(ws, s), {}, 0));
+  return ws.space().score_points(Roadmap(ws.roadmap().dimension(), solution_configs(ws.space(), s), {}, 0));
 }
 
 TEST_F(AnytimeFixture, HardConstraintsAreNeverViolatedAndPenaltiesCount) {
@@ -170,9 +156,9 @@ TEST_F(AnytimeFixture, HardConstraintsAreNeverViolatedAndPenaltiesCount) {
   ASSERT_EQ(r.status, PlanStatus::solved);
   for (const Solution& s : r.solutions) {
     // Roadmap nodes, or the configurations of a refined plan, scored by the same plugins.
-    const std::vector<double> configs = solution_configs(ws, s);
+    const std::vector<double> configs = solution_configs(ws.space(), s);
     const RoadmapScores at = scores_at(ws, s);
-    EXPECT_EQ(hard_violations(ws, s), 0u);
+    EXPECT_EQ(hard_violations(ws.space(), s), 0u);
     for (const PlanStep& step : s.plan.steps) {
       if (step.kind != PlanStep::Kind::act) continue;
       EXPECT_TRUE(at.may_dwell(step.to));
@@ -202,7 +188,7 @@ TEST_F(AnytimeFixture, RefinedPlansAreValidMotionsToStopsThatEnableTheirActiviti
     if (step.kind == PlanStep::Kind::act) {
       bool enabled = false;
       for (const NodeValue& v : at.activity_nodes(ws.task().relevant[step.activity]))
-        if (v.node == step.to && v.value > ws.scenario().sampler.enable_threshold) enabled = true;
+        if (v.node == step.to && v.value > ws.options().sampler.enable_threshold) enabled = true;
       EXPECT_TRUE(enabled) << "activity " << step.activity << " at stop " << step.to;
       EXPECT_TRUE(at.may_dwell(step.to));
       continue;
@@ -225,7 +211,7 @@ TEST_F(AnytimeFixture, RefinedPlansAreValidMotionsToStopsThatEnableTheirActiviti
     go_seconds += step.duration;
   }
   EXPECT_EQ(g, best.routes.size());
-  EXPECT_NEAR(go_seconds * ws.scenario().speed, route_metres, 1e-4 * std::max(1.0, route_metres));
+  EXPECT_NEAR(go_seconds * ws.options().robot.speed, route_metres, 1e-4 * std::max(1.0, route_metres));
   EXPECT_NEAR(plan_distance(ws, best), route_metres, 1e-6 * std::max(1.0, route_metres));
 }
 
@@ -234,12 +220,12 @@ TEST_F(AnytimeFixture, RefinementShortensTheRoadmapOptimumAcrossRoadmapSeeds) {
   // shorter. Judged over several roadmaps: never longer, shorter on most.
   int shorter = 0, longer = 0;
   for (int seed = 1; seed <= 5; ++seed) {
-    Scenario sc = scenario("anytime: {time_limit: 5}\n");
-    sc.batch.seed = std::uint64_t(seed);
+    RunOptions sc = scenario("anytime: {time_limit: 5}\n");
+    sc.roadmap.batch.seed = std::uint64_t(seed);
     Workspace ws(std::move(sc));
     EmbeddedPlanner planner;
     const AnytimeResult r = run_loop(ws);
-    const AnytimeResult ref = run_reference(ws, planner, ws.clock().seconds() + 10);
+    const AnytimeResult ref = run_reference(ws.space(), planner, ws.clock().seconds() + 10);
     ASSERT_EQ(r.status, PlanStatus::solved);
     ASSERT_EQ(ref.status, PlanStatus::solved);
     const double got = r.best_solution()->plan.duration, optimum = ref.best_solution()->plan.duration;
@@ -301,20 +287,18 @@ TEST(AnytimeMetrics, DurationAndPenaltyOfAHandMadePlan) {
 TEST_F(AnytimeFixture, AnInterruptStopsTheLoopAndKeepsTheBest) {
   Workspace ws(scenario("anytime: {time_limit: 30, stop_when_optimal: false, stagnation_calls: 0}\n"));
   EmbeddedPlanner planner;
-  std::atomic<bool> stop{false};
-  AnytimeOptions o;
-  o.settings = ws.scenario().anytime;
-  o.sampler = ws.scenario().sampler;
-  o.interrupt = &stop;
+  const StopSource stop;
+  AnytimeHooks hooks;
   std::size_t improvements = 0;
-  o.on_improvement = [&](const AnytimeResult&) {
+  hooks.on_improvement = [&](const AnytimeResult&) {
     ++improvements;
-    stop = true;
+    stop.request_stop();
   };
   Stopwatch clock;
-  const AnytimeResult r = run_anytime(ws, planner, o);
+  const AnytimeResult r =
+      run_anytime(ws.space(), planner, ws.options().anytime, ws.options().sampler, stop.token(), hooks);
   EXPECT_LT(clock.seconds(), 5.0);
-  EXPECT_EQ(r.stop_reason, "interrupted");
+  EXPECT_STREQ(to_string(r.stop_reason), "interrupted");
   EXPECT_EQ(r.status, PlanStatus::solved);
   EXPECT_EQ(improvements, 1u);
 }

@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <limits>
 
-#include "taws/core/Interrupt.h"
 #include "taws/core/MemoryBudget.h"
 
 namespace taws {
@@ -40,20 +39,6 @@ TEST(MemoryBudget, RoadmapsAreRefusedPastThe32BitIdsOrTheMachinesMemory) {
   // Below the id limit but far beyond any memory.
   const std::string mem = roadmap_size_problem(std::uint64_t(3) << 30, 7, 32);
   EXPECT_EQ(mem.rfind("a roadmap of 3221225472 nodes needs about ", 0), 0u) << mem;
-}
-
-TEST(Interrupt, TheFlagStopsCooperativeWorkWithAnErrorOfItsOwnKind) {
-  interrupt_flag().store(false);
-  EXPECT_NO_THROW(throw_if_interrupted());
-  interrupt_flag().store(true);
-  EXPECT_TRUE(interrupt_requested());
-  EXPECT_THROW(throw_if_interrupted(), Interrupted);
-  try {
-    throw_if_interrupted();
-  } catch (const Error& e) {  // an Error, so that callers printing errors need nothing new
-    EXPECT_STREQ(e.what(), "interrupted");
-  }
-  interrupt_flag().store(false);
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/kernels/Device.h"
+#include "support/TestSupport.h"
 #include "kernels/DeviceInputs.h"
 #include "taws/kernels/MinPlus.h"
 #include "taws/map/MapGenerator.h"
@@ -295,10 +296,10 @@ TEST(Cuda, DeviceScoringOnTheGpuEqualsTheCpuTwins) {
     rings += (k ? ", " : "") + rec + "}";
     (k % 2 ? hard : soft) += std::string(k > 1 ? ", " : "") + rec + ", radius: 0.3, std_dev: 0.25}";
   }
-  const ActivityPlugin ring(registry.find(PluginKind::activity, "ring"), "rings", YAML::Load(rings + "]"), host,
+  const ActivityPlugin ring(registry.find(PluginKind::activity, "ring"), "rings", test::yaml_value(rings + "]"), host,
                             "test.yaml: activities[0]");
   const PreferencePlugin zone(registry.find(PluginKind::preference, "zone"), "zones",
-                              YAML::Load("{" + hard + "], " + soft + "]}"), host, "test.yaml: preferences[0]");
+                              test::yaml_value("{" + hard + "], " + soft + "]}"), host, "test.yaml: preferences[0]");
   std::vector<double> coords;
   for (int i = 0; i < 50000; ++i) coords.insert(coords.end(), {rng.uniform(lo[0], hi[0]), rng.uniform(lo[1], hi[1])});
   const DeviceScoring cpu(kernels::DeviceKind::cpu, host), gpu(kernels::DeviceKind::cuda, host);

@@ -271,11 +271,11 @@ TEST(DeviceTwins, RingAndZoneTwinsEqualThePluginsOnASyntheticMap) {
                              ", std_dev: " + std::to_string(0.05 + 0.03 * k) + "}";
   }
   const auto ring = std::make_unique<ActivityPlugin>(
-      registry().find(PluginKind::activity, "ring", plugin_file("ring")), "rings", YAML::Load(rings + "]"), host,
+      registry().find(PluginKind::activity, "ring", plugin_file("ring")), "rings", test::yaml_value(rings + "]"), host,
       "test.yaml: activities[0]");
   const auto zone = std::make_unique<PreferencePlugin>(
       registry().find(PluginKind::preference, "zone", plugin_file("zone")), "zones",
-      YAML::Load("{" + hard + "], " + soft + "]}"), host, "test.yaml: preferences[0]");
+      test::yaml_value("{" + hard + "], " + soft + "]}"), host, "test.yaml: preferences[0]");
   const DeviceScoring cpu(DeviceKind::cpu, host);
   const std::vector<double> coords = points_near(rng, centres, lo, hi, 6000);
   std::size_t fractional = 0;
@@ -308,11 +308,11 @@ TEST(DeviceTwins, RingAndZoneTwinsEqualThePluginsOnTheReferenceHouse) {
   const PluginHost host(&checker, robis);
   const auto ring = std::make_unique<ActivityPlugin>(
       registry().find(PluginKind::activity, "ring", plugin_file("ring")), "doughnuts",
-      YAML::Load("instances: {file: object_config/simple_house_40doughnuts_variant00.yaml}"), host,
+      test::yaml_value("instances: {file: object_config/simple_house_40doughnuts_variant00.yaml}"), host,
       "test.yaml: activities[0]");
   const auto zone = std::make_unique<PreferencePlugin>(
       registry().find(PluginKind::preference, "zone", plugin_file("zone")), "doors",
-      YAML::Load("{hard_regions: {file: prefs/prefs_doors.yaml}, soft_regions: {file: prefs/prefs_doors.yaml}}"),
+      test::yaml_value("{hard_regions: {file: prefs/prefs_doors.yaml}, soft_regions: {file: prefs/prefs_doors.yaml}}"),
       host, "test.yaml: preferences[0]");
   std::vector<std::array<double, 2>> centres;
   for (const auto& a : ring->activities()) centres.push_back({a.anchor[0], a.anchor[1]});
@@ -333,11 +333,11 @@ TEST(DeviceTwins, OnlyBuiltInInstancesWithExactKernelsAreCovered) {
   const DeviceScoring cpu(DeviceKind::cpu, host);
   const auto gaussian = std::make_unique<ActivityPlugin>(
       registry().find(PluginKind::activity, "ring", plugin_file("ring")), "g",
-      YAML::Load("{profile: gaussian, instances: [{name: a, x: 1, y: 1}]}"), host, "test.yaml: activities[0]");
+      test::yaml_value("{profile: gaussian, instances: [{name: a, x: 1, y: 1}]}"), host, "test.yaml: activities[0]");
   EXPECT_FALSE(cpu.covers(*gaussian)) << "the gaussian profile stays with the plugin";
   const auto polygon = std::make_unique<PreferencePlugin>(
       registry().find(PluginKind::preference, "zone", plugin_file("zone")), "p",
-      YAML::Load("regions: [{name: r, kind: hard, shape: polygon, points: [0, 0, 1, 0, 1, 1]}]"), host,
+      test::yaml_value("regions: [{name: r, kind: hard, shape: polygon, points: [0, 0, 1, 0, 1, 1]}]"), host,
       "test.yaml: preferences[0]");
   EXPECT_FALSE(cpu.covers(*polygon)) << "general regions stay with the plugin";
 }

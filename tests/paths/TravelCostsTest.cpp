@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "taws/core/Error.h"
-#include "taws/core/Interrupt.h"
+#include "taws/core/StopToken.h"
 #include "taws/core/Random.h"
 #include "taws/paths/TravelCosts.h"
 #include "support/TestSupport.h"
@@ -162,9 +162,12 @@ TEST(TravelCosts, BitIdenticalMatrixWithOneTwoOrEightThreads) {
 
 TEST(TravelCosts, AnInterruptStopsTheComputation) {
   const Roadmap r = random_graph(5, 400, 1200, true);
-  interrupt_flag().store(true);
-  EXPECT_THROW(TravelCosts{r}, Interrupted);
-  interrupt_flag().store(false);
+  const StopSource stop;
+  stop.request_stop();
+  EXPECT_THROW(TravelCosts(r, {}, stop.token()), Interrupted);
+  TravelCostOptions fw;
+  fw.method = ApspMethod::floyd_warshall;
+  EXPECT_THROW(TravelCosts(r, fw, stop.token()), Interrupted);
   EXPECT_NO_THROW(TravelCosts{r});
 }
 
@@ -178,18 +181,18 @@ TEST(TravelCosts, AnInterruptMidwayStopsEveryThread) {
   TravelCostOptions o;
   o.method = ApspMethod::dijkstra;
   for (const double delay_ms : {20.0, 60.0, 150.0}) {
-    std::thread raiser([delay_ms] {
+    const StopSource stop;
+    std::thread raiser([delay_ms, stop] {
       std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(delay_ms * test::kTimeScale));
-      interrupt_flag().store(true);
+      stop.request_stop();
     });
     bool interrupted = false;
     try {
-      TravelCosts c(r, o);
+      TravelCosts c(r, o, stop.token());
     } catch (const Interrupted&) {
       interrupted = true;
     }
     raiser.join();
-    interrupt_flag().store(false);
     EXPECT_TRUE(interrupted) << "finished before the interrupt at " << delay_ms << " ms";
   }
   const TravelCosts whole(random_graph(10, 300, 900, true), o);

@@ -120,7 +120,7 @@ TEST_F(PddlCli, ValidateChecksPlansFromAnyPlannerAgainstTheExport) {
                 .status,
             0);
   const LoadedTask task = load_task_export(out);
-  const PlannerResult best = EmbeddedPlanner().solve(task.model, Deadline::after(10));
+  const PlannerResult best = EmbeddedPlanner().solve(task.model, StopToken::after(10));
   ASSERT_EQ(best.status, PlanStatus::solved) << best.message;
   // POPF-style console output with progress lines.
   test::write_text(dir_ / "popf.out",
@@ -179,7 +179,7 @@ TEST_F(PddlCli, PlanRunsAnExternalPlannerFromTheCommandLineOrTheScenario) {
             0);
   const LoadedTask task = load_task_export(out);
   ASSERT_EQ(task.model.waypoint_count(), 3u);
-  const PlannerResult best = EmbeddedPlanner().solve(task.model, Deadline::after(10));
+  const PlannerResult best = EmbeddedPlanner().solve(task.model, StopToken::after(10));
   ASSERT_EQ(best.status, PlanStatus::solved) << best.message;
   test::write_text(dir_ / "plan.txt", write_timed_plan(best.plan, task.names));
   test::write_script(dir_ / "popf.sh",

@@ -255,7 +255,7 @@ TEST(PddlExport, EmbeddedPlansPassTheValidatorAsPrintedPlans) {
   for (const auto& [model, vocabulary] :
        {std::pair{test::doughnut_model(), test::doughnut_vocabulary()},
         std::pair{test::mixed_model(), test::mixed_vocabulary()}}) {
-    PlannerResult r = EmbeddedPlanner().solve(model, Deadline::after(10));
+    PlannerResult r = EmbeddedPlanner().solve(model, StopToken::after(10));
     ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
     EXPECT_TRUE(validate_plan(model, r.plan).valid) << validate_plan(model, r.plan).reason;
     const PddlNames names = make_pddl_names(model, vocabulary);

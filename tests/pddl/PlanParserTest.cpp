@@ -91,7 +91,7 @@ TEST(RecordedOutputs, EveryPopfRunParsesAndItsPlansPassTheValidator) {
       EXPECT_EQ(out.unsolvable, ";; Problem unsolvable!");
       EXPECT_TRUE(out.plans.empty());
       // The engine agrees: one doughnut of the order is visible from no waypoint.
-      EXPECT_EQ(EmbeddedPlanner().solve(task.model, Deadline::after(5)).status,
+      EXPECT_EQ(EmbeddedPlanner().solve(task.model, StopToken::after(5)).status,
                 PlanStatus::unsolvable);
       ++unsolvable;
       continue;
@@ -105,7 +105,7 @@ TEST(RecordedOutputs, EveryPopfRunParsesAndItsPlansPassTheValidator) {
         check_external_plan(out.plans.back().actions, task.model, task.names, true);
     ASSERT_TRUE(check.valid) << check.reason;
     // POPF's plan, re-timed by the model, is never shorter than the embedded planner's optimum.
-    const PlannerResult best = EmbeddedPlanner().solve(task.model, Deadline::after(10));
+    const PlannerResult best = EmbeddedPlanner().solve(task.model, StopToken::after(10));
     ASSERT_EQ(best.status, PlanStatus::solved);
     EXPECT_LE(best.plan.duration, check.plan.duration + 1e-6);
   }

@@ -102,7 +102,7 @@ class FixedWaypoints : public ::testing::Test {
                         {{0, 0, 200, 2}, {0, 118, 200, 120}, {0, 0, 2, 120}, {198, 0, 200, 120}}),
         dir_ / "room.yaml");
   }
-  Scenario scenario(const std::string& waypoints, const std::string& mode) const {
+  RunOptions scenario(const std::string& waypoints, const std::string& mode) const {
     test::write_text(dir_ / "wp.yaml", waypoints);
     return parse_scenario(
         "map: room.yaml\nrobot: {start: [1.0, 1.0]}\n"
@@ -116,7 +116,8 @@ class FixedWaypoints : public ::testing::Test {
         "anytime: {time_limit: 1.5, stop_when_optimal: false, stagnation_calls: 3}\n"
         "waypoints: {file: wp.yaml, mode: " +
             mode + "}\n",
-        dir_ / "s.yaml");
+        dir_ / "s.yaml")
+        .run;
   }
   test::TempDir dir_;
 };
@@ -130,15 +131,12 @@ TEST_F(FixedWaypoints, ForcedWaypointsAreNodesOfTheirOwnInEverySample) {
   EXPECT_NEAR(ws.roadmap().coord(ws.fixed_nodes()[0], 0), 3.0, 1e-12);
   EXPECT_NEAR(ws.roadmap().coord(ws.fixed_nodes()[1], 1), 3.3, 1e-12);
   EXPECT_GT(ws.roadmap().degree(ws.fixed_nodes()[0]), 0u);
-  EXPECT_FALSE(ws.enabled_at(ws.fixed_nodes()[0]).empty());  // scored like any node
-  const auto with = ws.with_fixed_nodes({ws.roadmap().start(), 5});
+  EXPECT_FALSE(ws.space().enabled_at(ws.fixed_nodes()[0]).empty());  // scored like any node
+  const auto with = ws.space().with_fixed_nodes({ws.roadmap().start(), 5});
   EXPECT_EQ(with, (std::vector<NodeId>{ws.roadmap().start(), 5, ws.fixed_nodes()[0],
                                        ws.fixed_nodes()[1]}));
   EmbeddedPlanner planner;
-  AnytimeOptions o;
-  o.settings = ws.scenario().anytime;
-  o.sampler = ws.scenario().sampler;
-  const AnytimeResult r = run_anytime(ws, planner, o);
+  const AnytimeResult r = run_anytime(ws.space(), planner, ws.options().anytime, ws.options().sampler);
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   for (const Solution& s : r.solutions) {
     if (!s.configs.empty()) continue;  // refined off the roadmap: not a sample
@@ -158,19 +156,17 @@ TEST_F(FixedWaypoints, ForcedWaypointsReachASeparatePlannerProcessInEverySample)
   ExternalPlannerOptions eo;
   eo.preset = PlannerPreset::popf;
   eo.command = TAWS_TEST_PDDL_PLANNER;
-  eo.vocabulary = pddl_vocabulary(ws);
+  eo.vocabulary = ws.pddl_vocabulary();
   eo.keep_dir = dir_ / "kept";
   ExternalPlanner planner(eo);
-  AnytimeOptions o;
-  o.settings = ws.scenario().anytime;
-  o.settings.time_limit = 120;
-  o.settings.max_calls = 5;
-  o.settings.stagnation_calls = 0;
-  o.settings.stop_when_optimal = false;
-  o.sampler = ws.scenario().sampler;
-  const AnytimeResult r = run_anytime(ws, planner, o);
+  AnytimeOptions o = ws.options().anytime;
+  o.time_limit = 120;
+  o.max_calls = 5;
+  o.stagnation_calls = 0;
+  o.stop_when_optimal = false;
+  const AnytimeResult r = run_anytime(ws.space(), planner, o, ws.options().sampler);
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
-  ASSERT_EQ(r.calls.size(), 5u) << r.stop_reason;
+  ASSERT_EQ(r.calls.size(), 5u) << to_string(r.stop_reason);
   for (std::size_t c = 0; c < r.calls.size(); ++c) {
     SCOPED_TRACE("call " + std::to_string(c + 1));
     EXPECT_EQ(r.calls[c].status, PlanStatus::solved);
@@ -185,10 +181,10 @@ TEST_F(FixedWaypoints, ForcedWaypointsReachASeparatePlannerProcessInEverySample)
     if (!s.configs.empty()) continue;  // the refined plan: checked in the anytime tests
     for (NodeId f : ws.fixed_nodes())
       EXPECT_NE(std::find(s.nodes.begin(), s.nodes.end(), f), s.nodes.end());
-    const TaskModel model = ws.build_model(s.nodes);
+    const TaskModel model = ws.space().build_model(s.nodes);
     EXPECT_TRUE(validate_plan(model, s.plan).valid) << validate_plan(model, s.plan).reason;
     // The other process solved the PDDL as exported: the same optimum as in process.
-    const PlannerResult direct = embedded.solve(model, Deadline::after(10));
+    const PlannerResult direct = embedded.solve(model, StopToken::after(10));
     ASSERT_EQ(direct.status, PlanStatus::solved);
     EXPECT_NEAR(s.plan.duration, direct.plan.duration, 1e-6);
   }
@@ -196,15 +192,12 @@ TEST_F(FixedWaypoints, ForcedWaypointsReachASeparatePlannerProcessInEverySample)
 
 TEST_F(FixedWaypoints, OnlyModeMakesOneCallOverTheFixedWaypoints) {
   Workspace ws(scenario("wp1 [3.0, 1.7, 0.0]\nwp2 [7.0, 3.3, 0.0]\n", "only"));
-  EXPECT_TRUE(ws.fixed_only());
+  EXPECT_TRUE(ws.space().fixed_only());
   EmbeddedPlanner planner;
-  AnytimeOptions o;
-  o.settings = ws.scenario().anytime;
-  o.sampler = ws.scenario().sampler;
-  const AnytimeResult r = run_anytime(ws, planner, o);
+  const AnytimeResult r = run_anytime(ws.space(), planner, ws.options().anytime, ws.options().sampler);
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   EXPECT_EQ(r.calls.size(), 1u);
-  EXPECT_EQ(r.stop_reason, "fixed waypoints");
+  EXPECT_STREQ(to_string(r.stop_reason), "fixed waypoints");
   EXPECT_EQ(r.best_solution()->nodes,
             (std::vector<NodeId>{ws.roadmap().start(), ws.fixed_nodes()[0], ws.fixed_nodes()[1]}));
 }

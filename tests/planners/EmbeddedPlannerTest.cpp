@@ -270,7 +270,7 @@ TEST(EmbeddedPlanner, ExactSearchEqualsBruteForceOnHundredsOfSmallRandomModels) 
     const TaskModel m = random_small_model(rng, /*one_way=*/true);
     BruteForce brute{m};
     brute.run();
-    const PlannerResult r = planner.solve(m, Deadline());
+    const PlannerResult r = planner.solve(m, StopToken());
     const std::string what = "model " + std::to_string(i);
     if (!brute.found) {
       EXPECT_EQ(r.status, PlanStatus::unsolvable) << what << ": " << r.message;
@@ -299,7 +299,7 @@ TEST(EmbeddedPlanner, HeuristicAloneFindsTheOptimumOnAlmostAllSmallRandomModels)
     const TaskModel m = random_small_model(rng);
     BruteForce brute{m};
     brute.run();
-    const PlannerResult r = planner.solve(m, Deadline::after(1.0));
+    const PlannerResult r = planner.solve(m, StopToken::after(1.0));
     const std::string what = "model " + std::to_string(i);
     if (!brute.found) {
       EXPECT_EQ(r.status, PlanStatus::unsolvable) << what;
@@ -324,7 +324,7 @@ TEST(EmbeddedPlanner, SeveralActivitiesAtOneWaypointNeedNoTravelBetweenThem) {
   enable(m, 3, 1);
   enable(m, 4, 2);
   m.goal = {{"order_0", {0, 1, 2}, 3}};
-  const PlannerResult r = EmbeddedPlanner().solve(m, Deadline());
+  const PlannerResult r = EmbeddedPlanner().solve(m, StopToken());
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   ASSERT_EQ(r.plan.steps.size(), 4u);  // one go, three acts
   EXPECT_EQ(r.plan.steps[0].kind, PlanStep::Kind::go);
@@ -333,7 +333,7 @@ TEST(EmbeddedPlanner, SeveralActivitiesAtOneWaypointNeedNoTravelBetweenThem) {
   EXPECT_DOUBLE_EQ(r.plan.duration, 3.0 + 3 * 2.0);
   EXPECT_TRUE(validate_plan(m, r.plan).valid);
 
-  const PlannerResult h = EmbeddedPlanner(heuristic_only()).solve(m, Deadline::after(1.0));
+  const PlannerResult h = EmbeddedPlanner(heuristic_only()).solve(m, StopToken::after(1.0));
   ASSERT_EQ(h.status, PlanStatus::solved);
   EXPECT_DOUBLE_EQ(h.plan.duration, 9.0);
 }
@@ -346,7 +346,7 @@ TEST(EmbeddedPlanner, AtLeastKGroupDoesOnlyItsCheapestMembers) {
   for (ActivityId a = 0; a < 5; ++a) enable(m, WaypointId(a + 1), a);
   m.goal = {{"order_0", {0, 1, 2, 3, 4}, 2}};
   for (const auto& options : {EmbeddedPlannerOptions{}, heuristic_only()}) {
-    const PlannerResult r = EmbeddedPlanner(options).solve(m, Deadline::after(1.0));
+    const PlannerResult r = EmbeddedPlanner(options).solve(m, StopToken::after(1.0));
     ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
     std::vector<ActivityId> done;
     for (const PlanStep& s : r.plan.steps)
@@ -365,7 +365,7 @@ TEST(EmbeddedPlanner, PrecedenceIsRespectedEvenWhenTheOtherOrderIsShorter) {
   m.goal = {{"order_0", {0, 1}, 2}};
   m.precedence = {{0, 1}};
   for (const auto& options : {EmbeddedPlannerOptions{}, heuristic_only()}) {
-    const PlannerResult r = EmbeddedPlanner(options).solve(m, Deadline::after(1.0));
+    const PlannerResult r = EmbeddedPlanner(options).solve(m, StopToken::after(1.0));
     ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
     EXPECT_TRUE(validate_plan(m, r.plan).valid);
     EXPECT_NEAR(r.plan.duration, 8.0, 1e-6);
@@ -379,7 +379,7 @@ TEST(EmbeddedPlanner, PredecessorsOutsideTheGoalAreDoneFirst) {
   enable(m, 2, 0);
   m.goal = {{"order_0", {1}, 1}};
   m.precedence = {{0, 1}};
-  const PlannerResult r = EmbeddedPlanner().solve(m, Deadline());
+  const PlannerResult r = EmbeddedPlanner().solve(m, StopToken());
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   EXPECT_TRUE(validate_plan(m, r.plan).valid);
   EXPECT_NEAR(r.plan.duration, 5.0 + 1.0 + 6.0 + 1.0, 1e-6);
@@ -392,13 +392,13 @@ TEST(EmbeddedPlanner, PenaltyObjectivePrefersUnpenalisedWaypointsOverShorterPlan
   enable(m, 2, 0);
   m.penalty_rate = {0.0, 0.5, 0.0};
   m.goal = {{"order_0", {0}, 1}};
-  const PlannerResult shortest = EmbeddedPlanner().solve(m, Deadline());
+  const PlannerResult shortest = EmbeddedPlanner().solve(m, StopToken());
   ASSERT_EQ(shortest.status, PlanStatus::solved);
   EXPECT_DOUBLE_EQ(shortest.plan.duration, 3.0);
   EXPECT_DOUBLE_EQ(shortest.plan.penalty, 1.0);
   m.objective = Objective::penalty_then_duration;
   for (const auto& options : {EmbeddedPlannerOptions{}, heuristic_only()}) {
-    const PlannerResult r = EmbeddedPlanner(options).solve(m, Deadline::after(1.0));
+    const PlannerResult r = EmbeddedPlanner(options).solve(m, StopToken::after(1.0));
     ASSERT_EQ(r.status, PlanStatus::solved);
     EXPECT_DOUBLE_EQ(r.plan.penalty, 0.0);
     EXPECT_DOUBLE_EQ(r.plan.duration, 7.0);
@@ -416,7 +416,7 @@ TaskModel two_activity_model() {
 void expect_unsolvable(const TaskModel& m, const std::string& fragment) {
   for (const auto& options : {EmbeddedPlannerOptions{}, heuristic_only()}) {
     Stopwatch clock;
-    const PlannerResult r = EmbeddedPlanner(options).solve(m, Deadline::after(5.0));
+    const PlannerResult r = EmbeddedPlanner(options).solve(m, StopToken::after(5.0));
     EXPECT_LT(clock.seconds(), 0.1 * test::kTimeScale);
     EXPECT_EQ(r.status, PlanStatus::unsolvable);
     EXPECT_NE(r.message.find("goal group 'order_7'"), std::string::npos) << r.message;
@@ -465,7 +465,7 @@ TEST(EmbeddedPlanner, AtLeastKGroupIsSolvableWhileEnoughMembersAreDoable) {
   TaskModel m = two_activity_model();
   m.enabled[2].clear();
   m.goal[0].at_least = 1;
-  const PlannerResult r = EmbeddedPlanner().solve(m, Deadline());
+  const PlannerResult r = EmbeddedPlanner().solve(m, StopToken());
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   EXPECT_TRUE(validate_plan(m, r.plan).valid);
 }
@@ -473,7 +473,7 @@ TEST(EmbeddedPlanner, AtLeastKGroupIsSolvableWhileEnoughMembersAreDoable) {
 TEST(EmbeddedPlanner, NothingRequiredGivesAnEmptyOptimalPlan) {
   TaskModel m = two_activity_model();
   m.goal[0].at_least = 0;
-  const PlannerResult r = EmbeddedPlanner().solve(m, Deadline());
+  const PlannerResult r = EmbeddedPlanner().solve(m, StopToken());
   ASSERT_EQ(r.status, PlanStatus::solved);
   EXPECT_TRUE(r.optimal);
   EXPECT_TRUE(r.plan.steps.empty());
@@ -483,7 +483,7 @@ TEST(EmbeddedPlanner, NothingRequiredGivesAnEmptyOptimalPlan) {
 TEST(EmbeddedPlanner, AnInconsistentModelIsReportedAsAnError) {
   TaskModel m = two_activity_model();
   m.travel.pop_back();
-  const PlannerResult r = EmbeddedPlanner().solve(m, Deadline());
+  const PlannerResult r = EmbeddedPlanner().solve(m, StopToken());
   EXPECT_EQ(r.status, PlanStatus::error);
   EXPECT_NE(r.message.find("travel"), std::string::npos) << r.message;
   EXPECT_STREQ(to_string(r.status), "error");
@@ -492,7 +492,7 @@ TEST(EmbeddedPlanner, AnInconsistentModelIsReportedAsAnError) {
 TEST(EmbeddedPlanner, AnExpiredDeadlineGivesTimeoutAtOnce) {
   const TaskModel m = geometric_model(5, GeometricSpec{});
   Stopwatch clock;
-  const PlannerResult r = EmbeddedPlanner().solve(m, Deadline::after(-1.0));
+  const PlannerResult r = EmbeddedPlanner().solve(m, StopToken::after(-1.0));
   EXPECT_EQ(r.status, PlanStatus::timeout);
   EXPECT_LT(clock.seconds(), 0.05 * test::kTimeScale);
 }
@@ -510,7 +510,7 @@ TEST(EmbeddedPlanner, HonoursTheDeadlineOnALargeModel) {
     const TaskModel m = geometric_model(99, spec);
     constexpr double kBudget = 0.2;
     Stopwatch clock;
-    const PlannerResult r = EmbeddedPlanner().solve(m, Deadline::after(kBudget));
+    const PlannerResult r = EmbeddedPlanner().solve(m, StopToken::after(kBudget));
     const double seconds = clock.seconds();
     EXPECT_LT(seconds, kBudget + 0.05 * test::kTimeScale);
     ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
@@ -532,11 +532,11 @@ TEST(EmbeddedPlanner, HeuristicIsWithinTwoPercentOfTheExactOptimumOnMidSizeModel
     GeometricSpec spec;  // R = 10, K = 40
     spec.objective = i % 5 == 4 ? Objective::penalty_then_duration : Objective::duration;
     const TaskModel m = geometric_model(1000 + std::uint64_t(i), spec);
-    const PlannerResult exact = EmbeddedPlanner().solve(m, Deadline());
+    const PlannerResult exact = EmbeddedPlanner().solve(m, StopToken());
     ASSERT_EQ(exact.status, PlanStatus::solved) << exact.message;
     ASSERT_TRUE(exact.optimal);
     exact_seconds += exact.seconds;
-    const PlannerResult h = EmbeddedPlanner(heuristic_only(std::uint64_t(i) + 1)).solve(m, Deadline::after(0.2));
+    const PlannerResult h = EmbeddedPlanner(heuristic_only(std::uint64_t(i) + 1)).solve(m, StopToken::after(0.2));
     ASSERT_EQ(h.status, PlanStatus::solved) << h.message;
     ASSERT_TRUE(validate_plan(m, h.plan).valid);
     const bool same_penalty = m.objective == Objective::duration ||
@@ -560,8 +560,8 @@ TEST(EmbeddedPlanner, SameSeedGivesTheSamePlan) {
   const TaskModel m = geometric_model(42, spec);
   EmbeddedPlannerOptions options = heuristic_only(7);
   options.stagnation_iterations = 300;  // stops by stagnation, not by the clock
-  const PlannerResult a = EmbeddedPlanner(options).solve(m, Deadline());
-  const PlannerResult b = EmbeddedPlanner(options).solve(m, Deadline());
+  const PlannerResult a = EmbeddedPlanner(options).solve(m, StopToken());
+  const PlannerResult b = EmbeddedPlanner(options).solve(m, StopToken());
   ASSERT_EQ(a.status, PlanStatus::solved);
   ASSERT_EQ(b.status, PlanStatus::solved);
   EXPECT_EQ(a.expanded, b.expanded);
@@ -583,7 +583,7 @@ TEST(EmbeddedPlanner, ExactSearchStoppedByTheDeadlineFallsBackToTheHeuristicPlan
   EmbeddedPlannerOptions options;
   options.exact_state_budget = std::uint64_t(1) << 26;
   Stopwatch clock;
-  const PlannerResult r = EmbeddedPlanner(options).solve(m, Deadline::after(0.1));
+  const PlannerResult r = EmbeddedPlanner(options).solve(m, StopToken::after(0.1));
   EXPECT_LT(clock.seconds(), 0.1 + 0.05 * test::kTimeScale);
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   EXPECT_FALSE(r.optimal);
@@ -602,7 +602,7 @@ TEST(EmbeddedPlanner, ExactSearchOverAWholeRoadmapIsFast) {
     spec.objective = objective;
     const TaskModel m = geometric_model(11, spec);
     Stopwatch clock;
-    const PlannerResult r = EmbeddedPlanner().solve(m, Deadline());
+    const PlannerResult r = EmbeddedPlanner().solve(m, StopToken());
     const double seconds = clock.seconds();
     ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
     EXPECT_TRUE(r.optimal);

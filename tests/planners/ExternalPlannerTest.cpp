@@ -20,6 +20,8 @@
 #include "pddl/TestModels.h"
 #include "taws/planners/EmbeddedPlanner.h"
 #include "taws/planners/ExternalPlanner.h"
+#include "taws/planners/PlannerFactory.h"
+#include "taws/scenario/Scenario.h"
 #include "planners/Subprocess.h"
 #include "taws/scenario/Scenario.h"
 
@@ -88,7 +90,7 @@ TEST(Subprocess, AnOverrunningPlannerAndItsChildrenAreKilledAtTheDeadline) {
   o.stderr_file = dir / "err";
   o.grace_seconds = 0.3;
   Stopwatch clock;
-  const SubprocessResult r = run_subprocess({script.string()}, Deadline::after(0.5), o);
+  const SubprocessResult r = run_subprocess({script.string()}, StopToken::after(0.5), o);
   const double seconds = clock.seconds();
   ASSERT_TRUE(r.started) << r.start_error;
   EXPECT_TRUE(r.killed_at_deadline);
@@ -116,7 +118,7 @@ TEST(Subprocess, APlannerIgnoringSigtermIsKilledAfterTheGrace) {
   o.stdout_file = dir / "out";
   o.stderr_file = dir / "err";
   o.grace_seconds = 0.2;
-  const SubprocessResult r = run_subprocess({script.string()}, Deadline::after(0.3), o);
+  const SubprocessResult r = run_subprocess({script.string()}, StopToken::after(0.3), o);
   EXPECT_TRUE(r.killed_at_deadline);
   EXPECT_EQ(r.signal, SIGKILL);
   EXPECT_FALSE(alive(read_pid(dir / "child")));
@@ -131,7 +133,7 @@ TEST(Subprocess, ExitCodesOutputsAndStartFailures) {
   o.working_dir = dir.path();
   const auto script = write_script(dir / "p.sh", "pwd\necho oops >&2\nexit 12\n");
   const SubprocessResult r =
-      run_subprocess({script.string(), "ignored arg"}, Deadline::after(10), o);
+      run_subprocess({script.string(), "ignored arg"}, StopToken::after(10), o);
   EXPECT_TRUE(r.exited);
   EXPECT_EQ(r.exit_code, 12);
   EXPECT_FALSE(r.killed_at_deadline);
@@ -140,14 +142,14 @@ TEST(Subprocess, ExitCodesOutputsAndStartFailures) {
       std::filesystem::path(read_file(dir / "out").substr(0, read_file(dir / "out").size() - 1)),
       std::filesystem::canonical(dir.path()));
   const SubprocessResult missing =
-      run_subprocess({(dir / "no-such-planner").string()}, Deadline::after(10), o);
+      run_subprocess({(dir / "no-such-planner").string()}, StopToken::after(10), o);
   EXPECT_FALSE(missing.started);
   EXPECT_NE(missing.start_error.find("No such file"), std::string::npos) << missing.start_error;
   // An output flood is stopped.
   o.output_limit_bytes = 4096;
   const auto flood = write_script(
       dir / "flood.sh", "while :; do echo xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx; done\n");
-  const SubprocessResult f = run_subprocess({flood.string()}, Deadline::after(20), o);
+  const SubprocessResult f = run_subprocess({flood.string()}, StopToken::after(20), o);
   EXPECT_TRUE(f.output_overflow);
   EXPECT_FALSE(process_group_alive(f.pid));
 }
@@ -164,7 +166,7 @@ TEST(Subprocess, WhatAPlannerLeavesRunningInItsGroupIsKilledWhenItExits) {
   o.stdout_file = dir / "out";
   o.stderr_file = dir / "err";
   Stopwatch clock;
-  const SubprocessResult r = run_subprocess({script.string()}, Deadline::after(30), o);
+  const SubprocessResult r = run_subprocess({script.string()}, StopToken::after(30), o);
   ASSERT_TRUE(r.started) << r.start_error;
   EXPECT_TRUE(r.exited);
   EXPECT_EQ(r.exit_code, 0);
@@ -189,7 +191,7 @@ TEST(Subprocess, NoShellEverSeesTheCommand) {
   o.stdout_file = dir / "out";
   o.stderr_file = dir / "err";
   o.working_dir = dir.path();
-  const SubprocessResult r = run_subprocess(argv, Deadline::after(30), o);
+  const SubprocessResult r = run_subprocess(argv, StopToken::after(30), o);
   ASSERT_TRUE(r.exited) << r.start_error;
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(read_file(dir / "out"), "a;b\n$HOME\n*\n`id`\n" + (dir / "my plan").string() + "\n");
@@ -206,7 +208,7 @@ TEST(Subprocess, ThePlannerInheritsNoDescriptorOfTheCaller) {
   SubprocessOptions o;
   o.stdout_file = dir / "out";
   o.stderr_file = dir / "err";
-  const SubprocessResult r = run_subprocess({script.string()}, Deadline::after(30), o);
+  const SubprocessResult r = run_subprocess({script.string()}, StopToken::after(30), o);
   ::close(fd);
   ASSERT_TRUE(r.exited) << r.start_error;
   EXPECT_EQ(read_file(dir / "out"), "clean\nstdout\n");
@@ -232,7 +234,7 @@ TEST(ExternalPlanner, SolvedUnsolvableTimeoutAndErrorFromWhatThePlannerDoes) {
   const TaskModel m = test::doughnut_model();
   const PddlVocabulary v = test::doughnut_vocabulary();
   const PddlNames names = make_pddl_names(m, v);
-  const PlannerResult best = EmbeddedPlanner().solve(m, Deadline::after(10));
+  const PlannerResult best = EmbeddedPlanner().solve(m, StopToken::after(10));
   ASSERT_EQ(best.status, PlanStatus::solved);
   test::write_text(dir / "good.plan", "; Plan found\n" + write_timed_plan(best.plan, names));
   // The planner sees the files it is given: check them from the stand-in too.
@@ -243,7 +245,7 @@ TEST(ExternalPlanner, SolvedUnsolvableTimeoutAndErrorFromWhatThePlannerDoes) {
                    "echo 'Resorting to best-first search'\necho ';;;; Solution Found'\n"
                    "cat " +
                        (dir / "good.plan").string() + "\n");
-  PlannerResult r = stand_in(PlannerPreset::popf, popf, v).solve(m, Deadline::after(10));
+  PlannerResult r = stand_in(PlannerPreset::popf, popf, v).solve(m, StopToken::after(10));
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   EXPECT_NEAR(r.plan.duration, best.plan.duration, 1e-6);
   EXPECT_TRUE(validate_plan(m, r.plan).valid);
@@ -255,33 +257,33 @@ TEST(ExternalPlanner, SolvedUnsolvableTimeoutAndErrorFromWhatThePlannerDoes) {
       write_script(dir / "anytime.sh", "echo ';;;; Solution Found'\necho '" + worse +
                                            "'\necho ';;;; Solution Found'\ncat " +
                                            (dir / "good.plan").string() + "\n");
-  r = stand_in(PlannerPreset::optic, anytime, v).solve(m, Deadline::after(10));
+  r = stand_in(PlannerPreset::optic, anytime, v).solve(m, StopToken::after(10));
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   EXPECT_NEAR(r.plan.duration, best.plan.duration, 1e-6);
 
   const auto unsolvable = write_script(
       dir / "unsolvable.sh", "echo ';; Problem unsolvable!'\necho '; Time 0.01'\nexit 1\n");
-  r = stand_in(PlannerPreset::popf, unsolvable, v).solve(m, Deadline::after(10));
+  r = stand_in(PlannerPreset::popf, unsolvable, v).solve(m, StopToken::after(10));
   EXPECT_EQ(r.status, PlanStatus::unsolvable) << r.message;
   EXPECT_NE(r.message.find(";; Problem unsolvable!"), std::string::npos) << r.message;
 
   const auto slow =
       write_script(dir / "slow.sh", "echo 'Resorting to best-first search'\nsleep 1000 &\nwait\n");
   Stopwatch clock;
-  r = stand_in(PlannerPreset::popf, slow, v).solve(m, Deadline::after(0.4));
+  r = stand_in(PlannerPreset::popf, slow, v).solve(m, StopToken::after(0.4));
   EXPECT_EQ(r.status, PlanStatus::timeout) << r.message;
   EXPECT_LT(clock.seconds(), 3.0);
 
   // A complete plan printed before the kill still counts (validated).
   const auto late = write_script(dir / "late.sh",
                                  "cat " + (dir / "good.plan").string() + "\nsleep 1000 &\nwait\n");
-  r = stand_in(PlannerPreset::optic, late, v).solve(m, Deadline::after(0.4));
+  r = stand_in(PlannerPreset::optic, late, v).solve(m, StopToken::after(0.4));
   EXPECT_EQ(r.status, PlanStatus::solved) << r.message;
 
   const auto crash =
       write_script(dir / "crash.sh",
                    "echo 'parsing...'\necho 'Error: cannot parse domain at line 3' >&2\nexit 3\n");
-  r = stand_in(PlannerPreset::popf, crash, v).solve(m, Deadline::after(10));
+  r = stand_in(PlannerPreset::popf, crash, v).solve(m, StopToken::after(10));
   EXPECT_EQ(r.status, PlanStatus::error);
   EXPECT_NE(r.message.find("exit code 3: Error: cannot parse domain at line 3"), std::string::npos)
       << r.message;
@@ -289,7 +291,7 @@ TEST(ExternalPlanner, SolvedUnsolvableTimeoutAndErrorFromWhatThePlannerDoes) {
   // A plan that breaks the model is an error naming why, never a solution.
   const auto liar =
       write_script(dir / "liar.sh", "echo '0.000: (goto_waypoint kenny wp0 wp1)  [0.100]'\n");
-  r = stand_in(PlannerPreset::popf, liar, v).solve(m, Deadline::after(10));
+  r = stand_in(PlannerPreset::popf, liar, v).solve(m, StopToken::after(10));
   EXPECT_EQ(r.status, PlanStatus::error);
   EXPECT_NE(r.message.find("plan rejected by the validator"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("differs from the travel time"), std::string::npos) << r.message;
@@ -297,21 +299,21 @@ TEST(ExternalPlanner, SolvedUnsolvableTimeoutAndErrorFromWhatThePlannerDoes) {
   // The planner's own CPU limit (ulimit -t) is capacity, like a timeout.
   const auto cpu =
       write_script(dir / "cpu.sh", "echo 'Resorting to best-first search'\nkill -XCPU $$\n");
-  r = stand_in(PlannerPreset::popf, cpu, v).solve(m, Deadline::after(10));
+  r = stand_in(PlannerPreset::popf, cpu, v).solve(m, StopToken::after(10));
   EXPECT_EQ(r.status, PlanStatus::timeout) << r.message;
   EXPECT_NE(r.message.find("CPU time limit"), std::string::npos) << r.message;
 
   const auto silent = write_script(dir / "silent.sh", "exit 0\n");
-  r = stand_in(PlannerPreset::popf, silent, v).solve(m, Deadline::after(10));
+  r = stand_in(PlannerPreset::popf, silent, v).solve(m, StopToken::after(10));
   EXPECT_EQ(r.status, PlanStatus::error);
   EXPECT_NE(r.message.find("finished without a plan"), std::string::npos) << r.message;
 
-  r = stand_in(PlannerPreset::popf, dir / "no-such-planner", v).solve(m, Deadline::after(10));
+  r = stand_in(PlannerPreset::popf, dir / "no-such-planner", v).solve(m, StopToken::after(10));
   EXPECT_EQ(r.status, PlanStatus::error);
   EXPECT_NE(r.message.find("cannot run"), std::string::npos) << r.message;
 
   const auto killed = write_script(dir / "segv.sh", "kill -SEGV $$\n");
-  r = stand_in(PlannerPreset::popf, killed, v).solve(m, Deadline::after(10));
+  r = stand_in(PlannerPreset::popf, killed, v).solve(m, StopToken::after(10));
   EXPECT_EQ(r.status, PlanStatus::error);
   EXPECT_NE(r.message.find("signal 11"), std::string::npos) << r.message;
 }
@@ -320,7 +322,7 @@ TEST(ExternalPlanner, EachCallRunsInAPrivateDirectoryThatIsGoneAfterwards) {
   TempDir dir;
   const TaskModel m = test::doughnut_model();
   const PddlVocabulary v = test::doughnut_vocabulary();
-  const PlannerResult best = EmbeddedPlanner().solve(m, Deadline::after(10));
+  const PlannerResult best = EmbeddedPlanner().solve(m, StopToken::after(10));
   ASSERT_EQ(best.status, PlanStatus::solved);
   test::write_text(dir / "good.plan", write_timed_plan(best.plan, make_pddl_names(m, v)));
   // The stand-in notes where it runs, that folder's mode and owner and what is in it, then
@@ -338,7 +340,7 @@ TEST(ExternalPlanner, EachCallRunsInAPrivateDirectoryThatIsGoneAfterwards) {
     SCOPED_TRACE(name);
     std::filesystem::remove(dir / "where");
     const auto script = write_script(dir / (name + ".sh"), note + body);
-    const PlannerResult r = stand_in(PlannerPreset::popf, script, v).solve(m, Deadline::after(0.6));
+    const PlannerResult r = stand_in(PlannerPreset::popf, script, v).solve(m, StopToken::after(0.6));
     EXPECT_EQ(r.status, status) << r.message;
     std::ifstream in(dir / "where");
     std::string folder, mode, owner, listing;
@@ -366,7 +368,7 @@ TEST(ExternalPlanner, FastDownwardExitCodesAndPlanFiles) {
   const TaskModel m = test::doughnut_model();
   const PddlVocabulary v = test::doughnut_vocabulary();
   const PddlNames names = make_pddl_names(m, v);
-  const PlannerResult best = EmbeddedPlanner().solve(m, Deadline::after(10));
+  const PlannerResult best = EmbeddedPlanner().solve(m, StopToken::after(10));
   std::string sas;
   for (const PlanStep& s : best.plan.steps)
     sas += s.kind == PlanStep::Kind::go ? "(goto_waypoint kenny " + names.waypoints[s.from] + " " +
@@ -384,7 +386,7 @@ TEST(ExternalPlanner, FastDownwardExitCodesAndPlanFiles) {
                                "echo 'search log' > planner.log\necho 'x' > plan.2.bak\n"
                                "cp " +
                                    (dir / "sas").string() + " \"$2.2\"\necho 'Solution found.'\n");
-  PlannerResult r = stand_in(PlannerPreset::fast_downward, fd, v).solve(m, Deadline::after(10));
+  PlannerResult r = stand_in(PlannerPreset::fast_downward, fd, v).solve(m, StopToken::after(10));
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   EXPECT_NEAR(r.plan.duration, best.plan.duration, 1e-6);
 
@@ -394,12 +396,12 @@ TEST(ExternalPlanner, FastDownwardExitCodesAndPlanFiles) {
         std::pair{22, PlanStatus::timeout}, std::pair{31, PlanStatus::error}}) {
     const auto s = write_script(dir / ("fd" + std::to_string(code) + ".sh"),
                                 "echo 'translating'\nexit " + std::to_string(code) + "\n");
-    r = stand_in(PlannerPreset::fast_downward, s, v).solve(m, Deadline::after(10));
+    r = stand_in(PlannerPreset::fast_downward, s, v).solve(m, StopToken::after(10));
     EXPECT_EQ(r.status, status) << code << ": " << r.message;
   }
   const auto stopped = write_script(dir / "stopped.sh",
                                     "echo 'Search stopped without finding a solution.'\nexit 12\n");
-  r = stand_in(PlannerPreset::fast_downward, stopped, v).solve(m, Deadline::after(10));
+  r = stand_in(PlannerPreset::fast_downward, stopped, v).solve(m, StopToken::after(10));
   EXPECT_EQ(r.status, PlanStatus::unsolvable);
   EXPECT_NE(r.message.find("Search stopped without finding a solution."), std::string::npos)
       << r.message;
@@ -409,7 +411,7 @@ TEST(ExternalPlanner, LpgPlanFilesWithTheirHeaderAreRead) {
   TempDir dir;
   const TaskModel m = test::doughnut_model();
   const PddlVocabulary v = test::doughnut_vocabulary();
-  const PlannerResult best = EmbeddedPlanner().solve(m, Deadline::after(10));
+  const PlannerResult best = EmbeddedPlanner().solve(m, StopToken::after(10));
   // LPG-td's form: comment header, a bare "Time" line, upper case, [D:duration; C:cost].
   std::string lpg = "; Version LPG-td-1.4\n; Seed 4242\n; Quality 3.00\n\nTime 0.02\n\n";
   const PddlNames names = make_pddl_names(m, v);
@@ -429,7 +431,7 @@ TEST(ExternalPlanner, LpgPlanFilesWithTheirHeaderAreRead) {
   const auto script =
       write_script(dir / "lpg.sh", "[ \"$5\" = -out ] || exit 2\ncp " + (dir / "lpg.sol").string() +
                                        " \"$6_1.SOL\"\necho 'Plan computed:'\n");
-  const PlannerResult r = stand_in(PlannerPreset::lpg, script, v).solve(m, Deadline::after(10));
+  const PlannerResult r = stand_in(PlannerPreset::lpg, script, v).solve(m, StopToken::after(10));
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   EXPECT_NEAR(r.plan.duration, best.plan.duration, 1e-6);
 }
@@ -438,19 +440,24 @@ TEST(ExternalPlanner, CustomTemplatesAndScenarioSettings) {
   TempDir dir;
   const TaskModel m = test::doughnut_model();
   const PddlVocabulary v = test::doughnut_vocabulary();
-  const PlannerResult best = EmbeddedPlanner().solve(m, Deadline::after(10));
+  const PlannerResult best = EmbeddedPlanner().solve(m, StopToken::after(10));
   test::write_text(dir / "good.plan", write_timed_plan(best.plan, make_pddl_names(m, v)));
   // A custom planner writing its plan to {plan}, reading the numeric flavour.
   const auto s = write_script(dir / "mine.sh", "grep -q ':fluents' \"$2\" || exit 5\ncp " +
                                                    (dir / "good.plan").string() + " \"$4\"\n");
-  PlannerSettings ps;
-  ps.kind = "external";
-  ps.preset = "custom";
-  ps.command = s.string() + " --domain {domain} --plan {plan}";
-  ps.options = YAML::Load("{pddl: numeric, grace: 0.1, keep_files: kept}");
-  std::unique_ptr<Planner> p = make_planner(ps, v, "s.yaml", dir.path());
+  // The scenario's planner: section, read into typed options.
+  const auto scenario = [&](const std::string& planner) {
+    return parse_scenario("map: m.yaml\nrobot: {start: [0, 0]}\nactivities: [{plugin: ring}]\n"
+                          "task: {groups: [{activities: [a]}]}\n" + planner,
+                          dir / "s.yaml");
+  };
+  const Scenario sc = scenario("planner: {external: custom, command: '" + s.string() +
+                               " --domain {domain} --plan {plan}', options: {pddl: numeric, grace: 0.1, keep_files: kept}}\n");
+  EXPECT_EQ(sc.run.planner.kind, PlannerKind::external);
+  EXPECT_EQ(sc.run.planner.keep_dir, dir / "kept");
+  std::unique_ptr<Planner> p = make_planner(sc.run.planner, v, "s.yaml");
   EXPECT_EQ(p->name(), "custom");
-  const PlannerResult r = p->solve(m, Deadline::after(10));
+  const PlannerResult r = p->solve(m, StopToken::after(10));
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   // Numeric plans are timed by the model (ENHSP prints step numbers, not times).
   EXPECT_NEAR(r.plan.duration, best.plan.duration, 1e-6);
@@ -462,22 +469,23 @@ TEST(ExternalPlanner, CustomTemplatesAndScenarioSettings) {
                   std::string("s.yaml: planner.options.pddl: expected temporal")},
         std::pair{std::string("{speed: 2}"),
                   std::string("planner.options.speed: unknown field")}}) {
-    ps.options = YAML::Load(yaml);
     try {
-      make_planner(ps, v, "s.yaml");
+      scenario("planner: {external: custom, command: 'x {domain}', options: " + yaml + "}\n");
       FAIL() << needle;
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   }
-  ps.options = YAML::Node();
-  ps.command = "run {nope}";
-  EXPECT_THROW(make_planner(ps, v, "s.yaml"), Error);
-  ps.preset = "popf";
-  ps.command = "";
-  EXPECT_THROW(make_planner(ps, v, "s.yaml"), Error);
-  ps.kind = "embedded";
-  EXPECT_EQ(make_planner(ps, v, "s.yaml")->name(), "embedded");
+  PlannerOptions po;
+  po.kind = PlannerKind::external;
+  po.preset = PlannerPreset::custom;
+  po.command = "run {nope}";
+  EXPECT_THROW(make_planner(po, v, "s.yaml"), Error);
+  po.preset = PlannerPreset::popf;
+  po.command = "";
+  EXPECT_THROW(make_planner(po, v, "s.yaml"), Error);
+  po.kind = PlannerKind::embedded;
+  EXPECT_EQ(make_planner(po, v, "s.yaml")->name(), "embedded");
 }
 
 // ---- the recorded runs, replayed ------------------------------------------------
@@ -519,7 +527,7 @@ TEST(ExternalPlanner, RecordedPopfRunsMapToTheirStatus) {
         write_script(dir / (name + std::to_string(++replay) + ".sh"),
                      "cat " + (popf / (name + ".stdout")).string() + "\n" + ending + "\n");
     const PlannerResult r = stand_in(PlannerPreset::popf, script, rec.vocabulary)
-                                .solve(rec.task.model, Deadline::after(0.8));
+                                .solve(rec.task.model, StopToken::after(0.8));
     EXPECT_EQ(r.status, status) << r.message;
     if (r.status == PlanStatus::solved) {
       EXPECT_TRUE(validate_plan(rec.task.model, r.plan).valid);
@@ -538,7 +546,7 @@ TEST(ExternalPlanner, TheRecordedFastDownwardRunIsSolved) {
       dir / "fd.sh", "cp " + (fd / "house08v02_classical.sas_plan").string() + " \"$2\"\ncat " +
                          (fd / "house08v02_classical.stdout").string() + "\n");
   const PlannerResult r = stand_in(PlannerPreset::fast_downward, script, rec.vocabulary)
-                              .solve(rec.task.model, Deadline::after(10));
+                              .solve(rec.task.model, StopToken::after(10));
   ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
   EXPECT_NEAR(r.plan.duration, 16.63, 1e-4);
 }

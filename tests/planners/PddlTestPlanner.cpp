@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
                                                       taws::load_pddl_problem(argv[2]), argv[2]);
     std::printf("Resorting to best-first search\n");
     const taws::PlannerResult r =
-        taws::EmbeddedPlanner().solve(task.model, taws::Deadline::after(seconds));
+        taws::EmbeddedPlanner().solve(task.model, taws::StopToken::after(seconds));
     if (r.status == taws::PlanStatus::unsolvable) {
       std::printf(";; Problem unsolvable!\n");
       return kExitUnsolvable;

@@ -51,12 +51,12 @@ std::unique_ptr<ActivityPlugin> make_activity(const std::string& templ,
                                               const std::string& options_yaml,
                                               const PluginHost& host) {
   return std::make_unique<ActivityPlugin>(
-      activity_template(templ), "test", YAML::Load(options_yaml), host, "test.yaml: activities[0]");
+      activity_template(templ), "test", test::yaml_value(options_yaml), host, "test.yaml: activities[0]");
 }
 std::unique_ptr<PreferencePlugin> make_preference(const std::string& options_yaml,
                                                   const PluginHost& host) {
   return std::make_unique<PreferencePlugin>(preference_template("zone"), "test",
-                                            YAML::Load(options_yaml), host,
+                                            test::yaml_value(options_yaml), host,
                                             "test.yaml: preferences[0]");
 }
 
@@ -865,7 +865,7 @@ TEST(BuiltinPluginBoundary, MalformedCallsReturnAStatusAndAMessage) {
   const auto* t = static_cast<const taws_activity_template*>(ref.table);
   const PluginOptions options =
       PluginOptions::parse(ref.options(), ref.option_count(),
-                           YAML::Load("instances: [{name: a, x: 1, y: 1}]"), "ring", "test", ".");
+                           test::yaml_value("instances: [{name: a, x: 1, y: 1}]"), "ring", "test", ".");
   PluginError error;
   const taws_create_args args{sizeof(taws_create_args), PluginHost::api(), scene.host.handle(),
                               options.handle(),         "direct",          error.handle()};

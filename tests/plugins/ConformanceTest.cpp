@@ -186,7 +186,7 @@ class ScoringConformance : public ::testing::TestWithParam<PluginCase> {
 
   std::unique_ptr<ScoringPlugin> make() const {
     const PluginCase& c = GetParam();
-    const YAML::Node options = YAML::Load(c.options);
+    const Value options = test::yaml_value(c.options);
     if (c.kind == PluginKind::activity)
       return std::make_unique<ActivityPlugin>(template_of(c), c.label, options, scene().host,
                                               "conformance");
@@ -325,7 +325,7 @@ class CollisionConformance : public ::testing::TestWithParam<PluginCase> {
   void SetUp() override {
     const PluginCase& c = GetParam();
     checker_ = std::make_unique<PluginCollisionChecker>(
-        template_of(c), c.label, YAML::Load(c.options), scene().dir.path(), "conformance");
+        template_of(c), c.label, test::yaml_value(c.options), scene().dir.path(), "conformance");
     dim_ = checker_->dimension();
     Rng rng(11);
     from_ = draw(rng);
@@ -481,7 +481,7 @@ void expect_sensible(const char* name, taws_option_type type, const char* defaul
     EXPECT_LT(lo, hi) << "unbounded or empty range";
   }
   if (default_value) {
-    EXPECT_NO_THROW(PluginOptions::parse(&as_decl, 1, YAML::Node(), "conformance", "default",
+    EXPECT_NO_THROW(PluginOptions::parse(&as_decl, 1, Value(), "conformance", "default",
                                          scene().dir.path()))
         << "the default '" << default_value << "' does not validate";
   }

@@ -143,12 +143,12 @@ class GridLayerTest : public ::testing::Test {
                                                const std::string& instance = "layer") {
     return std::make_unique<PreferencePlugin>(
         find(PluginKind::preference, "grid_preference", "taws_grid_layer"), instance,
-        YAML::Load(yaml), *host_, "test");
+        test::yaml_value(yaml), *host_, "test");
   }
   std::unique_ptr<ActivityPlugin> activity(const std::string& yaml,
                                            const std::string& instance = "layer") {
     return std::make_unique<ActivityPlugin>(
-        find(PluginKind::activity, "grid_activity", "taws_grid_layer"), instance, YAML::Load(yaml),
+        find(PluginKind::activity, "grid_activity", "taws_grid_layer"), instance, test::yaml_value(yaml),
         *host_, "test");
   }
 
@@ -335,7 +335,7 @@ class RcllMachineTest : public ::testing::Test {
   std::unique_ptr<ActivityPlugin> machines(const std::string& yaml,
                                            const PluginHost* host = nullptr) {
     return std::make_unique<ActivityPlugin>(
-        find(PluginKind::activity, "rcll_machine", "taws_rcll_machine"), "field", YAML::Load(yaml),
+        find(PluginKind::activity, "rcll_machine", "taws_rcll_machine"), "field", test::yaml_value(yaml),
         host ? *host : *host_, "test");
   }
 
@@ -650,7 +650,7 @@ struct ArmModel {
 std::unique_ptr<PluginCollisionChecker> arm_checker(const std::string& yaml,
                                                     const std::filesystem::path& base = {}) {
   return std::make_unique<PluginCollisionChecker>(
-      find(PluginKind::collision, "planar_arm", "taws_planar_arm"), "arm", YAML::Load(yaml), base,
+      find(PluginKind::collision, "planar_arm", "taws_planar_arm"), "arm", test::yaml_value(yaml), base,
       "test");
 }
 

@@ -184,17 +184,17 @@ class FaultyInstance : public ::testing::Test {
   }
   std::unique_ptr<ActivityPlugin> activity(const std::string& fault) {
     return std::make_unique<ActivityPlugin>(faulty(PluginKind::activity, "faulty_activity"), "bad",
-                                            YAML::Load("{fault: " + fault + "}"), host_,
+                                            test::yaml_value("{fault: " + fault + "}"), host_,
                                             "test.yaml");
   }
   std::unique_ptr<PreferencePlugin> preference(const std::string& fault) {
     return std::make_unique<PreferencePlugin>(faulty(PluginKind::preference, "faulty_preference"),
-                                              "bad", YAML::Load("{fault: " + fault + "}"), host_,
+                                              "bad", test::yaml_value("{fault: " + fault + "}"), host_,
                                               "test.yaml");
   }
   std::unique_ptr<PluginCollisionChecker> backend(const std::string& fault) {
     return std::make_unique<PluginCollisionChecker>(faulty(PluginKind::collision, "faulty_backend"),
-                                                    "bad", YAML::Load("{fault: " + fault + "}"),
+                                                    "bad", test::yaml_value("{fault: " + fault + "}"),
                                                     fs::temp_directory_path(), "test.yaml");
   }
 

@@ -1,15 +1,19 @@
 // The time limit on plugin callbacks (scenario plugins.call_limit): a call
-// running past it is reported on stderr with the plugin's name, instance and
-// library, and the process ends with kExitPluginOverrun instead of hanging;
-// calls within the limit are not disturbed.
+// running past it is reported with the plugin's name, instance and library
+// while it runs, the run is stopped and its result refused; `taws plan` ends
+// the process with exit code 3 instead of hanging; calls within the limit are
+// not disturbed.
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <mutex>
 #include <thread>
 #include <vector>
 
 #include "taws/map/MapIO.h"
 #include "plugins/PluginWatchdog.h"
+#include "taws/core/Error.h"
+#include "taws/plugins/PluginHost.h"
 #include "support/TestSupport.h"
 
 namespace taws {
@@ -17,47 +21,80 @@ namespace {
 
 using test::TempDir;
 
-TEST(PluginWatchdog, ACallPastItsLimitEndsTheProcessNamingThePlugin) {
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
-  EXPECT_EXIT(
-      {
-        set_plugin_call_limit(0.2);
-        const auto who = [] { return std::string("activity plugin 'stuck' (instance 'one', libstuck.so)"); };
-        const PluginCallWatch watch("evaluate", who);
-        std::this_thread::sleep_for(std::chrono::seconds(20));
-      },
-      ::testing::ExitedWithCode(kExitPluginOverrun),
-      "activity plugin 'stuck' \\(instance 'one', libstuck.so\\): evaluate has been running for [0-9.]+ s, over "
-      "its limit of 0.2 s \\(plugins.call_limit\\)");
+PluginCallPolicy recording(double limit, std::vector<std::string>& messages, std::mutex& m) {
+  PluginCallPolicy p;
+  p.call_limit = limit;
+  p.on_overrun = [&messages, &m](const std::string& message) {
+    std::lock_guard lock(m);
+    messages.push_back(message);
+  };
+  return p;
+}
+
+TEST(PluginWatchdog, ACallPastItsLimitIsReportedWhileItRunsStopsTheRunAndFailsWhenItReturns) {
+  std::vector<std::string> messages;
+  std::mutex m;
+  const StopSource overrun;
+  PluginWatchdog dog(recording(0.2, messages, m), overrun);
+  const auto who = [] { return std::string("activity plugin 'stuck' (instance 'one', libstuck.so)"); };
+  {
+    const PluginCallWatch watch(&dog, "evaluate", who);
+    std::this_thread::sleep_for(std::chrono::milliseconds(int(600 * test::kTimeScale)));
+    {
+      std::lock_guard lock(m);
+      ASSERT_EQ(messages.size(), 1u);  // once per call, while it still runs
+      EXPECT_NE(messages[0].find("activity plugin 'stuck' (instance 'one', libstuck.so): evaluate has been running "
+                                 "for "),
+                std::string::npos)
+          << messages[0];
+      EXPECT_NE(messages[0].find("over its limit of 0.2 s (plugins.call_limit)"), std::string::npos) << messages[0];
+    }
+    EXPECT_TRUE(overrun.stop_requested());
+    try {
+      watch.check();
+      FAIL() << "an overrun call's result was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("activity plugin 'stuck' (instance 'one', libstuck.so): evaluate ran for"),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(PluginWatchdog, CallsWithinTheLimitFromManyThreadsAreLeftAlone) {
-  const double before = plugin_call_limit();
-  set_plugin_call_limit(2.0);
+  std::vector<std::string> messages;
+  std::mutex m;
+  const StopSource overrun;
+  PluginWatchdog dog(recording(2.0, messages, m), overrun);
   std::vector<std::thread> threads;
   int finished[4] = {0, 0, 0, 0};
   for (int t = 0; t < 4; ++t) {
-    threads.emplace_back([t, &finished] {
+    threads.emplace_back([t, &finished, &dog] {
       const auto who = [t] { return "activity plugin 'quick' (instance " + std::to_string(t) + ")"; };
       for (int i = 0; i < 50; ++i) {
-        const PluginCallWatch watch("evaluate", who);
+        const PluginCallWatch watch(&dog, "evaluate", who);
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        watch.check();
         ++finished[t];
       }
     });
   }
   for (auto& th : threads) th.join();
-  set_plugin_call_limit(before);
   for (const int n : finished) EXPECT_EQ(n, 50);
+  EXPECT_TRUE(messages.empty());
+  EXPECT_FALSE(overrun.stop_requested());
 }
 
-TEST(PluginWatchdog, ZeroMeansNoLimit) {
-  const double before = plugin_call_limit();
-  set_plugin_call_limit(0.0);
-  EXPECT_EQ(plugin_call_limit(), 0.0);
-  set_plugin_call_limit(-1.0);
-  EXPECT_EQ(plugin_call_limit(), 0.0);
-  set_plugin_call_limit(before);
+TEST(PluginWatchdog, ZeroMeansNoLimitAndNoWatchdog) {
+  const PluginHost unlimited(static_cast<const CollisionChecker*>(nullptr), ".", PluginCallPolicy{0.0, {}});
+  EXPECT_EQ(unlimited.watchdog(), nullptr);
+  const PluginHost limited(static_cast<const CollisionChecker*>(nullptr), ".", PluginCallPolicy{1.0, {}});
+  ASSERT_NE(limited.watchdog(), nullptr);
+  EXPECT_EQ(limited.watchdog()->limit(), 1.0);
+  // A null watchdog watches nothing.
+  const auto who = [] { return std::string("x"); };
+  const PluginCallWatch watch(nullptr, "evaluate", who);
+  EXPECT_NO_THROW(watch.check());
 }
 
 // `taws plan` with the sleeping test plugin (tests/plugins/bad/sleepy.c),
@@ -86,7 +123,7 @@ TEST_F(SleepyPlan, AnOverrunningPluginIsReportedByNameAndStopsTheRun) {
   const auto start = std::chrono::steady_clock::now();
   const auto r = plan(60.0, 0.5);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_EQ(r.status, kExitPluginOverrun) << r.err;
+  EXPECT_EQ(r.status, 3) << r.err;  // the command line's exit code for a plugin overrun
   EXPECT_LT(seconds, 30.0);
   EXPECT_NE(r.err.find("activity plugin 'sleepy_activity' (instance 'sleeper', "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("over its limit of 0.5 s (plugins.call_limit)"), std::string::npos) << r.err;

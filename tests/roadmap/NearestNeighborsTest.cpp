@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "taws/core/Interrupt.h"
+#include "taws/core/StopToken.h"
 #include "taws/core/Random.h"
 #include "taws/roadmap/NearestNeighbors.h"
 
@@ -153,9 +153,9 @@ TEST(StaticNeighbors, AllNearestStopsOnAnInterruptAndWorksAfterwards) {
     const StaticNeighbors nn(dim, c, k);
     std::vector<NodeId> all(n * k);
     std::vector<std::uint32_t> count(n);
-    interrupt_flag().store(true);
-    EXPECT_THROW(nn.all_nearest(k, all.data(), count.data()), Interrupted) << dim << "-D";
-    interrupt_flag().store(false);
+    const StopSource stop;
+    stop.request_stop();
+    EXPECT_THROW(nn.all_nearest(k, all.data(), count.data(), stop.token()), Interrupted) << dim << "-D";
     nn.all_nearest(k, all.data(), count.data());
     for (NodeId i = 0; i < n; i += 997) {
       std::vector<NodeId> got(all.begin() + std::ptrdiff_t(i * k), all.begin() + std::ptrdiff_t(i * k + count[i]));

@@ -32,53 +32,53 @@ output: {json: out/run.json, svg: out/run.svg, plan: out/run.plan}
 
 TEST(Scenario, ReadsEveryField) {
   const Scenario s = parse_scenario(kFull, "/data/s/scenario.yaml");
-  EXPECT_EQ(s.map, std::filesystem::path("/data/s/maps/house.yaml"));
-  EXPECT_EQ(s.robot_name, "tb3");
-  EXPECT_EQ(s.start, (std::vector<double>{1.5, 2.0}));
-  EXPECT_DOUBLE_EQ(s.robot_radius, 0.2);
-  EXPECT_DOUBLE_EQ(s.speed, 0.5);
-  EXPECT_TRUE(s.unknown_is_free);
-  EXPECT_EQ(s.strategy, "batch");
-  EXPECT_EQ(s.batch.nodes, 3000u);
-  EXPECT_EQ(s.batch.k, 12u);
-  EXPECT_EQ(s.batch.sampler, SampleSequence::halton);
-  EXPECT_EQ(s.batch.seed, 4u);
-  EXPECT_EQ(s.roadmap_cache, std::filesystem::path("/data/s/cache/house.taws"));
-  EXPECT_EQ(s.plugin_paths[0], std::filesystem::path("/data/my-plugins"));
-  ASSERT_EQ(s.activities.size(), 1u);
-  EXPECT_EQ(s.activities[0].plugin, "ring");
-  EXPECT_EQ(s.activities[0].pddl_action, "inspect_doughnut");
-  EXPECT_TRUE(s.activities[0].options["instances"].IsSequence());
-  EXPECT_EQ(s.preferences[0].pddl_action, "do_zone");
-  ASSERT_EQ(s.task.groups.size(), 1u);
-  EXPECT_EQ(*s.task.groups[0].at_least, 1u);
-  EXPECT_EQ(s.task.precedence.size(), 1u);
-  EXPECT_DOUBLE_EQ(s.task.durations[0].second, 7.0);
-  EXPECT_DOUBLE_EQ(s.sampler.separation_radius, 0.3);
-  EXPECT_DOUBLE_EQ(s.sampler.suppression, 0.25);
-  EXPECT_TRUE(s.sampler.score_all_activities);
-  EXPECT_EQ(s.sampler.seed, 9u);
-  EXPECT_EQ(s.anytime.initial_size, 2u);
-  EXPECT_EQ(s.anytime.step, 3u);
-  EXPECT_DOUBLE_EQ(s.anytime.call_limit, 5.0);
-  EXPECT_DOUBLE_EQ(s.anytime.time_limit, 60.0);
-  EXPECT_FALSE(s.anytime.stop_when_optimal);
+  EXPECT_EQ(s.run.map, std::filesystem::path("/data/s/maps/house.yaml"));
+  EXPECT_EQ(s.run.robot.name, "tb3");
+  EXPECT_EQ(s.run.robot.start, (std::vector<double>{1.5, 2.0}));
+  EXPECT_DOUBLE_EQ(s.run.robot.radius, 0.2);
+  EXPECT_DOUBLE_EQ(s.run.robot.speed, 0.5);
+  EXPECT_TRUE(s.run.robot.unknown_is_free);
+  EXPECT_EQ(s.run.roadmap.strategy, RoadmapStrategy::batch);
+  EXPECT_EQ(s.run.roadmap.batch.nodes, 3000u);
+  EXPECT_EQ(s.run.roadmap.batch.k, 12u);
+  EXPECT_EQ(s.run.roadmap.batch.sampler, SampleSequence::halton);
+  EXPECT_EQ(s.run.roadmap.batch.seed, 4u);
+  EXPECT_EQ(s.run.roadmap_cache, std::filesystem::path("/data/s/cache/house.taws"));
+  EXPECT_EQ(s.run.plugins.paths[0], std::filesystem::path("/data/my-plugins"));
+  ASSERT_EQ(s.run.activities.size(), 1u);
+  EXPECT_EQ(s.run.activities[0].plugin, "ring");
+  EXPECT_EQ(s.run.activities[0].pddl_action, "inspect_doughnut");
+  EXPECT_TRUE(s.run.activities[0].options.find("instances")->is_list());
+  EXPECT_EQ(s.run.preferences[0].pddl_action, "do_zone");
+  ASSERT_EQ(s.run.task.groups.size(), 1u);
+  EXPECT_EQ(*s.run.task.groups[0].at_least, 1u);
+  EXPECT_EQ(s.run.task.precedence.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.run.task.durations[0].second, 7.0);
+  EXPECT_DOUBLE_EQ(s.run.sampler.separation_radius, 0.3);
+  EXPECT_DOUBLE_EQ(s.run.sampler.suppression, 0.25);
+  EXPECT_EQ(s.run.sampler.score_activities, ScoredActivities::all);
+  EXPECT_EQ(s.run.sampler.seed, 9u);
+  EXPECT_EQ(s.run.anytime.initial_size, 2u);
+  EXPECT_EQ(s.run.anytime.step, 3u);
+  EXPECT_DOUBLE_EQ(s.run.anytime.call_limit, 5.0);
+  EXPECT_DOUBLE_EQ(s.run.anytime.time_limit, 60.0);
+  EXPECT_FALSE(s.run.anytime.stop_when_optimal);
   EXPECT_EQ(s.output.plan, std::filesystem::path("/data/s/out/run.plan"));
 }
 
 TEST(Scenario, DefaultsAreThePapersSettings) {
   const Scenario s = parse_scenario(
       "map: m.yaml\nrobot: {start: [0, 0]}\nactivities: [{plugin: ring}]\ntask: {groups: [{activities: [a]}]}\n", "s.yaml");
-  EXPECT_EQ(s.strategy, "expansion");
-  EXPECT_EQ(s.expansion.nodes, 1000u);
-  EXPECT_DOUBLE_EQ(s.expansion.min_separation, 0.8);
-  EXPECT_DOUBLE_EQ(s.speed, 1.0);
-  EXPECT_EQ(s.anytime.initial_size, 1u);
-  EXPECT_EQ(s.anytime.step, 4u);
-  EXPECT_DOUBLE_EQ(s.anytime.call_limit, 10.0);
-  EXPECT_DOUBLE_EQ(s.anytime.time_limit, 600.0);
-  EXPECT_EQ(s.activities[0].name, "ring");
-  EXPECT_FALSE(s.task.groups[0].at_least.has_value());
+  EXPECT_EQ(s.run.roadmap.strategy, RoadmapStrategy::expansion);
+  EXPECT_EQ(s.run.roadmap.expansion.nodes, 1000u);
+  EXPECT_DOUBLE_EQ(s.run.roadmap.expansion.min_separation, 0.8);
+  EXPECT_DOUBLE_EQ(s.run.robot.speed, 1.0);
+  EXPECT_EQ(s.run.anytime.initial_size, 1u);
+  EXPECT_EQ(s.run.anytime.step, 4u);
+  EXPECT_DOUBLE_EQ(s.run.anytime.call_limit, 10.0);
+  EXPECT_DOUBLE_EQ(s.run.anytime.time_limit, 600.0);
+  EXPECT_EQ(s.run.activities[0].name, "ring");
+  EXPECT_FALSE(s.run.task.groups[0].at_least.has_value());
 }
 
 void expect_error(const std::string& text, const std::string& needle) {
@@ -143,16 +143,16 @@ TEST(ConvertRobis, TurnsReferenceProblemsIntoScenarios) {
     in.prefs = dir / "prefs" / "prefs_doors.yaml";
     const std::string text = convert_robis(in, out.path());
     const Scenario s = parse_scenario(text, out / "s.yaml");
-    ASSERT_EQ(s.task.groups.size(), 1u) << c.problem;
-    EXPECT_EQ(s.task.groups[0].name, "order_0");
-    EXPECT_EQ(s.task.groups[0].activities.size(), c.members) << c.problem;
-    EXPECT_EQ(*s.task.groups[0].at_least, c.at_least) << c.problem;
-    EXPECT_EQ(s.activities[0].plugin, "ring");
-    EXPECT_EQ(s.activities[0].pddl_action, "inspect_doughnut");
-    ASSERT_EQ(s.preferences.size(), 1u);
-    EXPECT_EQ(s.preferences[0].plugin, "zone");
-    EXPECT_TRUE(std::filesystem::exists(s.map)) << s.map;
-    EXPECT_EQ(s.start, (std::vector<double>{6.61, 5.41}));
+    ASSERT_EQ(s.run.task.groups.size(), 1u) << c.problem;
+    EXPECT_EQ(s.run.task.groups[0].name, "order_0");
+    EXPECT_EQ(s.run.task.groups[0].activities.size(), c.members) << c.problem;
+    EXPECT_EQ(*s.run.task.groups[0].at_least, c.at_least) << c.problem;
+    EXPECT_EQ(s.run.activities[0].plugin, "ring");
+    EXPECT_EQ(s.run.activities[0].pddl_action, "inspect_doughnut");
+    ASSERT_EQ(s.run.preferences.size(), 1u);
+    EXPECT_EQ(s.run.preferences[0].plugin, "zone");
+    EXPECT_TRUE(std::filesystem::exists(s.run.map)) << s.run.map;
+    EXPECT_EQ(s.run.robot.start, (std::vector<double>{6.61, 5.41}));
   }
 }
 

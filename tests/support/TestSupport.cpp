@@ -1,5 +1,7 @@
 #include "support/TestSupport.h"
 
+#include "taws/core/Yaml.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -39,6 +41,8 @@ std::string read_text(const std::filesystem::path& path) {
   s << in.rdbuf();
   return s.str();
 }
+
+Value yaml_value(const std::string& text) { return value_from_yaml(YAML::Load(text)); }
 
 std::filesystem::path factory_example_dir() { return std::filesystem::path(TAWS_SOURCE_DIR) / "examples" / "factory"; }
 

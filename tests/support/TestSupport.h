@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "taws/core/Value.h"
 #include "taws/map/OccupancyGrid.h"
 
 namespace taws::test {
@@ -60,6 +61,9 @@ struct CellRect {
 };
 OccupancyGrid make_grid(std::uint32_t w, std::uint32_t h, double resolution, const std::vector<CellRect>& occupied,
                         Pose2 origin = {});
+
+// Plugin options (or any value tree) written as YAML text.
+Value yaml_value(const std::string& text);
 
 // Path of the built `taws` program.
 std::filesystem::path taws_program();

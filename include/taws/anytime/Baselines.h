@@ -9,7 +9,7 @@
 //   nearest DPRM nodes by valid motions (the reference never connected them,
 //   SPEC §11), travel costs by shortest paths over the DPRM so extended, and
 //   one planner call with the whole time limit. Time stamps count from the
-//   workspace's start: FWPG needs the DPRM for its travel costs.
+//   task space's clock: FWPG needs the DPRM for its travel costs.
 // PPRM (pure PRM): per iteration a fresh sparse PRM of k random nodes plus the
 //   start (each joined to its k nearest by valid motions), travel costs over
 //   that sparse PRM only, its nodes scored by the
@@ -28,7 +28,8 @@
 namespace taws {
 
 struct BaselineOptions {
-  AnytimeOptions anytime;  // time limit (both); per-call limit, k0 and step (PPRM); seed, threshold
+  AnytimeOptions anytime;  // time limit (both); per-call limit, k0 and step (PPRM)
+  std::uint64_t seed = 1;  // the baselines' random streams
   // FWPG: DPRM nodes each fixed waypoint is joined to; PPRM: the k of its
   // k-nearest connection (both by valid motions).
   std::size_t neighbours = 10;
@@ -36,15 +37,18 @@ struct BaselineOptions {
   std::uint64_t draws_per_activity = 20000;
 };
 
-AnytimeResult run_fwpg(Workspace& workspace, Planner& planner, const BaselineOptions& options);
-AnytimeResult run_pprm(Workspace& workspace, Planner& planner, const BaselineOptions& options);
+// `stop` ends either early (an external request is reported as "interrupted").
+AnytimeResult run_fwpg(const TaskSpace& space, Planner& planner, const BaselineOptions& options,
+                       const StopToken& stop = {}, const AnytimeHooks& hooks = {});
+AnytimeResult run_pprm(const TaskSpace& space, Planner& planner, const BaselineOptions& options,
+                       const StopToken& stop = {}, const AnytimeHooks& hooks = {});
 
 // Each waypoint's configuration of a solution of any approach (index 0 = start).
-std::vector<double> solution_configs(const Workspace& workspace, const Solution& solution);
+std::vector<double> solution_configs(const TaskSpace& space, const Solution& solution);
 // Activity steps done where a hard preference is 0, re-evaluated with the
 // preference plugins at the waypoints' configurations (not the model's flags).
-std::size_t hard_violations(const Workspace& workspace, const Solution& solution);
+std::size_t hard_violations(const TaskSpace& space, const Solution& solution);
 // Metres travelled: the plan's goto time times the robot's speed.
-double travel_distance(const Workspace& workspace, const Plan& plan);
+double travel_distance(const TaskSpace& space, const Plan& plan);
 
 }  // namespace taws

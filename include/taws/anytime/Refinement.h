@@ -22,6 +22,7 @@
 #include <optional>
 
 #include "taws/anytime/AnytimeLoop.h"
+#include "taws/core/StopToken.h"
 #include "taws/core/Stopwatch.h"
 
 namespace taws {
@@ -37,7 +38,7 @@ struct RefineOptions {
 // The refined plan of `best` (configurations in Solution::configs, one route
 // per goto step in Solution::routes), or nullopt when the deadline left no
 // time or nothing improved. Stops early at the deadline with what it has.
-std::optional<Solution> refine_solution(const Workspace& workspace, const Solution& best, const RefineOptions& options,
-                                        const Deadline& deadline);
+std::optional<Solution> refine_solution(const TaskSpace& space, const Solution& best, const RefineOptions& options,
+                                        const StopToken& stop);
 
 }  // namespace taws

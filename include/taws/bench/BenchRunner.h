@@ -8,19 +8,15 @@
 // `overrun`, and the sweep goes on. A sweep restarted with the same arguments
 // skips what is finished and redoes what was running. `--shard I/N` keeps
 // one N-th of the jobs (job arrays); MPI ranks take shard rank/size each.
-#include <atomic>
 #include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "taws/bench/ResultsDb.h"
+#include "taws/core/StopToken.h"
 
 namespace taws {
-
-// The approaches a sweep may run; `reference` is the whole-roadmap optimum
-// (the optimality-gap yardstick, SPEC §8).
-inline constexpr const char* kApproaches[] = {"taws", "fwpg", "pprm", "reference"};
 
 struct ProblemId {
   int doughnuts = 0;  // NN
@@ -29,7 +25,7 @@ struct ProblemId {
 };
 
 struct BenchJob {
-  std::string approach;
+  std::string approach;  // an Approach's text form (pipeline/Approach.h), as the results database keeps it
   ProblemId problem;
 };
 
@@ -103,9 +99,9 @@ struct SweepSummary {
 
 // Runs `jobs` into config.out, skipping those already finished there (and in
 // `also_finished`, e.g. the merged database of an MPI sweep). Stops early,
-// killing the running child, when *interrupt becomes true.
+// killing the running child, once `stop` says so.
 SweepSummary run_sweep(const BenchConfig& config, const std::vector<BenchJob>& jobs,
-                       const std::atomic<bool>* interrupt = nullptr,
+                       const StopToken& stop = {},
                        const std::vector<std::filesystem::path>& also_finished = {});
 
 // One job in this process (what each child does): builds the problem's

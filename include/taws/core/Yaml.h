@@ -1,9 +1,12 @@
 #pragma once
-// yaml-cpp's const operator[] yields an invalid ("zombie") node for a missing
-// key, which throws when tested; look keys up without creating one.
+// YAML helpers. yaml-cpp's const operator[] yields an invalid ("zombie") node
+// for a missing key, which throws when tested; look keys up without creating
+// one. Values (core/Value.h) convert to and from YAML nodes.
 #include <yaml-cpp/yaml.h>
 
 #include <string>
+
+#include "taws/core/Value.h"
 
 namespace taws {
 
@@ -16,5 +19,12 @@ inline YAML::Node yaml_child(const YAML::Node& map, const std::string& key) {
   }
   return YAML::Node(YAML::NodeType::Undefined);
 }
+
+// A node as a Value: null (undefined, ~, empty) -> null; a quoted scalar ->
+// text; a plain scalar -> typed by its text (Value::plain); sequences -> lists;
+// mappings -> maps in file order (keys by their text).
+Value value_from_yaml(const YAML::Node& node);
+// The value as a node (scalars plain unless they are text that would read back as another type).
+YAML::Node value_to_yaml(const Value& value);
 
 }  // namespace taws

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "taws/core/LargeArray.h"
+#include "taws/core/StopToken.h"
 #include "taws/kernels/Device.h"
 #include "taws/roadmap/Roadmap.h"
 
@@ -47,10 +48,13 @@ class CostRow {
 
 class TravelCosts {
  public:
-  // `roadmap` must outlive the result.
-  TravelCosts(const Roadmap& roadmap, const TravelCostOptions& options = {});
+  // `roadmap` must outlive the result. Throws Interrupted once `stop` says so
+  // (checked between sources and between Floyd–Warshall rounds).
+  TravelCosts(const Roadmap& roadmap, const TravelCostOptions& options = {}, const StopToken& stop = {});
 
   std::size_t size() const { return n_; }
+  // The roadmap these are the costs of.
+  const Roadmap& roadmap() const { return roadmap_; }
   bool dense() const { return !matrix_.empty() || n_ == 0; }
   ApspMethod method() const { return method_; }
   double seconds() const { return seconds_; }

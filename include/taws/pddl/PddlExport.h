@@ -13,19 +13,17 @@
 #include <vector>
 
 #include "taws/pddl/PddlWriter.h"
+#include "taws/roadmap/Roadmap.h"
 #include "taws/pddl/WaypointFile.h"
 #include "taws/task/TaskModel.h"
 
 namespace taws {
 
-class Workspace;
-
-// The workspace's robot name and, per model activity, its plugin's pddl_action.
-PddlVocabulary pddl_vocabulary(const Workspace& ws);
-
-// The ROSPlan waypoint file of a model's waypoints (wp0.. at their roadmap configurations;
-// on planar roadmaps the heading is 0, or the one the scenario's waypoint file gives there).
-WaypointFile model_waypoints(const Workspace& ws, const std::vector<std::uint32_t>& nodes);
+// The ROSPlan waypoint file of a model's waypoints (wp0.. at their roadmap
+// configurations; on planar roadmaps the heading is 0, or the one a `given`
+// waypoint at that position has: planar roadmaps keep no heading).
+WaypointFile model_waypoints(const Roadmap& roadmap, const std::vector<std::uint32_t>& nodes,
+                             const std::vector<RosWaypoint>& given = {});
 
 nlohmann::json task_model_json(const TaskModel& model);
 // Throws Error naming `where` and the field.

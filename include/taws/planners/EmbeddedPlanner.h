@@ -37,7 +37,7 @@ class EmbeddedPlanner final : public Planner {
 
   std::string name() const override { return "embedded"; }
   // An inconsistent model is reported as status error (validate_model's message).
-  PlannerResult solve(const TaskModel& model, const Deadline& deadline) override;
+  PlannerResult solve(const TaskModel& model, const StopToken& stop) override;
 
   const EmbeddedPlannerOptions& options() const { return options_; }
 

@@ -24,8 +24,6 @@
 
 namespace taws {
 
-struct PlannerSettings;
-
 enum class PlannerPreset { popf, optic, lpg, fast_downward, enhsp, custom };
 const char* to_string(PlannerPreset preset);
 // "popf" | "optic" | "lpg" | "fast-downward" | "enhsp" | "custom".
@@ -67,7 +65,7 @@ class ExternalPlanner final : public Planner {
   explicit ExternalPlanner(ExternalPlannerOptions options);
 
   std::string name() const override { return to_string(options_.preset); }
-  PlannerResult solve(const TaskModel& model, const Deadline& deadline) override;
+  PlannerResult solve(const TaskModel& model, const StopToken& stop) override;
 
   const ExternalPlannerOptions& options() const { return options_; }
   PddlFlavour flavour() const;
@@ -81,14 +79,5 @@ class ExternalPlanner final : public Planner {
   std::string last_output_;
   std::size_t calls_ = 0;
 };
-
-// The planner a scenario's `planner:` section asks for: the embedded planner
-// or an external one with `vocabulary` naming the PDDL. Options read from
-// planner.options: pddl (temporal|classical|numeric), grace (s), keep_files (dir).
-// A relative binary path or keep_files folder resolves against `base_dir`.
-// Throws Error naming `where` and the field on bad settings.
-std::unique_ptr<Planner> make_planner(const PlannerSettings& settings,
-                                      const PddlVocabulary& vocabulary, const std::string& where,
-                                      const std::filesystem::path& base_dir = {});
 
 }  // namespace taws

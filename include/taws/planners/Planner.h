@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 
+#include "taws/core/StopToken.h"
 #include "taws/core/Stopwatch.h"
 #include "taws/task/TaskModel.h"
 
@@ -35,7 +36,7 @@ class Planner {
   virtual ~Planner() = default;
   virtual std::string name() const = 0;
   // Must return by the deadline (a little after it at most) with the best it has.
-  virtual PlannerResult solve(const TaskModel& model, const Deadline& deadline) = 0;
+  virtual PlannerResult solve(const TaskModel& model, const StopToken& stop) = 0;
 };
 
 }  // namespace taws

@@ -2,17 +2,18 @@
 // The engine side of the plugin boundary: the host handle and API table given
 // to plugins, and C++ wrappers around plugin instances that check everything
 // a plugin returns.
-#include <yaml-cpp/yaml.h>
-
-#include <filesystem>
-#include <memory>
 #include <atomic>
+#include <filesystem>
+#include <functional>
+#include <memory>
 #include <mutex>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "taws/collision/CollisionChecker.h"
+#include "taws/core/StopToken.h"
+#include "taws/core/Value.h"
 #include "taws/plugins/PluginLoader.h"
 #include "taws/plugins/PluginOptions.h"
 #include "taws/plugin.h"
@@ -21,14 +22,38 @@ namespace taws {
 
 class GridCollisionChecker;
 class OccupancyGrid;
+class PluginWatchdog;
+
+inline constexpr double kDefaultPluginCallLimit = 60.0;  // seconds (scenario plugins.call_limit)
+
+// How long one plugin callback may run, and what happens when one runs longer.
+// Plugins are native code in this process and cannot be stopped from outside:
+// on an overrun the host trips its overrun stop source (stop_token(), which a
+// run joins to its own, so the run stops at its next check) and calls
+// `on_overrun` with a message naming the plugin, the instance and the library,
+// from the host's watchdog thread while the call still runs. When the call
+// returns, its result is refused with an Error naming the plugin. Without a
+// handler the message is logged as a warning; the command line prints it and
+// ends the process instead, since a call that never returns would hang it.
+struct PluginCallPolicy {
+  double call_limit = kDefaultPluginCallLimit;  // seconds; 0 = no limit
+  std::function<void(const std::string& message)> on_overrun;
+};
 
 // What plugins may query: the map, the collision scene, line of sight.
 class PluginHost {
  public:
   // Either a 2-D grid scene or a bare configuration space (bounds only).
-  PluginHost(const GridCollisionChecker* grid_scene, std::filesystem::path base_dir);
-  PluginHost(const CollisionChecker* space, std::filesystem::path base_dir);
+  PluginHost(const GridCollisionChecker* grid_scene, std::filesystem::path base_dir, PluginCallPolicy policy = {});
+  PluginHost(const CollisionChecker* space, std::filesystem::path base_dir, PluginCallPolicy policy = {});
   ~PluginHost();
+  PluginHost(const PluginHost&) = delete;
+  PluginHost& operator=(const PluginHost&) = delete;
+
+  // Stops once a plugin call of this host overran its limit.
+  StopToken stop_token() const { return overrun_.token(); }
+  // Watches the calls of plugins created with this host (null without a limit).
+  PluginWatchdog* watchdog() const { return watchdog_.get(); }
 
   const taws_host* handle() const { return reinterpret_cast<const taws_host*>(this); }
   static const PluginHost* from_handle(const taws_host* h) { return reinterpret_cast<const PluginHost*>(h); }
@@ -56,6 +81,8 @@ class PluginHost {
   std::vector<std::uint8_t> sight_;
   std::vector<float> sight_clearance_;  // per cell, cells of free space around any point of it
   std::vector<double> lower_, upper_;
+  StopSource overrun_;
+  std::unique_ptr<PluginWatchdog> watchdog_;
   mutable std::mutex grids_mutex_;
   mutable std::vector<std::unique_ptr<LoadedGrid>> grids_;
   friend struct HostApiImpl;
@@ -108,12 +135,14 @@ class ScoringPlugin {
  protected:
   ScoringPlugin(PluginTemplateRef ref, std::string instance_name, PluginOptions options);
   void create(const PluginHost& host);
+  PluginWatchdog* watchdog() const { return host_ ? host_->watchdog() : nullptr; }
   std::string context() const;  // "plugin 'ring' (instance 'doughnuts', /path/libtaws_ring.so)"
 
   PluginTemplateRef ref_;
   std::string instance_name_;
   std::string template_name_;
   PluginOptions options_;
+  const PluginHost* host_ = nullptr;  // the host it was created with, which outlives it
   void* instance_ = nullptr;
   std::size_t functions_ = 0;
   bool activity_ = true;
@@ -124,7 +153,8 @@ class ScoringPlugin {
 class ActivityPlugin final : public ScoringPlugin {
  public:
   // Validates `options` against the template and creates the instance.
-  ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
+  // `host` must outlive the instance.
+  ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const Value& options,
                  const PluginHost& host, const std::string& where);
   ~ActivityPlugin() override;
   const std::vector<ActivityInstance>& activities() const { return activities_; }
@@ -135,7 +165,7 @@ class ActivityPlugin final : public ScoringPlugin {
 
 class PreferencePlugin final : public ScoringPlugin {
  public:
-  PreferencePlugin(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
+  PreferencePlugin(PluginTemplateRef ref, const std::string& instance_name, const Value& options,
                    const PluginHost& host, const std::string& where);
   ~PreferencePlugin() override;
   const std::vector<PreferenceInstance>& preferences() const { return preferences_; }
@@ -147,8 +177,11 @@ class PreferencePlugin final : public ScoringPlugin {
 // A collision back end plugin as the engine's CollisionChecker.
 class PluginCollisionChecker final : public CollisionChecker {
  public:
-  PluginCollisionChecker(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
-                         const std::filesystem::path& base_dir, const std::string& where);
+  PluginCollisionChecker(PluginTemplateRef ref, const std::string& instance_name, const Value& options,
+                         const std::filesystem::path& base_dir, const std::string& where,
+                         PluginCallPolicy policy = {});
+  // Stops once one of its calls overran the limit.
+  StopToken stop_token() const { return host_->stop_token(); }
   ~PluginCollisionChecker() override;
 
   std::size_t dimension() const override { return bounds_.dimension(); }

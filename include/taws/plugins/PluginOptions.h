@@ -1,9 +1,7 @@
 #pragma once
-// Option values of one plugin instance, read from the scenario (YAML) and
+// Option values of one plugin instance, given as a value tree (core/Value.h) and
 // checked against the plugin's declarations. Implements the opaque
 // taws_options handle that the host API's accessors read.
-#include <yaml-cpp/yaml.h>
-
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -11,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "taws/core/Value.h"
 #include "taws/plugin.h"
 
 namespace taws {
@@ -34,7 +33,7 @@ class PluginOptions {
   // Throws Error naming the plugin and option for unknown options, missing
   // required ones, wrong types, out-of-range numbers, bad choices and
   // unreadable record files.
-  static PluginOptions parse(const taws_option_decl* decls, std::uint32_t count, const YAML::Node& values,
+  static PluginOptions parse(const taws_option_decl* decls, std::uint32_t count, const Value& values,
                              const std::string& plugin, const std::string& where,
                              const std::filesystem::path& base_dir);
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "taws/core/StopToken.h"
 #include "taws/plugins/DeviceScoring.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/roadmap/Roadmap.h"
@@ -35,9 +36,10 @@ class RoadmapScores {
   // Throws Error (naming the plugin) when a plugin fails or returns garbage.
   // With `device`, the built-in instances it covers are scored by its kernels
   // (the same values); a device failure falls back to the plugins with a warning.
+  // Throws Interrupted once `stop` says so (checked between node blocks).
   static RoadmapScores compute(const Roadmap& roadmap, std::span<const ActivityPlugin* const> activities,
                                std::span<const PreferencePlugin* const> preferences,
-                               const DeviceScoring* device = nullptr);
+                               const DeviceScoring* device = nullptr, const StopToken& stop = {});
 
   std::size_t node_count() const { return nodes_; }
   const std::vector<ScoredActivity>& activities() const { return activities_; }

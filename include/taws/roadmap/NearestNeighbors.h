@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "taws/collision/CollisionChecker.h"
+#include "taws/core/StopToken.h"
 #include "taws/roadmap/Roadmap.h"
 
 namespace taws {
@@ -51,8 +52,8 @@ class StaticNeighbors {
   // The k nearest other points of every point: out[i * k ..] and count[i]
   // (each list nearest first). Equal to calling nearest() for each point, but
   // batched cell by cell in 1-3 dimensions; parallel for large sets, which
-  // throw Interrupted (the lists then incomplete) on an interrupt request.
-  void all_nearest(std::size_t k, NodeId* out, std::uint32_t* count) const;
+  // throw Interrupted (the lists then incomplete) once `stop` says so.
+  void all_nearest(std::size_t k, NodeId* out, std::uint32_t* count, const StopToken& stop = {}) const;
   // The k nearest points of an arbitrary query.
   void nearest(const double* q, std::size_t k, std::vector<NodeId>& out) const;
   // Every other point within r of point `i`, in increasing id order.

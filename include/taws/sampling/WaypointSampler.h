@@ -6,6 +6,8 @@
 // by the suppression factor.
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "taws/core/Random.h"
@@ -33,10 +35,19 @@ class FenwickTree {
   std::size_t top_bit_ = 0;
 };
 
+// Which activities shape the combined score: the task's (and their
+// predecessors'), or every activity the plugins provide (distractors too).
+enum class ScoredActivities { task, all };
+const char* to_string(ScoredActivities s);
+std::optional<ScoredActivities> parse_scored_activities(std::string_view text);  // "task" | "all"
+
 struct SamplerOptions {
   double separation_radius = 0.5;  // metres (configuration-space units)
   double suppression = 0.0;        // factor applied to neighbours of a drawn node, in [0, 1]
   bool uniform_fallback = false;   // with no positive score anywhere, draw uniformly instead of nothing
+  ScoredActivities score_activities = ScoredActivities::task;
+  double enable_threshold = 0.0;  // omega above this enables an activity at a waypoint, in [0, 1)
+  std::uint64_t seed = 1;         // the draws' (and the refinement's) random stream
 };
 
 class WaypointSampler {

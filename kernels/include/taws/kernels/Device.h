@@ -16,6 +16,7 @@
 
 #include "taws/kernels/GridWalk.h"
 #include "taws/kernels/ShortestPaths.h"
+#include "taws/kernels/StopCheck.h"
 
 namespace taws::kernels {
 
@@ -48,8 +49,9 @@ struct CudaTiming {
 // Floyd–Warshall with shared-memory tiles and register blocking, exact float
 // operations min(a + b, c). Sums may associate differently from the CPU's
 // blocking, so entries agree to rounding (about 1e-6 relative), not bit for bit.
+// Stops between rounds once `stop` says so, returning false with *error "stopped".
 bool floyd_warshall_cuda(float* D, std::size_t n, std::size_t ld, std::string* error = nullptr,
-                         CudaTiming* timing = nullptr);
+                         CudaTiming* timing = nullptr, StopCheck stop = {});
 
 // Integer (fixed-point) costs: the representation Hopper's DPX instructions
 // (__viaddmin_s32: min(a + b, c) in one instruction) work on. Entries are
@@ -59,7 +61,7 @@ bool floyd_warshall_cuda(float* D, std::size_t n, std::size_t ld, std::string* e
 inline constexpr std::int32_t kFixedInfinity = 0x3fffffff;
 void floyd_warshall_fixed(std::int32_t* D, std::size_t n, std::size_t ld);
 bool floyd_warshall_fixed_cuda(std::int32_t* D, std::size_t n, std::size_t ld, std::string* error = nullptr,
-                               CudaTiming* timing = nullptr);
+                               CudaTiming* timing = nullptr, StopCheck stop = {});
 
 // rows[k * ld + v] = shortest-path cost from sources[k] to v (+inf when
 // unreachable): the same values as dijkstra() from each source (both compute

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <string>
 
+#include "taws/kernels/StopCheck.h"
+
 namespace taws::kernels {
 
 enum class Isa { scalar, avx2, avx512 };
@@ -40,9 +42,9 @@ inline void minplus_vector(float* y, const float* x, const float* M, std::size_t
 // Floyd–Warshall, parallel over blocks (TBB).
 void floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa);
 inline void floyd_warshall(float* D, std::size_t n, std::size_t ld) { floyd_warshall(D, n, ld, best_isa()); }
-// The same, stopping soon after `*stop` becomes true (checked between block
-// steps and tasks; a run of minutes stops within a fraction of a second).
-// Returns false when it stopped early, D then being partly updated.
-bool floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa, const std::atomic<bool>* stop);
+// The same, stopping soon after `stop` says so (asked between block steps and
+// tasks; a run of minutes stops within a fraction of a second). Returns false
+// when it stopped early, D then being partly updated.
+bool floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa, StopCheck stop);
 
 }  // namespace taws::kernels
