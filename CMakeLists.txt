@@ -57,6 +57,10 @@ find_package(Threads REQUIRED)
 set_package_properties(embree PROPERTIES TYPE REQUIRED PURPOSE "ray-cast collision checks")
 set_package_properties(TBB PROPERTIES TYPE REQUIRED PURPOSE "parallel loops")
 
+# The version macros (taws/version.h) every room and face can include.
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/include/taws/version.h @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/include/taws/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/taws)
+
 # Where tests and benchmarks look for the reference dataset; they skip when it is absent.
 set(TAWS_DATASET_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Reference dataset (robis/, planner-outputs/)")
 
@@ -74,7 +78,9 @@ if(TAWS_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# Package config for plugin authors: find_package(taws) gives taws::sdk.
+# Package config: find_package(taws) gives taws::engine (every room, taws::<room>
+# each), taws::ompl where it was built, taws::sdk for plugin authors, and
+# taws_add_plugin(). Versioned SameMajorVersion.
 include(CMakePackageConfigHelpers)
 # Relative to the install prefix, so that an installed tree can be moved.
 set(TAWS_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/taws/plugins)
@@ -85,6 +91,31 @@ configure_package_config_file(cmake/tawsConfig.cmake.in ${PROJECT_BINARY_DIR}/ta
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/tawsConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/tawsConfig.cmake ${PROJECT_BINARY_DIR}/tawsConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taws)
-install(EXPORT tawsTargets NAMESPACE taws:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taws)
+# Three export sets: a plugin author's C project loads the SDK alone, without
+# the engine's dependencies (Boost, CUDA, ...).
+install(EXPORT tawsSdkTargets NAMESPACE taws:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taws)
+install(EXPORT tawsEngineTargets NAMESPACE taws:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taws)
+if(TAWS_HAVE_OMPL_BRIDGE)
+  install(EXPORT tawsOmplTargets NAMESPACE taws:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taws)
+endif()
+
+# pkg-config (taws.pc): the rooms' static libraries, top room first, for build
+# systems other than CMake.
+get_property(_taws_rooms GLOBAL PROPERTY TAWS_ROOM_LIBRARIES)
+list(REMOVE_ITEM _taws_rooms taws_ompl)
+list(REVERSE _taws_rooms)
+list(APPEND _taws_rooms taws_kernels)
+if(TAWS_CUDA)
+  list(APPEND _taws_rooms taws_kernels_cuda)
+endif()
+list(TRANSFORM _taws_rooms REPLACE "^taws_(.*)$" "-ltaws_\\1")
+list(JOIN _taws_rooms " " TAWS_PC_LIBS)
+set(TAWS_PC_PRIVATE "-lembree3 -ltbbmalloc -l${CMAKE_DL_LIBS} -lpthread")
+if(TAWS_CUDA)
+  string(APPEND TAWS_PC_PRIVATE " -L${CUDAToolkit_LIBRARY_DIR} -lcudart_static -lrt")
+endif()
+file(RELATIVE_PATH TAWS_PC_PREFIX_FROM_PCDIR ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+configure_file(cmake/taws.pc.in ${PROJECT_BINARY_DIR}/taws.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/taws.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 feature_summary(WHAT ENABLED_FEATURES DISABLED_FEATURES PACKAGES_FOUND)

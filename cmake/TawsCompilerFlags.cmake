@@ -1,7 +1,10 @@
 # Warnings and sanitizer flags shared by every target of the project.
+# -Wno-missing-field-initializers: the typed options are aggregates with a
+# default for every member, meant to be filled by designated initializers
+# naming only what differs; GCC 12 warns about the members left out anyway.
 add_library(taws_warnings INTERFACE)
 target_compile_options(taws_warnings INTERFACE
-  $<$<COMPILE_LANGUAGE:CXX,C>:-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter>
+  $<$<COMPILE_LANGUAGE:CXX,C>:-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter -Wno-missing-field-initializers>
   $<$<AND:$<COMPILE_LANGUAGE:CXX,C>,$<BOOL:${TAWS_WERROR}>>:-Werror>)
 
 if(TAWS_SANITIZE STREQUAL "address")

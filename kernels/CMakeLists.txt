@@ -10,13 +10,19 @@ add_library(taws_kernels STATIC
   cpu/MinPlusAvx2.cpp
   cpu/MinPlusAvx512.cpp)
 add_library(taws::kernels ALIAS taws_kernels)
-target_include_directories(taws_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(taws_kernels PUBLIC TBB::tbb PRIVATE taws_warnings)
+set_target_properties(taws_kernels PROPERTIES EXPORT_NAME kernels)
+target_include_directories(taws_kernels
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(taws_kernels PUBLIC TBB::tbb PRIVATE $<BUILD_INTERFACE:taws_warnings>)
+install(DIRECTORY include/taws DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set_source_files_properties(cpu/MinPlusAvx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(cpu/MinPlusAvx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512vl;-mavx512bw;-mavx512dq;-mfma")
 if(TAWS_CUDA)
   add_subdirectory(cuda)
   target_link_libraries(taws_kernels PRIVATE taws_kernels_cuda)
+  install(TARGETS taws_kernels_cuda EXPORT tawsEngineTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 else()
   target_sources(taws_kernels PRIVATE cpu/CudaStub.cpp)
 endif()
+install(TARGETS taws_kernels EXPORT tawsEngineTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -27,14 +27,14 @@ case $mode in
     # The fuzz targets share this tree (fuzz/run.sh): coverage instrumentation
     # costs the tests little and saves a third build of the engine.
     extra=(-DTAWS_FUZZ=ON)
-    tests=(test_core test_map test_roadmap test_paths test_scenario test_sampling test_plugins test_planner test_pddl
-      test_cli test_fuzz_replay)
+    tests=(test_core test_map test_roadmap test_paths test_scenario test_pipeline test_sampling test_plugins test_planner
+      test_pddl test_cli test_fuzz_replay)
     ;;
   thread)
     build=${TAWS_SANITIZE_BUILD_DIR:-build-tsan}
     extra=()
     # The programs with std::thread concurrency TSan can see (TBB's is suppressed).
-    tests=(test_roadmap test_paths test_plugins)
+    tests=(test_roadmap test_paths test_plugins test_pipeline)
     ;;
   *)
     echo "usage: scripts/sanitize.sh [--configure] address|thread [ctest arguments]" >&2

@@ -6,7 +6,7 @@ target_include_directories(taws_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(taws_sdk PROPERTIES EXPORT_NAME sdk)
-install(TARGETS taws_sdk EXPORT tawsTargets)
+install(TARGETS taws_sdk EXPORT tawsSdkTargets)
 install(DIRECTORY include/taws DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES cmake/TawsPlugin.cmake cmake/taws-plugin-exports.map DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taws)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/TawsPlugin.cmake)

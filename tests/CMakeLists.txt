@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # Shared fixtures: temporary directories, hand-made maps, the dataset location.
 add_library(taws_test_support STATIC support/TestSupport.cpp support/ChildProcess.cpp)
-target_include_directories(taws_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Tests may include private headers of the rooms (engine/<room>/X.h) too.
+target_include_directories(taws_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(taws_test_support PUBLIC taws::engine GTest::gtest nlohmann_json::nlohmann_json taws_warnings)
 target_compile_definitions(taws_test_support PUBLIC
   TAWS_DATASET_DIR="${TAWS_DATASET_DIR}"
@@ -32,6 +33,8 @@ endif()
 taws_add_test(test_sampling sampling/WaypointSamplerTest.cpp anytime/AnytimeLoopTest.cpp)
 add_dependencies(test_sampling taws_ring taws_zone)
 taws_add_test(test_scenario scenario/ScenarioTest.cpp pddl/PddlProblemTest.cpp)
+taws_add_test(test_pipeline pipeline/PipelineTest.cpp)
+add_dependencies(test_pipeline taws_ring taws_zone)
 taws_add_test(test_plugins plugins/ExtraPluginsTest.cpp plugins/BuiltinPluginsTest.cpp)
 add_dependencies(test_plugins taws_grid_layer taws_rcll_machine taws_planar_arm taws_ring taws_sector taws_zone)
 taws_add_test(test_cli cli/RoadmapCliTest.cpp cli/PlanCliTest.cpp cli/InterruptTest.cpp cli/DeterminismTest.cpp
@@ -105,3 +108,47 @@ set_tests_properties(sdk_example_out_of_tree PROPERTIES LABELS sdk TIMEOUT 300)
 # outcomes byte for byte. Release builds only; not part of the sanitizer runs.
 taws_add_test(test_golden golden/GoldenTest.cpp bench/TinyDataset.cpp)
 add_dependencies(test_golden taws taws_ring taws_zone taws_rcll_machine)
+
+# The layering of the rooms (cmake/TawsRooms.cmake): the tree as it is now has
+# no upward include and no cycle, and the check does refuse both (fixtures in
+# tests/layering that must not configure), while a clean fixture configures.
+add_test(NAME layering_tree
+  COMMAND ${CMAKE_COMMAND} -DMANIFEST=${PROJECT_BINARY_DIR}/rooms.txt -DSOURCE_ROOT=${PROJECT_SOURCE_DIR}/engine
+    -DINCLUDE_ROOT=${PROJECT_SOURCE_DIR}/include -DDISPLAY_ROOT=${PROJECT_SOURCE_DIR}
+    -P ${PROJECT_SOURCE_DIR}/cmake/TawsCheckLayering.cmake)
+set_tests_properties(layering_tree PROPERTIES LABELS layering PASS_REGULAR_EXPRESSION "every include within the rooms")
+add_test(NAME layering_script_refuses_an_upward_include
+  COMMAND ${CMAKE_COMMAND} -DMANIFEST=${CMAKE_CURRENT_SOURCE_DIR}/layering/upward/rooms.txt
+    -DSOURCE_ROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering/upward/src
+    -DINCLUDE_ROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering/upward/include
+    -DDISPLAY_ROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering/upward -P ${PROJECT_SOURCE_DIR}/cmake/TawsCheckLayering.cmake)
+set_tests_properties(layering_script_refuses_an_upward_include PROPERTIES LABELS layering WILL_FAIL ON)
+foreach(fixture IN ITEMS upward cycle clean)
+  add_test(NAME layering_fixture_${fixture}
+    COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/layering/${fixture}
+      -B ${CMAKE_CURRENT_BINARY_DIR}/layering-${fixture} -G ${CMAKE_GENERATOR}
+      -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -DTAWS_SOURCE_DIR=${PROJECT_SOURCE_DIR})
+  set_tests_properties(layering_fixture_${fixture} PROPERTIES LABELS layering)
+endforeach()
+# CMake wraps long configure errors: the patterns allow a line break between words.
+set_tests_properties(layering_fixture_upward PROPERTIES
+  PASS_REGULAR_EXPRESSION "room 'low'[ \n]+includes[ \n]+taws/high/High.h")
+set_tests_properties(layering_fixture_cycle PROPERTIES
+  PASS_REGULAR_EXPRESSION "room 'low' uses[ \n]+'high',[ \n]+which[ \n]+is[ \n]+not[ \n]+declared[ \n]+before[ \n]+it")
+
+# The C++ API against an installed prefix: examples/cpp built out of tree
+# with find_package(taws) and run (tests/cpp/CppExamples.cmake).
+find_program(TAWS_PKG_CONFIG pkg-config)
+add_test(NAME cpp_examples_out_of_tree
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DEXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples/cpp
+    -DFACTORY_DIR=${PROJECT_SOURCE_DIR}/examples/factory
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cpp_examples
+    -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+    -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DPKG_CONFIG=${TAWS_PKG_CONFIG}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cpp/CppExamples.cmake)
+set_tests_properties(cpp_examples_out_of_tree PROPERTIES LABELS sdk TIMEOUT 900)

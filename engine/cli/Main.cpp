@@ -9,6 +9,7 @@
 #include "cli/Commands.h"
 #include "taws/core/Error.h"
 #include "taws/core/StopToken.h"
+#include "taws/version.h"
 #include "taws/core/Format.h"
 #include "taws/core/Parse.h"
 #include "taws/core/Log.h"
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
   CLI::App app{"taws: task-aware waypoint sampling for robot planning"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print help for every command");
+  app.set_version_flag("--version", std::string("taws ") + TAWS_VERSION, "Print the version and exit");
   bool verbose = false, quiet = false;
   app.add_flag("-v,--verbose", verbose, "Print progress notes on stderr");
   app.add_flag("-q,--quiet", quiet, "Print only errors on stderr");
@@ -76,6 +78,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "taws: error: %s (see taws --help)\n", e.what());

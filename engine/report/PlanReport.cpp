@@ -27,7 +27,11 @@ std::string action_text(const Workspace& ws, std::size_t relevant_index, std::si
   std::string group;
   for (const auto& g : ws.task().groups)
     if (std::find(g.activities.begin(), g.activities.end(), a) != g.activities.end()) group = " " + g.name;
-  return "(" + use.action() + " " + ws.options().robot.name + " " + wp(waypoint) + " " + act.info.id + group + ")";
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "(" + a temporary.
+  std::string text = "(";
+  text += use.action();
+  text += " " + ws.options().robot.name + " " + wp(waypoint) + " " + act.info.id + group + ")";
+  return text;
 }
 
 double coord(const Workspace& ws, NodeId n, std::size_t d) {

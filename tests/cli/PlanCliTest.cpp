@@ -4,6 +4,7 @@
 
 #include "taws/core/AtomicFile.h"
 #include "support/TestSupport.h"
+#include "taws/version.h"
 
 namespace taws {
 namespace {
@@ -20,6 +21,38 @@ TEST(Examples, TheBundledFactoryIsWhatTheGeneratorMakes) {
   for (const char* f : {"factory.yaml", "factory.pgm", "factory.features.yaml", "factory-delivery.yaml"}) {
     EXPECT_EQ(read_file(dir / f), read_file(test::factory_example_dir() / f)) << f << " differs from the generator's output";
   }
+}
+
+TEST(PlanCli, VersionIsTheLibrarysVersion) {
+  const auto r = run_command(taws() + " --version");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, std::string("taws ") + TAWS_VERSION + "\n");
+}
+
+TEST(PlanCli, PrintScenarioShowsTheResolvedOptionsAndTheyPlanTheSame) {
+  TempDir dir;
+  for (const char* f : {"factory.yaml", "factory.pgm", "factory.features.yaml"})
+    std::filesystem::copy_file(test::factory_example_dir() / f, dir / f);
+  // The bundled delivery, stopped after a fixed number of planner calls (not by the clock).
+  std::string text = read_file(test::factory_example_dir() / "factory-delivery.yaml");
+  text = text.substr(0, text.find("anytime:\n")) +
+         "anytime: {call_limit: 120, time_limit: 600, max_calls: 4, stop_when_optimal: false}\n";
+  test::write_text(dir / "delivery.yaml", text);
+  const auto printed = run_command(taws() + " plan " + (dir / "delivery.yaml").string() + " --seed 4 --print-scenario");
+  ASSERT_EQ(printed.status, 0) << printed.err;
+  // Overrides and defaults written out.
+  EXPECT_NE(printed.out.find("seed: 4"), std::string::npos) << printed.out;
+  EXPECT_NE(printed.out.find("stagnation_calls: 200"), std::string::npos) << printed.out;
+  EXPECT_NE(printed.out.find("max_calls: 4"), std::string::npos) << printed.out;
+  test::write_text(dir / "printed.yaml", printed.out);
+  const auto plan = [&](const std::string& scenario, const std::string& out) {
+    return run_command(taws() + " plan " + (dir / scenario).string() + " --seed 4 --plan " + (dir / out).string());
+  };
+  ASSERT_EQ(plan("delivery.yaml", "a.plan").status, 0);
+  const auto b = plan("printed.yaml", "b.plan");
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_FALSE(read_file(dir / "a.plan").empty());
+  EXPECT_EQ(read_file(dir / "a.plan"), read_file(dir / "b.plan"));
 }
 
 TEST(PlanCli, SolvesTheBundledExampleAndReportsEveryField) {

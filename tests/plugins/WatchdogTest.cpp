@@ -13,6 +13,7 @@
 #include "taws/map/MapIO.h"
 #include "plugins/PluginWatchdog.h"
 #include "taws/core/Error.h"
+#include "taws/pipeline/Workspace.h"
 #include "taws/plugins/PluginHost.h"
 #include "support/TestSupport.h"
 
@@ -95,6 +96,36 @@ TEST(PluginWatchdog, ZeroMeansNoLimitAndNoWatchdog) {
   const auto who = [] { return std::string("x"); };
   const PluginCallWatch watch(nullptr, "evaluate", who);
   EXPECT_NO_THROW(watch.check());
+}
+
+// The library itself never ends the process: an overrun while a workspace is
+// built is that plugin's failure, reported as an Error naming it, and the
+// build stops.
+TEST(PluginWatchdog, AnOverrunInALibraryRunIsThePluginsFailureAndTheProcessGoesOn) {
+  TempDir dir;
+  save_ros_map(test::make_grid(80, 60, 0.05, {{0, 0, 80, 1}}), dir / "map.yaml");
+  RunOptions run;
+  run.map = dir / "map.yaml";
+  run.robot.start = {2.0, 1.5};
+  run.roadmap.strategy = RoadmapStrategy::batch;
+  run.roadmap.batch = {.nodes = 200, .k = 8};
+  run.plugins.paths = {TAWS_SLEEPY_PLUGIN_DIR};
+  run.plugins.calls.call_limit = 0.3;  // no handler: the library's default, a warning
+  run.activities.push_back({.plugin = "sleepy_activity", .name = "sleeper",
+                            .options = Value::map({{"sleep_seconds", 2.0}})});
+  run.task.groups = {{.name = "g", .activities = {"nap"}}};
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const Workspace ws(run);
+    FAIL() << "the overrunning plugin's scores were used";
+  } catch (const Interrupted&) {
+    FAIL() << "reported as an interrupt, not as the plugin's failure";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("activity plugin 'sleepy_activity' (instance 'sleeper', "), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("over its limit of 0.3 s (plugins.call_limit)"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 15.0 * test::kTimeScale);
 }
 
 // `taws plan` with the sleeping test plugin (tests/plugins/bad/sleepy.c),

@@ -53,7 +53,7 @@ foreach(file
     ${INCLUDEDIR}/taws/plugin.hpp
     ${LIBDIR}/cmake/taws/tawsConfig.cmake
     ${LIBDIR}/cmake/taws/tawsConfigVersion.cmake
-    ${LIBDIR}/cmake/taws/tawsTargets.cmake
+    ${LIBDIR}/cmake/taws/tawsSdkTargets.cmake
     ${LIBDIR}/cmake/taws/TawsPlugin.cmake
     ${LIBDIR}/cmake/taws/taws-plugin-exports.map
     ${BINDIR}/taws

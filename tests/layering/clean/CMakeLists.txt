@@ -1,0 +1,11 @@
+# The same two rooms, layered right: configuring succeeds (the check is not a
+# check that fails everything).
+cmake_minimum_required(VERSION 3.25)
+project(taws_layering_fixture LANGUAGES CXX)
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${TAWS_SOURCE_DIR}/cmake)
+include(TawsRooms)
+set(TAWS_ROOM_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/src)
+set(TAWS_ROOM_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/include)
+taws_add_room(low SOURCES Low.cpp)
+taws_add_room(high SOURCES High.cpp USES low)

@@ -1,0 +1,3 @@
+#include "taws/low/Low.h"
+
+int low_value() { return 1; }
