@@ -80,9 +80,9 @@ std::string describe(const BatchParams& p) {
   return s.str();
 }
 
-Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const double> start, const BatchParams& p,
-                            const StopToken& stop) {
-  Stopwatch clock;
+namespace {
+
+void check_batch_params(const CollisionChecker& checker, std::span<const double> start, const BatchParams& p) {
   const std::size_t dim = checker.dimension();
   if (p.nodes == 0) throw Error("nodes: expected at least 1");
   if (const std::string why = roadmap_size_problem(p.nodes, dim, p.connect == ConnectRule::k_nearest ? p.k : kRadiusDegreeEstimate); !why.empty()) {
@@ -96,11 +96,19 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
     throw Error("sampler: halton supports up to " + std::to_string(kPrimes.size()) + " dimensions");
   }
   require_valid_start(checker, start);
-  const Bounds& bounds = checker.bounds();
+}
 
-  // 1. Valid samples, start first.
-  std::vector<double> coords(start.begin(), start.end());
-  coords.reserve(p.nodes * dim);
+struct SampleCount {
+  std::uint64_t drawn = 0;  // candidates drawn and tested
+  std::size_t have = 0;     // nodes, the start included
+};
+
+// Valid samples appended to `coords` (which holds the start) until there are
+// p.nodes or the draws run out.
+SampleCount draw_samples(const CollisionChecker& checker, const BatchParams& p, const StopToken& stop,
+                           std::vector<double>& coords) {
+  const std::size_t dim = checker.dimension();
+  const Bounds& bounds = checker.bounds();
   std::vector<double> shift(dim);  // Cranley–Patterson rotation of the Halton points
   {
     Rng rng(p.seed);
@@ -149,57 +157,70 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
       ++have;
     }
   }
-  const std::size_t n = have;
+  return {drawn, have};
+}
 
-  // 2. Candidate edges {a < b}: k nearest (symmetrised, each pair once) or all
-  // within a radius, grouped by the node that lists them. The heavy stages are
-  // parallel over nodes or pairs; each leaves the same result for any thread count.
-  StaticNeighbors index(dim, coords, p.connect == ConnectRule::k_nearest ? p.k : 10);
-  const auto for_blocks = [&](std::size_t count, std::size_t grain, auto&& body) {
-    if (count < kSerialNodes) return body(std::size_t(0), count);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, grain),
-                      [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
-  };
-  // Node i's candidates: lists[i * k ..] (k nearest, nearest first) or within[i] (ascending).
+// body(begin, end) over [0, count): on the calling thread for small counts, else in parallel blocks.
+template <class Body>
+void for_blocks(std::size_t count, std::size_t grain, Body&& body) {
+  if (count < kSerialNodes) return body(std::size_t(0), count);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, grain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+}
+
+// Node i's candidates: lists[i * k ..] (k nearest, nearest first) or within[i] (ascending).
+struct CandidateLists {
   ScratchVector<NodeId> lists;
-  ScratchVector<std::uint32_t> list_size(n);
+  ScratchVector<std::uint32_t> list_size;
   std::size_t stride = 0;
   std::vector<std::vector<NodeId>> within;
+
+  const NodeId* list_of(std::size_t i) const { return stride ? lists.data() + i * stride : within[i].data(); }
+};
+
+CandidateLists candidate_lists(const StaticNeighbors& index, std::size_t n, const BatchParams& p,
+                               const StopToken& stop) {
+  CandidateLists c;
+  c.list_size.resize(n);
   if (p.connect == ConnectRule::k_nearest) {
-    stride = p.k;
-    lists.resize(n * stride, std::numeric_limits<NodeId>::max());
-    index.all_nearest(stride, lists.data(), list_size.data(), stop);  // throws once stopped
+    c.stride = p.k;
+    c.lists.resize(n * c.stride, std::numeric_limits<NodeId>::max());
+    index.all_nearest(c.stride, c.lists.data(), c.list_size.data(), stop);  // throws once stopped
   } else {
-    within.resize(n);
+    c.within.resize(n);
     for_blocks(n, 256, [&](std::size_t b, std::size_t e) {
       if (stop.stop_requested()) return;  // thrown below
       for (std::size_t i = b; i < e; ++i) {
-        index.within(NodeId(i), p.radius, within[i]);
-        list_size[i] = std::uint32_t(within[i].size());
+        index.within(NodeId(i), p.radius, c.within[i]);
+        c.list_size[i] = std::uint32_t(c.within[i].size());
       }
     });
     stop.throw_if_stopped();
   }
-  const auto list_of = [&](std::size_t i) -> const NodeId* {
-    return stride ? lists.data() + i * stride : within[i].data();
-  };
-  // Node i emits {i, j} for a listed j > i, and for a listed j < i that does
-  // not list i back (mutual pairs come from the smaller end; radius lists are
-  // mutual). One pass marks what each node emits; the lists are short, so a
-  // branch-free scan over the whole of j's list (unused entries hold a
-  // sentinel) beats a search.
+  return c;
+}
+
+// Candidate edges {a < b} from the lists, grouped by the node that lists them.
+// Node i emits {i, j} for a listed j > i, and for a listed j < i that does
+// not list i back (mutual pairs come from the smaller end; radius lists are
+// mutual). One pass marks what each node emits; the lists are short, so a
+// branch-free scan over the whole of j's list (unused entries hold a
+// sentinel) beats a search.
+ScratchVector<std::pair<NodeId, NodeId>> candidate_pairs(const CandidateLists& c, std::size_t n,
+                                                         const StopToken& stop) {
+  const std::size_t stride = c.stride;
   ScratchVector<std::uint8_t> emits(stride ? n * stride : 0);
   ScratchVector<std::uint64_t> pair_begin(n + 1, 0);
   for_blocks(n, 512, [&](std::size_t b, std::size_t e) {
     if (stop.stop_requested()) return;  // thrown below
     // Locals, not captures: the byte stores below could otherwise alias them.
-    const NodeId* const all = lists.data();
-    const std::uint32_t* const sizes = list_size.data();
+    const NodeId* const all = c.lists.data();
+    const std::uint32_t* const sizes = c.list_size.data();
     const std::size_t k = stride;
     for (std::size_t i = b; i < e; ++i) {
-      const NodeId* li = list_of(i);
+      const NodeId* li = c.list_of(i);
       const auto self = NodeId(i);
-      std::uint64_t c = 0;
+      std::uint64_t count = 0;
       if (k) {
         std::uint8_t* mark = emits.data() + i * k;
         for (std::uint32_t t = 0; t < sizes[i]; ++t) {
@@ -209,12 +230,12 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
           for (std::size_t u = 0; u < k; ++u) back |= std::uint32_t(rj[u] == self);
           const std::uint8_t emit = std::uint8_t((j > self) | (back == 0));
           mark[t] = emit;
-          c += emit;
+          count += emit;
         }
       } else {
-        for (std::uint32_t t = 0; t < sizes[i]; ++t) c += li[t] > self;
+        for (std::uint32_t t = 0; t < sizes[i]; ++t) count += li[t] > self;
       }
-      pair_begin[i + 1] = c;
+      pair_begin[i + 1] = count;
     }
   });
   stop.throw_if_stopped();  // between the heavy stages: a large build stops within a stage
@@ -223,21 +244,23 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   for_blocks(n, 512, [&](std::size_t b, std::size_t e) {
     if (stop.stop_requested()) return;  // the motion checks skip too, and the builder throws after them
     for (std::size_t i = b; i < e; ++i) {
-      const NodeId* li = list_of(i);
+      const NodeId* li = c.list_of(i);
       std::uint64_t at = pair_begin[i];
-      for (std::uint32_t t = 0; t < list_size[i]; ++t) {
+      for (std::uint32_t t = 0; t < c.list_size[i]; ++t) {
         const NodeId j = li[t];
         const bool emit = stride ? emits[i * stride + t] != 0 : j > i;
         if (emit) pairs[at++] = {std::min(NodeId(i), j), std::max(NodeId(i), j)};
       }
     }
   });
-  lists = {};
-  within = {};
+  return pairs;
+}
 
-  // 3. Motion checks and edge costs in parallel blocks.
-  ScratchVector<std::uint8_t> valid(pairs.size());
-  ScratchVector<float> cost(pairs.size());
+// Motion checks and edge costs of the pairs in parallel blocks; the caller throws once stopped.
+void check_pair_motions(const CollisionChecker& checker, const std::vector<double>& coords,
+                        const ScratchVector<std::pair<NodeId, NodeId>>& pairs, const StopToken& stop,
+                        ScratchVector<std::uint8_t>& valid, ScratchVector<float>& cost) {
+  const std::size_t dim = checker.dimension();
   // A back end may want larger batches (the GPU): then fewer, larger blocks.
   const std::size_t motion_block = std::max(kMotionBlock, checker.preferred_motion_batch());
   const std::size_t motion_blocks = (pairs.size() + motion_block - 1) / motion_block;
@@ -273,47 +296,90 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   } else {
     tbb::parallel_for(std::size_t(0), motion_blocks, check_block);
   }
-  stop.throw_if_stopped();
+}
 
-  // 4. The CSR straight from the valid pairs, each adjacency sorted by
-  // neighbour (the canonical layout): fill rows in pair order, then rebuild
-  // them by visiting the rows in ascending order and appending each row's
-  // node to its neighbours' rows (a transpose: ascending without a sort).
-  std::vector<std::uint64_t> offsets(n + 1, 0);
+struct Csr {
+  std::vector<std::uint64_t> offsets;
+  std::vector<NodeId> targets;
+  std::vector<float> weights;
+};
+
+// The CSR straight from the valid pairs, each adjacency sorted by
+// neighbour (the canonical layout): fill rows in pair order, then rebuild
+// them by visiting the rows in ascending order and appending each row's
+// node to its neighbours' rows (a transpose: ascending without a sort).
+Csr csr_from_pairs(std::size_t n, const ScratchVector<std::pair<NodeId, NodeId>>& pairs,
+                   const ScratchVector<std::uint8_t>& valid, const ScratchVector<float>& cost) {
+  Csr g;
+  std::vector<std::uint64_t>& offsets = g.offsets;
+  offsets.assign(n + 1, 0);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     if (!valid[k]) continue;
     ++offsets[pairs[k].first + 1];
     ++offsets[pairs[k].second + 1];
   }
   for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
-  std::vector<NodeId> targets(offsets[n]);
-  std::vector<float> weights(offsets[n]);
-  {
-    ScratchVector<NodeId> unsorted(offsets[n]);
-    ScratchVector<float> unsorted_weights(offsets[n]);
-    ScratchVector<std::uint64_t> fill(offsets.begin(), offsets.end() - 1);
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      if (!valid[k]) continue;
-      const auto [u, v] = pairs[k];
-      unsorted[fill[u]] = v;
-      unsorted_weights[fill[u]++] = cost[k];
-      unsorted[fill[v]] = u;
-      unsorted_weights[fill[v]++] = cost[k];
-    }
-    std::copy(offsets.begin(), offsets.end() - 1, fill.begin());
-    for (std::size_t v = 0; v < n; ++v) {
-      for (std::uint64_t x = offsets[v]; x < offsets[v + 1]; ++x) {
-        const NodeId u = unsorted[x];
-        targets[fill[u]] = NodeId(v);
-        weights[fill[u]++] = unsorted_weights[x];
-      }
+  g.targets.resize(offsets[n]);
+  g.weights.resize(offsets[n]);
+  ScratchVector<NodeId> unsorted(offsets[n]);
+  ScratchVector<float> unsorted_weights(offsets[n]);
+  ScratchVector<std::uint64_t> fill(offsets.begin(), offsets.end() - 1);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!valid[k]) continue;
+    const auto [u, v] = pairs[k];
+    unsorted[fill[u]] = v;
+    unsorted_weights[fill[u]++] = cost[k];
+    unsorted[fill[v]] = u;
+    unsorted_weights[fill[v]++] = cost[k];
+  }
+  std::copy(offsets.begin(), offsets.end() - 1, fill.begin());
+  for (std::size_t v = 0; v < n; ++v) {
+    for (std::uint64_t x = offsets[v]; x < offsets[v + 1]; ++x) {
+      const NodeId u = unsorted[x];
+      g.targets[fill[u]] = NodeId(v);
+      g.weights[fill[u]++] = unsorted_weights[x];
     }
   }
+  return g;
+}
+
+}  // namespace
+
+Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const double> start, const BatchParams& p,
+                            const StopToken& stop) {
+  Stopwatch clock;
+  const std::size_t dim = checker.dimension();
+  check_batch_params(checker, start, p);
+
+  // 1. Valid samples, start first.
+  std::vector<double> coords(start.begin(), start.end());
+  coords.reserve(p.nodes * dim);
+  const auto [drawn, n] = draw_samples(checker, p, stop, coords);
+
+  // 2. Candidate edges {a < b}: k nearest (symmetrised, each pair once) or all
+  // within a radius, grouped by the node that lists them. The heavy stages are
+  // parallel over nodes or pairs; each leaves the same result for any thread count.
+  StaticNeighbors index(dim, coords, p.connect == ConnectRule::k_nearest ? p.k : 10);
+  ScratchVector<std::pair<NodeId, NodeId>> pairs;
+  {
+    const CandidateLists lists = candidate_lists(index, n, p, stop);
+    pairs = candidate_pairs(lists, n, stop);
+  }
+
+  // 3. Motion checks and edge costs in parallel blocks.
+  ScratchVector<std::uint8_t> valid(pairs.size());
+  ScratchVector<float> cost(pairs.size());
+  check_pair_motions(checker, coords, pairs, stop, valid, cost);
+  stop.throw_if_stopped();
+
+  // 4. The CSR, each adjacency sorted by neighbour.
+  Csr csr = csr_from_pairs(n, pairs, valid, cost);
   const std::size_t motion_checks = pairs.size();
   pairs = {};
 
   // 5. The start's component (usually all of it).
-  Roadmap whole = Roadmap::from_csr(dim, std::move(coords), std::move(offsets), std::move(targets), std::move(weights), 0);
+  Roadmap whole = Roadmap::from_csr(dim, std::move(coords), std::move(csr.offsets), std::move(csr.targets),
+                                    std::move(csr.weights), 0);
   Roadmap roadmap = whole.connected() ? std::move(whole) : keep_component(dim, whole.coords(), whole.edges(), 0);
   roadmap.provenance.strategy = "batch";
   roadmap.provenance.parameters = describe(p);
