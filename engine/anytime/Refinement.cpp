@@ -211,142 +211,195 @@ double mean_edge_length(const Roadmap& r) {
   return sum / double(w.size());
 }
 
-}  // namespace
-
-std::optional<Solution> refine_solution(const TaskSpace& ws, const Solution& best, const RefineOptions& o,
-                                        const StopToken& stop) {
-  if (best.nodes.empty() || best.plan.steps.empty() || stop.stop_requested()) return std::nullopt;
-  const Roadmap& roadmap = ws.roadmap();
-  Refiner refiner(ws, o);
-  const std::size_t dim = refiner.dim();
-  const double speed = ws.speed();
-  const bool preferences = ws.has_preferences();
-
-  // 1. The plan's stops in visiting order: the start, then one per goto.
+// The plan's stops in visiting order: the start, then one per goto.
+struct PlanStops {
   std::vector<Stop> stops;
-  std::vector<std::size_t> stop_of_step(best.plan.steps.size());
-  std::vector<std::uint8_t> movable;  // the start and the user's fixed waypoints stay where they are
+  std::vector<std::size_t> stop_of_step;  // the stop each plan step happens at
+  std::vector<std::uint8_t> movable;      // the start and the user's fixed waypoints stay where they are
+};
+
+// nullopt when the plan is not a single robot's walk: it is then left as it is.
+std::optional<PlanStops> plan_stops(const TaskSpace& ws, const Refiner& refiner, const Solution& best) {
+  const Roadmap& roadmap = ws.roadmap();
+  PlanStops p;
+  p.stop_of_step.resize(best.plan.steps.size());
   const auto add_stop = [&](WaypointId w) {
     Stop s;
     const auto c = roadmap.config(best.nodes[w]);
     s.config.assign(c.begin(), c.end());
     s.rate = ws.scores().penalty_rate(best.nodes[w]);
     s.anchors = refiner.anchors_of(s.config.data(), best.nodes[w]);
-    stops.push_back(std::move(s));
+    p.stops.push_back(std::move(s));
     const auto& fixed = ws.fixed_nodes();
-    movable.push_back(w != 0 && std::find(fixed.begin(), fixed.end(), best.nodes[w]) == fixed.end());
+    p.movable.push_back(w != 0 && std::find(fixed.begin(), fixed.end(), best.nodes[w]) == fixed.end());
   };
   add_stop(0);
   WaypointId at = 0;
   for (std::size_t i = 0; i < best.plan.steps.size(); ++i) {
     const PlanStep& step = best.plan.steps[i];
     if (step.kind == PlanStep::Kind::go) {
-      if (step.from != at) return std::nullopt;  // not a single robot's walk: leave it as it is
+      if (step.from != at) return std::nullopt;
       add_stop(step.to);
       at = step.to;
     } else {
       if (step.to != at) return std::nullopt;
-      stops.back().activities.push_back(step.activity);
-      stops.back().dwell += step.duration;
+      p.stops.back().activities.push_back(step.activity);
+      p.stops.back().dwell += step.duration;
     }
-    stop_of_step[i] = stops.size() - 1;
+    p.stop_of_step[i] = p.stops.size() - 1;
   }
-  const std::size_t m = stops.size();
-  std::vector<Leg> legs(m);  // legs[i]: stop i - 1 to stop i
-  for (std::size_t i = 1; i < m; ++i) legs[i] = refiner.leg(stops[i - 1], stops[i]);
+  return p;
+}
 
-  // 2. Coordinate descent: move one stop at a time to the best candidate around it.
-  const double threshold = ws.enable_threshold();
-  Rng rng = Rng::stream(o.seed, kRefineSalt);
-  double radius = mean_edge_length(roadmap);
+// Coordinate descent: move one stop at a time to the best candidate around it,
+// the radius halving after sweeps that no longer improve.
+class Descent {
+ public:
+  Descent(const TaskSpace& ws, const Refiner& refiner, const RefineOptions& o, PlanStops& plan,
+          std::vector<Leg>& legs)
+      : ws_(ws),
+        refiner_(refiner),
+        o_(o),
+        stops_(plan.stops),
+        movable_(plan.movable),
+        legs_(legs),
+        dim_(refiner.dim()),
+        speed_(ws.speed()),
+        preferences_(ws.has_preferences()),
+        threshold_(ws.enable_threshold()),
+        rng_(Rng::stream(o.seed, kRefineSalt)) {}
+
+  void run(const StopToken& stop) {
+    const std::size_t m = stops_.size();
+    double radius = mean_edge_length(ws_.roadmap());
+    region_boxes(radius);
+    for (std::size_t level = 0; level <= o_.halvings && radius > 0.0 && !stop.stop_requested(); ++level, radius *= 0.5) {
+      for (int sweep = 0; sweep < kSweepsPerRadius && !stop.stop_requested(); ++sweep) {
+        bool improved = false;
+        for (std::size_t i = 1; i < m && !stop.stop_requested(); ++i) {
+          if (!movable_[i]) continue;
+          if (move_stop(i, radius, level == 0 && sweep == 0)) improved = true;
+        }
+        if (!improved) break;
+      }
+    }
+  }
+
+ private:
   // Per stop, the box of the roadmap nodes enabling its first activity, widened
   // by one edge length: the first radius also draws there, so a stop can jump
   // to another part of its region.
-  std::vector<std::vector<double>> box_lo(m), box_hi(m);
-  for (std::size_t i = 1; i < m; ++i) {
-    if (stops[i].activities.empty()) continue;
-    box_lo[i].assign(dim, kInf);
-    box_hi[i].assign(dim, -kInf);
-    for (const NodeValue& v : ws.scores().activity_nodes(ws.task().relevant[stops[i].activities[0]])) {
-      if (!(v.value > threshold)) continue;
-      for (std::size_t d = 0; d < dim; ++d) {
-        box_lo[i][d] = std::min(box_lo[i][d], roadmap.coord(v.node, d) - radius);
-        box_hi[i][d] = std::max(box_hi[i][d], roadmap.coord(v.node, d) + radius);
-      }
-    }
-    if (!(box_lo[i][0] <= box_hi[i][0])) box_lo[i].clear();
-  }
-  for (std::size_t level = 0; level <= o.halvings && radius > 0.0 && !stop.stop_requested(); ++level, radius *= 0.5) {
-    for (int sweep = 0; sweep < kSweepsPerRadius && !stop.stop_requested(); ++sweep) {
-      bool improved = false;
-      for (std::size_t i = 1; i < m && !stop.stop_requested(); ++i) {
-        if (!movable[i]) continue;
-        Stop& s = stops[i];
-        std::vector<double> cand = draw_around(s.config, radius, o.candidates, rng);
-        if (level == 0 && sweep == 0 && !box_lo[i].empty()) {
-          for (std::size_t c = 0; c < o.region_candidates; ++c)
-            for (std::size_t d = 0; d < dim; ++d) cand.push_back(rng.uniform(box_lo[i][d], box_hi[i][d]));
-        }
-        const std::size_t drawn = cand.size() / dim;
-        std::vector<std::uint8_t> free(drawn);
-        ws.checker().check_points(cand, free);
-        std::vector<double> valid;
-        for (std::size_t c = 0; c < drawn; ++c)
-          if (free[c]) valid.insert(valid.end(), cand.begin() + std::ptrdiff_t(c * dim), cand.begin() + std::ptrdiff_t((c + 1) * dim));
-        const std::size_t n = valid.size() / dim;
-        if (n == 0) continue;
-        const Roadmap points(dim, valid, {}, 0);
-        const RoadmapScores scores = ws.score_points(points);
-        const Leg& in_now = legs[i];
-        const double out_now = i + 1 < m ? legs[i + 1].metres : 0.0;
-        double best_gain = 0.0;
-        std::optional<Stop> best_stop;
-        Leg best_in, best_out;
-        for (NodeId c = 0; c < n; ++c) {
-          if (!s.activities.empty() && !scores.may_dwell(c)) continue;
-          bool enables = true;
-          for (ActivityId a : s.activities) {
-            bool found = false;
-            for (const NodeValue& v : scores.activity_nodes(ws.task().relevant[a]))
-              if (v.node == c && v.value > threshold) found = true;
-            enables = enables && found;
-          }
-          if (!enables) continue;
-          const double rate = scores.penalty_rate(c);
-          const double pen_change = s.dwell * (rate - s.rate);
-          if (preferences && pen_change > kTolerance * std::max(1.0, s.dwell * s.rate)) continue;
-          Stop t;
-          t.config.assign(valid.begin() + std::ptrdiff_t(c * dim), valid.begin() + std::ptrdiff_t((c + 1) * dim));
-          t.anchors = refiner.anchors_of(t.config.data(), std::nullopt);
-          if (t.anchors.empty()) continue;
-          t.activities = s.activities;
-          t.dwell = s.dwell;
-          t.rate = rate;
-          const Leg in = refiner.leg(stops[i - 1], t);
-          const Leg out = i + 1 < m ? refiner.leg(t, stops[i + 1]) : Leg{0.0, {}};
-          if (!std::isfinite(in.metres) || !std::isfinite(out.metres)) continue;
-          const double time_gain = (in_now.metres + out_now - in.metres - out.metres) / speed;
-          // Lexicographic with preferences: a lower penalty wins outright, an equal one by time.
-          const double gain = preferences && pen_change < -kTolerance ? 1e12 * -pen_change + time_gain : time_gain;
-          if (gain > best_gain + kTolerance) {
-            best_gain = gain;
-            best_stop = std::move(t);
-            best_in = in;
-            best_out = out;
-          }
-        }
-        if (best_stop) {
-          s = std::move(*best_stop);
-          legs[i] = best_in;
-          if (i + 1 < m) legs[i + 1] = best_out;
-          improved = true;
+  void region_boxes(double radius) {
+    const Roadmap& roadmap = ws_.roadmap();
+    const std::size_t m = stops_.size();
+    box_lo_.assign(m, {});
+    box_hi_.assign(m, {});
+    for (std::size_t i = 1; i < m; ++i) {
+      if (stops_[i].activities.empty()) continue;
+      box_lo_[i].assign(dim_, kInf);
+      box_hi_[i].assign(dim_, -kInf);
+      for (const NodeValue& v : ws_.scores().activity_nodes(ws_.task().relevant[stops_[i].activities[0]])) {
+        if (!(v.value > threshold_)) continue;
+        for (std::size_t d = 0; d < dim_; ++d) {
+          box_lo_[i][d] = std::min(box_lo_[i][d], roadmap.coord(v.node, d) - radius);
+          box_hi_[i][d] = std::max(box_hi_[i][d], roadmap.coord(v.node, d) + radius);
         }
       }
-      if (!improved) break;
+      if (!(box_lo_[i][0] <= box_hi_[i][0])) box_lo_[i].clear();
     }
   }
 
-  // 3. The refined plan over the stops: travel between every pair, the same steps.
+  // Collision-free candidates for stop i, around it and (on the first round) in its region box.
+  std::vector<double> free_candidates(std::size_t i, double radius, bool first_round) {
+    std::vector<double> cand = draw_around(stops_[i].config, radius, o_.candidates, rng_);
+    if (first_round && !box_lo_[i].empty()) {
+      for (std::size_t c = 0; c < o_.region_candidates; ++c)
+        for (std::size_t d = 0; d < dim_; ++d) cand.push_back(rng_.uniform(box_lo_[i][d], box_hi_[i][d]));
+    }
+    const std::size_t drawn = cand.size() / dim_;
+    std::vector<std::uint8_t> free(drawn);
+    ws_.checker().check_points(cand, free);
+    std::vector<double> valid;
+    for (std::size_t c = 0; c < drawn; ++c)
+      if (free[c]) valid.insert(valid.end(), cand.begin() + std::ptrdiff_t(c * dim_), cand.begin() + std::ptrdiff_t((c + 1) * dim_));
+    return valid;
+  }
+
+  // Moves stop i to its best candidate, with the legs either side; false when none gains.
+  bool move_stop(std::size_t i, double radius, bool first_round) {
+    const std::size_t m = stops_.size();
+    Stop& s = stops_[i];
+    const std::vector<double> valid = free_candidates(i, radius, first_round);
+    const std::size_t n = valid.size() / dim_;
+    if (n == 0) return false;
+    const Roadmap points(dim_, valid, {}, 0);
+    const RoadmapScores scores = ws_.score_points(points);
+    const Leg& in_now = legs_[i];
+    const double out_now = i + 1 < m ? legs_[i + 1].metres : 0.0;
+    double best_gain = 0.0;
+    std::optional<Stop> best_stop;
+    Leg best_in, best_out;
+    for (NodeId c = 0; c < n; ++c) {
+      if (!s.activities.empty() && !scores.may_dwell(c)) continue;
+      bool enables = true;
+      for (ActivityId a : s.activities) {
+        bool found = false;
+        for (const NodeValue& v : scores.activity_nodes(ws_.task().relevant[a]))
+          if (v.node == c && v.value > threshold_) found = true;
+        enables = enables && found;
+      }
+      if (!enables) continue;
+      const double rate = scores.penalty_rate(c);
+      const double pen_change = s.dwell * (rate - s.rate);
+      if (preferences_ && pen_change > kTolerance * std::max(1.0, s.dwell * s.rate)) continue;
+      Stop t;
+      t.config.assign(valid.begin() + std::ptrdiff_t(c * dim_), valid.begin() + std::ptrdiff_t((c + 1) * dim_));
+      t.anchors = refiner_.anchors_of(t.config.data(), std::nullopt);
+      if (t.anchors.empty()) continue;
+      t.activities = s.activities;
+      t.dwell = s.dwell;
+      t.rate = rate;
+      const Leg in = refiner_.leg(stops_[i - 1], t);
+      const Leg out = i + 1 < m ? refiner_.leg(t, stops_[i + 1]) : Leg{0.0, {}};
+      if (!std::isfinite(in.metres) || !std::isfinite(out.metres)) continue;
+      const double time_gain = (in_now.metres + out_now - in.metres - out.metres) / speed_;
+      // Lexicographic with preferences: a lower penalty wins outright, an equal one by time.
+      const double gain = preferences_ && pen_change < -kTolerance ? 1e12 * -pen_change + time_gain : time_gain;
+      if (gain > best_gain + kTolerance) {
+        best_gain = gain;
+        best_stop = std::move(t);
+        best_in = in;
+        best_out = out;
+      }
+    }
+    if (!best_stop) return false;
+    s = std::move(*best_stop);
+    legs_[i] = best_in;
+    if (i + 1 < m) legs_[i + 1] = best_out;
+    return true;
+  }
+
+  const TaskSpace& ws_;
+  const Refiner& refiner_;
+  const RefineOptions& o_;
+  std::vector<Stop>& stops_;
+  const std::vector<std::uint8_t>& movable_;
+  std::vector<Leg>& legs_;  // legs_[i]: stop i - 1 to stop i
+  const std::size_t dim_;
+  const double speed_;
+  const bool preferences_;
+  const double threshold_;
+  Rng rng_;
+  std::vector<std::vector<double>> box_lo_, box_hi_;  // empty: no region box
+};
+
+// The refined plan over the stops: travel between every pair, the same steps;
+// nullopt unless it beats `best`.
+std::optional<Solution> refined_solution(const TaskSpace& ws, const Refiner& refiner, const Solution& best,
+                                         const PlanStops& plan, const std::vector<Leg>& legs) {
+  const std::vector<Stop>& stops = plan.stops;
+  const std::size_t m = stops.size();
+  const double speed = ws.speed();
   TaskModel model = ws.build_model(std::span<const NodeId>(&best.nodes[0], 1));
   model.travel.assign(m * m, 0.0f);
   for (std::size_t i = 0; i < m; ++i)
@@ -366,19 +419,40 @@ std::optional<Solution> refine_solution(const TaskSpace& ws, const Solution& bes
   }
   std::vector<PlanStep> steps = best.plan.steps;
   for (std::size_t k = 0; k < steps.size(); ++k) {
-    const auto s = WaypointId(stop_of_step[k]);
+    const auto s = WaypointId(plan.stop_of_step[k]);
     if (steps[k].kind == PlanStep::Kind::go) steps[k].from = s - 1;
     else steps[k].from = s;
     steps[k].to = s;
   }
   Solution out;
   out.plan = evaluate_plan(model, std::move(steps));
-  if (!better_solution(out.plan, best.plan, preferences)) return std::nullopt;
+  if (!better_solution(out.plan, best.plan, ws.has_preferences())) return std::nullopt;
   out.call = best.call;
   out.optimal = false;
   for (const Stop& s : stops) out.configs.insert(out.configs.end(), s.config.begin(), s.config.end());
   for (std::size_t i = 1; i < m; ++i) out.routes.push_back(legs[i].points);
   return out;
+}
+
+}  // namespace
+
+std::optional<Solution> refine_solution(const TaskSpace& ws, const Solution& best, const RefineOptions& o,
+                                        const StopToken& stop) {
+  if (best.nodes.empty() || best.plan.steps.empty() || stop.stop_requested()) return std::nullopt;
+  Refiner refiner(ws, o);
+
+  // 1. The plan's stops in visiting order, and the legs between them.
+  std::optional<PlanStops> plan = plan_stops(ws, refiner, best);
+  if (!plan) return std::nullopt;
+  const std::size_t m = plan->stops.size();
+  std::vector<Leg> legs(m);  // legs[i]: stop i - 1 to stop i
+  for (std::size_t i = 1; i < m; ++i) legs[i] = refiner.leg(plan->stops[i - 1], plan->stops[i]);
+
+  // 2. Coordinate descent over the stops.
+  Descent(ws, refiner, o, *plan, legs).run(stop);
+
+  // 3. The refined plan over the stops.
+  return refined_solution(ws, refiner, best, *plan, legs);
 }
 
 }  // namespace taws
