@@ -291,6 +291,124 @@ PddlFlavour ExternalPlanner::flavour() const {
   return options_.flavour.value_or(preset_flavour(options_.preset));
 }
 
+namespace {
+
+// How a call without an accepted plan ends.
+struct Outcome {
+  PlanStatus status;
+  std::string message;
+};
+
+// The call's files copied to keep_dir/call-N for inspection; a failure is only logged.
+void keep_call_files(const std::filesystem::path& dir, const std::filesystem::path& keep_dir,
+                     std::size_t call, const std::string& who) {
+  std::error_code ec;
+  const auto target = keep_dir / ("call-" + std::to_string(call));
+  std::filesystem::create_directories(target, ec);
+  std::filesystem::copy(dir, target,
+                        std::filesystem::copy_options::recursive |
+                            std::filesystem::copy_options::overwrite_existing,
+                        ec);
+  if (ec) log_warning(who + ": cannot keep its files in " + target.string() + ": " + ec.message());
+}
+
+// The plan files the planner wrote, oldest first, each read or its parse error kept.
+std::vector<Candidate> plan_file_candidates(const std::filesystem::path& dir, std::uint64_t limit) {
+  std::vector<Candidate> candidates;
+  for (const auto& f : plan_files(dir)) {
+    Candidate c;
+    c.source = f.filename().string();
+    try {
+      c.actions = read_plan_text(read_bounded(f, limit), c.source).actions;
+    } catch (const Error& e) {
+      c.unreadable = e.what();
+    }
+    candidates.push_back(std::move(c));
+  }
+  return candidates;
+}
+
+// The newest candidate the validator accepts. A finished planner's last plan is its answer; a
+// killed one's last may be cut short, so fall back. `rejection`: why the newest was rejected.
+std::optional<Plan> accepted_plan(const std::vector<Candidate>& candidates, const TaskModel& model,
+                                  const PddlNames& names, bool use_times, bool stopped,
+                                  std::string& rejection) {
+  for (std::size_t i = candidates.size(); i-- > 0;) {
+    const Candidate& c = candidates[i];
+    const ExternalPlanCheck check = c.unreadable.empty()
+                                        ? check_external_plan(c.actions, model, names, use_times)
+                                        : ExternalPlanCheck{false, c.unreadable, {}};
+    if (check.valid) return check.plan;
+    if (rejection.empty()) rejection = c.source + ": " + check.reason;
+    if (!stopped) break;
+  }
+  return std::nullopt;
+}
+
+// A planner that exited by itself: what its message or exit code says, if it says anything.
+std::optional<Outcome> exit_outcome(const std::string& who, bool fd, const SubprocessResult& run,
+                                    const std::string& unsolvable) {
+  if (!unsolvable.empty()) return Outcome{PlanStatus::unsolvable, who + ": " + unsolvable};
+  if (fd && (run.exit_code == kFdTranslateUnsolvable || run.exit_code == kFdSearchUnsolvable ||
+             run.exit_code == kFdSearchUnsolvedIncomplete))
+    return Outcome{PlanStatus::unsolvable,
+                   who + ": exit code " + std::to_string(run.exit_code) + " (no plan exists)"};
+  if (fd && (run.exit_code == kFdTranslateOutOfTime || run.exit_code == kFdSearchOutOfTime))
+    return Outcome{PlanStatus::timeout, who + ": its own time limit ran out (exit code " +
+                                            std::to_string(run.exit_code) + ")"};
+  if (run.exit_code == kTimeoutCommandExpired)
+    return Outcome{PlanStatus::timeout,
+                   who + ": its own time limit ran out (exit code 124, as `timeout` reports)"};
+  // Out of memory is capacity too: the anytime loop should shrink the sample, as after a timeout.
+  if (fd && (run.exit_code == kFdTranslateOutOfMemory || run.exit_code == kFdSearchOutOfMemory ||
+             run.exit_code == kFdSearchOutOfMemoryAndTime))
+    return Outcome{PlanStatus::timeout,
+                   who + ": out of memory (exit code " + std::to_string(run.exit_code) + ")"};
+  return std::nullopt;
+}
+
+// What a call without an accepted plan comes to: the validator's rejection, the planner's own
+// verdict, or how the process ended.
+Outcome no_plan_outcome(const std::string& who, const ExternalPlannerOptions& options,
+                        const SubprocessResult& run, const StopToken& stop,
+                        const PlannerOutput& printed, const std::string& out,
+                        const std::string& err, const std::string& rejection) {
+  const bool stopped = run.killed_at_deadline || run.output_overflow;
+  if (!rejection.empty() && !stopped)
+    return {PlanStatus::error, who + ": plan rejected by the validator: " + rejection};
+
+  const std::string unsolvable =
+      !printed.unsolvable.empty() ? printed.unsolvable : parse_planner_output(err).unsolvable;
+  const bool fd = options.preset == PlannerPreset::fast_downward;
+  if (!stopped && run.exited) {
+    if (std::optional<Outcome> o = exit_outcome(who, fd, run, unsolvable)) return std::move(*o);
+  }
+  if (run.output_overflow)
+    return {PlanStatus::error, who + ": stopped after more than " +
+                                   std::to_string(options.output_limit_bytes >> 20) +
+                                   " MiB of output"};
+  if (run.killed_at_deadline) {
+    std::string m =
+        who + (stop.interrupted() ? ": interrupted" : ": no plan within the time limit");
+    if (!rejection.empty()) m += " (last printed plan rejected: " + rejection + ")";
+    return {PlanStatus::timeout, m};
+  }
+  const std::string said = last_line(err).empty() ? last_line(out) : last_line(err);
+  if (!run.exited && run.signal == SIGXCPU)
+    return {PlanStatus::timeout,
+            who + ": its CPU time limit ran out (" + signal_name(run.signal) + ")"};
+  if (!run.exited)
+    return {PlanStatus::error,
+            who + ": ended by " + signal_name(run.signal) + (said.empty() ? "" : ": " + said)};
+  if (run.exit_code != 0)
+    return {PlanStatus::error, who + ": exit code " + std::to_string(run.exit_code) +
+                                   (said.empty() ? "" : ": " + said)};
+  return {PlanStatus::error,
+          who + ": finished without a plan" + (said.empty() ? "" : ": " + said)};
+}
+
+}  // namespace
+
 PlannerResult ExternalPlanner::solve(const TaskModel& model, const StopToken& stop) {
   Stopwatch clock;
   PlannerResult result;
@@ -346,17 +464,7 @@ PlannerResult ExternalPlanner::solve(const TaskModel& model, const StopToken& st
   so.grace_seconds = options_.grace_seconds;
   so.output_limit_bytes = options_.output_limit_bytes;
   const SubprocessResult run = run_subprocess(argv, stop, so);
-  if (!options_.keep_dir.empty()) {
-    std::error_code ec;
-    const auto target = options_.keep_dir / ("call-" + std::to_string(calls_));
-    std::filesystem::create_directories(target, ec);
-    std::filesystem::copy(dir->path(), target,
-                          std::filesystem::copy_options::recursive |
-                              std::filesystem::copy_options::overwrite_existing,
-                          ec);
-    if (ec)
-      log_warning(who + ": cannot keep its files in " + target.string() + ": " + ec.message());
-  }
+  if (!options_.keep_dir.empty()) keep_call_files(dir->path(), options_.keep_dir, calls_, who);
   if (!run.started)
     return done(PlanStatus::error, who + ": cannot run '" + argv[0] + "': " + run.start_error);
   const std::string out = read_bounded(so.stdout_file, options_.output_limit_bytes);
@@ -367,85 +475,21 @@ PlannerResult ExternalPlanner::solve(const TaskModel& model, const StopToken& st
                 ")");
 
   // Candidate plans, oldest first: the plan files it wrote, else the plans it printed.
-  std::vector<Candidate> candidates;
-  for (const auto& f : plan_files(dir->path())) {
-    Candidate c;
-    c.source = f.filename().string();
-    try {
-      c.actions = read_plan_text(read_bounded(f, options_.output_limit_bytes), c.source).actions;
-    } catch (const Error& e) {
-      c.unreadable = e.what();
-    }
-    candidates.push_back(std::move(c));
-  }
+  std::vector<Candidate> candidates = plan_file_candidates(dir->path(), options_.output_limit_bytes);
   const PlannerOutput printed = parse_planner_output(out);
   if (candidates.empty()) {
     for (std::size_t i = 0; i < printed.plans.size(); ++i)
       candidates.push_back({"printed plan " + std::to_string(i + 1), printed.plans[i].actions, ""});
   }
   const bool stopped = run.killed_at_deadline || run.output_overflow;
-  const bool use_times = flavour() == PddlFlavour::temporal;
   std::string rejection;
-  // A finished planner's last plan is its answer; a killed one's last may be cut short, so fall
-  // back.
-  for (std::size_t i = candidates.size(); i-- > 0;) {
-    const Candidate& c = candidates[i];
-    const ExternalPlanCheck check = c.unreadable.empty()
-                                        ? check_external_plan(c.actions, model, names, use_times)
-                                        : ExternalPlanCheck{false, c.unreadable, {}};
-    if (check.valid) {
-      result.plan = check.plan;
-      return done(PlanStatus::solved);
-    }
-    if (rejection.empty()) rejection = c.source + ": " + check.reason;
-    if (!stopped) break;
+  if (std::optional<Plan> p = accepted_plan(candidates, model, names,
+                                            flavour() == PddlFlavour::temporal, stopped, rejection)) {
+    result.plan = std::move(*p);
+    return done(PlanStatus::solved);
   }
-  if (!rejection.empty() && !stopped)
-    return done(PlanStatus::error, who + ": plan rejected by the validator: " + rejection);
-
-  const std::string unsolvable =
-      !printed.unsolvable.empty() ? printed.unsolvable : parse_planner_output(err).unsolvable;
-  const bool fd = options_.preset == PlannerPreset::fast_downward;
-  if (!stopped && run.exited) {
-    if (!unsolvable.empty()) return done(PlanStatus::unsolvable, who + ": " + unsolvable);
-    if (fd && (run.exit_code == kFdTranslateUnsolvable || run.exit_code == kFdSearchUnsolvable ||
-               run.exit_code == kFdSearchUnsolvedIncomplete))
-      return done(PlanStatus::unsolvable,
-                  who + ": exit code " + std::to_string(run.exit_code) + " (no plan exists)");
-    if (fd && (run.exit_code == kFdTranslateOutOfTime || run.exit_code == kFdSearchOutOfTime))
-      return done(PlanStatus::timeout, who + ": its own time limit ran out (exit code " +
-                                           std::to_string(run.exit_code) + ")");
-    if (run.exit_code == kTimeoutCommandExpired)
-      return done(PlanStatus::timeout,
-                  who + ": its own time limit ran out (exit code 124, as `timeout` reports)");
-    // Out of memory is capacity too: the anytime loop should shrink the sample, as after a timeout.
-    if (fd && (run.exit_code == kFdTranslateOutOfMemory || run.exit_code == kFdSearchOutOfMemory ||
-               run.exit_code == kFdSearchOutOfMemoryAndTime))
-      return done(PlanStatus::timeout,
-                  who + ": out of memory (exit code " + std::to_string(run.exit_code) + ")");
-  }
-  if (run.output_overflow)
-    return done(PlanStatus::error, who + ": stopped after more than " +
-                                       std::to_string(options_.output_limit_bytes >> 20) +
-                                       " MiB of output");
-  if (run.killed_at_deadline) {
-    std::string m =
-        who + (stop.interrupted() ? ": interrupted" : ": no plan within the time limit");
-    if (!rejection.empty()) m += " (last printed plan rejected: " + rejection + ")";
-    return done(PlanStatus::timeout, m);
-  }
-  const std::string said = last_line(err).empty() ? last_line(out) : last_line(err);
-  if (!run.exited && run.signal == SIGXCPU)
-    return done(PlanStatus::timeout,
-                who + ": its CPU time limit ran out (" + signal_name(run.signal) + ")");
-  if (!run.exited)
-    return done(PlanStatus::error,
-                who + ": ended by " + signal_name(run.signal) + (said.empty() ? "" : ": " + said));
-  if (run.exit_code != 0)
-    return done(PlanStatus::error, who + ": exit code " + std::to_string(run.exit_code) +
-                                       (said.empty() ? "" : ": " + said));
-  return done(PlanStatus::error,
-              who + ": finished without a plan" + (said.empty() ? "" : ": " + said));
+  Outcome o = no_plan_outcome(who, options_, run, stop, printed, out, err, rejection);
+  return done(o.status, std::move(o.message));
 }
 
 }  // namespace taws
