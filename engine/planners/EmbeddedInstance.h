@@ -108,6 +108,14 @@ struct Instance {
   std::string analyse();
 
  private:
+  // The stages of analyse(), in order.
+  void link_precedence();
+  void find_doable();
+  std::string build_groups();
+  void find_relevant();
+  void rank_relevant();
+  void fill_site_bits();
+
   bool on_cycle(ActivityId start) const;
 };
 
@@ -129,6 +137,16 @@ inline bool Instance::on_cycle(ActivityId start) const {
 inline std::string Instance::analyse() {
   k = model.waypoint_count();
   n = model.activities.size();
+  link_precedence();
+  find_doable();
+  if (std::string why = build_groups(); !why.empty()) return why;
+  find_relevant();
+  rank_relevant();
+  fill_site_bits();
+  return {};
+}
+
+inline void Instance::link_precedence() {
   preds.assign(n, {});
   succs.assign(n, {});
   for (const Precedence& p : model.precedence) {
@@ -140,7 +158,9 @@ inline std::string Instance::analyse() {
       std::sort(list.begin(), list.end());
       list.erase(std::unique(list.begin(), list.end()), list.end());
     }
+}
 
+inline void Instance::find_doable() {
   // Where each activity can be done; the base condition of doability.
   sites.assign(n, {});
   std::vector<char> enabled_somewhere(n, 0), enabled_at_dwell(n, 0);
@@ -185,7 +205,10 @@ inline std::string Instance::analyse() {
         }
     }
   }
+}
 
+// The goal groups that need something, over their doable members; why not when one cannot be met.
+inline std::string Instance::build_groups() {
   group_of.assign(n, -1);
   groups.clear();
   for (std::size_t g = 0; g < model.goal.size(); ++g) {
@@ -213,8 +236,11 @@ inline std::string Instance::analyse() {
     for (ActivityId a : group.members) group_of[a] = int(groups.size());
     groups.push_back(std::move(group));
   }
+  return {};
+}
 
-  // Relevant: what the goal can use, plus everything those need first.
+// Relevant: what the goal can use, plus everything those need first.
+inline void Instance::find_relevant() {
   is_relevant.assign(n, 0);
   std::vector<ActivityId> stack;
   for (const Group& g : groups)
@@ -229,8 +255,10 @@ inline std::string Instance::analyse() {
   relevant.clear();
   for (ActivityId a = 0; a < n; ++a)
     if (is_relevant[a]) relevant.push_back(a);
+}
 
-  // Kahn's order over the relevant activities (all acyclic: they are doable).
+// Kahn's order over the relevant activities (all acyclic: they are doable).
+inline void Instance::rank_relevant() {
   topo_rank.assign(n, -1);
   std::vector<std::size_t> waiting(n, 0);
   std::vector<ActivityId> ready;
@@ -246,14 +274,15 @@ inline std::string Instance::analyse() {
     for (ActivityId s : succs[a])
       if (is_relevant[s] && --waiting[s] == 0) ready.push_back(s);
   }
+}
 
+inline void Instance::fill_site_bits() {
   const std::size_t words = (k + 63) / 64;
   site_bits.assign(n, {});
   for (ActivityId a : relevant) {
     site_bits[a].assign(words, 0);
     for (WaypointId w : sites[a]) site_bits[a][w >> 6] |= std::uint64_t(1) << (w & 63);
   }
-  return {};
 }
 
 }  // namespace taws::embedded
