@@ -66,6 +66,11 @@ class SubsetDp {
     std::fill_n(table.dur.get() + std::size_t(subset) * n_, n_, kInf);
   }
   std::uint32_t previous_waypoint(std::uint32_t subset, std::uint32_t u, const Table& table) const;
+  // The stages of run(): the table with only the start set, one subset's expansion, the walk back.
+  Table make_table(std::uint32_t subsets) const;
+  void expand(Table& table, std::uint32_t s, const std::vector<std::uint32_t>& ready, const float* y,
+              const double* y_pen, const Cost& best) const;
+  Sequence walk_back(const Table& table, std::uint32_t subset, std::uint32_t u) const;
 
   const Instance& in_;
   std::size_t r_ = 0;                  // relevant activities
@@ -270,16 +275,12 @@ inline std::uint32_t SubsetDp::previous_waypoint(std::uint32_t subset, std::uint
   return best;
 }
 
-inline DpResult SubsetDp::run(const Cost* bound, const StopToken& stop) {
-  DpResult result;
-  if (r_ > kMaxActivities) return result;
-  prepare();
+// Rows are initialised on first write: untouched memory costs neither time nor
+// resident pages, so the deadline holds even for tables of hundreds of megabytes.
+// Only cells with a finite duration are ever read in act and pen.
+inline SubsetDp::Table SubsetDp::make_table(std::uint32_t subsets) const {
   const bool by_penalty = in_.order.by_penalty();
-  const std::uint32_t subsets = std::uint32_t(1) << r_;
   const std::size_t cells = std::size_t(subsets) * n_;
-  // Rows are initialised on first write: untouched memory costs neither time nor
-  // resident pages, so the deadline holds even for tables of hundreds of megabytes.
-  // Only cells with a finite duration are ever read in act and pen.
   Table table;
   table.dur.reset(new float[cells]);
   table.act.reset(new std::uint8_t[cells]);
@@ -288,6 +289,63 @@ inline DpResult SubsetDp::run(const Cost* bound, const StopToken& stop) {
   touch(table, 0);
   table.dur[0] = 0.0f;  // nothing done, robot at the start
   if (by_penalty) table.pen[0] = 0.0;
+  return table;
+}
+
+// From subset s, with y[u] (and y_pen[u]) the best arrival at each candidate:
+// "do a at u" for each ready activity a, into the states of s + a.
+inline void SubsetDp::expand(Table& table, std::uint32_t s, const std::vector<std::uint32_t>& ready,
+                             const float* y, const double* y_pen, const Cost& best) const {
+  const bool by_penalty = in_.order.by_penalty();
+  for (std::uint32_t i : ready) {
+    const std::uint32_t next = s | (std::uint32_t(1) << i);
+    touch(table, next);
+    float* next_dur = table.dur.get() + std::size_t(next) * n_;
+    double* next_pen = by_penalty ? table.pen.get() + std::size_t(next) * n_ : nullptr;
+    std::uint8_t* next_act = table.act.get() + std::size_t(next) * n_;
+    const ActivityId a = in_.relevant[i];
+    for (std::uint32_t u : sites_[i]) {
+      if (y[u] == kInf) continue;
+      const float d = y[u] + dur_f_[i];
+      if (!by_penalty) {
+        if (d < next_dur[u] && double(d) < best.duration) {
+          next_dur[u] = d;
+          next_act[u] = std::uint8_t(i);
+        }
+        continue;
+      }
+      const Cost candidate{y_pen[u] + in_.act_cost(a, wp_[u]).penalty, double(d)};
+      if (in_.order.cannot_beat(candidate, best)) continue;
+      if (next_dur[u] == kInf || in_.order.less(candidate, Cost{next_pen[u], double(next_dur[u])})) {
+        next_dur[u] = d;
+        next_pen[u] = candidate.penalty;
+        next_act[u] = std::uint8_t(i);
+      }
+    }
+  }
+}
+
+// Walk back from the best goal state: the last activity is stored, the previous waypoint is recomputed.
+inline Sequence SubsetDp::walk_back(const Table& table, std::uint32_t subset, std::uint32_t u) const {
+  Sequence sequence;
+  std::uint32_t s = subset;
+  while (s != 0) {
+    const std::uint8_t i = table.act[std::size_t(s) * n_ + u];
+    sequence.push_back({in_.relevant[i], wp_[u]});
+    s &= ~(std::uint32_t(1) << i);
+    u = previous_waypoint(s, u, table);
+  }
+  std::reverse(sequence.begin(), sequence.end());
+  return sequence;
+}
+
+inline DpResult SubsetDp::run(const Cost* bound, const StopToken& stop) {
+  DpResult result;
+  if (r_ > kMaxActivities) return result;
+  prepare();
+  const bool by_penalty = in_.order.by_penalty();
+  const std::uint32_t subsets = std::uint32_t(1) << r_;
+  Table table = make_table(subsets);
 
   const double inf = std::numeric_limits<double>::infinity();
   Cost best = bound ? *bound : Cost{inf, inf};
@@ -341,45 +399,12 @@ inline DpResult SubsetDp::run(const Cost* bound, const StopToken& stop) {
 
     arrive(dur, pen, rows, y.data(), y_pen.data(), x.data(), scratch.data(), class_used);
     work += std::uint64_t(rows.size()) * n_ + n_;
-    for (std::uint32_t i : ready) {
-      const std::uint32_t next = s | (std::uint32_t(1) << i);
-      touch(table, next);
-      float* next_dur = table.dur.get() + std::size_t(next) * n_;
-      double* next_pen = by_penalty ? table.pen.get() + std::size_t(next) * n_ : nullptr;
-      std::uint8_t* next_act = table.act.get() + std::size_t(next) * n_;
-      const ActivityId a = in_.relevant[i];
-      for (std::uint32_t u : sites_[i]) {
-        if (y[u] == kInf) continue;
-        const float d = y[u] + dur_f_[i];
-        if (!by_penalty) {
-          if (d < next_dur[u] && double(d) < best.duration) {
-            next_dur[u] = d;
-            next_act[u] = std::uint8_t(i);
-          }
-          continue;
-        }
-        const Cost candidate{y_pen[u] + in_.act_cost(a, wp_[u]).penalty, double(d)};
-        if (in_.order.cannot_beat(candidate, best)) continue;
-        if (next_dur[u] == kInf || in_.order.less(candidate, Cost{next_pen[u], double(next_dur[u])})) {
-          next_dur[u] = d;
-          next_pen[u] = candidate.penalty;
-          next_act[u] = std::uint8_t(i);
-        }
-      }
-    }
+    expand(table, s, ready, y.data(), y_pen.data(), best);
   }
 
   result.finished = true;
   if (!result.found) return result;
-  // Walk back: the last activity is stored, the previous waypoint is recomputed.
-  std::uint32_t s = best_subset, u = best_u;
-  while (s != 0) {
-    const std::uint8_t i = table.act[std::size_t(s) * n_ + u];
-    result.sequence.push_back({in_.relevant[i], wp_[u]});
-    s &= ~(std::uint32_t(1) << i);
-    u = previous_waypoint(s, u, table);
-  }
-  std::reverse(result.sequence.begin(), result.sequence.end());
+  result.sequence = walk_back(table, best_subset, best_u);
   return result;
 }
 
