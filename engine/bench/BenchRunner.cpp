@@ -524,18 +524,20 @@ void run_job(const BenchConfig& c, const BenchJob& job, ResultsDb& db) {
   db.finish_run(row);
 }
 
-SweepSummary run_sweep(const BenchConfig& c, const std::vector<BenchJob>& jobs, const StopToken& stop,
-                       const std::vector<std::filesystem::path>& also_finished) {
-  validate(c);
-  SweepSummary summary;
-  summary.jobs = jobs.size();
-  // One finished run in the summary, by the status it was recorded with.
-  const auto count = [&](const std::string& status) {
-    if (status == kRunDone) ++summary.done;
-    else if (status == kRunOverrun) ++summary.overrun;
-    else if (status == kRunError) ++summary.errors;
-    else ++summary.crashed;
-  };
+namespace {
+
+// One finished run in the summary, by the status it was recorded with.
+void count_run(SweepSummary& summary, const std::string& status) {
+  if (status == kRunDone) ++summary.done;
+  else if (status == kRunOverrun) ++summary.overrun;
+  else if (status == kRunError) ++summary.errors;
+  else ++summary.crashed;
+}
+
+// Records the sweep's settings in its database (which refuses those of another
+// sweep) and returns the runs finished there or in `also_finished`.
+std::set<std::pair<std::string, std::string>> open_sweep(const BenchConfig& c,
+                                                         const std::vector<std::filesystem::path>& also_finished) {
   std::set<std::pair<std::string, std::string>> finished;
   {
     ResultsDb db(c.out);
@@ -554,6 +556,98 @@ SweepSummary run_sweep(const BenchConfig& c, const std::vector<BenchJob>& jobs, 
     for (const RunRow& r : db.runs())
       if (finished_status(r.status, c.retry_failed)) finished.insert({r.approach, r.problem});
   }
+  return finished;
+}
+
+// The job's row, recorded as running before its child starts.
+RunRow begin_job(const BenchConfig& c, const BenchJob& job, const std::string& host) {
+  RunRow row;
+  row.approach = job.approach;
+  row.problem = job.problem.name();
+  row.doughnuts = job.problem.doughnuts;
+  row.variant = job.problem.variant;
+  row.started_at = utc_now();
+  row.host = host;
+  row.worker = c.worker;
+  {
+    // Closed before fork: a child must never inherit an open SQLite connection.
+    ResultsDb db(c.out);
+    db.begin_run(row);
+  }
+  return row;
+}
+
+// How a run's child ended, as the sweep saw it.
+struct ChildEnd {
+  std::string failure, message;  // failure: the status to record; empty when the child recorded its own
+  bool stopped = false;          // killed because the sweep is stopping
+};
+
+// Waits for child `pid`, killing it past `wall_limit` seconds or once `stop` says so.
+ChildEnd wait_for_child(pid_t pid, const Stopwatch& clock, double wall_limit, const BenchConfig& c,
+                        const BenchJob& job, const StopToken& stop, SweepProgress& progress) {
+  ChildEnd end;
+  int status = 0;
+  while (true) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid || (r < 0 && errno != EINTR)) break;
+    if (clock.seconds() > wall_limit) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      end.failure = kRunOverrun;
+      end.message = "still running after " + format_double(wall_limit) + " s (time limit " + format_double(c.time_limit) +
+                    " s plus margin); killed";
+      break;
+    }
+    if (stop.stop_requested()) {
+      // Left `running`: a resumed sweep redoes it.
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      end.stopped = true;
+      return end;
+    }
+    progress.running(job, clock.seconds());
+    std::this_thread::sleep_for(kPollInterval);
+  }
+  if (end.failure.empty() && WIFSIGNALED(status)) {
+    end.failure = kRunCrashed;
+    end.message = std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+  } else if (end.failure.empty() && WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+    end.failure = kRunCrashed;
+    end.message = "exited with status " + std::to_string(WEXITSTATUS(status));
+  }
+  return end;
+}
+
+// Records a failure the child could not, and returns the run's final status.
+std::string finish_job(const BenchConfig& c, const BenchJob& job, const RunRow& row, const ChildEnd& end,
+                       const Stopwatch& clock, SweepProgress& progress) {
+  ResultsDb db(c.out);
+  if (!end.failure.empty()) db.mark_failed(row.approach, row.problem, end.failure, end.message, clock.seconds());
+  const auto now = db.run(row.approach, row.problem);
+  std::string final_status = now ? now->status : std::string(kRunCrashed);
+  if (final_status == kRunRunning) {
+    // The child exited cleanly without its row: count it as a crash.
+    db.mark_failed(row.approach, row.problem, kRunCrashed, "exited without recording its result", clock.seconds());
+    final_status = kRunCrashed;
+  }
+  if (c.verbose && now) {
+    progress.clear();
+    log_info(job.approach + " " + row.problem + ": " + final_status + " " + now->result +
+             (now->best_duration ? " duration " + format_double(*now->best_duration) : std::string()) + " (" +
+             clock_text(clock.seconds()) + ")" + (end.failure.empty() ? "" : ": " + end.message));
+  }
+  return final_status;
+}
+
+}  // namespace
+
+SweepSummary run_sweep(const BenchConfig& c, const std::vector<BenchJob>& jobs, const StopToken& stop,
+                       const std::vector<std::filesystem::path>& also_finished) {
+  validate(c);
+  SweepSummary summary;
+  summary.jobs = jobs.size();
+  const std::set<std::pair<std::string, std::string>> finished = open_sweep(c, also_finished);
   std::vector<BenchJob> todo;
   for (const BenchJob& j : jobs)
     if (!finished.count({j.approach, j.problem.name()})) todo.push_back(j);
@@ -566,88 +660,29 @@ SweepSummary run_sweep(const BenchConfig& c, const std::vector<BenchJob>& jobs, 
       summary.interrupted = true;
       break;
     }
-    RunRow row;
-    row.approach = job.approach;
-    row.problem = job.problem.name();
-    row.doughnuts = job.problem.doughnuts;
-    row.variant = job.problem.variant;
-    row.started_at = utc_now();
-    row.host = host;
-    row.worker = c.worker;
-    {
-      // Closed before fork: a child must never inherit an open SQLite connection.
-      ResultsDb db(c.out);
-      db.begin_run(row);
-    }
+    const RunRow row = begin_job(c, job, host);
     std::fflush(stdout);
     std::fflush(stderr);
     const pid_t parent = ::getpid();
     const pid_t pid = ::fork();
     if (pid == 0) child_main(c, job, parent);
     const Stopwatch clock;
-    std::string failure, message;
+    ChildEnd end;
     if (pid < 0) {
-      failure = kRunError;
-      message = std::string("fork failed: ") + std::strerror(errno);
+      end.failure = kRunError;
+      end.message = std::string("fork failed: ") + std::strerror(errno);
     } else {
-      int status = 0;
-      bool stopped = false;
-      while (true) {
-        const pid_t r = ::waitpid(pid, &status, WNOHANG);
-        if (r == pid || (r < 0 && errno != EINTR)) break;
-        if (clock.seconds() > wall_limit) {
-          ::kill(pid, SIGKILL);
-          ::waitpid(pid, &status, 0);
-          failure = kRunOverrun;
-          message = "still running after " + format_double(wall_limit) + " s (time limit " + format_double(c.time_limit) +
-                    " s plus margin); killed";
-          break;
-        }
-        if (stop.stop_requested()) {
-          // Left `running`: a resumed sweep redoes it.
-          ::kill(pid, SIGKILL);
-          ::waitpid(pid, &status, 0);
-          stopped = true;
-          break;
-        }
-        progress.running(job, clock.seconds());
-        std::this_thread::sleep_for(kPollInterval);
-      }
-      if (stopped) {
+      end = wait_for_child(pid, clock, wall_limit, c, job, stop, progress);
+      if (end.stopped) {
         summary.interrupted = true;
         // The child may have recorded its result just before it was killed:
         // the summary counts what the database holds.
         const auto now = ResultsDb(c.out).run(row.approach, row.problem);
-        if (now && now->status != kRunRunning) count(now->status);
+        if (now && now->status != kRunRunning) count_run(summary, now->status);
         break;
       }
-      if (failure.empty() && WIFSIGNALED(status)) {
-        failure = kRunCrashed;
-        message = std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
-      } else if (failure.empty() && WIFEXITED(status) && WEXITSTATUS(status) != 0) {
-        failure = kRunCrashed;
-        message = "exited with status " + std::to_string(WEXITSTATUS(status));
-      }
     }
-    std::string final_status;
-    {
-      ResultsDb db(c.out);
-      if (!failure.empty()) db.mark_failed(row.approach, row.problem, failure, message, clock.seconds());
-      const auto now = db.run(row.approach, row.problem);
-      final_status = now ? now->status : std::string(kRunCrashed);
-      if (final_status == kRunRunning) {
-        // The child exited cleanly without its row: count it as a crash.
-        db.mark_failed(row.approach, row.problem, kRunCrashed, "exited without recording its result", clock.seconds());
-        final_status = kRunCrashed;
-      }
-      if (c.verbose && now) {
-        progress.clear();
-        log_info(job.approach + " " + row.problem + ": " + final_status + " " + now->result +
-                 (now->best_duration ? " duration " + format_double(*now->best_duration) : std::string()) + " (" +
-                 clock_text(clock.seconds()) + ")" + (failure.empty() ? "" : ": " + message));
-      }
-    }
-    count(final_status);
+    count_run(summary, finish_job(c, job, row, end, clock, progress));
     progress.finished(clock.seconds());
   }
   return summary;
