@@ -130,20 +130,11 @@ bool process_group_alive(pid_t pgid) {
   return false;
 }
 
-SubprocessResult run_subprocess(const std::vector<std::string>& argv, const StopToken& stop,
-                                const SubprocessOptions& options) {
-  Stopwatch clock;
-  SubprocessResult r;
-  if (argv.empty() || argv[0].empty()) {
-    r.start_error = "empty command";
-    return r;
-  }
-  // The child changes directory before exec: make a relative program path absolute first.
-  std::string program = argv[0];
-  if (program.find('/') != std::string::npos && program[0] != '/')
-    program = std::filesystem::absolute(program).lexically_normal().string();
+namespace {
 
-  SpawnSetup setup;
+// Standard streams to /dev/null and the output files, the working directory,
+// and a new process group with a clean signal state.
+void configure_spawn(SpawnSetup& setup, const SubprocessOptions& options) {
   ::posix_spawn_file_actions_addopen(&setup.actions_, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   ::posix_spawn_file_actions_addopen(&setup.actions_, STDOUT_FILENO, options.stdout_file.c_str(),
                                      O_WRONLY | O_CREAT | O_TRUNC, 0600);
@@ -166,6 +157,78 @@ SubprocessResult run_subprocess(const std::vector<std::string>& argv, const Stop
   sigemptyset(&defaults);
   for (int s : kDefaultSignals) sigaddset(&defaults, s);
   ::posix_spawnattr_setsigdefault(&setup.attr_, &defaults);
+}
+
+// Waits until the program ends (true), or until `stop` or the output bound ends
+// the wait (false, with the reason set in r).
+bool watch(pid_t pid, const PidFd& pidfd, const StopToken& stop, const SubprocessOptions& options,
+           SubprocessResult& r) {
+  auto poll = std::chrono::duration_cast<std::chrono::microseconds>(kFirstPoll);
+  while (true) {
+    if (has_ended(pid, false)) return true;
+    if (stop.stop_requested()) {
+      r.killed_at_deadline = true;
+      return false;
+    }
+    if (bytes_in(options.stdout_file) + bytes_in(options.stderr_file) >
+        options.output_limit_bytes) {
+      r.output_overflow = true;
+      return false;
+    }
+    if (pidfd.valid()) {
+      // Wakes the moment the program ends, else at the next check of deadline and output.
+      const double left_ms = stop.remaining() * 1e3;
+      const auto step = std::chrono::duration_cast<std::chrono::milliseconds>(kLongestPoll).count();
+      pidfd.wait_ms(int(std::clamp(std::ceil(left_ms), 1.0, double(step))));
+      continue;
+    }
+    std::this_thread::sleep_for(poll);
+    poll = std::min(poll * 2, std::chrono::duration_cast<std::chrono::microseconds>(kLongestPoll));
+  }
+}
+
+// Ends the program if it still runs, then whatever it left in its group; the
+// program itself stays unreaped.
+void end_group(pid_t pid, bool ended, const SubprocessOptions& options, SubprocessResult& r) {
+  if (!ended) {
+    // Ask politely (a planner may flush its best plan), then insist.
+    ::kill(-pid, SIGTERM);
+    Stopwatch grace;
+    while (!ended && grace.seconds() < options.grace_seconds) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      ended = has_ended(pid, false);
+    }
+    if (!ended) ::kill(-pid, SIGKILL);
+    has_ended(pid, true);
+  }
+  // Whatever the program left behind in its group goes too. The program is not
+  // reaped yet, so the group id is still its own and this reaches only that group.
+  if (process_group_alive(pid)) {
+    ::kill(-pid, SIGKILL);
+    Stopwatch wait;
+    while (process_group_alive(pid) && wait.seconds() < kGroupGoneSeconds)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    r.group_left_running = process_group_alive(pid);
+  }
+}
+
+}  // namespace
+
+SubprocessResult run_subprocess(const std::vector<std::string>& argv, const StopToken& stop,
+                                const SubprocessOptions& options) {
+  Stopwatch clock;
+  SubprocessResult r;
+  if (argv.empty() || argv[0].empty()) {
+    r.start_error = "empty command";
+    return r;
+  }
+  // The child changes directory before exec: make a relative program path absolute first.
+  std::string program = argv[0];
+  if (program.find('/') != std::string::npos && program[0] != '/')
+    program = std::filesystem::absolute(program).lexically_normal().string();
+
+  SpawnSetup setup;
+  configure_spawn(setup, options);
 
   std::vector<char*> args;
   args.push_back(program.data());
@@ -187,53 +250,9 @@ SubprocessResult run_subprocess(const std::vector<std::string>& argv, const Stop
   r.started = true;
   r.pid = pid;
 
-  bool ended = false;
   const PidFd pidfd(pid);
-  auto poll = std::chrono::duration_cast<std::chrono::microseconds>(kFirstPoll);
-  while (true) {
-    if (has_ended(pid, false)) {
-      ended = true;
-      break;
-    }
-    if (stop.stop_requested()) {
-      r.killed_at_deadline = true;
-      break;
-    }
-    if (bytes_in(options.stdout_file) + bytes_in(options.stderr_file) >
-        options.output_limit_bytes) {
-      r.output_overflow = true;
-      break;
-    }
-    if (pidfd.valid()) {
-      // Wakes the moment the program ends, else at the next check of deadline and output.
-      const double left_ms = stop.remaining() * 1e3;
-      const auto step = std::chrono::duration_cast<std::chrono::milliseconds>(kLongestPoll).count();
-      pidfd.wait_ms(int(std::clamp(std::ceil(left_ms), 1.0, double(step))));
-      continue;
-    }
-    std::this_thread::sleep_for(poll);
-    poll = std::min(poll * 2, std::chrono::duration_cast<std::chrono::microseconds>(kLongestPoll));
-  }
-  if (!ended) {
-    // Ask politely (a planner may flush its best plan), then insist.
-    ::kill(-pid, SIGTERM);
-    Stopwatch grace;
-    while (!ended && grace.seconds() < options.grace_seconds) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      ended = has_ended(pid, false);
-    }
-    if (!ended) ::kill(-pid, SIGKILL);
-    has_ended(pid, true);
-  }
-  // Whatever the program left behind in its group goes too. The program is not
-  // reaped yet, so the group id is still its own and this reaches only that group.
-  if (process_group_alive(pid)) {
-    ::kill(-pid, SIGKILL);
-    Stopwatch wait;
-    while (process_group_alive(pid) && wait.seconds() < kGroupGoneSeconds)
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    r.group_left_running = process_group_alive(pid);
-  }
+  const bool ended = watch(pid, pidfd, stop, options, r);
+  end_group(pid, ended, options, r);
   int status = 0;
   reap_blocking(pid, status);
   if (WIFEXITED(status)) {
