@@ -261,6 +261,116 @@ void MeshCollisionChecker::build_triangle_scene() {
   triangle_scene_->commit();
 }
 
+namespace {
+
+// The boundary pieces of the swept obstacle (see build_swept_scene), in scene coordinates.
+struct SweptPieces {
+  std::vector<float> face_vertices;     // offset faces: 3 vertices x y z each
+  std::vector<float> capsule_vertices;  // x y z r, two per capsule
+  std::vector<float> spheres;           // x y z r
+};
+
+SweptPieces swept_pieces(const std::vector<float>& vertices, const std::vector<std::uint32_t>& triangles,
+                         double r) {
+  const float rf = float_at_least(r);
+  const auto vertex = [&](std::uint32_t i) {
+    return Vec3{vertices[3 * std::size_t(i)], vertices[3 * std::size_t(i) + 1],
+                vertices[3 * std::size_t(i) + 2]};
+  };
+  SweptPieces out;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  edges.reserve(triangles.size());
+  for (std::size_t t = 0; t < triangles.size() / 3; ++t) {
+    const std::uint32_t* idx = &triangles[3 * t];
+    const Vec3 a = vertex(idx[0]), b = vertex(idx[1]), c = vertex(idx[2]);
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t i = idx[k], j = idx[(k + 1) % 3];
+      edges.emplace_back(std::min(i, j), std::max(i, j));
+    }
+    const Vec3 n = cross(sub(b, a), sub(c, a));
+    const double longest2 = std::max({norm2(sub(b, a)), norm2(sub(c, b)), norm2(sub(a, c))});
+    if (longest2 == 0.0) {
+      out.spheres.insert(out.spheres.end(), {float(a[0]), float(a[1]), float(a[2]), rf});
+      continue;
+    }
+    const double n_len = std::sqrt(norm2(n));
+    if (n_len <= kDegenerateNormal * longest2) continue;  // a segment: its capsules cover it
+    for (const double side : {1.0, -1.0}) {
+      const double s = side * double(rf) / n_len;
+      for (const Vec3* v : {&a, &b, &c}) {
+        for (int d = 0; d < 3; ++d) out.face_vertices.push_back(static_cast<float>((*v)[d] + s * n[d]));
+      }
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  out.capsule_vertices.reserve(8 * edges.size());
+  for (const auto& [i, j] : edges) {
+    const Vec3 a = vertex(i), b = vertex(j);
+    // A zero-length edge adds nothing: its point is the end of another edge
+    // or a collapsed triangle's sphere.
+    if (a == b) continue;
+    out.capsule_vertices.insert(out.capsule_vertices.end(), {float(a[0]), float(a[1]), float(a[2]), rf,
+                                                             float(b[0]), float(b[1]), float(b[2]), rf});
+  }
+  return out;
+}
+
+void* new_swept_buffer(RTCGeometry geom, RTCBufferType type, RTCFormat format, std::size_t item_size,
+                       std::size_t count) {
+  void* p = rtcSetNewGeometryBuffer(geom, type, 0, format, item_size, count);
+  if (!p) {
+    rtcReleaseGeometry(geom);
+    throw Error("embree: cannot allocate the swept-volume buffers");
+  }
+  return p;
+}
+
+// The pieces as Embree geometry: offset faces, capsules (round linear curves), spheres.
+// Returns how many primitives the scene holds.
+std::size_t attach_swept_pieces(EmbreeScene& scene, const SweptPieces& pieces) {
+  RTCDevice device = scene.device();
+  const std::size_t face_count = pieces.face_vertices.size() / 9;
+  if (face_count > 0) {
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vb = static_cast<float*>(new_swept_buffer(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3,
+                                                    3 * sizeof(float), 3 * face_count));
+    auto* ib = static_cast<std::uint32_t*>(new_swept_buffer(geom, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT3,
+                                                            3 * sizeof(std::uint32_t), face_count));
+    std::copy(pieces.face_vertices.begin(), pieces.face_vertices.end(), vb);
+    for (std::size_t k = 0; k < 3 * face_count; ++k) ib[k] = static_cast<std::uint32_t>(k);
+    scene.attach(geom);
+  }
+  const std::size_t capsule_count = pieces.capsule_vertices.size() / 8;
+  if (capsule_count > 0) {
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
+    auto* vb = static_cast<float*>(new_swept_buffer(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT4,
+                                                    4 * sizeof(float), 2 * capsule_count));
+    auto* ib = static_cast<std::uint32_t*>(new_swept_buffer(geom, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT,
+                                                            sizeof(std::uint32_t), capsule_count));
+    // No neighbour flags: every segment gets both end spheres.
+    auto* flags = static_cast<std::uint8_t*>(new_swept_buffer(
+        geom, RTC_BUFFER_TYPE_FLAGS, RTC_FORMAT_UCHAR, sizeof(std::uint8_t), capsule_count));
+    std::copy(pieces.capsule_vertices.begin(), pieces.capsule_vertices.end(), vb);
+    for (std::size_t k = 0; k < capsule_count; ++k) {
+      ib[k] = static_cast<std::uint32_t>(2 * k);
+      flags[k] = 0;
+    }
+    scene.attach(geom);
+  }
+  const std::size_t sphere_count = pieces.spheres.size() / 4;
+  if (sphere_count > 0) {
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+    auto* vb = static_cast<float*>(new_swept_buffer(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT4,
+                                                    4 * sizeof(float), sphere_count));
+    std::copy(pieces.spheres.begin(), pieces.spheres.end(), vb);
+    scene.attach(geom);
+  }
+  return face_count + capsule_count + sphere_count;
+}
+
+}  // namespace
+
 void MeshCollisionChecker::build_swept_scene() {
   // The obstacle for the ball's centre is the union over triangles T of the
   // Minkowski sum T + B(r): the points within r of T. Each sum is convex and
@@ -277,100 +387,11 @@ void MeshCollisionChecker::build_swept_scene() {
   // are spheres when the segments are flagged as having no neighbours).
   // Shared edges are added once. A triangle collapsed to a point becomes a
   // sphere.
-  const double r = options_.robot_radius;
-  const float rf = float_at_least(r);
-  const auto vertex = [&](std::uint32_t i) {
-    return Vec3{vertices_[3 * std::size_t(i)], vertices_[3 * std::size_t(i) + 1],
-                vertices_[3 * std::size_t(i) + 2]};
-  };
-  std::vector<float> face_vertices;
-  std::vector<float> spheres;  // x y z r
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
-  edges.reserve(triangles_.size());
-  for (std::size_t t = 0; t < triangle_count(); ++t) {
-    const std::uint32_t* idx = &triangles_[3 * t];
-    const Vec3 a = vertex(idx[0]), b = vertex(idx[1]), c = vertex(idx[2]);
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t i = idx[k], j = idx[(k + 1) % 3];
-      edges.emplace_back(std::min(i, j), std::max(i, j));
-    }
-    const Vec3 n = cross(sub(b, a), sub(c, a));
-    const double longest2 = std::max({norm2(sub(b, a)), norm2(sub(c, b)), norm2(sub(a, c))});
-    if (longest2 == 0.0) {
-      spheres.insert(spheres.end(), {float(a[0]), float(a[1]), float(a[2]), rf});
-      continue;
-    }
-    const double n_len = std::sqrt(norm2(n));
-    if (n_len <= kDegenerateNormal * longest2) continue;  // a segment: its capsules cover it
-    for (const double side : {1.0, -1.0}) {
-      const double s = side * double(rf) / n_len;
-      for (const Vec3* v : {&a, &b, &c}) {
-        for (int d = 0; d < 3; ++d) face_vertices.push_back(static_cast<float>((*v)[d] + s * n[d]));
-      }
-    }
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  std::vector<float> capsule_vertices;  // x y z r, two per capsule
-  capsule_vertices.reserve(8 * edges.size());
-  for (const auto& [i, j] : edges) {
-    const Vec3 a = vertex(i), b = vertex(j);
-    // A zero-length edge adds nothing: its point is the end of another edge
-    // or a collapsed triangle's sphere.
-    if (a == b) continue;
-    capsule_vertices.insert(capsule_vertices.end(), {float(a[0]), float(a[1]), float(a[2]), rf,
-                                                     float(b[0]), float(b[1]), float(b[2]), rf});
-  }
-
+  const SweptPieces pieces = swept_pieces(vertices_, triangles_, options_.robot_radius);
   swept_scene_ = std::make_unique<EmbreeScene>();
-  RTCDevice device = swept_scene_->device();
-  const auto new_buffer = [](RTCGeometry geom, RTCBufferType type, RTCFormat format,
-                             std::size_t item_size, std::size_t count) {
-    void* p = rtcSetNewGeometryBuffer(geom, type, 0, format, item_size, count);
-    if (!p) {
-      rtcReleaseGeometry(geom);
-      throw Error("embree: cannot allocate the swept-volume buffers");
-    }
-    return p;
-  };
-  const std::size_t face_count = face_vertices.size() / 9;
-  if (face_count > 0) {
-    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vb = static_cast<float*>(new_buffer(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3,
-                                              3 * sizeof(float), 3 * face_count));
-    auto* ib = static_cast<std::uint32_t*>(new_buffer(geom, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT3,
-                                                      3 * sizeof(std::uint32_t), face_count));
-    std::copy(face_vertices.begin(), face_vertices.end(), vb);
-    for (std::size_t k = 0; k < 3 * face_count; ++k) ib[k] = static_cast<std::uint32_t>(k);
-    swept_scene_->attach(geom);
-  }
-  const std::size_t capsule_count = capsule_vertices.size() / 8;
-  if (capsule_count > 0) {
-    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
-    auto* vb = static_cast<float*>(new_buffer(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT4,
-                                              4 * sizeof(float), 2 * capsule_count));
-    auto* ib = static_cast<std::uint32_t*>(new_buffer(geom, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT,
-                                                      sizeof(std::uint32_t), capsule_count));
-    // No neighbour flags: every segment gets both end spheres.
-    auto* flags = static_cast<std::uint8_t*>(new_buffer(
-        geom, RTC_BUFFER_TYPE_FLAGS, RTC_FORMAT_UCHAR, sizeof(std::uint8_t), capsule_count));
-    std::copy(capsule_vertices.begin(), capsule_vertices.end(), vb);
-    for (std::size_t k = 0; k < capsule_count; ++k) {
-      ib[k] = static_cast<std::uint32_t>(2 * k);
-      flags[k] = 0;
-    }
-    swept_scene_->attach(geom);
-  }
-  const std::size_t sphere_count = spheres.size() / 4;
-  if (sphere_count > 0) {
-    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-    auto* vb = static_cast<float*>(new_buffer(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT4,
-                                              4 * sizeof(float), sphere_count));
-    std::copy(spheres.begin(), spheres.end(), vb);
-    swept_scene_->attach(geom);
-  }
+  const std::size_t primitives = attach_swept_pieces(*swept_scene_, pieces);
   swept_scene_->commit();
-  motion_primitives_ = face_count + capsule_count + sphere_count;
+  motion_primitives_ = primitives;
 }
 
 MeshCollisionChecker::Point MeshCollisionChecker::to_scene(const double* q) const {
