@@ -148,6 +148,88 @@ std::size_t next_sample_size(std::size_t k, PlanStatus status, const AnytimeOpti
   return k;
 }
 
+namespace {
+
+// The loop's stopping rules keep count across calls.
+struct LoopCounters {
+  std::size_t unsolvable_at_full = 0;
+  std::size_t since_improvement = 0;
+  std::size_t errors_in_a_row = 0;
+};
+
+// Why the loop stops before its next call, if it does: a stop cause or the call count.
+std::optional<StopReason> stop_before_call(const StopToken& stop, const AnytimeOptions& set,
+                                           const AnytimeResult& result) {
+  if (const StopCause cause = stop.cause(); cause != StopCause::none) {
+    return cause == StopCause::requested    ? StopReason::interrupted
+           : cause == StopCause::call_limit ? StopReason::call_limit
+                                            : StopReason::time_limit;
+  }
+  if (set.max_calls > 0 && result.calls.size() >= set.max_calls) return StopReason::call_limit;
+  return std::nullopt;
+}
+
+enum class CallVerdict {
+  next,  // go on sampling
+  stop,  // end the loop (result.stop_reason says why)
+  fail,  // return at once: planner errors in a row and no plan
+};
+
+// One planner call's outcome: a solution recorded, the counters of the stopping rules advanced.
+CallVerdict take_outcome(const TaskSpace& space, PlannerResult& r, const std::vector<NodeId>& nodes, bool covers_all,
+                         const AnytimeOptions& set, const StopToken& stop, const AnytimeHooks& hooks,
+                         LoopCounters& counters, AnytimeResult& result) {
+  const Stopwatch& clock = space.clock();
+  if (r.status == PlanStatus::solved) {
+    record_solution(result, Solution{clock.seconds(), std::move(r.plan), nodes, result.calls.size() - 1, r.optimal, {}, {}},
+                    space.has_preferences(), hooks);
+    if (set.stop_when_optimal && covers_all && r.optimal) {
+      result.proven_optimal = true;
+      result.stop_reason = StopReason::optimal;
+      return CallVerdict::stop;
+    }
+  } else if (r.status == PlanStatus::timeout) {
+    if (stop.interrupted()) {
+      result.stop_reason = StopReason::interrupted;
+      return CallVerdict::stop;
+    }
+  } else if (r.status == PlanStatus::unsolvable) {
+    // Unsolvable on every candidate at once cannot happen after the
+    // feasibility check unless the planner disagrees; stop rather than spin.
+    if (covers_all && ++counters.unsolvable_at_full >= 2) {
+      result.stop_reason = StopReason::unsolvable_everywhere;
+      return CallVerdict::stop;
+    }
+  } else {
+    // A planner that crashed or printed a plan the validator rejected: one
+    // bad call does not end the run; several in a row do, keeping the best plan.
+    log_warning("planner call " + std::to_string(result.calls.size()) + ": " + r.message);
+    if (++counters.errors_in_a_row >= kMaxErrorsInARow) {
+      result.message = r.message;
+      result.stop_reason = StopReason::planner_errors;
+      if (result.best < 0) {
+        result.status = PlanStatus::error;
+        return CallVerdict::fail;
+      }
+      return CallVerdict::stop;
+    }
+  }
+  if (r.status != PlanStatus::error) counters.errors_in_a_row = 0;
+  return CallVerdict::next;
+}
+
+// The next draw's size after an outcome, within the positive nodes and the memory budget.
+std::size_t bounded_sample_size(std::size_t k, PlanStatus status, const AnytimeOptions& set, const TaskSpace& space,
+                                std::size_t positive) {
+  // k beyond the roadmap: every draw is already the whole candidate set.
+  k = std::min(next_sample_size(k, status, set), std::max<std::size_t>(1, positive));
+  // The start and the fixed waypoints join every draw; the model must fit the memory budget.
+  const std::size_t others = 1 + space.fixed_nodes().size();
+  return std::min(k, space.max_model_waypoints() > others + 1 ? space.max_model_waypoints() - others : std::size_t(1));
+}
+
+}  // namespace
+
 AnytimeResult run_anytime(const TaskSpace& space, Planner& planner, const AnytimeOptions& set,
                           const SamplerOptions& sampler_options, const StopToken& stop, const AnytimeHooks& hooks) {
   const Stopwatch& clock = space.clock();
@@ -164,27 +246,18 @@ AnytimeResult run_anytime(const TaskSpace& space, Planner& planner, const Anytim
   }
   // With no suppression radius, a draw of every positive node is the whole candidate set.
   const bool full_draw_possible = sampler_options.separation_radius == 0.0 || sampler_options.suppression > 0.0;
-  const bool preferences = space.has_preferences();
   Rng rng(sampler_options.seed);
   // The last refine_share of the time is kept for the refinement when the loop runs to the limit.
   const double loop_limit = set.refine ? set.time_limit * (1.0 - set.refine_share) : set.time_limit;
   std::size_t k = set.initial_size;
-  std::size_t unsolvable_at_full = 0;
-  std::size_t since_improvement = 0;
-  std::size_t errors_in_a_row = 0;
+  LoopCounters counters;
   result.stop_reason = StopReason::time_limit;
   while (true) {
     const double now = clock.seconds();
     const double left = loop_limit - now;
     if (left <= 0.0) break;
-    if (const StopCause cause = stop.cause(); cause != StopCause::none) {
-      result.stop_reason = cause == StopCause::requested    ? StopReason::interrupted
-                           : cause == StopCause::call_limit ? StopReason::call_limit
-                                                            : StopReason::time_limit;
-      break;
-    }
-    if (set.max_calls > 0 && result.calls.size() >= set.max_calls) {
-      result.stop_reason = StopReason::call_limit;
+    if (const std::optional<StopReason> reason = stop_before_call(stop, set, result)) {
+      result.stop_reason = *reason;
       break;
     }
     phase.restart();
@@ -204,48 +277,12 @@ AnytimeResult run_anytime(const TaskSpace& space, Planner& planner, const Anytim
     const std::ptrdiff_t best_before = result.best;
     result.calls.push_back({clock.seconds(), k, nodes.size(), r.status, r.seconds});
     if (hooks.on_call) hooks.on_call(result.calls.back(), result);
-    if (r.status == PlanStatus::solved) {
-      record_solution(result, Solution{clock.seconds(), std::move(r.plan), nodes, result.calls.size() - 1, r.optimal, {}, {}},
-                      preferences, hooks);
-      if (set.stop_when_optimal && covers_all && r.optimal) {
-        result.proven_optimal = true;
-        result.stop_reason = StopReason::optimal;
-        break;
-      }
-    } else if (r.status == PlanStatus::timeout) {
-      if (stop.interrupted()) {
-        result.stop_reason = StopReason::interrupted;
-        break;
-      }
-    } else if (r.status == PlanStatus::unsolvable) {
-      // Unsolvable on every candidate at once cannot happen after the
-      // feasibility check unless the planner disagrees; stop rather than spin.
-      if (covers_all && ++unsolvable_at_full >= 2) {
-        result.stop_reason = StopReason::unsolvable_everywhere;
-        break;
-      }
-    } else {
-      // A planner that crashed or printed a plan the validator rejected: one
-      // bad call does not end the run; several in a row do, keeping the best plan.
-      log_warning("planner call " + std::to_string(result.calls.size()) + ": " + r.message);
-      if (++errors_in_a_row >= kMaxErrorsInARow) {
-        result.message = r.message;
-        result.stop_reason = StopReason::planner_errors;
-        if (result.best < 0) {
-          result.status = PlanStatus::error;
-          return result;
-        }
-        break;
-      }
-    }
-    if (r.status != PlanStatus::error) errors_in_a_row = 0;
-    // k beyond the roadmap: every draw is already the whole candidate set.
-    k = std::min(next_sample_size(k, r.status, set), std::max<std::size_t>(1, sampler.positive_count()));
-    // The start and the fixed waypoints join every draw; the model must fit the memory budget.
-    const std::size_t others = 1 + space.fixed_nodes().size();
-    k = std::min(k, space.max_model_waypoints() > others + 1 ? space.max_model_waypoints() - others : std::size_t(1));
-    since_improvement = result.best != best_before ? 0 : since_improvement + 1;
-    if (set.stagnation_calls > 0 && exhausted && result.best >= 0 && since_improvement >= set.stagnation_calls) {
+    const CallVerdict verdict = take_outcome(space, r, nodes, covers_all, set, stop, hooks, counters, result);
+    if (verdict == CallVerdict::fail) return result;
+    if (verdict == CallVerdict::stop) break;
+    k = bounded_sample_size(k, r.status, set, space, sampler.positive_count());
+    counters.since_improvement = result.best != best_before ? 0 : counters.since_improvement + 1;
+    if (set.stagnation_calls > 0 && exhausted && result.best >= 0 && counters.since_improvement >= set.stagnation_calls) {
       result.stop_reason = StopReason::stagnated;
       break;
     }
