@@ -22,6 +22,7 @@
 #include "taws/core/Error.h"
 #include "taws/core/Format.h"
 #include "taws/core/Log.h"
+#include "taws/core/Parse.h"
 #include "taws/core/Stopwatch.h"
 #include "taws/pddl/PddlExport.h"
 #include "taws/planners/EmbeddedPlanner.h"
@@ -69,12 +70,11 @@ std::vector<std::string> split(const std::string& text, char sep) {
 }
 
 int parse_int(const std::string& s, const std::string& option, const std::string& text) {
-  char* end = nullptr;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || end != s.c_str() + s.size() || v < 0 || v > 1000000) {
+  const std::optional<std::int64_t> v = parse_integer(s);
+  if (!v || *v < 0 || *v > 1000000) {
     throw Error(option + ": expected non-negative integers and ranges like 1-40 or 1,3,7-9, got '" + text + "'");
   }
-  return static_cast<int>(v);
+  return static_cast<int>(*v);
 }
 
 std::string join(const std::vector<std::string>& parts, const std::string& sep) {
@@ -312,13 +312,12 @@ std::vector<int> parse_int_list(const std::string& text, const std::string& opti
 std::vector<double> parse_number_list(const std::string& text, const std::string& option) {
   std::vector<double> out;
   for (const std::string& part : split(text, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(part.c_str(), &end);
-    if (part.empty() || end != part.c_str() + part.size() || !(v > 0) || !std::isfinite(v)) {
+    const std::optional<double> v = parse_finite(part);
+    if (!v || !(*v > 0)) {
       throw Error(option + ": expected positive numbers separated by commas (e.g. 5,10,60), got '" + text + "'");
     }
-    if (!out.empty() && v <= out.back()) throw Error(option + ": expected ascending numbers, got '" + text + "'");
-    out.push_back(v);
+    if (!out.empty() && *v <= out.back()) throw Error(option + ": expected ascending numbers, got '" + text + "'");
+    out.push_back(*v);
   }
   return out;
 }

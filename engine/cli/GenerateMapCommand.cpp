@@ -2,8 +2,6 @@
 // OUT.pgm) and its semantic features (OUT.features.yaml), with a JSON summary.
 #include <nlohmann/json.hpp>
 
-#include <cmath>
-#include <cstdlib>
 #include <iostream>
 
 #include "cli/Commands.h"
@@ -11,6 +9,7 @@
 #include "taws/core/Error.h"
 #include "taws/core/Format.h"
 #include "taws/core/Log.h"
+#include "taws/core/Parse.h"
 #include "taws/core/Stopwatch.h"
 #include "taws/map/MapGenerator.h"
 #include "taws/scenario/ExampleScenario.h"
@@ -34,9 +33,10 @@ struct GenerateMapOptions {
 void parse_size(const std::string& text, double& width, double& height) {
   const std::size_t cut = text.find_first_of("xX");
   const auto number = [](const std::string& part, double& v) {
-    char* end = nullptr;
-    v = std::strtod(part.c_str(), &end);
-    return !part.empty() && end == part.c_str() + part.size() && std::isfinite(v) && v > 0.0;
+    const std::optional<double> parsed = parse_finite(part);
+    if (!parsed || !(*parsed > 0.0)) return false;
+    v = *parsed;
+    return true;
   };
   if (cut == std::string::npos || !number(text.substr(0, cut), width) || !number(text.substr(cut + 1), height)) {
     throw Error("--size: expected WxH in metres (e.g. 20x15), got '" + text + "'");

@@ -1,10 +1,8 @@
 #include "taws/pddl/PddlProblem.h"
 
-#include <cmath>
-#include <cstdlib>
-
 #include "taws/core/AtomicFile.h"
 #include "taws/core/Error.h"
+#include "taws/core/Parse.h"
 
 namespace taws {
 
@@ -12,10 +10,9 @@ namespace {
 
 double number_of(const Sexpr& e, const std::string& name) {
   const std::string& s = sexpr_atom(e, name, "a number");
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) sexpr_error(name, e, "expected a number, got '" + s + "'");
-  return v;
+  const std::optional<double> v = parse_finite(s);
+  if (!v) sexpr_error(name, e, "expected a number, got '" + s + "'");
+  return *v;
 }
 
 PddlAtom atom_fact(const Sexpr& e, const std::string& name) {

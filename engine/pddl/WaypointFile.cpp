@@ -3,13 +3,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cctype>
-#include <cmath>
-#include <cstdlib>
 #include <set>
 
 #include "taws/core/AtomicFile.h"
 #include "taws/core/Error.h"
 #include "taws/core/Format.h"
+#include "taws/core/Parse.h"
 
 namespace taws {
 
@@ -42,13 +41,12 @@ bool text_line(std::string_view line, RosWaypoint& out, std::string& error) {
   while (!trim(inside).empty()) {
     const std::size_t comma = inside.find(',');
     const std::string part(trim(inside.substr(0, comma)));
-    char* end = nullptr;
-    const double v = std::strtod(part.c_str(), &end);
-    if (part.empty() || *end || !std::isfinite(v)) {
+    const std::optional<double> v = parse_finite(part);
+    if (!v) {
       error = "expected numbers [x, y, theta], got '" + part + "'";
       return true;
     }
-    out.pose.push_back(v);
+    out.pose.push_back(*v);
     if (comma == std::string_view::npos) break;
     inside.remove_prefix(comma + 1);
   }
@@ -120,11 +118,9 @@ WaypointFile parse_waypoint_file(const std::string& text, const std::string& nam
     for (std::size_t i = 0; i < kv.second.size(); ++i) {
       const YAML::Node n = kv.second[i];
       const std::string s = n.IsScalar() ? n.Scalar() : "";
-      char* end = nullptr;
-      const double v = std::strtod(s.c_str(), &end);
-      if (s.empty() || *end || !std::isfinite(v))
-        fail(name, key, "expected numbers [x, y, theta], got '" + s + "'");
-      w.pose.push_back(v);
+      const std::optional<double> v = parse_finite(s);
+      if (!v) fail(name, key, "expected numbers [x, y, theta], got '" + s + "'");
+      w.pose.push_back(*v);
     }
     check_pose(w, name, seen);
     out.waypoints.push_back(std::move(w));
