@@ -35,25 +35,8 @@ struct RoadmapOptions {
   bool unknown_free = false;
 };
 
-int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
-  set_thread_limit(o.threads);
-  for (const auto& [path, option] : {std::pair{o.out, "--out"}, {o.graphml, "--graphml"}, {o.json, "--json"},
-                                     {o.svg, "--svg"}}) {
-    require_output_dir(path, option);
-  }
-  const DeviceKind device = resolve_device(o.device, "--device");
-  if (o.load.empty()) {
-    // Refuse a roadmap that cannot fit before reading the map.
-    const std::uint64_t degree = o.strategy == "batch" && o.connect == "knn" && !sub.count("--connect-radius")
-                                     ? o.k
-                                     : kRadiusDegreeEstimate;
-    if (const std::string why = roadmap_size_problem(o.nodes, 2, degree); !why.empty()) throw Error("--nodes: " + why);
-  }
-  install_stop_signals();  // builds and all-pairs costs stop at the next check; nothing is written
-  const StopToken stop = process_stop().token();
-  const RosMap map = load_ros_map(o.map);
-  GridCollisionChecker checker(map.grid, {o.robot_radius, o.unknown_free, device});
-
+// --start, or the free cell nearest the map centre.
+std::vector<double> roadmap_start(const RoadmapOptions& o, const RosMap& map, const GridCollisionChecker& checker) {
   std::vector<double> start;
   if (!o.start.empty()) {
     start = parse_point(o.start, "--start");
@@ -68,8 +51,12 @@ int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
     log_info("start not given; using the free cell nearest the map centre (" + format_double(x) + ", " +
              format_double(y) + ")");
   }
+  return start;
+}
 
-  Progress progress("roadmap", 2);
+// The roadmap --load names, or one built by --strategy.
+Roadmap make_roadmap(const RoadmapOptions& o, const CLI::App& sub, const GridCollisionChecker& checker,
+                     const std::vector<double>& start, const StopToken& stop) {
   Roadmap roadmap;
   if (!o.load.empty()) {
     roadmap = load_roadmap(o.load);
@@ -104,18 +91,12 @@ int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
     throw Error("--strategy: expected expansion or batch, got '" + o.strategy + "'");
   }
   if (o.load.empty()) roadmap.provenance.source = checker.source_key();
-  progress.update(1);
+  return roadmap;
+}
 
-  TravelCostOptions topt;
-  topt.method = parse_apsp_method(o.apsp);
-  if (!(o.memory_budget_mib > 0)) throw Error("--memory-budget: expected a positive number of MiB");
-  topt.memory_budget_bytes = static_cast<std::size_t>(o.memory_budget_mib * 1024.0 * 1024.0);
-  topt.device = device;
-  const TravelCosts costs(roadmap, topt, stop);
-  progress.update(2);
-  progress.finish();
-
-  // Everything is computed; only now write files.
+// The files asked for: only written once everything is computed.
+void write_roadmap_outputs(const RoadmapOptions& o, const Roadmap& roadmap, const RosMap& map,
+                           const GridCollisionChecker& checker) {
   if (!o.out.empty()) save_roadmap(roadmap, o.out);
   if (!o.graphml.empty()) write_graphml(roadmap, o.graphml);
   if (!o.json.empty()) write_roadmap_json(roadmap, o.json);
@@ -125,9 +106,12 @@ int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
     draw_roadmap(svg, roadmap);
     write_file_atomic(o.svg, svg.str());
   }
+}
 
+nlohmann::json roadmap_summary(const RoadmapOptions& o, const Roadmap& roadmap, const TravelCosts& costs,
+                               const GridCollisionChecker& checker, DeviceKind device) {
   const bool loaded = !o.load.empty();
-  nlohmann::json summary = {
+  return {
       {"map", o.map},
       {"strategy", loaded ? std::string("loaded") : roadmap.provenance.strategy},
       {"parameters", roadmap.provenance.parameters},
@@ -149,7 +133,43 @@ int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
       {"wall_primitives", checker.wall_count()},
       {"memory_bytes", roadmap.memory_bytes() + costs.memory_bytes()},
   };
-  std::cout << summary.dump() << std::endl;
+}
+
+int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
+  set_thread_limit(o.threads);
+  for (const auto& [path, option] : {std::pair{o.out, "--out"}, {o.graphml, "--graphml"}, {o.json, "--json"},
+                                     {o.svg, "--svg"}}) {
+    require_output_dir(path, option);
+  }
+  const DeviceKind device = resolve_device(o.device, "--device");
+  if (o.load.empty()) {
+    // Refuse a roadmap that cannot fit before reading the map.
+    const std::uint64_t degree = o.strategy == "batch" && o.connect == "knn" && !sub.count("--connect-radius")
+                                     ? o.k
+                                     : kRadiusDegreeEstimate;
+    if (const std::string why = roadmap_size_problem(o.nodes, 2, degree); !why.empty()) throw Error("--nodes: " + why);
+  }
+  install_stop_signals();  // builds and all-pairs costs stop at the next check; nothing is written
+  const StopToken stop = process_stop().token();
+  const RosMap map = load_ros_map(o.map);
+  GridCollisionChecker checker(map.grid, {o.robot_radius, o.unknown_free, device});
+  const std::vector<double> start = roadmap_start(o, map, checker);
+
+  Progress progress("roadmap", 2);
+  const Roadmap roadmap = make_roadmap(o, sub, checker, start, stop);
+  progress.update(1);
+
+  TravelCostOptions topt;
+  topt.method = parse_apsp_method(o.apsp);
+  if (!(o.memory_budget_mib > 0)) throw Error("--memory-budget: expected a positive number of MiB");
+  topt.memory_budget_bytes = static_cast<std::size_t>(o.memory_budget_mib * 1024.0 * 1024.0);
+  topt.device = device;
+  const TravelCosts costs(roadmap, topt, stop);
+  progress.update(2);
+  progress.finish();
+
+  write_roadmap_outputs(o, roadmap, map, checker);
+  std::cout << roadmap_summary(o, roadmap, costs, checker, device).dump() << std::endl;
   return kExitOk;
 }
 
