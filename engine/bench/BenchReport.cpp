@@ -364,10 +364,9 @@ void gap_table(const std::vector<SweepResults>& sweeps, const SweepResults* refe
   if (!any) m << "No `reference` runs: add `reference` to `taws bench --approaches` (or give `--reference DB`).\n\n";
 }
 
-void headline(const SweepResults& s, std::ostringstream& m) {
+// Per approach: what it solved, what it did not and why.
+void headline_outcomes(const SweepResults& s, const std::vector<std::string>& problems, std::ostringstream& m) {
   const bool prefs = s.preferences();
-  const std::vector<std::string> problems = s.problems();
-  m << "### " << describe_sweep(s) << "\n\n";
   for (const char* a : kColumns) {
     if (!s.has(a)) continue;
     std::size_t solved = 0;
@@ -404,10 +403,12 @@ void headline(const SweepResults& s, std::ostringstream& m) {
     m << "; crashed " << crashed << ", overrun " << overrun << ", error " << errors
       << "; hard-constraint violations in best plans " << violations << ".\n";
   }
-  if (!s.has("taws")) return;
-  std::vector<std::string> baselines;
-  for (const char* b : {"fwpg", "pprm"})
-    if (s.has(b)) baselines.push_back(b);
+}
+
+// TAWS's best durations against each baseline's, and against both.
+void headline_durations(const SweepResults& s, const std::vector<std::string>& problems,
+                        const std::vector<std::string>& baselines, std::ostringstream& m) {
+  const bool prefs = s.preferences();
   const auto best_duration = [&](const std::string& a, const std::string& p) -> double {
     const RunResults* r = s.find(a, p);
     const SolutionRow* b = r ? best_by(*r, kEnd, prefs) : nullptr;
@@ -444,6 +445,11 @@ void headline(const SweepResults& s, std::ostringstream& m) {
     m << "- TAWS best duration <= both baselines' on " << both_wins << " of " << both_any << " problems ("
       << percent(both_wins, both_any) << ").\n";
   }
+}
+
+// Penalties, and TAWS's times against FWPG's, on the problems all of them solved.
+void headline_common(const SweepResults& s, const std::vector<std::string>& baselines, std::ostringstream& m) {
+  const bool prefs = s.preferences();
   std::vector<std::string> all = {"taws"};
   all.insert(all.end(), baselines.begin(), baselines.end());
   const std::vector<std::string> common = solved_by_all(s, all, kEnd);
@@ -475,6 +481,18 @@ void headline(const SweepResults& s, std::ostringstream& m) {
         << fixed(100.0 * duration_ratio / double(tf.size()), 0) << " % of FWPG's on average (paper: 88 %).\n";
     }
   }
+}
+
+void headline(const SweepResults& s, std::ostringstream& m) {
+  const std::vector<std::string> problems = s.problems();
+  m << "### " << describe_sweep(s) << "\n\n";
+  headline_outcomes(s, problems, m);
+  if (!s.has("taws")) return;
+  std::vector<std::string> baselines;
+  for (const char* b : {"fwpg", "pprm"})
+    if (s.has(b)) baselines.push_back(b);
+  headline_durations(s, problems, baselines, m);
+  headline_common(s, baselines, m);
   m << "\n";
 }
 
