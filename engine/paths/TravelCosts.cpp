@@ -122,6 +122,125 @@ kernels::CsrView csr_view(const Roadmap& r) {
   return {r.size(), r.offsets().data(), r.targets().data(), r.weights().data()};
 }
 
+// The shared state of one run of the row-reusing Dijkstra over all sources
+// (see dijkstra_all_sources); every thread of the run calls work().
+class RowReusingRun {
+ public:
+  RowReusingRun(const Roadmap& roadmap, LargeArray<float>& matrix, const StopToken& token)
+      : roadmap_(roadmap),
+        matrix_(matrix),
+        token_(token),
+        g_(csr_view(roadmap)),
+        n_(roadmap.size()),
+        group_state_(new GroupState[(n_ + kSourcesPerGroup - 1) / kSourcesPerGroup]) {
+    const std::size_t groups = (n_ + kSourcesPerGroup - 1) / kSourcesPerGroup;
+    for (std::size_t k = 0; k < groups * kSourcesPerGroup; ++k)
+      group_state_[k / kSourcesPerGroup].source[k % kSourcesPerGroup].store(0, std::memory_order_relaxed);
+  }
+
+  // One thread's part: the set-up, then groups of sources until none is left or the run stops.
+  void work() {
+    try {
+      set_up();
+      while (!ordered_.load(std::memory_order_acquire)) {
+        if (stopping()) return;
+        std::this_thread::yield();
+      }
+      kernels::DijkstraWorkspace ws;
+      std::vector<float> row(n_);
+      std::size_t seen = 0;  // sources below this one are known to be finished
+      while (!stopping()) {
+        const std::size_t first = next_.fetch_add(kSourcesPerGroup, std::memory_order_relaxed);
+        if (first >= n_) break;
+        for (std::size_t k = first; k < std::min(n_, first + kSourcesPerGroup) && !stopping(); ++k) {
+          if (!wait_below(reuse_limit(k), seen, row, ws)) return;
+          if (state(k).fetch_or(kRunning, std::memory_order_relaxed) == 0) compute(k, row, ws);  // else a helper has it
+        }
+      }
+    } catch (...) {
+      failed_.store(true);
+      throw;
+    }
+  }
+
+ private:
+  // Per source (in run order): bits of SourceState, set once each. A group's
+  // states share one cache line and no other group's: the line then stays
+  // with the thread computing the group, where a line shared by the sources
+  // of both threads would travel between their cores at every update (half
+  // of bench_apsp's BM_CacheLineRoundTrip each time).
+  struct alignas(64) GroupState {
+    std::atomic<std::uint8_t> source[kSourcesPerGroup];
+  };
+
+  // The set-up runs in the parallel region: the first thread in puts the
+  // sources in order and starts on them; the second faults the matrix in
+  // first (rows published meanwhile are kept), so that two threads writing
+  // their first rows into one fresh huge page do not wait on each other's
+  // fault. One thread alone faults the pages in as it writes them.
+  void set_up() {
+    const int place = arrived_.fetch_add(1);
+    if (place == 0) {
+      order_ = source_order(roadmap_);
+      rank_.resize(n_);
+      for (std::size_t k = 0; k < n_; ++k) rank_[order_[k]] = std::uint32_t(k);
+      ordered_.store(true, std::memory_order_release);
+    } else if (place == 1) {
+      matrix_.populate(FaultIn::on_this_thread);
+    }
+  }
+
+  std::atomic<std::uint8_t>& state(std::size_t k) const {
+    return group_state_[k / kSourcesPerGroup].source[k % kSourcesPerGroup];
+  }
+
+  // A thread threw (out of memory): the others stop too.
+  bool stopping() const { return token_.stop_requested() || failed_.load(std::memory_order_relaxed); }
+
+  void compute(std::size_t k, std::vector<float>& row, kernels::DijkstraWorkspace& ws) {
+    const NodeId s = order_[k];
+    kernels::dijkstra_reusing_rows(g_, s, row.data(), ws, rank_.data(), std::uint32_t(reuse_limit(k)),
+                                   matrix_.data(), n_);
+    if (state(k).fetch_or(kPublishing, std::memory_order_acq_rel) & kPublishing) return;  // the other was first
+    std::copy(row.begin(), row.end(), matrix_.data() + std::size_t(s) * n_);
+    state(k).fetch_or(kFinished, std::memory_order_release);
+  }
+
+  // Until every source below `limit` is finished (`seen`: those known to be); false to stop.
+  bool wait_below(std::size_t limit, std::size_t& seen, std::vector<float>& row, kernels::DijkstraWorkspace& ws) {
+    for (unsigned spins = 0; seen < limit;) {
+      const std::uint8_t st = state(seen).load(std::memory_order_acquire);
+      if (st & kFinished) {
+        ++seen;
+        spins = 0;
+      } else if (stopping()) {
+        return false;
+      } else if (++spins < kSpinsBeforeHelping) {
+        cpu_relax();
+      } else if (!(st & (kHelped | kPublishing)) &&
+                 !(state(seen).fetch_or(kHelped, std::memory_order_relaxed) & (kHelped | kPublishing))) {
+        compute(seen, row, ws);
+      } else {
+        std::this_thread::yield();  // another thread is on it
+      }
+    }
+    return true;
+  }
+
+  const Roadmap& roadmap_;
+  LargeArray<float>& matrix_;
+  const StopToken& token_;
+  const kernels::CsrView g_;
+  const std::size_t n_;
+  std::vector<NodeId> order_;
+  std::vector<std::uint32_t> rank_;
+  std::atomic<int> arrived_{0};
+  std::atomic<bool> ordered_{false};
+  std::unique_ptr<GroupState[]> group_state_;
+  std::atomic<std::size_t> next_{0};
+  std::atomic<bool> failed_{false};
+};
+
 // Every row of `matrix` by the row-reusing Dijkstra on all threads.
 void dijkstra_all_sources(const Roadmap& roadmap, LargeArray<float>& matrix, const StopToken& token) {
   // Why reusing rows is exact: take any shortest path from s to v and its
@@ -147,101 +266,9 @@ void dijkstra_all_sources(const Roadmap& roadmap, LargeArray<float>& matrix, con
   // computes it. The first of the two to publish writes the row. So no
   // thread sleeps, and a late thread delays the others by one source at
   // most.
-  const kernels::CsrView g = csr_view(roadmap);
-  const std::size_t n = roadmap.size();
-  std::vector<NodeId> order;
-  std::vector<std::uint32_t> rank;
-  // The set-up runs in the parallel region: the first thread in puts the
-  // sources in order and starts on them; the second faults the matrix in
-  // first (rows published meanwhile are kept), so that two threads writing
-  // their first rows into one fresh huge page do not wait on each other's
-  // fault. One thread alone faults the pages in as it writes them.
-  std::atomic<int> arrived{0};
-  std::atomic<bool> ordered{false};
-  const auto set_up = [&] {
-    const int place = arrived.fetch_add(1);
-    if (place == 0) {
-      order = source_order(roadmap);
-      rank.resize(n);
-      for (std::size_t k = 0; k < n; ++k) rank[order[k]] = std::uint32_t(k);
-      ordered.store(true, std::memory_order_release);
-    } else if (place == 1) {
-      matrix.populate(FaultIn::on_this_thread);
-    }
-  };
-  // Per source (in run order): bits of SourceState, set once each. A group's
-  // states share one cache line and no other group's: the line then stays
-  // with the thread computing the group, where a line shared by the sources
-  // of both threads would travel between their cores at every update (half
-  // of bench_apsp's BM_CacheLineRoundTrip each time).
-  struct alignas(64) GroupState {
-    std::atomic<std::uint8_t> source[kSourcesPerGroup];
-  };
-  const std::size_t groups = (n + kSourcesPerGroup - 1) / kSourcesPerGroup;
-  std::unique_ptr<GroupState[]> group_state(new GroupState[groups]);
-  for (std::size_t k = 0; k < groups * kSourcesPerGroup; ++k)
-    group_state[k / kSourcesPerGroup].source[k % kSourcesPerGroup].store(0, std::memory_order_relaxed);
-  const auto state = [&](std::size_t k) -> std::atomic<std::uint8_t>& {
-    return group_state[k / kSourcesPerGroup].source[k % kSourcesPerGroup];
-  };
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};  // a thread threw (out of memory): the others stop
-  const auto stop = [&] { return token.stop_requested() || failed.load(std::memory_order_relaxed); };
+  RowReusingRun run(roadmap, matrix, token);
   const int slots = std::max(1, tbb::this_task_arena::max_concurrency());
-  tbb::parallel_for(
-      0, slots,
-      [&](int) {
-        try {
-          set_up();
-          while (!ordered.load(std::memory_order_acquire)) {
-            if (stop()) return;
-            std::this_thread::yield();
-          }
-          kernels::DijkstraWorkspace ws;
-          std::vector<float> row(n);
-          const auto compute = [&](std::size_t k) {
-            const NodeId s = order[k];
-            kernels::dijkstra_reusing_rows(g, s, row.data(), ws, rank.data(), std::uint32_t(reuse_limit(k)),
-                                           matrix.data(), n);
-            if (state(k).fetch_or(kPublishing, std::memory_order_acq_rel) & kPublishing) return;  // the other was first
-            std::copy(row.begin(), row.end(), matrix.data() + std::size_t(s) * n);
-            state(k).fetch_or(kFinished, std::memory_order_release);
-          };
-          std::size_t seen = 0;  // sources below this one are known to be finished
-          // Until every source below `limit` is finished; false to stop.
-          const auto wait_below = [&](std::size_t limit) {
-            for (unsigned spins = 0; seen < limit;) {
-              const std::uint8_t st = state(seen).load(std::memory_order_acquire);
-              if (st & kFinished) {
-                ++seen;
-                spins = 0;
-              } else if (stop()) {
-                return false;
-              } else if (++spins < kSpinsBeforeHelping) {
-                cpu_relax();
-              } else if (!(st & (kHelped | kPublishing)) &&
-                         !(state(seen).fetch_or(kHelped, std::memory_order_relaxed) & (kHelped | kPublishing))) {
-                compute(seen);
-              } else {
-                std::this_thread::yield();  // another thread is on it
-              }
-            }
-            return true;
-          };
-          while (!stop()) {
-            const std::size_t first = next.fetch_add(kSourcesPerGroup, std::memory_order_relaxed);
-            if (first >= n) break;
-            for (std::size_t k = first; k < std::min(n, first + kSourcesPerGroup) && !stop(); ++k) {
-              if (!wait_below(reuse_limit(k))) return;
-              if (state(k).fetch_or(kRunning, std::memory_order_relaxed) == 0) compute(k);  // else a helper has it
-            }
-          }
-        } catch (...) {
-          failed.store(true);
-          throw;
-        }
-      },
-      tbb::static_partitioner());
+  tbb::parallel_for(0, slots, [&](int) { run.work(); }, tbb::static_partitioner());
   token.throw_if_stopped();
 }
 
