@@ -380,6 +380,110 @@ class StaticNeighbors::Impl {
     }
   }
 
+  // Working arrays of grid_all_nearest, reused from cell to cell. Candidates
+  // are in struct-of-arrays floats relative to the block's corner: short
+  // distances keep their precision, and the loops stay simple.
+  template <int D>
+  struct BlockBuffers {
+    ScratchVector<float> cand[D];
+    ScratchVector<NodeId> cand_ids;
+    ScratchVector<std::uint64_t> inside, keys;
+    ScratchVector<float> dist2, sel_d2;
+    ScratchVector<NodeId> sel_ids;
+  };
+
+  // The points of the 3^D block around the cell at grid coordinates c, relative
+  // to the block's corner `base`, into b.cand and b.cand_ids; returns how many.
+  template <int D>
+  std::size_t gather_block(const std::int64_t (&c)[3], const double (&base)[3], BlockBuffers<D>& b) const {
+    for (int d = 0; d < D; ++d) b.cand[d].clear();
+    b.cand_ids.clear();
+    const std::int64_t zlo = D > 2 ? std::max<std::int64_t>(0, c[2] - 1) : 0, zhi = D > 2 ? std::min(cells_[2] - 1, c[2] + 1) : 0;
+    const std::int64_t ylo = D > 1 ? std::max<std::int64_t>(0, c[1] - 1) : 0, yhi = D > 1 ? std::min(cells_[1] - 1, c[1] + 1) : 0;
+    const std::int64_t xlo = std::max<std::int64_t>(0, c[0] - 1), xhi = std::min(cells_[0] - 1, c[0] + 1);
+    std::size_t m = 0;
+    for (std::int64_t z = zlo; z <= zhi; ++z)
+      for (std::int64_t y = ylo; y <= yhi; ++y) {
+        const std::uint32_t first = cell_start_[cell_of(xlo, y, z)], last = cell_start_[cell_of(xhi, y, z) + 1];
+        const std::size_t at = m;
+        m += last - first;
+        for (int d = 0; d < D; ++d) b.cand[d].resize(m);
+        b.cand_ids.resize(m);
+        for (std::uint32_t t = first; t < last; ++t) {
+          for (int d = 0; d < D; ++d) b.cand[d][at + t - first] = static_cast<float>(sorted_coords_[std::size_t(t) * D + d] - base[d]);
+          b.cand_ids[at + t - first] = sorted_ids_[t];
+        }
+      }
+    return m;
+  }
+
+  // The k nearest of point `self` (ql: relative to the block's corner, `margin`
+  // from the block's boundary) among the block's m candidates, into row. Keeps
+  // the candidates within the estimated radius, sorts those, and accepts when k
+  // are inside and the k-th is closer than the block's boundary; otherwise
+  // retries with the boundary itself. False when neither is accepted.
+  template <int D>
+  bool block_nearest(const float (&ql)[D], NodeId self, double margin, double estimate, std::size_t k, std::size_t m,
+                     BlockBuffers<D>& b, NodeId* row) const {
+    ScratchVector<float>(&cand)[D] = b.cand;
+    const ScratchVector<NodeId>& cand_ids = b.cand_ids;
+    ScratchVector<std::uint64_t>& inside = b.inside;
+    ScratchVector<std::uint64_t>& keys = b.keys;
+    ScratchVector<float>& dist2 = b.dist2;
+    ScratchVector<float>& sel_d2 = b.sel_d2;
+    ScratchVector<NodeId>& sel_ids = b.sel_ids;
+    double r2 = std::min(estimate, margin * margin);
+    for (int attempt = 0; attempt < 2; ++attempt, r2 = margin * margin) {
+      const auto limit = static_cast<float>(std::min(r2, 3.0e38));
+      if (attempt == 0) {  // distances once, in a loop the compiler vectorises
+        for (std::size_t j = 0; j < m; ++j) {
+          float d2 = 0.0f;
+          for (int d = 0; d < D; ++d) d2 += (ql[d] - cand[d][j]) * (ql[d] - cand[d][j]);
+          dist2[j] = d2;
+        }
+      }
+      // The keys within the radius, compacted without branches (which
+      // of the candidates pass is unpredictable).
+      std::size_t in = 0;
+      for (std::size_t j = 0; j < m; ++j) {
+        sel_d2[in] = dist2[j];
+        sel_ids[in] = cand_ids[j];
+        in += std::size_t(dist2[j] <= limit) & std::size_t(cand_ids[j] != self);
+      }
+      if (in < k) continue;
+      // The k smallest in order: few are placed by counting their rank
+      // (float compares the compiler vectorises; equal distances, rare,
+      // are ranked by id), many by a partial sort of the keys.
+      if (in <= kRankedKeys) {
+        for (std::size_t a = 0; a < in; ++a) {
+          const float da = sel_d2[a];
+          std::uint32_t rank = 0, equal = 0;
+          for (std::size_t c = 0; c < in; ++c) {
+            rank += std::uint32_t(sel_d2[c] < da);
+            equal += std::uint32_t(sel_d2[c] == da);
+          }
+          if (equal > 1) {
+            for (std::size_t c = 0; c < in; ++c) rank += std::uint32_t(sel_d2[c] == da && sel_ids[c] < sel_ids[a]);
+          }
+          inside[rank] = (std::uint64_t(std::bit_cast<std::uint32_t>(da)) << 32) | sel_ids[a];
+        }
+      } else {
+        for (std::size_t a = 0; a < in; ++a) {
+          keys[a] = (std::uint64_t(std::bit_cast<std::uint32_t>(sel_d2[a])) << 32) | sel_ids[a];
+        }
+        std::partial_sort(keys.begin(), keys.begin() + std::ptrdiff_t(k), keys.begin() + std::ptrdiff_t(in));
+        std::copy_n(keys.begin(), k, inside.begin());
+      }
+      const double worst = std::bit_cast<float>(static_cast<std::uint32_t>(inside[k - 1] >> 32));
+      // Float distances: accept with a margin well above their rounding.
+      if (margin >= 1e300 || worst * (1.0 + 1e-5) <= margin * margin) {
+        for (std::size_t t = 0; t < k; ++t) row[t] = static_cast<NodeId>(inside[t]);
+        return true;
+      }
+    }
+    return false;
+  }
+
   // All-points k nearest. For each grid cell the candidates of its 3^D block
   // are gathered once; each point of the cell takes its k nearest among them
   // when the k-th lies closer than the block's boundary, and otherwise falls
@@ -387,13 +491,7 @@ class StaticNeighbors::Impl {
   template <int D>
   void grid_all_nearest(std::size_t k, NodeId* out, std::uint32_t* count, std::size_t cell_begin,
                         std::size_t cell_end) const {
-    // Candidates in struct-of-arrays floats relative to the block's corner:
-    // short distances keep their precision, and the loops stay simple.
-    ScratchVector<float> cand[D];
-    ScratchVector<NodeId> cand_ids;
-    ScratchVector<std::uint64_t> inside, keys;
-    ScratchVector<float> dist2, sel_d2;
-    ScratchVector<NodeId> sel_ids;
+    BlockBuffers<D> b;
     std::vector<std::pair<double, NodeId>> fallback;
     const double unit_ball = D == 1 ? 2.0 : D == 2 ? 3.141592653589793 : 4.1887902047863905;
     double block_volume = 1.0;
@@ -409,29 +507,12 @@ class StaticNeighbors::Impl {
       }
       double base[3] = {0, 0, 0};
       for (int d = 0; d < D; ++d) base[d] = lo_[d] + double(c[d] - 1) * cell_;
-      for (int d = 0; d < D; ++d) cand[d].clear();
-      cand_ids.clear();
-      const std::int64_t zlo = D > 2 ? std::max<std::int64_t>(0, c[2] - 1) : 0, zhi = D > 2 ? std::min(cells_[2] - 1, c[2] + 1) : 0;
-      const std::int64_t ylo = D > 1 ? std::max<std::int64_t>(0, c[1] - 1) : 0, yhi = D > 1 ? std::min(cells_[1] - 1, c[1] + 1) : 0;
-      const std::int64_t xlo = std::max<std::int64_t>(0, c[0] - 1), xhi = std::min(cells_[0] - 1, c[0] + 1);
-      std::size_t m = 0;
-      for (std::int64_t z = zlo; z <= zhi; ++z)
-        for (std::int64_t y = ylo; y <= yhi; ++y) {
-          const std::uint32_t b = cell_start_[cell_of(xlo, y, z)], e = cell_start_[cell_of(xhi, y, z) + 1];
-          const std::size_t at = m;
-          m += e - b;
-          for (int d = 0; d < D; ++d) cand[d].resize(m);
-          cand_ids.resize(m);
-          for (std::uint32_t t = b; t < e; ++t) {
-            for (int d = 0; d < D; ++d) cand[d][at + t - b] = static_cast<float>(sorted_coords_[std::size_t(t) * D + d] - base[d]);
-            cand_ids[at + t - b] = sorted_ids_[t];
-          }
-        }
-      inside.resize(std::max(k, std::min(m, kRankedKeys)));
-      keys.resize(m);
-      sel_d2.resize(m);
-      sel_ids.resize(m);
-      dist2.resize(m);
+      const std::size_t m = gather_block<D>(c, base, b);
+      b.inside.resize(std::max(k, std::min(m, kRankedKeys)));
+      b.keys.resize(m);
+      b.sel_d2.resize(m);
+      b.sel_ids.resize(m);
+      b.dist2.resize(m);
       // Radius of a D-ball expected to hold 1.2 k of the block's m - 1 other points.
       constexpr double kExpectedInside = 1.2;
       const double estimate =
@@ -447,64 +528,10 @@ class StaticNeighbors::Impl {
           if (c[d] - 1 > 0) margin = std::min(margin, q[d] - (lo_[d] + double(c[d] - 1) * cell_));
           if (c[d] + 2 < cells_[d]) margin = std::min(margin, lo_[d] + double(c[d] + 2) * cell_ - q[d]);
         }
-        // Keep the candidates within the estimated radius, sort those, and
-        // accept when k are inside and the k-th is closer than the block's
-        // boundary; otherwise retry with the boundary itself, and in the end
-        // fall back to the ring search.
-        bool done = false;
-        if (m > k) {
-          double r2 = std::min(estimate, margin * margin);
-          for (int attempt = 0; attempt < 2 && !done; ++attempt, r2 = margin * margin) {
-            const auto limit = static_cast<float>(std::min(r2, 3.0e38));
-            if (attempt == 0) {  // distances once, in a loop the compiler vectorises
-              for (std::size_t j = 0; j < m; ++j) {
-                float d2 = 0.0f;
-                for (int d = 0; d < D; ++d) d2 += (ql[d] - cand[d][j]) * (ql[d] - cand[d][j]);
-                dist2[j] = d2;
-              }
-            }
-            // The keys within the radius, compacted without branches (which
-            // of the candidates pass is unpredictable).
-            std::size_t in = 0;
-            for (std::size_t j = 0; j < m; ++j) {
-              sel_d2[in] = dist2[j];
-              sel_ids[in] = cand_ids[j];
-              in += std::size_t(dist2[j] <= limit) & std::size_t(cand_ids[j] != self);
-            }
-            if (in < k) continue;
-            // The k smallest in order: few are placed by counting their rank
-            // (float compares the compiler vectorises; equal distances, rare,
-            // are ranked by id), many by a partial sort of the keys.
-            if (in <= kRankedKeys) {
-              for (std::size_t a = 0; a < in; ++a) {
-                const float da = sel_d2[a];
-                std::uint32_t rank = 0, equal = 0;
-                for (std::size_t b = 0; b < in; ++b) {
-                  rank += std::uint32_t(sel_d2[b] < da);
-                  equal += std::uint32_t(sel_d2[b] == da);
-                }
-                if (equal > 1) {
-                  for (std::size_t b = 0; b < in; ++b) rank += std::uint32_t(sel_d2[b] == da && sel_ids[b] < sel_ids[a]);
-                }
-                inside[rank] = (std::uint64_t(std::bit_cast<std::uint32_t>(da)) << 32) | sel_ids[a];
-              }
-            } else {
-              for (std::size_t a = 0; a < in; ++a) {
-                keys[a] = (std::uint64_t(std::bit_cast<std::uint32_t>(sel_d2[a])) << 32) | sel_ids[a];
-              }
-              std::partial_sort(keys.begin(), keys.begin() + std::ptrdiff_t(k), keys.begin() + std::ptrdiff_t(in));
-              std::copy_n(keys.begin(), k, inside.begin());
-            }
-            const double worst = std::bit_cast<float>(static_cast<std::uint32_t>(inside[k - 1] >> 32));
-            // Float distances: accept with a margin well above their rounding.
-            if (margin >= 1e300 || worst * (1.0 + 1e-5) <= margin * margin) {
-              for (std::size_t t = 0; t < k; ++t) row[t] = static_cast<NodeId>(inside[t]);
-              count[self] = static_cast<std::uint32_t>(k);
-              done = true;
-            }
-          }
-        }
-        if (!done) {
+        if (m > k && block_nearest<D>(ql, self, margin, estimate, k, m, b, row)) {
+          count[self] = static_cast<std::uint32_t>(k);
+        } else {
+          // The ring search.
           fallback.clear();
           grid_nearest<D>(q, k, self, fallback);
           for (std::size_t t = 0; t < fallback.size(); ++t) row[t] = fallback[t].second;
