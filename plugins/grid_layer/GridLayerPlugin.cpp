@@ -258,6 +258,7 @@ const taws_activity_template kActivity = {
     activity_count,
     activity_info,
     evaluate_layer<LayerActivity>,
+    nullptr,  // score_primitives: a grey image is no geometric primitive
 };
 
 const taws_preference_template kPreference = {
@@ -273,6 +274,7 @@ const taws_preference_template kPreference = {
     preference_count,
     preference_info,
     evaluate_layer<LayerPreference>,
+    nullptr,  // score_primitives
 };
 
 const taws_activity_template* const kActivities[] = {&kActivity};

@@ -286,6 +286,7 @@ const taws_activity_template kActivity = {
     activity_count,
     activity_info,
     evaluate,
+    nullptr,  // score_primitives: evaluated by the plugin
 };
 
 const taws_activity_template* const kActivities[] = {&kActivity};

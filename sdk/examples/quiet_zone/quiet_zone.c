@@ -14,6 +14,14 @@
  *         epsilon: 0.3
  *         zones: [{name: nursery, x: 2.0, y: 3.5, radius: 1.2}]
  *
+ * It also declares each circle as host-evaluated primitives (plugin.h: an open
+ * disc and the epsilon profile), so that the host scores them itself, in
+ * batches and on the GPU too; its evaluate computes the same values. Built
+ * against a plugin.h older than the capability (no
+ * TAWS_SCORE_PRIMITIVES_VERSION), it compiles without the declaration and
+ * the host calls evaluate. The template is written with designated
+ * initializers, so that entries appended to it in later headers stay zero.
+ *
  * Build it out of tree (see CMakeLists.txt next to this file):
  *   cmake -S . -B build -DCMAKE_PREFIX_PATH=<taws prefix> && cmake --build build
  *   taws plugins describe build/quiet_zone.so
@@ -54,19 +62,30 @@ static const taws_option_decl options[] = {
 
 typedef struct Zone {
   const char* id; /* owned by the options handle, which lives as long as the instance */
-  double x, y, radius_sq;
+  double x, y, radius, radius_sq;
 } Zone;
 
 typedef struct QuietZones {
   const taws_host_api* api;
+  double epsilon;
   float inside; /* 1 - epsilon */
   uint64_t count;
   Zone* zones;
+#ifdef TAWS_SCORE_PRIMITIVES_VERSION
+  /* The same functions for the host: per zone an open disc and the epsilon profile. */
+  taws_primitive* primitives;
+  taws_score_function* functions;
+  taws_score_primitives table;
+#endif
 } QuietZones;
 
 static void destroy(void* instance) {
   QuietZones* self = (QuietZones*)instance;
   if (!self) return;
+#ifdef TAWS_SCORE_PRIMITIVES_VERSION
+  free(self->primitives);
+  free(self->functions);
+#endif
   free(self->zones);
   free(self);
 }
@@ -102,9 +121,48 @@ static taws_status read_zone(const taws_create_args* a, QuietZones* self, uint64
       return TAWS_STATUS_INVALID_ARGUMENT;
     }
   }
+  z->radius = radius;
   z->radius_sq = radius * radius;
   return TAWS_STATUS_OK;
 }
+
+#ifdef TAWS_SCORE_PRIMITIVES_VERSION
+/* Zone i is inside when d^2 < radius^2 (an open disc: the test of evaluate),
+ * with f = (float)(1 - epsilon) there and 1 elsewhere (the epsilon profile). */
+static taws_status declare(QuietZones* self) {
+  const uint64_t n = self->count ? self->count : 1;
+  self->primitives = (taws_primitive*)calloc(2 * n, sizeof(taws_primitive));
+  self->functions = (taws_score_function*)calloc(n, sizeof(taws_score_function));
+  if (!self->primitives || !self->functions) return TAWS_STATUS_OUT_OF_MEMORY;
+  for (uint64_t i = 0; i < self->count; ++i) {
+    taws_primitive* p = self->primitives + 2 * i;
+    p[0].struct_size = sizeof(taws_primitive);
+    p[0].kind = TAWS_PRIMITIVE_DISC;
+    p[0].flags = TAWS_PRIMITIVE_OPEN;
+    p[0].x = self->zones[i].x;
+    p[0].y = self->zones[i].y;
+    p[0].radius = self->zones[i].radius;
+    p[1].struct_size = sizeof(taws_primitive);
+    p[1].kind = TAWS_PRIMITIVE_EPSILON;
+    p[1].epsilon = self->epsilon;
+    self->functions[i].struct_size = sizeof(taws_score_function);
+    self->functions[i].primitive_count = 2;
+    self->functions[i].primitives = p;
+  }
+  self->table.struct_size = sizeof self->table;
+  self->table.version = TAWS_SCORE_PRIMITIVES_VERSION;
+  self->table.function_count = self->count;
+  self->table.functions = self->functions;
+  return TAWS_STATUS_OK;
+}
+
+static taws_status score_primitives(void* instance, const taws_score_primitives** out, taws_error* error) {
+  (void)error;
+  if (!instance || !out) return TAWS_STATUS_INVALID_ARGUMENT;
+  *out = &((const QuietZones*)instance)->table;
+  return TAWS_STATUS_OK;
+}
+#endif
 
 static taws_status create(const taws_create_args* a, void** instance) {
   if (!a || !instance || a->struct_size < sizeof *a || !a->api ||
@@ -132,6 +190,7 @@ static taws_status create(const taws_create_args* a, void** instance) {
     destroy(self);
     return TAWS_STATUS_ERROR;
   }
+  self->epsilon = epsilon;
   self->inside = (float)(1.0 - epsilon);
   self->zones = (Zone*)calloc(self->count ? self->count : 1, sizeof(Zone));
   if (!self->zones) {
@@ -145,6 +204,13 @@ static taws_status create(const taws_create_args* a, void** instance) {
       return s;
     }
   }
+#ifdef TAWS_SCORE_PRIMITIVES_VERSION
+  s = declare(self);
+  if (s != TAWS_STATUS_OK) {
+    destroy(self);
+    return s;
+  }
+#endif
   *instance = self;
   return TAWS_STATUS_OK;
 }
@@ -201,17 +267,20 @@ static taws_status evaluate(const taws_evaluate_args* a) {
 }
 
 static const taws_preference_template quiet_zone = {
-    sizeof(taws_preference_template),
-    QZ_TEMPLATE,
-    "soft quiet zones: f = 1 - epsilon inside circles, 1 elsewhere",
-    options,
-    sizeof options / sizeof options[0],
-    0,
-    create,
-    destroy,
-    preference_count,
-    preference_info,
-    evaluate,
+    .struct_size = sizeof(taws_preference_template),
+    .name = QZ_TEMPLATE,
+    .description = "soft quiet zones: f = 1 - epsilon inside circles, 1 elsewhere",
+    .options = options,
+    .option_count = sizeof options / sizeof options[0],
+    .flags = 0,
+    .create = create,
+    .destroy = destroy,
+    .preference_count = preference_count,
+    .preference_info = preference_info,
+    .evaluate = evaluate,
+#ifdef TAWS_SCORE_PRIMITIVES_VERSION
+    .score_primitives = score_primitives,
+#endif
 };
 
 static const taws_preference_template* const preference_templates[] = {&quiet_zone};

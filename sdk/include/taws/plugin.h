@@ -40,7 +40,9 @@
  * host passes its version to taws_plugin_entry; a plugin built for another
  * major version must refuse with TAWS_STATUS_ABI_MISMATCH, and the host also
  * refuses a library whose declared version differs from its own. Additions
- * within a major version only append fields and table entries.
+ * within a major version only append fields and table entries. Optional
+ * capabilities carry a version of their own inside their struct (the
+ * host-evaluated score primitives: TAWS_SCORE_PRIMITIVES_VERSION).
  */
 #ifndef TAWS_PLUGIN_H
 #define TAWS_PLUGIN_H
@@ -240,6 +242,211 @@ typedef struct taws_host_api {
   taws_status (*read_grid)(const taws_host* host, const char* path, taws_grid* out, taws_error* error);
 } taws_host_api;
 
+/* --------------------------------------- host-evaluated score primitives -- */
+
+/*
+ * An optional capability of activity and preference templates, version
+ * TAWS_SCORE_PRIMITIVES_VERSION. An instance may declare each of its functions
+ * as a composition of geometric primitives that the host evaluates itself:
+ * over whole blocks of configurations in vectorised loops on the CPU, and on
+ * the GPU when the engine runs on one (falling back to the CPU when the GPU
+ * fails). A plugin that does not declare it works exactly as before: its
+ * evaluate is called.
+ *
+ * Declaring. The templates' `score_primitives` entry (appended to
+ * taws_activity_template and taws_preference_template; the host reads it only
+ * when struct_size covers it and it is set) is called once per instance,
+ * after create() and the *_count / *_info calls:
+ *
+ *   taws_status score_primitives(void* instance,
+ *                                const taws_score_primitives** out,
+ *                                taws_error* error);
+ *
+ * It sets *out to a table that stays valid and unchanged as long as the
+ * instance, or to NULL when this instance declares nothing (then evaluate is
+ * called as always). The host reads and checks the table at once and keeps
+ * its own copy. A malformed table is refused then, with one line naming the
+ * plugin, the instance, the library, the function and the primitive, e.g.
+ *   activity plugin 'ring' (instance 'items', /x/taws_ring.so):
+ *   score_primitives: function 2 ('b3'), primitive 0 (annulus): field 'outer'
+ *   must be a finite number > 0, got nan
+ *
+ * evaluate and score_primitives. A template that has score_primitives may
+ * leave evaluate NULL; then every instance must declare its functions. Hosts
+ * older than the capability refuse a template without evaluate as
+ * incomplete, so a plugin that must load there keeps evaluate. When an
+ * instance has both, the host may use either, for any batch, and the two
+ * must agree bit for bit on the CPU: follow "Arithmetic" below in evaluate,
+ * and build it without fused multiply-adds (GCC and clang: -ffp-contract=off;
+ * they may contract otherwise when the target has FMA instructions).
+ *
+ * A function is a list of primitives of three sorts, in any order:
+ *   regions  DISC, ANNULUS, SECTOR, POLYGON: the function's region is the
+ *            intersection of its regions (every configuration when it has
+ *            none);
+ *   profile  VALUES, EPSILON, GAUSSIAN, NORMAL_DIP, SMOOTH, at most one: the
+ *            value from the configuration's place relative to the region.
+ *            Without one the value is 1 inside the region and 0 outside;
+ *   gates    LINE_OF_SIGHT, applied after the profile in the order given.
+ * Values must stay in range: [0, 1] for activities, finite and >= 0 for
+ * preferences (the host refuses parameters that leave it).
+ *
+ * Arithmetic (what the host computes, and what "bit for bit" means). X and Y
+ * are coordinates 0 and 1 of a configuration; other coordinates are ignored,
+ * and the space must have at least two. Every operation is IEEE 754 double
+ * arithmetic, rounded, in the order written, without fused multiply-adds;
+ * sqrt, exp, cos and sin are those of the C library (cos and sin are computed
+ * once per primitive on the host). The value is rounded to float once, at the
+ * end. pi is the double nearest to pi (M_PI). For a primitive's centre
+ * (x, y):
+ *   dx = X - x,  dy = Y - y,  d2 = dx*dx + dy*dy,  d = sqrt(d2)
+ * and max(a, b) = a < b ? b : a, clamp(v, lo, hi) = v < lo ? lo : (hi < v ? hi : v).
+ *
+ * Regions; TAWS_PRIMITIVE_OPEN excludes the boundary of a round region:
+ *   DISC (x, y, radius)           closed: inside unless s > 0, with
+ *                                   s = max(max(0 - d, d - radius), 0) (this s
+ *                                   is the distance SMOOTH uses);
+ *                                 open: inside iff d2 < radius*radius.
+ *   ANNULUS (x, y, inner, outer)  closed: inside unless s > 0, with
+ *                                   s = max(max(inner - d, d - outer), 0);
+ *                                 open: inside iff (inner <= 0 or
+ *                                   d2 > inner*inner) and d2 < outer*outer
+ *                                   (inner <= 0: no inner bound; the ROB-IS
+ *                                   ring radius - 2 sd < d < radius + 2 sd).
+ *   SECTOR (x, y, inner, outer, angle, arclen)
+ *                                 the ANNULUS test and, in addition, the
+ *                                 bearing from the centre within angle +-
+ *                                 arclen/2: dx*ux + dy*uy >= d*c, with
+ *                                 ux = cos(angle), uy = sin(angle),
+ *                                 c = cos(0.5*arclen), or -2 when
+ *                                 0.5*arclen >= pi (the full circle). No atan2,
+ *                                 so the test wraps around at +-pi; at the
+ *                                 centre (d = 0) every bearing passes.
+ *   POLYGON (points, point_count) vertices (points[2k], points[2k+1]),
+ *                                 k < point_count >= 3, either orientation,
+ *                                 not self-intersecting, nonzero area. Edge k
+ *                                 runs from vertex k (x0, y0) to vertex
+ *                                 (k + 1) mod point_count (x1, y1); with
+ *                                 ex = x1 - x0, ey = y1 - y0, it crosses when
+ *                                   (y0 > Y) != (y1 > Y) and
+ *                                   X < x0 + (Y - y0) * (ey != 0 ? ex / ey : 0).
+ *                                 Inside iff an odd number of edges cross.
+ *                                 s = 0 inside, else sqrt of the least
+ *                                 qx*qx + qy*qy over the edges, where
+ *                                 wx = X - x0, wy = Y - y0,
+ *                                 l2 = ex*ex + ey*ey,
+ *                                 t = clamp((wx*ex + wy*ey) * (l2 > 0 ? 1 / l2 : 0), 0, 1),
+ *                                 qx = wx - t*ex, qy = wy - t*ey.
+ *
+ * Profiles (in: the configuration is inside the region):
+ *   VALUES (inside, outside)      in ? inside : outside (floats as given).
+ *                                 A hard preference: inside 0, outside 1.
+ *   EPSILON (epsilon)             in ? (float)(1 - epsilon) : 1.
+ *   GAUSSIAN (x, y, mean, std_dev, outside)
+ *                                 in ? (float)exp(k*u*u) : outside, with
+ *                                 u = d - mean, k = -0.5 / (std_dev*std_dev).
+ *   NORMAL_DIP (x, y, mean, std_dev, outside)
+ *                                 in ? (float)clamp(1 - p*exp(k*u*u), 0, 1)
+ *                                 : outside, with u and k as GAUSSIAN and
+ *                                 p = 1 / (std_dev*sqrt(2*pi)): one minus the
+ *                                 normal density N(d; mean, std_dev), the
+ *                                 ROB-IS soft preference.
+ *   SMOOTH (epsilon, std_dev)     (float)(1 - epsilon*exp(k*s*s)) everywhere,
+ *                                 k as GAUSSIAN, s the distance to the
+ *                                 function's one region (exactly one: a DISC,
+ *                                 ANNULUS or POLYGON).
+ *
+ * Gates:
+ *   LINE_OF_SIGHT (x, y, outside) where the value so far differs from
+ *                                 `outside` and the straight line from (X, Y)
+ *                                 to the target (x, y) is blocked, the value
+ *                                 becomes `outside` (usually 0). Blocked: the
+ *                                 answer of segments_clear on
+ *                                 TAWS_LAYER_SIGHT (with
+ *                                 TAWS_SEGMENT_EXEMPT_TARGET_CELL when the
+ *                                 primitive has TAWS_PRIMITIVE_EXEMPT_TARGET_CELL).
+ *                                 Needs a 2-D map scene; refused otherwise.
+ *
+ * Checks at load (each failure refuses the instance): the version is between
+ * 1 and the host's; function_count equals the instance's number of
+ * activities or preferences; struct sizes cover version 1 of each struct;
+ * every kind is known and every flag defined for its kind; every number the
+ * kind reads is finite; DISC radius > 0; ANNULUS and SECTOR outer > 0 and
+ * inner < outer; SECTOR arclen > 0; POLYGON as above; EPSILON and SMOOTH
+ * epsilon in [0, 1]; std_dev > 0; at most one profile; SMOOTH with exactly one
+ * region, not a SECTOR; values in range for the family; LINE_OF_SIGHT only in
+ * a scene with a line-of-sight layer.
+ *
+ * On the GPU the results are those above exactly, except that the profiles
+ * with exp (GAUSSIAN, NORMAL_DIP, SMOOTH) may differ by one float ulp in rare
+ * cases (the GPU's exp is not the C library's).
+ *
+ * Arrays of structs (functions, primitives) are read with the stride of their
+ * first element's struct_size, which every element of one array shares (as
+ * in a C array of one struct type). A field appended in a later version is
+ * read only when struct_size covers it; a table written against an older
+ * version of this header means what that version says.
+ */
+#define TAWS_SCORE_PRIMITIVES_VERSION 1u
+
+typedef enum taws_primitive_kind {
+  /* regions */
+  TAWS_PRIMITIVE_DISC = 1,
+  TAWS_PRIMITIVE_ANNULUS = 2,
+  TAWS_PRIMITIVE_SECTOR = 3,
+  TAWS_PRIMITIVE_POLYGON = 4,
+  /* gates */
+  TAWS_PRIMITIVE_LINE_OF_SIGHT = 16,
+  /* profiles */
+  TAWS_PRIMITIVE_VALUES = 32,
+  TAWS_PRIMITIVE_EPSILON = 33,
+  TAWS_PRIMITIVE_GAUSSIAN = 34,
+  TAWS_PRIMITIVE_NORMAL_DIP = 35,
+  TAWS_PRIMITIVE_SMOOTH = 36
+} taws_primitive_kind;
+
+/* Flags of taws_primitive. */
+#define TAWS_PRIMITIVE_OPEN 1u               /* DISC, ANNULUS, SECTOR: boundary excluded */
+#define TAWS_PRIMITIVE_EXEMPT_TARGET_CELL 2u /* LINE_OF_SIGHT: the target's own cell does not block */
+
+/* One primitive. Each kind reads the fields named in its comment and ignores
+ * the others (zero them: a C designated initializer does). */
+typedef struct taws_primitive {
+  uint32_t struct_size;
+  uint32_t kind;        /* taws_primitive_kind */
+  uint32_t flags;       /* TAWS_PRIMITIVE_* */
+  uint32_t point_count; /* POLYGON: vertices in `points` */
+  double x, y;          /* centre: DISC, ANNULUS, SECTOR, GAUSSIAN, NORMAL_DIP; target: LINE_OF_SIGHT */
+  double radius;        /* DISC, metres */
+  double inner, outer;  /* ANNULUS, SECTOR: radii, metres */
+  double angle, arclen; /* SECTOR: bearing of the middle (radians from +x, counter-clockwise) and width */
+  const double* points; /* POLYGON: x0, y0, x1, y1, ...; lives as long as the table */
+  double mean, std_dev; /* GAUSSIAN, NORMAL_DIP: of the distance to (x, y); SMOOTH: std_dev */
+  double epsilon;       /* EPSILON, SMOOTH */
+  float inside;         /* VALUES */
+  float outside;        /* VALUES, GAUSSIAN, NORMAL_DIP; LINE_OF_SIGHT: the value where blocked */
+} taws_primitive;
+
+/* One function (activity or preference) of the instance, in the order of
+ * its activity_info / preference_info indices. */
+typedef struct taws_score_function {
+  uint32_t struct_size;
+  uint32_t primitive_count;
+  const taws_primitive* primitives; /* may be NULL when primitive_count is 0 */
+} taws_score_function;
+
+/* The capability's table, as score_primitives hands it over. */
+typedef struct taws_score_primitives {
+  uint32_t struct_size;
+  uint32_t version;        /* TAWS_SCORE_PRIMITIVES_VERSION the table was written for */
+  uint64_t function_count; /* = activity_count / preference_count */
+  const taws_score_function* functions;
+} taws_score_primitives;
+
+/* The entry of the templates: see above. */
+typedef taws_status (*taws_score_primitives_fn)(void* instance, const taws_score_primitives** out,
+                                                taws_error* error);
+
 /* ----------------------------------------------------- plugin instances -- */
 
 /* Arguments of create(): the instance's validated options and the host. */
@@ -291,7 +498,10 @@ typedef struct taws_activity_template {
   void (*destroy)(void* instance);
   taws_status (*activity_count)(void* instance, uint64_t* count, taws_error* error);
   taws_status (*activity_info)(void* instance, uint64_t index, taws_activity_info* out, taws_error* error);
+  /* May be NULL when score_primitives is set (see the score primitives above). */
   taws_status (*evaluate)(const taws_evaluate_args* args);
+  /* Optional (NULL: none): the instance's functions as host-evaluated primitives. */
+  taws_score_primitives_fn score_primitives;
 } taws_activity_template;
 
 typedef enum taws_preference_kind {
@@ -317,7 +527,10 @@ typedef struct taws_preference_template {
   void (*destroy)(void* instance);
   taws_status (*preference_count)(void* instance, uint64_t* count, taws_error* error);
   taws_status (*preference_info)(void* instance, uint64_t index, taws_preference_info* out, taws_error* error);
+  /* May be NULL when score_primitives is set (see the score primitives above). */
   taws_status (*evaluate)(const taws_evaluate_args* args);
+  /* Optional (NULL: none): the instance's functions as host-evaluated primitives. */
+  taws_score_primitives_fn score_primitives;
 } taws_preference_template;
 
 /* Arguments of the collision queries. */

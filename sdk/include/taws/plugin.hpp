@@ -20,6 +20,9 @@
  *                       every failure becomes a status + api->set_error;
  *   check_evaluate(),   checks of the batches and arguments of evaluate and
  *   check_batch()       the collision callbacks;
+ *   primitive::*,       host-evaluated score primitives: builders of
+ *   ScoreDeclaration,   taws_primitive, an instance's declaration and the
+ *   declared_primitives score_primitives entry that hands it to the host;
  *   TAWS_SDK_*          TAWS_HAS_FIELD-based struct-size checks.
  *
  * Messages. The host puts "<kind> plugin '<template>' (instance '<name>',
@@ -67,12 +70,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <initializer_list>
 #include <new>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 /* ------------------------------------------------- struct-size checks -- */
 
@@ -547,6 +552,153 @@ class OptionReader {
   const taws_host_api* api_;
   const taws_options* options_;
 };
+
+/* ------------------------------------------- host-evaluated primitives -- */
+
+/* Builders of taws_primitive (plugin.h, "host-evaluated score primitives"):
+ * each sets struct_size, the kind, and the fields that kind reads. */
+namespace primitive {
+
+inline taws_primitive of_kind(std::uint32_t kind, std::uint32_t flags = 0) noexcept {
+  auto p = sized<taws_primitive>();
+  p.kind = kind;
+  p.flags = flags;
+  return p;
+}
+/* The disc d <= radius around (x, y); TAWS_PRIMITIVE_OPEN: d < radius. */
+inline taws_primitive disc(double x, double y, double radius, std::uint32_t flags = 0) noexcept {
+  auto p = of_kind(TAWS_PRIMITIVE_DISC, flags);
+  p.x = x;
+  p.y = y;
+  p.radius = radius;
+  return p;
+}
+/* inner <= d <= outer around (x, y); TAWS_PRIMITIVE_OPEN: inner < d < outer,
+ * no inner bound when inner <= 0. */
+inline taws_primitive annulus(double x, double y, double inner, double outer, std::uint32_t flags = 0) noexcept {
+  auto p = of_kind(TAWS_PRIMITIVE_ANNULUS, flags);
+  p.x = x;
+  p.y = y;
+  p.inner = inner;
+  p.outer = outer;
+  return p;
+}
+/* The annulus limited to bearings within angle +- arclen/2 from the centre. */
+inline taws_primitive sector(double x, double y, double inner, double outer, double angle, double arclen,
+                             std::uint32_t flags = 0) noexcept {
+  auto p = annulus(x, y, inner, outer, flags);
+  p.kind = TAWS_PRIMITIVE_SECTOR;
+  p.angle = angle;
+  p.arclen = arclen;
+  return p;
+}
+/* The polygon of the vertices xy = x0, y0, x1, y1, ...; the numbers are not
+ * copied and must live as long as the declaration (e.g. a REAL_LIST option). */
+inline taws_primitive polygon(std::span<const double> xy) noexcept {
+  auto p = of_kind(TAWS_PRIMITIVE_POLYGON);
+  p.points = xy.data();
+  p.point_count = static_cast<std::uint32_t>(xy.size() / 2);
+  return p;
+}
+/* Where the straight line to (x, y) is blocked, the value becomes `blocked`. */
+inline taws_primitive line_of_sight(double x, double y, std::uint32_t flags = TAWS_PRIMITIVE_EXEMPT_TARGET_CELL,
+                                    float blocked = 0.0f) noexcept {
+  auto p = of_kind(TAWS_PRIMITIVE_LINE_OF_SIGHT, flags);
+  p.x = x;
+  p.y = y;
+  p.outside = blocked;
+  return p;
+}
+/* `inside` in the region, `outside` elsewhere (hard preference: 0, 1). */
+inline taws_primitive values(float inside, float outside) noexcept {
+  auto p = of_kind(TAWS_PRIMITIVE_VALUES);
+  p.inside = inside;
+  p.outside = outside;
+  return p;
+}
+/* 1 - epsilon in the region, 1 elsewhere. */
+inline taws_primitive epsilon(double epsilon) noexcept {
+  auto p = of_kind(TAWS_PRIMITIVE_EPSILON);
+  p.epsilon = epsilon;
+  return p;
+}
+/* exp(-(d - mean)^2 / (2 std_dev^2)) in the region, d the distance to (x, y); `outside` elsewhere. */
+inline taws_primitive gaussian(double x, double y, double mean, double std_dev, float outside = 0.0f) noexcept {
+  auto p = of_kind(TAWS_PRIMITIVE_GAUSSIAN);
+  p.x = x;
+  p.y = y;
+  p.mean = mean;
+  p.std_dev = std_dev;
+  p.outside = outside;
+  return p;
+}
+/* clamp(1 - N(d; mean, std_dev), 0, 1) in the region; `outside` elsewhere. */
+inline taws_primitive normal_dip(double x, double y, double mean, double std_dev, float outside = 1.0f) noexcept {
+  auto p = gaussian(x, y, mean, std_dev, outside);
+  p.kind = TAWS_PRIMITIVE_NORMAL_DIP;
+  return p;
+}
+/* 1 - epsilon exp(-s^2 / (2 std_dev^2)), s the distance to the one region. */
+inline taws_primitive smooth(double epsilon, double std_dev) noexcept {
+  auto p = of_kind(TAWS_PRIMITIVE_SMOOTH);
+  p.epsilon = epsilon;
+  p.std_dev = std_dev;
+  return p;
+}
+
+}  // namespace primitive
+
+/* The declaration of one instance: its functions' primitives, in order, and
+ * the C table over them that score_primitives hands to the host. Fill it in
+ * create() with add(), one call per function in the order of the instance's
+ * activity_info / preference_info indices, then seal() it; the table stays
+ * valid while the object lives and nothing is added. */
+class ScoreDeclaration {
+ public:
+  void add(std::span<const taws_primitive> primitives) {
+    ranges_.push_back({primitives_.size(), primitives.size()});
+    primitives_.insert(primitives_.end(), primitives.begin(), primitives.end());
+  }
+  void add(std::initializer_list<taws_primitive> primitives) {
+    add(std::span<const taws_primitive>(primitives.begin(), primitives.size()));
+  }
+  std::size_t size() const noexcept { return ranges_.size(); }
+
+  /* Builds the table (no more add() after this). */
+  void seal() {
+    functions_.clear();
+    for (const auto& [first, count] : ranges_) {
+      auto f = sized<taws_score_function>();
+      f.primitive_count = static_cast<std::uint32_t>(count);
+      f.primitives = count ? primitives_.data() + first : nullptr;
+      functions_.push_back(f);
+    }
+    table_ = sized<taws_score_primitives>();
+    table_.version = TAWS_SCORE_PRIMITIVES_VERSION;
+    table_.function_count = functions_.size();
+    table_.functions = functions_.empty() ? nullptr : functions_.data();
+    sealed_ = true;
+  }
+  /* The table, or null before seal(). */
+  const taws_score_primitives* table() const noexcept { return sealed_ ? &table_ : nullptr; }
+
+ private:
+  std::vector<taws_primitive> primitives_;
+  std::vector<std::pair<std::size_t, std::size_t>> ranges_;  // first, count per function
+  std::vector<taws_score_function> functions_;
+  taws_score_primitives table_{};
+  bool sealed_ = false;
+};
+
+/* A score_primitives entry for instances of T (made by create_instance())
+ * that keep their declaration in the member `Member`: hands over its table
+ * (null, i.e. "nothing declared", while it is not sealed). */
+template <class T, ScoreDeclaration T::*Member>
+taws_status declared_primitives(void* instance, const taws_score_primitives** out, taws_error* error) noexcept {
+  if (!instance || !out) return TAWS_STATUS_INVALID_ARGUMENT;
+  *out = (static_cast<const T*>(instance)->*Member).table();
+  return TAWS_STATUS_OK;
+}
 
 }  // namespace taws::sdk
 

@@ -87,7 +87,8 @@ static taws_activity_template activity = {sizeof(taws_activity_template),
                                           never_destroy,
                                           never_count,
                                           never_activity_info,
-                                          never_evaluate};
+                                          never_evaluate,
+                                          NULL};
 static taws_activity_template twin = {sizeof(taws_activity_template),
                                       "bad_activity",
                                       "a second template of the same name",
@@ -98,7 +99,8 @@ static taws_activity_template twin = {sizeof(taws_activity_template),
                                       never_destroy,
                                       never_count,
                                       never_activity_info,
-                                      never_evaluate};
+                                      never_evaluate,
+                                      NULL};
 static taws_preference_template preference = {sizeof(taws_preference_template),
                                               "bad_preference",
                                               "a preference template",
@@ -109,7 +111,8 @@ static taws_preference_template preference = {sizeof(taws_preference_template),
                                               never_destroy,
                                               never_count,
                                               never_preference_info,
-                                              never_evaluate};
+                                              never_evaluate,
+                                              NULL};
 static taws_collision_backend backend = {sizeof(taws_collision_backend),
                                          "bad_backend",
                                          "a collision back end",

@@ -217,7 +217,8 @@ const taws_activity_template kActivity = {sizeof(taws_activity_template),
                                           destroy,
                                           function_count,
                                           activity_info,
-                                          evaluate_activity};
+                                          evaluate_activity,
+                                          nullptr};
 const taws_preference_template kPreference = {sizeof(taws_preference_template),
                                               "faulty_preference",
                                               "preferences that break the contract on request",
@@ -228,7 +229,8 @@ const taws_preference_template kPreference = {sizeof(taws_preference_template),
                                               destroy,
                                               function_count,
                                               preference_info,
-                                              evaluate_preference};
+                                              evaluate_preference,
+                                              nullptr};
 const taws_collision_backend kBackend = {sizeof(taws_collision_backend),
                                          "faulty_backend",
                                          "a 2-D space that breaks the contract on request",

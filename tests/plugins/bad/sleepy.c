@@ -73,7 +73,8 @@ static const taws_activity_template kActivity = {sizeof(taws_activity_template),
                                                  destroy,
                                                  function_count,
                                                  activity_info,
-                                                 evaluate};
+                                                 evaluate,
+                                                 NULL};
 static const taws_activity_template* const kActivities[] = {&kActivity};
 static const taws_plugin_library kLibrary = {sizeof(taws_plugin_library),
                                              TAWS_ABI_VERSION,

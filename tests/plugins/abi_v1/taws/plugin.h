@@ -1,0 +1,411 @@
+/*
+ * FROZEN COPY — do not edit. This is sdk/include/taws/plugin.h as it was
+ * before the host-evaluated score primitives were added (plugin ABI version 1,
+ * without the score_primitives entries). tests/plugins/abi_v1 builds plugins
+ * against this file alone, so that the current host is shown to load and run
+ * plugins built against the older header unchanged.
+ */
+/*
+ * taws plugin SDK — the whole contract between the taws engine and its plugins.
+ *
+ * If it is not in this header, it is not API. A plugin compiles against this
+ * file (pure C99) and nothing else of taws, and is loaded at run time from a
+ * shared library. Three kinds of plugin exist; one library may provide any
+ * number of each:
+ *
+ *   activity template  from its options, yields activity instances (id, name,
+ *                      duration) and evaluates omega_a(m) in [0, 1], the
+ *                      probability of succeeding at activity a from
+ *                      configuration m, for batches of configurations;
+ *   preference         yields preference functions f(m) >= 0 (1 = neutral,
+ *                      0 = forbidden), each declared hard or soft, evaluated
+ *                      for batches;
+ *   collision back end validity of batches of configurations and of straight
+ *                      motions in an n-D configuration space, so that the
+ *                      engine's roadmap builders work in any C-space.
+ *
+ * Rules of the boundary
+ *  - The library exports one symbol, taws_plugin_entry (see the end of this
+ *    file). Build with hidden visibility and mark it TAWS_PLUGIN_EXPORT.
+ *  - Every struct that crosses the boundary starts with `struct_size`, the
+ *    size the writer compiled against. Structs only ever grow at the end; a
+ *    reader uses a field only when struct_size covers it (TAWS_HAS_FIELD).
+ *  - Callbacks take one const struct of arguments, so fields can be added.
+ *  - Every call returns a taws_status; on failure the callee describes the
+ *    problem with api->set_error(error, ...). No C++ exception, no C++ type,
+ *    and no memory ownership crosses the boundary: strings and arrays handed
+ *    over stay owned by the side that made them, for the documented lifetime.
+ *  - Batches are struct-of-arrays: axes[d][i] is coordinate d of
+ *    configuration i.
+ *  - Evaluation callbacks may be called concurrently from several threads on
+ *    different batches of the same instance, unless the plugin sets
+ *    TAWS_FLAG_SERIAL. They must not keep pointers into a batch after
+ *    returning.
+ *  - Plugins are trusted code that runs inside the engine's process.
+ *
+ * Versioning: TAWS_ABI_VERSION is the major version of this contract. The
+ * host passes its version to taws_plugin_entry; a plugin built for another
+ * major version must refuse with TAWS_STATUS_ABI_MISMATCH, and the host also
+ * refuses a library whose declared version differs from its own. Additions
+ * within a major version only append fields and table entries.
+ */
+#ifndef TAWS_PLUGIN_H
+#define TAWS_PLUGIN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define TAWS_ABI_VERSION 1u
+
+#if defined(_WIN32)
+#define TAWS_PLUGIN_EXPORT __declspec(dllexport)
+#else
+#define TAWS_PLUGIN_EXPORT __attribute__((visibility("default")))
+#endif
+
+/* True when a struct written with `struct_size` bytes contains `field`. */
+#define TAWS_HAS_FIELD(ptr, type, field) \
+  ((ptr)->struct_size >= offsetof(type, field) + sizeof(((type*)0)->field))
+
+/* ---------------------------------------------------------------- status -- */
+
+typedef enum taws_status {
+  TAWS_STATUS_OK = 0,
+  TAWS_STATUS_ERROR = 1,            /* anything else; the message says what */
+  TAWS_STATUS_INVALID_ARGUMENT = 2, /* a bad option value or query */
+  TAWS_STATUS_UNSUPPORTED = 3,      /* the host or plugin cannot do this */
+  TAWS_STATUS_ABI_MISMATCH = 4,     /* built for another TAWS_ABI_VERSION */
+  TAWS_STATUS_OUT_OF_MEMORY = 5
+} taws_status;
+
+typedef enum taws_log_level {
+  TAWS_LOG_DEBUG = 0,
+  TAWS_LOG_INFO = 1,
+  TAWS_LOG_WARNING = 2
+} taws_log_level;
+
+/* ------------------------------------------------------- opaque handles -- */
+
+/* The engine as one plugin instance sees it (scene, map, logging). */
+typedef struct taws_host taws_host;
+/* The validated option values of one plugin instance. */
+typedef struct taws_options taws_options;
+/* Where a failing call writes its message (via taws_host_api.set_error). */
+typedef struct taws_error taws_error;
+
+/* --------------------------------------------------------------- batches -- */
+
+typedef struct taws_batch {
+  uint32_t struct_size;
+  uint32_t dimension;
+  uint64_t count;
+  const double* const* axes; /* axes[d][i], d < dimension, i < count */
+} taws_batch;
+
+/* --------------------------------------------------------------- options -- */
+
+typedef enum taws_option_type {
+  TAWS_OPTION_BOOL = 0,
+  TAWS_OPTION_INT = 1,
+  TAWS_OPTION_REAL = 2,
+  TAWS_OPTION_STRING = 3,
+  TAWS_OPTION_PATH = 4,      /* a file; relative values are resolved against the scenario file */
+  TAWS_OPTION_REAL_LIST = 5, /* numbers; nested lists ([[x, y], ...]) are flattened row by row */
+  TAWS_OPTION_RECORDS = 6    /* a list of records with declared fields (see taws_field_decl) */
+} taws_option_type;
+
+/* One field of a record option. Fields are scalars or real lists. */
+typedef struct taws_field_decl {
+  uint32_t struct_size;
+  const char* name;
+  taws_option_type type; /* BOOL, INT, REAL, STRING or REAL_LIST */
+  const char* default_value; /* text as in YAML; NULL = required */
+  double min_value;          /* inclusive bounds for INT and REAL, and for the length of */
+  double max_value;          /* REAL_LIST; min_value == max_value == 0 means unbounded */
+  const char* help;
+} taws_field_decl;
+
+/*
+ * One option a plugin accepts. The host reads scenario values, checks them
+ * against the declaration (type, bounds, choices, required) and refuses bad
+ * values with a message naming the plugin and the option, before the plugin
+ * sees anything. A RECORDS option's value is either an inline list of
+ * mappings or {file: PATH, key: KEY}, a list of mappings under KEY in a YAML
+ * file (e.g. a ROB-IS object file's `doughnuts`); `default_key` names the key
+ * used when only a file is given.
+ */
+typedef struct taws_option_decl {
+  uint32_t struct_size;
+  const char* name;
+  taws_option_type type;
+  const char* default_value; /* text as in YAML; NULL = required */
+  double min_value;          /* inclusive bounds for INT and REAL, and for the length of lists */
+  double max_value;          /* and record sets; min_value == max_value == 0 means unbounded */
+  const char* choices;       /* STRING: allowed values separated by '|', or NULL */
+  const char* help;
+  /* RECORDS only. */
+  const taws_field_decl* fields;
+  uint32_t field_count;
+  const char* default_key;
+} taws_option_decl;
+
+/* --------------------------------------------------------------- the map -- */
+
+typedef struct taws_map_info {
+  uint32_t struct_size;
+  uint32_t dimension;   /* of the configuration space */
+  const double* lower;  /* bounds, `dimension` entries */
+  const double* upper;
+  /* 2-D occupancy maps only (has_grid != 0): */
+  uint32_t has_grid;
+  uint32_t width;       /* cells */
+  uint32_t height;
+  double resolution;    /* metres per cell */
+  double origin_x, origin_y, origin_yaw;
+  double robot_radius;  /* obstacles are inflated by this for motion validity */
+} taws_map_info;
+
+/* A grey image registered to the world, read by the host (taws_host_api.read_grid). */
+typedef struct taws_grid {
+  uint32_t struct_size;
+  uint32_t width;
+  uint32_t height;
+  double resolution;
+  double origin_x, origin_y, origin_yaw;
+  /* Cell (x, y) with y = 0 the bottom row: occupancy probability in [0, 1]
+   * (0 = white/free, 1 = black/occupied, negate applied), or -1 for unknown
+   * (a value between the free and occupied thresholds of trinary maps). */
+  const float* values;
+} taws_grid;
+
+/* ---------------------------------------------------------- scene queries -- */
+
+typedef enum taws_segment_layer {
+  /* The robot's collision scene: obstacles inflated by the robot radius,
+   * unknown cells blocking unless the scenario frees them. */
+  TAWS_LAYER_COLLISION = 0,
+  /* Line of sight: only occupied cells block (unknown cells do not), no
+   * inflation. For 3-D mesh scenes the meshes themselves. */
+  TAWS_LAYER_SIGHT = 1
+} taws_segment_layer;
+
+/* Flags of taws_segment_query. */
+#define TAWS_SEGMENT_EXEMPT_TARGET_CELL 1u /* the cell holding `to` does not block (SIGHT layer) */
+
+typedef struct taws_segment_query {
+  uint32_t struct_size;
+  uint32_t layer; /* taws_segment_layer */
+  uint32_t flags;
+  const taws_batch* from; /* same dimension and count as `to` */
+  const taws_batch* to;
+  uint8_t* clear;         /* out: count entries, 1 = nothing blocks the segment */
+} taws_segment_query;
+
+/* ------------------------------------------------------------ host API -- */
+
+/* Read access to one option's value; strings and arrays live as long as the
+ * taws_options handle (the plugin instance). Fields of RECORDS options are
+ * read with the record accessors. */
+typedef struct taws_host_api {
+  uint32_t struct_size;
+  uint32_t abi_version;
+
+  /* Errors and logging. The message is copied; printf-style formatting. */
+  void (*set_error)(taws_error* error, const char* format, ...);
+  void (*log)(const taws_host* host, taws_log_level level, const char* message);
+
+  /* Options (validated; defaults filled in). */
+  taws_status (*option_bool)(const taws_options* options, const char* name, int32_t* out);
+  taws_status (*option_int)(const taws_options* options, const char* name, int64_t* out);
+  taws_status (*option_real)(const taws_options* options, const char* name, double* out);
+  taws_status (*option_string)(const taws_options* options, const char* name, const char** out);
+  taws_status (*option_real_list)(const taws_options* options, const char* name, const double** values,
+                                  uint64_t* count);
+  taws_status (*record_count)(const taws_options* options, const char* name, uint64_t* count);
+  taws_status (*record_bool)(const taws_options* options, const char* name, uint64_t index, const char* field,
+                             int32_t* out);
+  taws_status (*record_int)(const taws_options* options, const char* name, uint64_t index, const char* field,
+                            int64_t* out);
+  taws_status (*record_real)(const taws_options* options, const char* name, uint64_t index, const char* field,
+                             double* out);
+  taws_status (*record_string)(const taws_options* options, const char* name, uint64_t index, const char* field,
+                               const char** out);
+  taws_status (*record_real_list)(const taws_options* options, const char* name, uint64_t index,
+                                  const char* field, const double** values, uint64_t* count);
+
+  /* The scene. map_info fills `out` (its struct_size set by the caller). */
+  taws_status (*map_info)(const taws_host* host, taws_map_info* out);
+  /* Batch segment queries against the loaded scene; UNSUPPORTED when the
+   * scene has no such layer (e.g. line of sight in a plugin C-space). */
+  taws_status (*segments_clear)(const taws_host* host, const taws_segment_query* query, taws_error* error);
+  /* Reads a ROS map_server YAML + PGM pair (path relative to the scenario);
+   * the grid stays valid while the host handle does. */
+  taws_status (*read_grid)(const taws_host* host, const char* path, taws_grid* out, taws_error* error);
+} taws_host_api;
+
+/* ----------------------------------------------------- plugin instances -- */
+
+/* Arguments of create(): the instance's validated options and the host. */
+typedef struct taws_create_args {
+  uint32_t struct_size;
+  const taws_host_api* api;
+  const taws_host* host;
+  const taws_options* options;
+  const char* instance_name; /* the scenario's name for this instance */
+  taws_error* error;
+} taws_create_args;
+
+/* Flags of the template structs. */
+#define TAWS_FLAG_SERIAL 1u /* evaluation is not thread-safe; the host serialises calls */
+
+/* One activity instance. Strings live as long as the plugin instance. */
+typedef struct taws_activity_info {
+  uint32_t struct_size;
+  const char* id;   /* unique within the instance, e.g. "dougnut_3" */
+  const char* name; /* what a plan calls it, e.g. "inspect dougnut_3" */
+  double duration;  /* seconds, >= 0 */
+  /* Optional: a representative point of the activity (`dimension` values, e.g.
+   * the object inspected), used for drawing; NULL when there is none. */
+  const double* anchor;
+} taws_activity_info;
+
+typedef struct taws_evaluate_args {
+  uint32_t struct_size;
+  void* instance;
+  const taws_batch* batch;
+  uint64_t first;  /* evaluate functions first .. first + count - 1 */
+  uint64_t count;
+  /* out[j * out_stride + i]: function first + j at configuration i. Values:
+   * activities in [0, 1], preferences >= 0; anything else (NaN included) is
+   * refused by the host as an error of the plugin. */
+  float* out;
+  uint64_t out_stride;
+  taws_error* error;
+} taws_evaluate_args;
+
+typedef struct taws_activity_template {
+  uint32_t struct_size;
+  const char* name; /* e.g. "ring"; unique within the library */
+  const char* description;
+  const taws_option_decl* options;
+  uint32_t option_count;
+  uint32_t flags;
+  taws_status (*create)(const taws_create_args* args, void** instance);
+  void (*destroy)(void* instance);
+  taws_status (*activity_count)(void* instance, uint64_t* count, taws_error* error);
+  taws_status (*activity_info)(void* instance, uint64_t index, taws_activity_info* out, taws_error* error);
+  taws_status (*evaluate)(const taws_evaluate_args* args);
+} taws_activity_template;
+
+typedef enum taws_preference_kind {
+  TAWS_PREFERENCE_HARD = 0, /* f = 0 where forbidden, 1 elsewhere: never stop there */
+  TAWS_PREFERENCE_SOFT = 1  /* f in [0, 1]: stopping there costs (1 - f) per second */
+} taws_preference_kind;
+
+typedef struct taws_preference_info {
+  uint32_t struct_size;
+  const char* id;
+  const char* name;
+  uint32_t kind; /* taws_preference_kind */
+} taws_preference_info;
+
+typedef struct taws_preference_template {
+  uint32_t struct_size;
+  const char* name;
+  const char* description;
+  const taws_option_decl* options;
+  uint32_t option_count;
+  uint32_t flags;
+  taws_status (*create)(const taws_create_args* args, void** instance);
+  void (*destroy)(void* instance);
+  taws_status (*preference_count)(void* instance, uint64_t* count, taws_error* error);
+  taws_status (*preference_info)(void* instance, uint64_t index, taws_preference_info* out, taws_error* error);
+  taws_status (*evaluate)(const taws_evaluate_args* args);
+} taws_preference_template;
+
+/* Arguments of the collision queries. */
+typedef struct taws_validity_args {
+  uint32_t struct_size;
+  void* instance;
+  const taws_batch* configs;
+  uint8_t* valid; /* out: count entries, 1 = valid */
+  taws_error* error;
+} taws_validity_args;
+
+typedef struct taws_motion_args {
+  uint32_t struct_size;
+  void* instance;
+  const taws_batch* from; /* same count as `to` */
+  const taws_batch* to;
+  uint8_t* valid; /* out: 1 = the whole straight motion (endpoints included) is valid */
+  taws_error* error;
+} taws_motion_args;
+
+typedef struct taws_space_info {
+  uint32_t struct_size;
+  uint32_t dimension;
+  const double* lower; /* sampling bounds; live as long as the instance */
+  const double* upper;
+} taws_space_info;
+
+typedef struct taws_collision_backend {
+  uint32_t struct_size;
+  const char* name;
+  const char* description;
+  const taws_option_decl* options;
+  uint32_t option_count;
+  uint32_t flags;
+  taws_status (*create)(const taws_create_args* args, void** instance);
+  void (*destroy)(void* instance);
+  taws_status (*space_info)(void* instance, taws_space_info* out, taws_error* error);
+  taws_status (*check_points)(const taws_validity_args* args);
+  taws_status (*check_motions)(const taws_motion_args* args);
+  /* Optional (NULL: Euclidean). out[i] = cost of the motion from[i] -> to[i]. */
+  taws_status (*distances)(void* instance, const taws_batch* from, const taws_batch* to, double* out,
+                           taws_error* error);
+} taws_collision_backend;
+
+/* ------------------------------------------------------------- the library -- */
+
+typedef struct taws_plugin_library {
+  uint32_t struct_size;
+  uint32_t abi_version; /* TAWS_ABI_VERSION the library was built with */
+  const char* name;     /* e.g. "taws-builtin-ring" */
+  const char* version;  /* the library's own version text */
+  const char* description;
+  const taws_activity_template* const* activity_templates;
+  uint32_t activity_template_count;
+  const taws_preference_template* const* preference_templates;
+  uint32_t preference_template_count;
+  const taws_collision_backend* const* collision_backends;
+  uint32_t collision_backend_count;
+} taws_plugin_library;
+
+typedef struct taws_plugin_query {
+  uint32_t struct_size;
+  uint32_t host_abi_version;
+  const taws_host_api* api;
+  taws_error* error;
+} taws_plugin_query;
+
+/*
+ * The one entry point. The plugin checks query->host_abi_version (returning
+ * TAWS_STATUS_ABI_MISMATCH with a message when it differs from the version it
+ * was built with), keeps `api` if it wants to, and sets *library to a table
+ * that stays valid until the library is unloaded. Called once per load.
+ */
+typedef taws_status (*taws_plugin_entry_fn)(const taws_plugin_query* query, const taws_plugin_library** library);
+#define TAWS_PLUGIN_ENTRY_SYMBOL "taws_plugin_entry"
+
+/* Defined by every plugin library (and only there). */
+TAWS_PLUGIN_EXPORT taws_status taws_plugin_entry(const taws_plugin_query* query, const taws_plugin_library** library);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TAWS_PLUGIN_H */
