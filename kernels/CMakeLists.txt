@@ -1,4 +1,5 @@
-# Hot batch loops behind plain functions: shortest paths and min-plus kernels.
+# Hot batch loops behind plain functions: shortest paths, min-plus kernels and
+# the host-evaluated score primitives.
 # One ISA per translation unit, each with its own flags, chosen at run time.
 # The CUDA back end (kernels/cuda, TAWS_CUDA) implements the GPU twins
 # declared in Device.h; without it a stub makes them fail cleanly.
@@ -8,12 +9,17 @@ add_library(taws_kernels STATIC
   cpu/MinPlus.cpp
   cpu/MinPlusScalar.cpp
   cpu/MinPlusAvx2.cpp
-  cpu/MinPlusAvx512.cpp)
+  cpu/MinPlusAvx512.cpp
+  cpu/Scoring.cpp)
 add_library(taws::kernels ALIAS taws_kernels)
 target_include_directories(taws_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(taws_kernels PUBLIC TBB::tbb PRIVATE taws_warnings)
 set_source_files_properties(cpu/MinPlusAvx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(cpu/MinPlusAvx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512vl;-mavx512bw;-mavx512dq;-mfma")
+# The score primitives' loops vectorise only when sqrt need not set errno and
+# compares may be speculated (neither changes a value); no fused
+# multiply-adds, so that they round as plugin.h specifies on any target.
+set_source_files_properties(cpu/Scoring.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 if(TAWS_CUDA)
   add_subdirectory(cuda)
   target_link_libraries(taws_kernels PRIVATE taws_kernels_cuda)

@@ -38,12 +38,8 @@ bool segments_clear_cuda(const CudaGrid&, const double*, std::size_t, std::uint8
                          CudaTiming*) {
   return no_cuda(error);
 }
-bool score_rings_cuda(const double*, const double*, std::size_t, const RingSet&, const SightGrid*, float*, std::size_t,
-                      std::string* error, CudaTiming*) {
-  return no_cuda(error);
-}
-bool score_zones_cuda(const double*, const double*, std::size_t, const ZoneSet&, float*, std::size_t,
-                      std::string* error, CudaTiming*) {
+bool score_primitives_cuda(const ScoreProgram&, const double*, const double*, std::size_t, float*, std::size_t,
+                           const SightGrid*, std::string* error, CudaTiming*) {
   return no_cuda(error);
 }
 bool cuda_minplus_peak(double*, bool, std::string* error) { return no_cuda(error); }

@@ -2,13 +2,11 @@
 #include "taws/kernels/Device.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/blocked_range2d.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 
-#include "taws/kernels/ScoreRules.h"
 
 namespace taws::kernels {
 
@@ -79,49 +77,6 @@ void segments_clear(const GridMask& grid, const double* segments, std::size_t co
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
       const double* s = segments + 4 * i;
       out[i] = walk::segment_clear(grid.width, grid.height, s[0], s[1], s[2], s[3], exempt_end_cell, blocked);
-    }
-  });
-}
-
-void score_rings(const double* x, const double* y, std::size_t n, const RingSet& rings, const SightGrid* sight,
-                 float* out, std::size_t stride) {
-  const bool los = rings.line_of_sight && sight;
-  tbb::parallel_for(tbb::blocked_range2d<std::size_t>(0, rings.count, 1, 0, n, kItemGrain),
-                    [&](const tbb::blocked_range2d<std::size_t>& r) {
-    for (std::size_t j = r.rows().begin(); j < r.rows().end(); ++j) {
-      const rules::RingBounds b = rules::ring_bounds(rings.radius[j], rings.std_dev[j]);
-      const double cx = rings.cx[j], cy = rings.cy[j];
-      double gcx = 0.0, gcy = 0.0;
-      if (los) sight->frame.to_grid(cx, cy, gcx, gcy);
-      float* row = out + j * stride;
-      for (std::size_t i = r.cols().begin(); i < r.cols().end(); ++i) {
-        bool in = rules::inside(rules::distance_sq(x[i], y[i], cx, cy), b);
-        if (in && los) {
-          double gx, gy;
-          sight->frame.to_grid(x[i], y[i], gx, gy);
-          const std::uint8_t* cells = sight->occupied.blocked;
-          in = walk::segment_clear(sight->occupied.width, sight->occupied.height, gx, gy, gcx, gcy, true,
-                                   [cells](std::uint64_t c) { return cells[c] != 0; });
-        }
-        row[i] = in ? 1.0f : 0.0f;
-      }
-    }
-  });
-}
-
-void score_zones(const double* x, const double* y, std::size_t n, const ZoneSet& zones, float* out,
-                 std::size_t stride) {
-  tbb::parallel_for(tbb::blocked_range2d<std::size_t>(0, zones.count, 1, 0, n, kItemGrain),
-                    [&](const tbb::blocked_range2d<std::size_t>& r) {
-    for (std::size_t j = r.rows().begin(); j < r.rows().end(); ++j) {
-      const rules::RingBounds b = rules::ring_bounds(zones.radius[j], zones.std_dev[j]);
-      const bool hard = zones.hard[j] != 0;
-      float* row = out + j * stride;
-      for (std::size_t i = r.cols().begin(); i < r.cols().end(); ++i) {
-        const double d_sq = rules::distance_sq(x[i], y[i], zones.cx[j], zones.cy[j]);
-        const bool in = rules::inside(d_sq, b);
-        row[i] = !in ? 1.0f : hard ? 0.0f : rules::soft_zone_value(d_sq, zones.radius[j], zones.std_dev[j]);
-      }
     }
   });
 }

@@ -10,7 +10,7 @@ add_library(taws_kernels_cuda STATIC
 target_include_directories(taws_kernels_cuda PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 set_target_properties(taws_kernels_cuda PROPERTIES CUDA_STANDARD 17 CUDA_STANDARD_REQUIRED ON CUDA_EXTENSIONS OFF)
 # --fmad=false: no fused multiply-adds, so the shared host/device rules
-# (GridWalk.h, ScoreRules.h) round exactly as on the CPU.
+# (GridWalk.h, ScorePrimitives.h) round exactly as on the CPU.
 target_compile_options(taws_kernels_cuda PRIVATE
   $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false --expt-relaxed-constexpr -Xcompiler=-Wall>)
 # The static runtime loads the driver at run time: binaries start (and fall

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "taws/kernels/GridWalk.h"
+#include "taws/kernels/ScorePrimitives.h"
 #include "taws/kernels/ShortestPaths.h"
 
 namespace taws::kernels {
@@ -107,10 +108,52 @@ bool segments_clear_cuda(const CudaGrid& grid, const double* segments, std::size
 
 // ------------------------------------------------------------- scoring -- //
 
-// The built-in `ring` family, reference profile: omega = 1 where
+// Host-evaluated score primitives (ScorePrimitives.h; what plugins declare
+// through plugin.h's taws_score_primitives), for any plugin that declares them.
+
+// The occupied cells (they block the sight) and the world-to-grid map.
+struct SightGrid {
+  GridMask occupied;
+  GridFrame frame;
+};
+
+// Line of sight as the CPU evaluation asks for it, one segment at a time
+// (world coordinates): true when nothing blocks it; with exempt_target_cell
+// the cell holding (x1, y1) does not count.
+class SightTest {
+ public:
+  virtual ~SightTest() = default;
+  virtual bool clear(double x0, double y0, double x1, double y1, bool exempt_target_cell) const = 0;
+};
+// The exact traversal over a SightGrid: what the GPU kernel computes.
+class GridSight final : public SightTest {
+ public:
+  explicit GridSight(const SightGrid& grid) : grid_(grid) {}
+  bool clear(double x0, double y0, double x1, double y1, bool exempt_target_cell) const override;
+
+ private:
+  SightGrid grid_;
+};
+
+// out[j * stride + i] = function first + j of `program` at configuration
+// (x[i], y[i]), i < n, j < count: the rules of ScorePrimitives.h in loops over
+// blocks of configurations, on the calling thread. `sight` answers the
+// line-of-sight gates (required when the program has any).
+void score_primitives(const ScoreProgram& program, std::size_t first, std::size_t count, const double* x,
+                      const double* y, std::size_t n, float* out, std::size_t stride, const SightTest* sight);
+// GPU twin, every function: one thread per (configuration, function); the
+// gates walk `sight` (required when the program has any). Equal to the CPU
+// with a GridSight over the same grid, except that the profiles with exp may
+// differ by one float ulp in rare cases (CUDA's exp is not glibc's).
+bool score_primitives_cuda(const ScoreProgram& program, const double* x, const double* y, std::size_t n, float* out,
+                           std::size_t stride, const SightGrid* sight, std::string* error = nullptr,
+                           CudaTiming* timing = nullptr);
+
+// Two fixed families as programs, for benchmarks and the kernels' tests:
+// rings (the ROB-IS doughnut, reference profile): omega = 1 where
 // radius - 2σ < d < radius + 2σ and, with line_of_sight, the segment from the
 // configuration to the centre crosses no occupied cell other than the
-// centre's own (world coordinates, mapped to the grid by `frame`); else 0.
+// centre's own; else 0.
 struct RingSet {
   const double* cx = nullptr;
   const double* cy = nullptr;
@@ -119,13 +162,8 @@ struct RingSet {
   std::size_t count = 0;
   bool line_of_sight = false;
 };
-// The occupied cells (they block the sight) and the world-to-grid map.
-struct SightGrid {
-  GridMask occupied;
-  GridFrame frame;
-};
 
-// The built-in `zone` family, ROB-IS records: hard -> 0 where
+// Zones (ROB-IS preference records): hard -> 0 where
 // radius - 2σ < d < radius + 2σ, else 1; soft -> clip(1 - N(d; radius, σ), 0, 1)
 // in that ring, else 1.
 struct ZoneSet {
@@ -137,13 +175,13 @@ struct ZoneSet {
   std::size_t count = 0;
 };
 
-// out[j * stride + i] = value of function j at configuration (x[i], y[i]), i < n.
-// `sight` is required when rings.line_of_sight is set.
+// out[j * stride + i] = value of function j at configuration (x[i], y[i]), i < n,
+// in parallel blocks. `sight` is required when rings.line_of_sight is set.
 void score_rings(const double* x, const double* y, std::size_t n, const RingSet& rings, const SightGrid* sight,
                  float* out, std::size_t stride);
 void score_zones(const double* x, const double* y, std::size_t n, const ZoneSet& zones, float* out,
                  std::size_t stride);
-// GPU twins: one thread per (configuration, function).
+// GPU twins (score_primitives_cuda).
 bool score_rings_cuda(const double* x, const double* y, std::size_t n, const RingSet& rings, const SightGrid* sight,
                       float* out, std::size_t stride, std::string* error = nullptr, CudaTiming* timing = nullptr);
 bool score_zones_cuda(const double* x, const double* y, std::size_t n, const ZoneSet& zones, float* out,
