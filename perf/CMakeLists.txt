@@ -36,4 +36,4 @@ target_link_libraries(perf_report PRIVATE nlohmann_json::nlohmann_json taws_warn
 add_executable(robis_protocol robis_protocol.cpp PerfSupport.cpp)
 target_link_libraries(robis_protocol PRIVATE taws::engine taws_warnings)
 target_compile_definitions(robis_protocol PRIVATE TAWS_DATASET_DIR="${TAWS_DATASET_DIR}")
-add_dependencies(robis_protocol taws_ring taws_zone taws_sector)
+add_dependencies(robis_protocol taws_ring taws_zone)

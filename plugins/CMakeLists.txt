@@ -6,5 +6,8 @@ add_subdirectory(grid_layer)
 add_subdirectory(rcll_machine)
 add_subdirectory(planar_arm)
 add_subdirectory(ring)
-add_subdirectory(sector)
 add_subdirectory(zone)
+# The sector template lives in taws_ring since the two were merged: a
+# taws_sector.so left in the build's plugin folder by an older build would
+# still be found there, so it goes.
+file(REMOVE ${TAWS_PLUGIN_BUILD_DIR}/taws_sector.so)

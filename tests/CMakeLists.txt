@@ -33,7 +33,7 @@ taws_add_test(test_sampling sampling/WaypointSamplerTest.cpp anytime/AnytimeLoop
 add_dependencies(test_sampling taws_ring taws_zone)
 taws_add_test(test_scenario scenario/ScenarioTest.cpp pddl/PddlProblemTest.cpp)
 taws_add_test(test_plugins plugins/ExtraPluginsTest.cpp plugins/BuiltinPluginsTest.cpp)
-add_dependencies(test_plugins taws_grid_layer taws_rcll_machine taws_planar_arm taws_ring taws_sector taws_zone)
+add_dependencies(test_plugins taws_grid_layer taws_rcll_machine taws_planar_arm taws_ring taws_zone)
 taws_add_test(test_cli cli/RoadmapCliTest.cpp cli/PlanCliTest.cpp cli/InterruptTest.cpp cli/DeterminismTest.cpp
   cli/LimitsTest.cpp)
 add_dependencies(test_cli taws taws_ring taws_zone taws_rcll_machine)
@@ -48,7 +48,7 @@ add_dependencies(test_pddl taws_test_pddl_planner)
 target_compile_definitions(test_pddl PRIVATE
   TAWS_TEST_PDDL_PLANNER="$<TARGET_FILE:taws_test_pddl_planner>")
 taws_add_test(test_bench bench/BaselinesTest.cpp bench/BenchTest.cpp bench/BenchInterruptTest.cpp bench/TinyDataset.cpp)
-add_dependencies(test_bench taws taws_ring taws_zone taws_sector taws_test_pddl_planner)
+add_dependencies(test_bench taws taws_ring taws_zone taws_test_pddl_planner)
 target_compile_definitions(test_bench PRIVATE TAWS_TEST_PDDL_PLANNER="$<TARGET_FILE:taws_test_pddl_planner>")
 # The fuzz targets' seeds and past findings, replayed through the fuzzers' own
 # code (fuzz/fuzz_<reader>.cpp with its entry point renamed) in every build.

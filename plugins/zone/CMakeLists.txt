@@ -11,8 +11,10 @@ taws_add_plugin(taws_zone
 target_include_directories(taws_zone PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # The batch loops vectorise only when sqrt need not set errno and compares
-  # may be speculated; neither flag changes a value (unlike -ffast-math).
-  target_compile_options(taws_zone PRIVATE -fno-math-errno -fno-trapping-math)
+  # may be speculated; neither flag changes a value (unlike -ffast-math). No
+  # contraction into fused multiply-adds, whatever the target: evaluate must
+  # round as the host's evaluation of the declared primitives does.
+  target_compile_options(taws_zone PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 endif()
 if(TARGET taws_warnings)  # the project's warning flags when built in-tree
   target_link_libraries(taws_zone PRIVATE taws_warnings)

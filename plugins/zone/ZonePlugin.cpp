@@ -9,7 +9,9 @@
 //      1 - ε exp(-s² / (2σ²)) with s the distance to the shape (0 inside);
 //      'reference' (discs only) -> the ROB-IS rule above.
 //
-// Only the first two coordinates of a configuration are used.
+// Only the first two coordinates of a configuration are used. Every region
+// is also declared as host-evaluated primitives (plugin.h), so that the host
+// scores them in batches, on the GPU too; evaluate computes the same values.
 #include <taws/plugin.h>
 #include <taws/plugin.hpp>
 
@@ -123,13 +125,15 @@ struct Region {
   double radius = 0.0, inner = 0.0, outer = 0.0;
   double epsilon = 0.0;
   double std_dev = 0.0;
-  Ring reference;           // Profile::reference
-  std::vector<Edge> edges;  // Shape::polygon
+  Ring reference;                 // Profile::reference
+  std::vector<Edge> edges;        // Shape::polygon
+  std::span<const double> points;  // Shape::polygon: the option's numbers (they live as long as the instance)
 };
 
 struct ZoneSet {
   const taws_host_api* api = nullptr;
   std::vector<Region> regions;
+  sdk::ScoreDeclaration primitives;  // the same functions for the host (declare_primitives)
 };
 
 // ------------------------------------------------------- evaluation -- //
@@ -388,10 +392,44 @@ void read_general(const sdk::OptionReader& options, std::map<std::string, std::s
         break;
       case Shape::polygon:
         build_polygon(r, points, record);
+        r.points = points;
         break;
     }
     out.push_back(std::move(r));
   }
+}
+
+// The regions as host-evaluated primitives: the rules of evaluate_region(),
+// number for number. The ROB-IS rule is the open annulus
+// radius - 2σ < d < radius + 2σ with 0 (hard) or 1 - N(d) clipped (soft)
+// inside; the general shapes are closed, hard 0 inside, soft epsilon or smooth.
+void declare_primitives(ZoneSet& set) {
+  namespace prim = sdk::primitive;
+  for (const Region& r : set.regions) {
+    std::vector<taws_primitive> p;
+    if (r.profile == Profile::reference) {
+      const double inner = r.radius - kRingHalfWidthSigmas * r.std_dev;
+      const double outer = r.radius + kRingHalfWidthSigmas * r.std_dev;
+      p.push_back(prim::annulus(r.cx, r.cy, inner, outer, TAWS_PRIMITIVE_OPEN));
+      p.push_back(r.kind == Kind::hard ? prim::values(0.0f, 1.0f)
+                                       : prim::normal_dip(r.cx, r.cy, r.radius, r.std_dev, 1.0f));
+    } else {
+      switch (r.shape) {
+        case Shape::disc: p.push_back(prim::disc(r.cx, r.cy, r.radius)); break;
+        case Shape::ring: p.push_back(prim::annulus(r.cx, r.cy, r.inner, r.outer)); break;
+        case Shape::polygon: p.push_back(prim::polygon(r.points)); break;
+      }
+      if (r.kind == Kind::hard) {
+        p.push_back(prim::values(0.0f, 1.0f));
+      } else if (r.profile == Profile::epsilon) {
+        p.push_back(prim::epsilon(r.epsilon));
+      } else {
+        p.push_back(prim::smooth(r.epsilon, r.std_dev));
+      }
+    }
+    set.primitives.add(p);
+  }
+  set.primitives.seal();
 }
 
 // ---------------------------------------------------------- callbacks -- //
@@ -416,6 +454,7 @@ taws_status create(const taws_create_args* args, void** instance) noexcept {
       sdk::log(a.api, a.host, TAWS_LOG_WARNING,
                (sdk::instance_label(kTemplate, a) + ": no regions given").c_str());
     }
+    declare_primitives(*set);
     return set;
   });
 }
@@ -471,6 +510,7 @@ const taws_preference_template kZoneTemplate = {
     preference_count,
     preference_info,
     evaluate,
+    sdk::declared_primitives<ZoneSet, &ZoneSet::primitives>,
 };
 
 const taws_preference_template* const kPreferenceTemplates[] = {&kZoneTemplate};
@@ -479,7 +519,7 @@ const taws_plugin_library kLibrary = {
     sizeof(taws_plugin_library),
     TAWS_ABI_VERSION,
     "taws-builtin-zone",
-    "0.1.0",
+    "0.2.0",
     "built-in region preferences",
     nullptr,
     0,

@@ -40,8 +40,9 @@ PluginRegistry& registry() {
   static PluginRegistry r(PluginSearchOptions{{}, false, false});
   return r;
 }
+// `ring` and `sector` are templates of one library, taws_ring.
 PluginTemplateRef activity_template(const std::string& name) {
-  return registry().find(PluginKind::activity, name, plugin_file(name));
+  return registry().find(PluginKind::activity, name, plugin_file(name == "sector" ? "ring" : name));
 }
 PluginTemplateRef preference_template(const std::string& name) {
   return registry().find(PluginKind::preference, name, plugin_file(name));
@@ -835,7 +836,7 @@ TEST(BuiltinPluginOptions, EveryOptionIsDeclaredWithTypeDefaultAndHelp) {
 // ------------------------------------------------------------- boundary --
 
 TEST(BuiltinPluginBoundary, EntryPointsRefuseAnotherAbiVersionWithAMessage) {
-  for (const char* module : {"ring", "sector", "zone"}) {
+  for (const char* module : {"ring", "zone"}) {  // ring and sector are one library
     SCOPED_TRACE(module);
     void* handle = ::dlopen(plugin_file(module).c_str(), RTLD_NOW | RTLD_LOCAL);
     ASSERT_NE(handle, nullptr) << ::dlerror();

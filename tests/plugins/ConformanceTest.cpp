@@ -55,7 +55,7 @@ const std::vector<PluginCase> kCases = {
     {"ring_gaussian_blind", PluginKind::activity, builtin("ring"), "ring",
      "{instances: [{name: a, x: 5, y: 5, radius: 2, std_dev: 0.5}], profile: gaussian,"
      " line_of_sight: false, activity_prefix: ''}"},
-    {"sector", PluginKind::activity, builtin("sector"), "sector",
+    {"sector", PluginKind::activity, builtin("ring"), "sector",
      "{instances: [{name: s, x: 5, y: 5, radius: 1.5, std_dev: 0.3, angle: 3.0, arclen: 2.0},"
      " {name: t, x: 2, y: 8, angle: -1}], profile: gaussian}"},
     {"zone", PluginKind::preference, builtin("zone"), "zone",

@@ -47,9 +47,10 @@ TEST(PluginsCommand, ListsTheBuiltinPluginsWithTemplatesKindsAndOptions) {
   EXPECT_EQ(j["search_path"][0]["path"], builtin_dir().string());
   EXPECT_EQ(j["search_path"][0]["source"], "built-in");
   EXPECT_TRUE(j["failures"].empty()) << j["failures"].dump();
-  const std::set<std::string> want = {"taws-builtin-grid-layer",   "taws-builtin-planar-arm",
+  // ring and sector are one library, taws-builtin-ring.
+  const std::set<std::string> want = {"taws-builtin-grid-layer", "taws-builtin-planar-arm",
                                       "taws-builtin-rcll-machine", "taws-builtin-ring",
-                                      "taws-builtin-sector",       "taws-builtin-zone"};
+                                      "taws-builtin-zone"};
   EXPECT_EQ(library_names(j), want);
 
   std::set<std::string> kinds;

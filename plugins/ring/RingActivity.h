@@ -1,8 +1,10 @@
 #pragma once
-// The activity instance shared by the ring and sector templates: a list of
-// rings (each optionally limited to a sector), the profile, and the batched
-// line-of-sight filter. Immutable after create(), so evaluate() is
-// thread-safe; each call keeps its scratch space on its own.
+// The activity instance of the ring and sector templates: a list of rings
+// (each optionally limited to a sector), the profile, the batched
+// line-of-sight filter, and the same functions declared as host-evaluated
+// primitives (plugin.h), which the host evaluates itself. Immutable after
+// create(), so evaluate() is thread-safe; each call keeps its scratch space
+// on its own.
 #include <taws/plugin.h>
 #include <taws/plugin.hpp>
 
@@ -31,6 +33,7 @@ struct RingActivity {
   double duration = 0.0;
   Ring ring;
   Sector sector;                   // the full circle for the ring template
+  double angle = 0.0, arclen = 0.0;  // the sector template's record (for the declaration)
   std::array<double, 2> anchor{};  // the item's centre, for drawing
 };
 
@@ -41,6 +44,7 @@ struct RingActivitySet {
   bool line_of_sight = true;
   bool sectors = false;  // apply the sector test
   std::vector<RingActivity> activities;
+  sdk::ScoreDeclaration primitives;  // the same functions for the host (declare_ring_primitives)
 };
 
 // The options both templates share.
@@ -103,6 +107,28 @@ inline void check_ring_scene(const taws_create_args& args, const RingActivitySet
                             "the scene has no line-of-sight layer; set line_of_sight: false");
   }
   if (s != TAWS_STATUS_OK) sdk::fail(s, "option 'line_of_sight': the line-of-sight probe failed");
+}
+
+// The activities as host-evaluated primitives: the open annulus
+// radius - 2σ < d < radius + 2σ (a ring sector for the sector template), the
+// profile, and the line of sight to the centre with the centre's cell exempt:
+// the rules of ring_values() and filter_line_of_sight(), number for number.
+inline void declare_ring_primitives(RingActivitySet& set) {
+  for (const RingActivity& a : set.activities) {
+    const Ring& r = a.ring;
+    const double inner = r.radius - kRingHalfWidthSigmas * r.std_dev;
+    const double outer = r.radius + kRingHalfWidthSigmas * r.std_dev;
+    std::vector<taws_primitive> p;
+    if (set.sectors) {
+      p.push_back(sdk::primitive::sector(r.cx, r.cy, inner, outer, a.angle, a.arclen, TAWS_PRIMITIVE_OPEN));
+    } else {
+      p.push_back(sdk::primitive::annulus(r.cx, r.cy, inner, outer, TAWS_PRIMITIVE_OPEN));
+    }
+    if (set.profile == RingProfile::gaussian) p.push_back(sdk::primitive::gaussian(r.cx, r.cy, r.radius, r.std_dev, 0.0f));
+    if (set.line_of_sight) p.push_back(sdk::primitive::line_of_sight(r.cx, r.cy, TAWS_PRIMITIVE_EXEMPT_TARGET_CELL, 0.0f));
+    set.primitives.add(p);
+  }
+  set.primitives.seal();
 }
 
 // Warns (api->log, which names no plugin by itself) when an instance has no activity.
