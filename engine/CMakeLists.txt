@@ -51,7 +51,7 @@ add_library(taws_engine STATIC
   plugins/PluginLoader.cpp
   plugins/PluginOptions.cpp
   plugins/PluginWatchdog.cpp
-  plugins/DeviceScoring.cpp
+  plugins/ScorePrimitives.cpp
   plugins/RoadmapScores.cpp
   report/MapDrawing.cpp
   report/PlanReport.cpp

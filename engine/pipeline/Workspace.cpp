@@ -58,10 +58,8 @@ std::vector<const Plugin*> views(const std::vector<std::unique_ptr<Plugin>>& plu
 }  // namespace
 
 void Workspace::score() {
-  // On the GPU the built-in ring and zone instances are scored by its kernels.
-  const DeviceScoring gpu(device_, *host_);
-  scores_ = RoadmapScores::compute(roadmap_, views(activities_), views(preferences_),
-                                   device_ == DeviceKind::cuda ? &gpu : nullptr);
+  // On the GPU the instances with host-evaluated primitives are scored by its kernels.
+  scores_ = RoadmapScores::compute(roadmap_, views(activities_), views(preferences_), device_);
 }
 
 RoadmapScores Workspace::score_points(const Roadmap& points) const {

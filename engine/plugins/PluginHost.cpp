@@ -16,6 +16,7 @@
 #include "taws/core/Stopwatch.h"
 #include "taws/map/Inflation.h"
 #include "taws/map/MapIO.h"
+#include "taws/plugins/ScorePrimitives.h"
 #include "plugins/PluginWatchdog.h"
 
 namespace taws {
@@ -399,8 +400,38 @@ void ScoringPlugin::create(const PluginHost& host) {
   }
 }
 
+bool ScoringPlugin::has_evaluate_callback() const {
+  if (activity_) return static_cast<const taws_activity_template*>(ref_.table)->evaluate != nullptr;
+  return static_cast<const taws_preference_template*>(ref_.table)->evaluate != nullptr;
+}
+
 void ScoringPlugin::evaluate(std::span<const double> configs, std::size_t dim, std::size_t first, std::size_t count,
                              float* out, std::size_t stride) const {
+  if (!primitives_) return evaluate_callback(configs, dim, first, count, out, stride);
+  if (count == 0 || configs.empty()) return;
+  if (first > functions_ || count > functions_ - first) {
+    throw Error(context() + ": evaluate asked for functions " + std::to_string(first) + " .. " +
+                std::to_string(first + count) + " of " + std::to_string(functions_));
+  }
+  if (dim < 2) {
+    throw Error(context() + ": the declared primitives read coordinates x and y, the configurations have dimension " +
+                std::to_string(dim));
+  }
+  const std::size_t n = configs.size() / dim;
+  thread_local std::vector<double> xy;  // x | y of the block
+  xy.resize(2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    xy[i] = configs[i * dim];
+    xy[n + i] = configs[i * dim + 1];
+  }
+  Stopwatch clock;
+  primitives_->evaluate(xy.data(), xy.data() + n, n, first, count, out, stride);
+  evaluate_ns_ += static_cast<std::uint64_t>(clock.seconds() * 1e9);
+}
+
+void ScoringPlugin::evaluate_callback(std::span<const double> configs, std::size_t dim, std::size_t first,
+                                     std::size_t count, float* out, std::size_t stride) const {
+  if (!has_evaluate_callback()) throw Error(context() + ": the template has no evaluate callback");
   if (count == 0 || configs.empty()) return;
   thread_local SoaBatch soa;
   soa.fill(configs, dim);
@@ -524,6 +555,28 @@ void read_entries(const Context& context, const std::string& noun, const std::st
 }
 }  // namespace
 
+void ScoringPlugin::read_primitives(const PluginHost& host, taws_score_primitives_fn declare, void (*destroy)(void*),
+                                    std::vector<std::string> ids) {
+  const auto ctx = [this] { return context(); };
+  if (!declare) return;
+  PluginError error;
+  const taws_score_primitives* table = nullptr;
+  const taws_status status = owned_call(ctx, "score_primitives", destroy, instance_, [&] {
+    const PluginCallWatch watch("score_primitives", ctx);
+    return declare(instance_, &table, error.handle());
+  });
+  try {
+    if (status != TAWS_STATUS_OK) {
+      throw Error(context() + ": score_primitives failed" + (error.message().empty() ? "" : ": " + error.message()));
+    }
+    if (table) primitives_ = std::make_unique<ScorePrimitives>(*table, ids, activity_, host, context());
+  } catch (...) {
+    destroy_quietly(destroy, instance_, ctx);
+    instance_ = nullptr;
+    throw;
+  }
+}
+
 ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const YAML::Node& options,
                                const PluginHost& host, const std::string& where)
     : ScoringPlugin(ref, instance_name,
@@ -553,6 +606,15 @@ ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instanc
         activities_.push_back(std::move(a));
       });
   functions_ = activities_.size();
+  std::vector<std::string> ids;
+  for (const ActivityInstance& a : activities_) ids.push_back(a.id);
+  read_primitives(host, TAWS_HAS_FIELD(t, taws_activity_template, score_primitives) ? t->score_primitives : nullptr,
+                  t->destroy, std::move(ids));
+  if (!primitives_ && !t->evaluate) {
+    destroy_quietly(t->destroy, instance_, [this] { return context(); });
+    instance_ = nullptr;
+    throw Error(context() + ": the template has no evaluate and the instance declares no score primitives");
+  }
 }
 
 ActivityPlugin::~ActivityPlugin() {
@@ -582,6 +644,15 @@ PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& ins
         preferences_.push_back({info.id, info.name, info.kind == TAWS_PREFERENCE_HARD});
       });
   functions_ = preferences_.size();
+  std::vector<std::string> ids;
+  for (const PreferenceInstance& f : preferences_) ids.push_back(f.id);
+  read_primitives(host, TAWS_HAS_FIELD(t, taws_preference_template, score_primitives) ? t->score_primitives : nullptr,
+                  t->destroy, std::move(ids));
+  if (!primitives_ && !t->evaluate) {
+    destroy_quietly(t->destroy, instance_, [this] { return context(); });
+    instance_ = nullptr;
+    throw Error(context() + ": the template has no evaluate and the instance declares no score primitives");
+  }
 }
 
 PreferencePlugin::~PreferencePlugin() {

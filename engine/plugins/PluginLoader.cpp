@@ -28,6 +28,14 @@ constexpr std::size_t kActivityV1 = offsetof(taws_activity_template, evaluate) +
 constexpr std::size_t kPreferenceV1 = offsetof(taws_preference_template, evaluate) + sizeof(void*);
 constexpr std::size_t kCollisionV1 = offsetof(taws_collision_backend, distances) + sizeof(void*);
 
+// The template's evaluate, or, when it has none, its score_primitives entry
+// (plugin.h: a template may leave evaluate to the host's evaluation of the
+// primitives its instances declare).
+template <class Template>
+bool evaluates(const Template* t) {
+  return t->evaluate || (TAWS_HAS_FIELD(t, Template, score_primitives) && t->score_primitives);
+}
+
 }  // namespace
 
 const char* to_string(PluginKind kind) {
@@ -96,7 +104,7 @@ std::shared_ptr<PluginLibrary> PluginLibrary::open(const std::filesystem::path& 
   for (std::uint32_t i = 0; i < table->activity_template_count; ++i) {
     const auto* t = table->activity_templates[i];
     if (!covers(t, kActivityV1) || !t->name || !t->create || !t->destroy || !t->activity_count || !t->activity_info ||
-        !t->evaluate) {
+        !evaluates(t)) {
       bad("activity template " + std::to_string(i) + " is incomplete");
     }
     if (!names.insert("a:" + str(t->name)).second) bad("two activity templates named '" + str(t->name) + "'");
@@ -105,7 +113,7 @@ std::shared_ptr<PluginLibrary> PluginLibrary::open(const std::filesystem::path& 
   for (std::uint32_t i = 0; i < table->preference_template_count; ++i) {
     const auto* t = table->preference_templates[i];
     if (!covers(t, kPreferenceV1) || !t->name || !t->create || !t->destroy || !t->preference_count ||
-        !t->preference_info || !t->evaluate) {
+        !t->preference_info || !evaluates(t)) {
       bad("preference template " + std::to_string(i) + " is incomplete");
     }
     if (!names.insert("p:" + str(t->name)).second) bad("two preference templates named '" + str(t->name) + "'");

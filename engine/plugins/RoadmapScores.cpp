@@ -10,6 +10,7 @@
 #include "taws/core/MemoryBudget.h"
 #include "taws/core/Interrupt.h"
 #include "taws/core/Stopwatch.h"
+#include "taws/plugins/ScorePrimitives.h"
 
 namespace taws {
 
@@ -27,7 +28,7 @@ float RoadmapScores::omega(std::size_t a, NodeId node) const {
 
 RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const ActivityPlugin* const> activities,
                                      std::span<const PreferencePlugin* const> preferences,
-                                     const DeviceScoring* device) {
+                                     kernels::DeviceKind device) {
   Stopwatch clock;
   RoadmapScores s;
   const std::size_t n = roadmap.size(), dim = roadmap.dimension();
@@ -48,20 +49,30 @@ RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const Act
   }
   s.preference_values_.assign(P * n, 1.0f);
 
-  // Instances the device covers: the whole roadmap in one call, before the blocks (count x n values each).
+  // Instances with host-evaluated primitives, on the GPU: the whole roadmap
+  // in one call each, before the blocks (count x n values each).
   std::map<const ScoringPlugin*, std::vector<float>> on_device;
-  if (device && dim == 2) {
+  if (device == kernels::DeviceKind::cuda && dim >= 2 && n > 0) {
     std::vector<const ScoringPlugin*> all(activities.begin(), activities.end());
     all.insert(all.end(), preferences.begin(), preferences.end());
+    std::vector<double> x, y;
     for (const ScoringPlugin* plugin : all) {
-      if (!device->covers(*plugin)) continue;
+      if (!plugin->primitives()) continue;
+      if (x.empty()) {
+        x.resize(n);
+        y.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          x[i] = roadmap.coords()[i * dim];
+          y[i] = roadmap.coords()[i * dim + 1];
+        }
+      }
       std::vector<float> values(plugin->function_count() * n);
       std::string error;
-      if (device->evaluate(*plugin, roadmap.coords(), values.data(), &error)) {
+      if (plugin->primitives()->evaluate_cuda(x.data(), y.data(), n, values.data(), n, &error)) {
         on_device.emplace(plugin, std::move(values));
       } else {
-        log_warning("scoring '" + plugin->instance_name() + "' on the " + kernels::to_string(device->device()) +
-                    " failed (" + error + "); using the plugin");
+        log_warning("scoring '" + plugin->instance_name() + "' on the " + kernels::to_string(device) + " failed (" +
+                    error + "); using the CPU");
       }
     }
   }

@@ -4,7 +4,7 @@
 // to one float ulp (CUDA's exp is not glibc's). Each test skips with a
 // message where no GPU is present; DeviceTwinTest checks the twins themselves.
 // The last tests take the engine's own GPU paths (GridCollisionChecker,
-// TravelCosts, DeviceScoring with device cuda) against its CPU paths.
+// TravelCosts, RoadmapScores with device cuda) against its CPU paths.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,9 +22,10 @@
 #include "taws/kernels/MinPlus.h"
 #include "taws/map/MapGenerator.h"
 #include "taws/paths/TravelCosts.h"
-#include "taws/plugins/DeviceScoring.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/plugins/PluginLoader.h"
+#include "taws/plugins/RoadmapScores.h"
+#include "taws/plugins/ScorePrimitives.h"
 #include "taws/roadmap/RoadmapBuilder.h"
 
 namespace taws {
@@ -274,7 +275,18 @@ TEST(Cuda, EngineTravelCostsOnTheGpuEqualTheCpu) {
   }
 }
 
-TEST(Cuda, DeviceScoringOnTheGpuEqualsTheCpuTwins) {
+// Soft values (profiles with exp) may differ by one float ulp: CUDA's exp is not glibc's.
+void expect_gpu_values(const std::vector<float>& got, const std::vector<float>& want, const std::string& what) {
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    if (got[k] != want[k]) {
+      ASSERT_EQ(std::nextafter(want[k], got[k]), got[k]) << what << " value " << k << ": gpu " << got[k] << ", cpu "
+                                                         << want[k];
+    }
+  }
+}
+
+TEST(Cuda, DeclaredPrimitivesOnTheGpuEqualTheCpu) {
   TAWS_REQUIRE_GPU();
   MapGeneratorParams p;
   p.style = MapStyle::house;
@@ -288,38 +300,61 @@ TEST(Cuda, DeviceScoringOnTheGpuEqualsTheCpuTwins) {
   Rng rng(12);
   double lo[2], hi[2];
   map.grid.world_bounds(lo, hi);
-  std::string rings = "instances: [", hard = "hard_regions: [", soft = "soft_regions: [";
+  std::string rings = "instances: [", sectors = "instances: [", hard = "hard_regions: [", soft = "soft_regions: [";
   for (int k = 0; k < 16; ++k) {
     const std::string rec = "{name: c" + std::to_string(k) + ", x: " + std::to_string(rng.uniform(lo[0], hi[0])) +
                             ", y: " + std::to_string(rng.uniform(lo[1], hi[1]));
     rings += (k ? ", " : "") + rec + "}";
+    sectors += (k ? ", " : "") + rec + ", angle: " + std::to_string(rng.uniform(-3.0, 3.0)) + "}";
     (k % 2 ? hard : soft) += std::string(k > 1 ? ", " : "") + rec + ", radius: 0.3, std_dev: 0.25}";
   }
+  const std::string regions =
+      "regions: [{name: r, kind: hard, shape: polygon, points: [1, 1, 4, 1.5, 3, 4]},"
+      " {name: s, kind: soft, shape: polygon, points: [5, 5, 9, 5, 9, 7, 5, 7], profile: smooth, std_dev: 0.5},"
+      " {name: t, kind: soft, shape: ring, x: 7, y: 3, inner: 0.5, outer: 1.5}]";
   const ActivityPlugin ring(registry.find(PluginKind::activity, "ring"), "rings", YAML::Load(rings + "]"), host,
                             "test.yaml: activities[0]");
+  const ActivityPlugin gaussian(registry.find(PluginKind::activity, "ring"), "gaussian",
+                                YAML::Load("{profile: gaussian, " + rings + "]}"), host, "test.yaml: activities[1]");
+  const ActivityPlugin sector(registry.find(PluginKind::activity, "sector"), "sectors", YAML::Load(sectors + "]"),
+                              host, "test.yaml: activities[2]");
   const PreferencePlugin zone(registry.find(PluginKind::preference, "zone"), "zones",
-                              YAML::Load("{" + hard + "], " + soft + "]}"), host, "test.yaml: preferences[0]");
-  std::vector<double> coords;
-  for (int i = 0; i < 50000; ++i) coords.insert(coords.end(), {rng.uniform(lo[0], hi[0]), rng.uniform(lo[1], hi[1])});
-  const DeviceScoring cpu(kernels::DeviceKind::cpu, host), gpu(kernels::DeviceKind::cuda, host);
-  const std::vector<const ScoringPlugin*> plugins = {&ring, &zone};
-  for (const ScoringPlugin* plugin : plugins) {
-    ASSERT_TRUE(gpu.covers(*plugin)) << plugin->template_name();
-    const std::size_t values = plugin->function_count() * coords.size() / 2;
+                              YAML::Load("{" + hard + "], " + soft + "], " + regions + "}"), host,
+                              "test.yaml: preferences[0]");
+  std::vector<double> coords, x, y;
+  for (int i = 0; i < 50000; ++i) {
+    x.push_back(rng.uniform(lo[0], hi[0]));
+    y.push_back(rng.uniform(lo[1], hi[1]));
+    coords.insert(coords.end(), {x.back(), y.back()});
+  }
+  const std::size_t n = x.size();
+  for (const ScoringPlugin* plugin : std::vector<const ScoringPlugin*>{&ring, &gaussian, &sector, &zone}) {
+    ASSERT_NE(plugin->primitives(), nullptr) << plugin->instance_name();
+    const std::size_t values = plugin->function_count() * n;
     std::vector<float> want(values), got(values, -1.0f);
+    plugin->evaluate(coords, 2, 0, plugin->function_count(), want.data(), n);
     std::string error;
-    ASSERT_TRUE(cpu.evaluate(*plugin, coords, want.data(), &error)) << error;
-    ASSERT_TRUE(gpu.evaluate(*plugin, coords, got.data(), &error)) << error;
-    for (std::size_t k = 0; k < values; ++k) {
-      // Soft zone values may differ by one float ulp (CUDA's exp is not glibc's); all else exactly.
-      if (got[k] != want[k]) {
-        ASSERT_EQ(std::nextafter(want[k], got[k]), got[k]) << plugin->template_name() << " " << k;
-      }
-      if (plugin == &ring) {
-        ASSERT_EQ(got[k], want[k]) << "ring value " << k;
-      }
+    ASSERT_TRUE(plugin->primitives()->evaluate_cuda(x.data(), y.data(), n, got.data(), n, &error)) << error;
+    if (plugin == &ring || plugin == &sector) {
+      ASSERT_EQ(std::memcmp(got.data(), want.data(), values * sizeof(float)), 0) << plugin->instance_name();
+    } else {
+      expect_gpu_values(got, want, plugin->instance_name());
     }
   }
+  // The engine's whole-roadmap scoring on the GPU against the CPU.
+  double start[2];
+  ASSERT_TRUE(checker.nearest_free_point(0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), start[0], start[1]));
+  BatchParams bp;
+  bp.nodes = 3000;
+  const Roadmap roadmap = build_batch_roadmap(checker, start, bp);
+  const ActivityPlugin* activities[] = {&ring, &sector};
+  const PreferencePlugin* preferences[] = {&zone};
+  const RoadmapScores cpu = RoadmapScores::compute(roadmap, activities, preferences, kernels::DeviceKind::cpu);
+  const RoadmapScores gpu = RoadmapScores::compute(roadmap, activities, preferences, kernels::DeviceKind::cuda);
+  for (std::size_t a = 0; a < cpu.activities().size(); ++a) {
+    ASSERT_EQ(cpu.activity_nodes(a).size(), gpu.activity_nodes(a).size()) << "activity " << a;
+  }
+  for (NodeId v = 0; v < roadmap.size(); ++v) ASSERT_EQ(cpu.may_dwell(v), gpu.may_dwell(v)) << "node " << v;
 }
 
 }  // namespace

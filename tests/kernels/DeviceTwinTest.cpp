@@ -1,8 +1,9 @@
 // The CPU twins of the GPU entry points (kernels/Device.h) must be correct on
-// their own: they are what the GPU results are compared with, and the CPU
-// path of DeviceScoring. Each is checked against the engine's reference for
-// the same contract: the grid traversal of GridTraversal.cpp, Dijkstra, the
-// ring and zone plugins through the host. These run on every machine.
+// their own: they are what the GPU results are compared with. Each is checked
+// against the engine's reference for the same contract: the grid traversal of
+// GridTraversal.cpp, Dijkstra, and for the host-evaluated score primitives the
+// built-in plugins' own evaluate (the host's CPU path and the GPU's inputs,
+// the exact traversal over the sight mask). These run on every machine.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -25,9 +26,9 @@
 #include "kernels/DeviceInputs.h"
 #include "taws/kernels/MinPlus.h"
 #include "taws/map/MapIO.h"
-#include "taws/plugins/DeviceScoring.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/plugins/PluginLoader.h"
+#include "taws/plugins/ScorePrimitives.h"
 #include "support/TestSupport.h"
 
 namespace taws {
@@ -232,18 +233,35 @@ std::vector<double> points_near(Rng& rng, const std::vector<std::array<double, 2
   return c;
 }
 
-void expect_same_values(const DeviceScoring& cpu, const ScoringPlugin& plugin, const std::vector<double>& coords,
+// The sight mask of `host` and its world-to-grid map: what the GPU kernel reads.
+kernels::SightGrid sight_grid(const PluginHost& host) {
+  const OccupancyGrid& g = host.grid_scene()->grid();
+  return {{host.sight_mask().data(), g.width(), g.height()},
+          {g.origin().x, g.origin().y, std::cos(g.origin().yaw), std::sin(g.origin().yaw), g.resolution()}};
+}
+
+// The host's evaluation of the declared primitives equals the plugin's own
+// evaluate bit for bit, and so does the kernels' CPU loop with the exact
+// traversal over the sight mask (the GPU kernel's inputs).
+void expect_same_values(const PluginHost& host, const ScoringPlugin& plugin, const std::vector<double>& coords,
                         std::size_t* positives) {
-  ASSERT_TRUE(cpu.covers(plugin));
+  ASSERT_NE(plugin.primitives(), nullptr) << plugin.template_name() << " declares no primitives";
   const std::vector<float> want = through_plugin(plugin, coords);
-  std::vector<float> got(want.size(), -1.0f);
-  std::string error;
-  ASSERT_TRUE(cpu.evaluate(plugin, coords, got.data(), &error)) << error;
-  const std::size_t n = coords.size() / 2;
+  const std::size_t n = coords.size() / 2, f = plugin.function_count();
+  std::vector<float> own(want.size(), -1.0f), twin(want.size(), -1.0f);
+  plugin.evaluate_callback(coords, 2, 0, f, own.data(), n);
+  std::vector<double> x(n), y(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = coords[2 * i], y[i] = coords[2 * i + 1];
+  const kernels::SightGrid grid = sight_grid(host);
+  const kernels::GridSight sight(grid);
+  kernels::score_primitives(plugin.primitives()->program(), 0, f, x.data(), y.data(), n, twin.data(), n, &sight);
   for (std::size_t k = 0; k < want.size(); ++k) {
-    ASSERT_EQ(std::memcmp(&got[k], &want[k], sizeof(float)), 0)
+    ASSERT_EQ(std::memcmp(&want[k], &own[k], sizeof(float)), 0)
         << plugin.template_name() << " function " << k / n << " at (" << coords[2 * (k % n)] << ", "
-        << coords[2 * (k % n) + 1] << "): got " << got[k] << ", plugin " << want[k];
+        << coords[2 * (k % n) + 1] << "): host " << want[k] << ", plugin " << own[k];
+    ASSERT_EQ(std::memcmp(&twin[k], &own[k], sizeof(float)), 0)
+        << plugin.template_name() << " function " << k / n << " at (" << coords[2 * (k % n)] << ", "
+        << coords[2 * (k % n) + 1] << "): sight-mask twin " << twin[k] << ", plugin " << own[k];
     *positives += want[k] > 0.0f && want[k] < 1.0f ? 1 : 0;
   }
 }
@@ -276,11 +294,10 @@ TEST(DeviceTwins, RingAndZoneTwinsEqualThePluginsOnASyntheticMap) {
   const auto zone = std::make_unique<PreferencePlugin>(
       registry().find(PluginKind::preference, "zone", plugin_file("zone")), "zones",
       YAML::Load("{" + hard + "], " + soft + "]}"), host, "test.yaml: preferences[0]");
-  const DeviceScoring cpu(DeviceKind::cpu, host);
   const std::vector<double> coords = points_near(rng, centres, lo, hi, 6000);
   std::size_t fractional = 0;
-  expect_same_values(cpu, *ring, coords, &fractional);
-  expect_same_values(cpu, *zone, coords, &fractional);
+  expect_same_values(host, *ring, coords, &fractional);
+  expect_same_values(host, *zone, coords, &fractional);
   EXPECT_GT(fractional, 100u) << "soft zones must produce values strictly between 0 and 1";
   // The walls must block the sight often, else line of sight is not tested.
   const std::vector<float> with_sight = through_plugin(*ring, coords);
@@ -320,26 +337,44 @@ TEST(DeviceTwins, RingAndZoneTwinsEqualThePluginsOnTheReferenceHouse) {
   map.grid.world_bounds(lo, hi);
   Rng rng(3);
   const std::vector<double> coords = points_near(rng, centres, lo, hi, 20000);
-  const DeviceScoring cpu(DeviceKind::cpu, host);
   std::size_t fractional = 0;
-  expect_same_values(cpu, *ring, coords, &fractional);
-  expect_same_values(cpu, *zone, coords, &fractional);
+  expect_same_values(host, *ring, coords, &fractional);
+  expect_same_values(host, *zone, coords, &fractional);
 }
 
-TEST(DeviceTwins, OnlyBuiltInInstancesWithExactKernelsAreCovered) {
-  const OccupancyGrid grid = test::make_grid(40, 40, 0.1, {});
+// Every family of the built-in plugins declares its functions: gaussian rings,
+// sectors, and the general regions of zone (discs, rings, polygons; epsilon and
+// smooth), all equal to the plugins' own values.
+TEST(DeviceTwins, EveryBuiltInFamilyIsScoredByThePrimitives) {
+  const OccupancyGrid grid = test::make_grid(100, 80, 0.1, {{40, 0, 43, 50}});
   const GridCollisionChecker checker(grid);
   const PluginHost host(&checker, ".");
-  const DeviceScoring cpu(DeviceKind::cpu, host);
   const auto gaussian = std::make_unique<ActivityPlugin>(
       registry().find(PluginKind::activity, "ring", plugin_file("ring")), "g",
-      YAML::Load("{profile: gaussian, instances: [{name: a, x: 1, y: 1}]}"), host, "test.yaml: activities[0]");
-  EXPECT_FALSE(cpu.covers(*gaussian)) << "the gaussian profile stays with the plugin";
-  const auto polygon = std::make_unique<PreferencePlugin>(
+      YAML::Load("{profile: gaussian, instances: [{name: a, x: 3, y: 3}, {name: b, x: 6, y: 2, radius: 0.5}]}"),
+      host, "test.yaml: activities[0]");
+  const auto sector = std::make_unique<ActivityPlugin>(
+      registry().find(PluginKind::activity, "sector", plugin_file("ring")), "s",
+      YAML::Load("{instances: [{name: a, x: 5, y: 4, radius: 1.5, std_dev: 0.3, angle: 2.5, arclen: 2.5},"
+                 " {name: b, x: 2, y: 6, angle: -3, arclen: 6.283185307179586}]}"),
+      host, "test.yaml: activities[1]");
+  const auto regions = std::make_unique<PreferencePlugin>(
       registry().find(PluginKind::preference, "zone", plugin_file("zone")), "p",
-      YAML::Load("regions: [{name: r, kind: hard, shape: polygon, points: [0, 0, 1, 0, 1, 1]}]"), host,
-      "test.yaml: preferences[0]");
-  EXPECT_FALSE(cpu.covers(*polygon)) << "general regions stay with the plugin";
+      YAML::Load("regions: [{name: r, kind: hard, shape: polygon, points: [1, 1, 4, 1.5, 3, 4]},"
+                 " {name: s, kind: soft, shape: polygon, points: [5, 5, 9, 5, 9, 7, 5, 7], profile: smooth,"
+                 "  std_dev: 0.5, epsilon: 0.3},"
+                 " {name: t, kind: soft, shape: ring, x: 7, y: 3, inner: 0.5, outer: 1.5},"
+                 " {name: u, kind: soft, shape: disc, x: 2, y: 6, radius: 1, profile: smooth, std_dev: 0.2},"
+                 " {name: v, kind: soft, shape: disc, x: 8, y: 1, radius: 0.4, profile: reference, std_dev: 0.3}]"),
+      host, "test.yaml: preferences[0]");
+  Rng rng(17);
+  std::vector<double> coords;
+  for (int i = 0; i < 8000; ++i) coords.insert(coords.end(), {rng.uniform(-0.5, 10.5), rng.uniform(-0.5, 8.5)});
+  std::size_t fractional = 0;
+  expect_same_values(host, *gaussian, coords, &fractional);
+  expect_same_values(host, *sector, coords, &fractional);
+  expect_same_values(host, *regions, coords, &fractional);
+  EXPECT_GT(fractional, 1000u);
 }
 
 }  // namespace

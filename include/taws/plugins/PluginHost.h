@@ -21,6 +21,7 @@ namespace taws {
 
 class GridCollisionChecker;
 class OccupancyGrid;
+class ScorePrimitives;
 
 // What plugins may query: the map, the collision scene, line of sight.
 class PluginHost {
@@ -93,21 +94,37 @@ class ScoringPlugin {
   const std::string& instance_name() const { return instance_name_; }
   const std::string& template_name() const { return template_name_; }
   std::string library_path() const { return ref_.library->path().string(); }
-  // The library's own name (e.g. taws-builtin-ring) and the validated options: DeviceScoring reads them.
+  // The library's own name (e.g. taws-builtin-ring) and the validated options.
   std::string library_name() const { return ref_.library->name(); }
   const PluginOptions& options() const { return options_; }
   std::size_t function_count() const { return functions_; }
   // out[j * stride + i] for functions [first, first + count) at configuration i
-  // of `configs` (configuration-major, `dimension` per configuration). Checks
-  // every value; throws Error naming the library, the instance and the problem.
+  // of `configs` (configuration-major, `dimension` per configuration): the
+  // host's evaluation of the declared primitives when the instance declared
+  // them (the same values as its evaluate), else the plugin's evaluate, whose
+  // every value is checked. Throws Error naming the library, the instance and
+  // the problem.
   void evaluate(std::span<const double> configs, std::size_t dimension, std::size_t first, std::size_t count,
                 float* out, std::size_t stride) const;
-  // Seconds spent in the plugin's evaluate so far (all threads).
+  // The same through the plugin's own evaluate callback, whether or not it
+  // declared primitives (Error when the template has none).
+  void evaluate_callback(std::span<const double> configs, std::size_t dimension, std::size_t first,
+                         std::size_t count, float* out, std::size_t stride) const;
+  bool has_evaluate_callback() const;
+  // The host-evaluated primitives the instance declared (plugin.h,
+  // taws_score_primitives), checked at creation; null when it declared none.
+  const ScorePrimitives* primitives() const { return primitives_.get(); }
+  // Seconds spent evaluating this instance's functions so far (all threads).
   double evaluate_seconds() const;
 
  protected:
   ScoringPlugin(PluginTemplateRef ref, std::string instance_name, PluginOptions options);
   void create(const PluginHost& host);
+  // After the entries are read: the instance's score_primitives, if the
+  // template has the entry. On failure the instance is destroyed and Error
+  // names the plugin.
+  void read_primitives(const PluginHost& host, taws_score_primitives_fn declare, void (*destroy)(void*),
+                       std::vector<std::string> ids);
   std::string context() const;  // "plugin 'ring' (instance 'doughnuts', /path/libtaws_ring.so)"
 
   PluginTemplateRef ref_;
@@ -119,6 +136,7 @@ class ScoringPlugin {
   bool activity_ = true;
   mutable std::mutex serial_;  // held around evaluate when the plugin sets TAWS_FLAG_SERIAL
   mutable std::atomic<std::uint64_t> evaluate_ns_{0};
+  std::unique_ptr<ScorePrimitives> primitives_;
 };
 
 class ActivityPlugin final : public ScoringPlugin {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "taws/plugins/DeviceScoring.h"
+#include "taws/kernels/Device.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/roadmap/Roadmap.h"
 
@@ -33,11 +33,13 @@ struct NodeValue {
 class RoadmapScores {
  public:
   // Throws Error (naming the plugin) when a plugin fails or returns garbage.
-  // With `device`, the built-in instances it covers are scored by its kernels
-  // (the same values); a device failure falls back to the plugins with a warning.
+  // Instances that declared host-evaluated primitives (plugin.h) are scored
+  // by the host: on the GPU with `device` cuda, the whole roadmap at once
+  // (a GPU failure falls back to the CPU with a warning), else on the CPU in
+  // node blocks; every other instance through its evaluate.
   static RoadmapScores compute(const Roadmap& roadmap, std::span<const ActivityPlugin* const> activities,
                                std::span<const PreferencePlugin* const> preferences,
-                               const DeviceScoring* device = nullptr);
+                               kernels::DeviceKind device = kernels::DeviceKind::cpu);
 
   std::size_t node_count() const { return nodes_; }
   const std::vector<ScoredActivity>& activities() const { return activities_; }
