@@ -295,10 +295,21 @@ PluginTemplateRef PluginRegistry::find(PluginKind kind, const std::string& name,
     }
     return ref;
   }
+  // One library at a time, in search order, up to the first that provides
+  // the name: the libraries after it are never opened.
   std::vector<std::string> errors;
-  for (const auto& lib : discover(&errors)) {
-    PluginTemplateRef ref = lookup(lib, kind, name);
-    if (ref.table) return ref;
+  for (const auto& entry : search_) {
+    for (const auto& file : libraries_in(entry)) {
+      std::shared_ptr<PluginLibrary> lib;
+      try {
+        lib = load(file);
+      } catch (const Error& e) {
+        errors.push_back(e.what());
+        continue;
+      }
+      PluginTemplateRef ref = lookup(lib, kind, name);
+      if (ref.table) return ref;
+    }
   }
   std::string where;
   for (const auto& s : search_) where += (where.empty() ? "" : ", ") + s.string();

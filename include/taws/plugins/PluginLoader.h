@@ -71,11 +71,14 @@ class PluginRegistry {
   // Loads (once) and returns a library by file name.
   std::shared_ptr<PluginLibrary> load(const std::filesystem::path& file);
   // The first library on the search path providing a template of that kind and
-  // name; throws Error listing what was searched when none does. With
-  // `library`, only that file is consulted.
+  // name, opening libraries one at a time in search order and stopping there;
+  // throws Error listing what was searched (and what failed to load) when none
+  // does. With `library`, only that file is consulted.
   PluginTemplateRef find(PluginKind kind, const std::string& name, const std::filesystem::path& library = {});
   // Every library on the search path (failures are reported in `errors`).
   std::vector<std::shared_ptr<PluginLibrary>> discover(std::vector<std::string>* errors = nullptr);
+  // The libraries opened so far, in the order they were opened.
+  const std::vector<std::shared_ptr<PluginLibrary>>& loaded() const { return loaded_; }
 
  private:
   std::vector<std::filesystem::path> search_;
