@@ -794,6 +794,27 @@ void PluginCollisionChecker::check_motions(std::span<const double> from, std::sp
   });
 }
 
+void PluginCollisionChecker::call_distances(const taws_batch& from, const taws_batch& to, double* out) const {
+  const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
+  PluginError error;
+  taws_status status = TAWS_STATUS_ERROR;
+  {
+    std::unique_lock lock(serial_, std::defer_lock);
+    if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
+    try {
+      const auto who = [this] { return context(); };
+      const PluginCallWatch watch("distances", who);
+      status = t->distances(instance_, &from, &to, out, error.handle());
+    } catch (...) {
+      throw Error(context() + ": distances threw an exception across the C boundary");
+    }
+  }
+  if (status != TAWS_STATUS_OK) throw Error(context() + ": distances failed: " + error.message());
+  for (std::uint64_t i = 0; i < from.count; ++i) {
+    if (!std::isfinite(out[i]) || out[i] < 0) throw Error(context() + ": distances returned " + format_double(out[i]));
+  }
+}
+
 double PluginCollisionChecker::distance(const double* a, const double* b) const {
   const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
   if (!t->distances) return euclidean_distance(a, b, dimension());
@@ -803,23 +824,46 @@ double PluginCollisionChecker::distance(const double* a, const double* b) const 
     pa[d] = a + d;  // a single configuration: axis d has one element
     pb[d] = b + d;
   }
-  taws_batch ba{sizeof(taws_batch), static_cast<std::uint32_t>(dim), 1, pa.data()};
-  taws_batch bb{sizeof(taws_batch), static_cast<std::uint32_t>(dim), 1, pb.data()};
+  const taws_batch ba{sizeof(taws_batch), static_cast<std::uint32_t>(dim), 1, pa.data()};
+  const taws_batch bb{sizeof(taws_batch), static_cast<std::uint32_t>(dim), 1, pb.data()};
   double out = 0.0;
-  PluginError error;
-  std::unique_lock lock(serial_, std::defer_lock);
-  if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
-  taws_status status = TAWS_STATUS_ERROR;
-  try {
-    status = t->distances(instance_, &ba, &bb, &out, error.handle());
-  } catch (...) {
-    throw Error(context() + ": distances threw an exception across the C boundary");
-  }
-  if (status != TAWS_STATUS_OK) {
-    throw Error(context() + ": distances failed: " + error.message());
-  }
-  if (!std::isfinite(out) || out < 0) throw Error(context() + ": distances returned " + format_double(out));
+  call_distances(ba, bb, &out);
   return out;
+}
+
+void PluginCollisionChecker::motion_costs(std::span<const double> from, std::span<const double> to,
+                                          std::span<const std::uint8_t> valid, std::span<float> cost) const {
+  const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
+  if (!t->distances) return CollisionChecker::motion_costs(from, to, valid, cost);
+  const std::size_t dim = dimension(), n = valid.size();
+  if (from.size() != n * dim || to.size() != n * dim || cost.size() < n) {
+    throw Error(context() + ": motion_costs: batch has the wrong size");
+  }
+  // The valid motions, struct-of-arrays, in one call: the batch is the caller's block.
+  thread_local std::vector<std::size_t> index;
+  thread_local std::vector<double> soa, out;
+  index.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (valid[i]) index.push_back(i);
+  const std::size_t m = index.size();
+  if (m == 0) return;
+  soa.resize(2 * m * dim);
+  out.assign(m, 0.0);
+  std::vector<const double*> fa(dim), ta(dim);
+  for (std::size_t d = 0; d < dim; ++d) {
+    double* f = soa.data() + d * m;
+    double* g = soa.data() + (dim + d) * m;
+    for (std::size_t k = 0; k < m; ++k) {
+      f[k] = from[index[k] * dim + d];
+      g[k] = to[index[k] * dim + d];
+    }
+    fa[d] = f;
+    ta[d] = g;
+  }
+  const taws_batch bf{sizeof(taws_batch), static_cast<std::uint32_t>(dim), m, fa.data()};
+  const taws_batch bt{sizeof(taws_batch), static_cast<std::uint32_t>(dim), m, ta.data()};
+  call_distances(bf, bt, out.data());
+  for (std::size_t k = 0; k < m; ++k) cost[index[k]] = static_cast<float>(out[k]);
 }
 
 }  // namespace taws

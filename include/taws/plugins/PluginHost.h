@@ -175,6 +175,9 @@ class PluginCollisionChecker final : public CollisionChecker {
   void check_motions(std::span<const double> from, std::span<const double> to,
                      std::span<std::uint8_t> valid) const override;
   double distance(const double* a, const double* b) const override;
+  // The plugin's distances callback over whole batches (Euclidean without one).
+  void motion_costs(std::span<const double> from, std::span<const double> to, std::span<const std::uint8_t> valid,
+                    std::span<float> cost) const override;
   std::string describe() const override;
 
  private:
@@ -186,6 +189,11 @@ class PluginCollisionChecker final : public CollisionChecker {
   // escaping the plugin become Errors naming the callback.
   template <class Prepare>
   void run_validity(const char* callback, std::span<std::uint8_t> valid, Prepare&& prepare) const;
+  // out[i] = the plugin's cost of from[i] -> to[i] (struct-of-arrays batches
+  // of one size): one distances call under the watchdog (and the serial lock
+  // when the plugin sets TAWS_FLAG_SERIAL); Error unless every cost is finite
+  // and >= 0.
+  void call_distances(const taws_batch& from, const taws_batch& to, double* out) const;
   PluginTemplateRef ref_;
   std::string instance_name_;
   PluginOptions options_;
