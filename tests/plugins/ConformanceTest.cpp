@@ -86,6 +86,19 @@ const std::vector<PluginCase> kCases = {
     {"example_quiet_zone", PluginKind::preference, fs::path(TAWS_EXAMPLE_PLUGIN), "quiet_zone",
      "{epsilon: 0.3, zones: [{name: nursery, x: 2, y: 3.5, radius: 1.2},"
      " {name: lab, x: 7, y: 7, radius: 2}]}"},
+    // A plugin whose functions are host-evaluated primitives only (no evaluate).
+    {"shape_preferences", PluginKind::preference, fs::path(TAWS_SHAPES_PLUGIN), "shape_preferences",
+     "{shapes: [{name: door, kind: hard, shape: disc, x: 6.1, y: 5, radius: 0.6, inside: 0, outside: 1},"
+     " {name: hall, shape: annulus, x: 3, y: 7, inner: 0.5, outer: 1.5, profile: normal_dip, mean: 1,"
+     "  std_dev: 0.4, outside: 1, open: true},"
+     " {name: poly, shape: polygon, points: [[4, 1], [7, 1.5], [6, 3.5], [4.5, 3]], profile: smooth,"
+     "  epsilon: 0.3, std_dev: 0.5},"
+     " {name: fan, shape: sector, x: 8, y: 5, inner: 0.2, outer: 2, angle: 3, arclen: 1.5,"
+     "  profile: epsilon, epsilon: 0.4, sight: true}]}"},
+    {"shape_activities", PluginKind::activity, fs::path(TAWS_SHAPES_PLUGIN), "shape_activities",
+     "{shapes: [{name: look, shape: annulus, x: 7, y: 5, inner: 0.5, outer: 2.5, profile: gaussian,"
+     "  mean: 1.5, std_dev: 0.5, sight: true},"
+     " {name: reach, shape: disc, x: 2, y: 2, radius: 1.5, clip_radius: 1, clip_x: 2.8, clip_y: 2}]}"},
 };
 
 std::vector<PluginCase> cases_of(std::initializer_list<PluginKind> kinds) {
@@ -311,6 +324,19 @@ TEST_P(ScoringConformance, DeterministicAcrossCallsAndInstances) {
   EXPECT_EQ(bits(evaluate_all(*again, points_)), bits(first));
 }
 
+// The host's evaluation of declared primitives and the plugin's own evaluate
+// give the same values bit for bit (plugin.h: the host may use either).
+TEST_P(ScoringConformance, DeclaredPrimitivesEqualEvaluateBitForBit) {
+  if (!plugin_->primitives() || !plugin_->has_evaluate_callback()) {
+    GTEST_SKIP() << "declares no primitives, or has no evaluate of its own";
+  }
+  const std::size_t n = points_.size() / kDim, f = plugin_->function_count();
+  const std::vector<float> host = evaluate_all(*plugin_, points_);
+  std::vector<float> own(f * n);
+  plugin_->evaluate_callback(points_, kDim, 0, f, own.data(), n);
+  EXPECT_EQ(bits(host), bits(own));
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Plugins, ScoringConformance,
     ::testing::ValuesIn(cases_of({PluginKind::activity, PluginKind::preference})), case_name);
@@ -439,6 +465,17 @@ TEST_P(CollisionConformance, DistanceIsAMetricOnSamples) {
     EXPECT_TRUE(std::isfinite(ab) && ab >= 0.0) << ab;
     EXPECT_EQ(checker_->distance(a, a), 0.0);
     EXPECT_DOUBLE_EQ(ab, checker_->distance(b, a));
+  }
+}
+
+TEST_P(CollisionConformance, BatchedMotionCostsEqualSingleDistances) {
+  std::vector<std::uint8_t> valid(kConfigs);
+  for (std::size_t i = 0; i < kConfigs; ++i) valid[i] = i % 3 != 0;
+  std::vector<float> cost(kConfigs, -1.0f);
+  checker_->motion_costs(from_, to_, valid, cost);
+  for (std::size_t i = 0; i < kConfigs; ++i) {
+    const float want = valid[i] ? static_cast<float>(checker_->distance(&from_[i * dim_], &to_[i * dim_])) : -1.0f;
+    ASSERT_EQ(cost[i], want) << "motion " << i;
   }
 }
 
