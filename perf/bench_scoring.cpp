@@ -1,7 +1,9 @@
-// Whole-roadmap scoring through the plugin boundary: 40 `ring` doughnuts with
-// line of sight and the 12 `zone` regions of prefs_doors.yaml over a 10 000-node
-// roadmap of the reference house; and per-plugin throughput, batched against
-// one configuration per call.
+// Whole-roadmap scoring: 40 `ring` doughnuts with line of sight and the 12
+// `zone` regions of prefs_doors.yaml over a 10 000-node roadmap of the
+// reference house, both scored by the host's evaluation of the primitives they
+// declare (RoadmapScores on the CPU); and per-plugin throughput, batched
+// against one configuration per call, of that path and of the plugins' own
+// evaluate through the plugin boundary.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
@@ -68,8 +70,10 @@ void BM_ScoreRoadmap(benchmark::State& state) {
   state.counters["enabled_pairs"] = double(enabled);
 }
 
-// Configurations per second for one plugin, `batch` configurations per call.
-void throughput(benchmark::State& state, const ScoringPlugin& plugin) {
+// Configurations per second for one plugin, `batch` configurations per call:
+// through ScoringPlugin::evaluate (the host's primitives) or, with
+// `own_evaluate`, the plugin's evaluate callback.
+void throughput(benchmark::State& state, const ScoringPlugin& plugin, bool own_evaluate = false) {
   const Setup* s = setup();
   const std::size_t batch = std::size_t(state.range(0));
   const std::size_t n = s->roadmap->size();
@@ -78,7 +82,12 @@ void throughput(benchmark::State& state, const ScoringPlugin& plugin) {
   std::size_t offset = 0;
   for (auto _ : state) {
     if (offset + batch > n) offset = 0;
-    plugin.evaluate({s->roadmap->coords().data() + offset * 2, batch * 2}, 2, 0, plugin.function_count(), out.data(), batch);
+    const std::span<const double> configs(s->roadmap->coords().data() + offset * 2, batch * 2);
+    if (own_evaluate) {
+      plugin.evaluate_callback(configs, 2, 0, plugin.function_count(), out.data(), batch);
+    } else {
+      plugin.evaluate(configs, 2, 0, plugin.function_count(), out.data(), batch);
+    }
     offset += batch;
   }
   state.counters["configs_per_s"] = benchmark::Counter(double(batch), benchmark::Counter::kIsIterationInvariantRate);
@@ -98,10 +107,24 @@ void BM_ZoneThroughput(benchmark::State& state) {
   throughput(state, *s->zones);
 }
 
+void BM_RingThroughputOwnEvaluate(benchmark::State& state) {
+  const Setup* s = setup();
+  if (!s) return state.SkipWithError("reference dataset absent: ../shared/data/robis not found");
+  throughput(state, *s->rings, true);
+}
+
+void BM_ZoneThroughputOwnEvaluate(benchmark::State& state) {
+  const Setup* s = setup();
+  if (!s) return state.SkipWithError("reference dataset absent: ../shared/data/robis not found");
+  throughput(state, *s->zones, true);
+}
+
 BENCHMARK(BM_ScoreRoadmap)->ArgNames({"nodes", "threads"})->Args({10000, 1})->Args({10000, 2})->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_RingThroughput)->ArgName("batch")->Arg(1)->Arg(1024)->UseRealTime();
 BENCHMARK(BM_ZoneThroughput)->ArgName("batch")->Arg(1)->Arg(1024)->UseRealTime();
+BENCHMARK(BM_RingThroughputOwnEvaluate)->ArgName("batch")->Arg(1)->Arg(1024)->UseRealTime();
+BENCHMARK(BM_ZoneThroughputOwnEvaluate)->ArgName("batch")->Arg(1)->Arg(1024)->UseRealTime();
 
 }  // namespace
 
