@@ -21,27 +21,28 @@ constexpr std::size_t kBlock = 256;
 // Configurations per task of the whole-set entry points.
 constexpr std::size_t kItemGrain = 1024;
 
+// in[i] (1 or 0, doubles so that the loops vectorise with the double tests)
+// becomes 0 where the configuration is outside the region.
 template <bool kOpen, bool kSector>
-void round_block(const ScoreRegion& r, const double* x, const double* y, std::size_t m, std::uint8_t* in) {
+void round_block(const ScoreRegion& r, const double* x, const double* y, std::size_t m, double* in) {
   const double cx = r.cx, cy = r.cy;
-  for (std::size_t i = 0; i < m; ++i) in[i] = in[i] & std::uint8_t(rules::round_test<kOpen, kSector>(r, x[i] - cx, y[i] - cy));
+  for (std::size_t i = 0; i < m; ++i) in[i] = rules::round_test<kOpen, kSector>(r, x[i] - cx, y[i] - cy) ? in[i] : 0.0;
 }
 
-// in[i] &= the configuration is inside the polygon. The crossing parity is a
-// +1 / -1 double so that the edge loop vectorises.
+// The crossing parity is a +1 / -1 double so that the edge loop vectorises.
 void polygon_block(const ScoreProgram& p, const ScoreRegion& r, const double* x, const double* y, std::size_t m,
-                   std::uint8_t* in) {
+                   double* in) {
   double parity[kBlock];
   std::fill(parity, parity + m, 1.0);
   for (std::uint32_t k = 0; k < r.edge_count; ++k) {
     const ScoreEdge e = p.edges[r.first_edge + k];
     for (std::size_t i = 0; i < m; ++i) parity[i] = rules::edge_crosses(e, x[i], y[i]) ? -parity[i] : parity[i];
   }
-  for (std::size_t i = 0; i < m; ++i) in[i] = in[i] & std::uint8_t(parity[i] < 0.0);
+  for (std::size_t i = 0; i < m; ++i) in[i] = parity[i] < 0.0 ? in[i] : 0.0;
 }
 
 void region_block(const ScoreProgram& p, const ScoreRegion& r, const double* x, const double* y, std::size_t m,
-                  std::uint8_t* in) {
+                  double* in) {
   const bool sector = r.kind == RegionKind::sector;
   if (r.kind == RegionKind::polygon) return polygon_block(p, r, x, y, m, in);
   if (r.open) return sector ? round_block<true, true>(r, x, y, m, in) : round_block<true, false>(r, x, y, m, in);
@@ -77,27 +78,38 @@ void function_block(const ScoreProgram& p, const ScoreFunction& f, const double*
     distance_block(p, p.regions[f.first_region], x, y, m, s);
     for (std::size_t i = 0; i < m; ++i) out[i] = rules::smooth_value(f, s[i]);
   } else {
-    std::uint8_t in[kBlock];
-    std::fill(in, in + m, std::uint8_t(1));
+    double in[kBlock];
+    std::fill(in, in + m, 1.0);
     for (std::uint32_t k = 0; k < f.region_count; ++k) region_block(p, p.regions[f.first_region + k], x, y, m, in);
     const float inside = f.inside, outside = f.outside;
     switch (f.profile) {
       case ProfileKind::gaussian:
         // exp only where it is used: it does not vectorise anyway.
-        for (std::size_t i = 0; i < m; ++i) out[i] = in[i] ? rules::gaussian_value(f, x[i], y[i]) : outside;
+        for (std::size_t i = 0; i < m; ++i) out[i] = in[i] != 0.0 ? rules::gaussian_value(f, x[i], y[i]) : outside;
         break;
       case ProfileKind::normal_dip:
-        for (std::size_t i = 0; i < m; ++i) out[i] = in[i] ? rules::normal_dip_value(f, x[i], y[i]) : outside;
+        for (std::size_t i = 0; i < m; ++i) out[i] = in[i] != 0.0 ? rules::normal_dip_value(f, x[i], y[i]) : outside;
         break;
       default:
-        for (std::size_t i = 0; i < m; ++i) out[i] = in[i] ? inside : outside;
+        for (std::size_t i = 0; i < m; ++i) out[i] = in[i] != 0.0 ? inside : outside;
         break;
     }
   }
   for (std::uint32_t k = 0; k < f.gate_count; ++k) {
     const ScoreGate& g = p.gates[f.first_gate + k];
+    const float blocked = g.blocked;
+    const double tx = g.tx, ty = g.ty;
+    const bool exempt = g.exempt_target_cell != 0;
+    // The configurations to test, gathered without a branch (most are not).
+    std::uint32_t test[kBlock];
+    std::size_t tests = 0;
     for (std::size_t i = 0; i < m; ++i) {
-      if (out[i] != g.blocked && !sight->clear(x[i], y[i], g.tx, g.ty, g.exempt_target_cell != 0)) out[i] = g.blocked;
+      test[tests] = static_cast<std::uint32_t>(i);
+      tests += out[i] != blocked;
+    }
+    for (std::size_t t = 0; t < tests; ++t) {
+      const std::uint32_t i = test[t];
+      if (!sight->clear(x[i], y[i], tx, ty, exempt)) out[i] = blocked;
     }
   }
 }
