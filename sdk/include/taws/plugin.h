@@ -372,8 +372,10 @@ typedef struct taws_host_api {
  * activities or preferences; struct sizes cover version 1 of each struct;
  * every kind is known and every flag defined for its kind; every number the
  * kind reads is finite; DISC radius > 0; ANNULUS and SECTOR outer > 0 and
- * inner < outer; SECTOR arclen > 0; POLYGON as above; EPSILON and SMOOTH
- * epsilon in [0, 1]; std_dev > 0; at most one profile; SMOOTH with exactly one
+ * inner < outer; SECTOR arclen > 0; POLYGON at least 3 vertices (at most
+ * 2^20) and nonzero area (self-intersection is not checked: the crossing rule
+ * then decides); EPSILON and SMOOTH epsilon in [0, 1]; std_dev > 0; at most
+ * 256 primitives per function and one profile; SMOOTH with exactly one
  * region, not a SECTOR; values in range for the family; LINE_OF_SIGHT only in
  * a scene with a line-of-sight layer.
  *
