@@ -36,7 +36,7 @@ taws_add_test(test_scenario scenario/ScenarioTest.cpp pddl/PddlProblemTest.cpp)
 taws_add_test(test_pipeline pipeline/PipelineTest.cpp)
 add_dependencies(test_pipeline taws_ring taws_zone)
 taws_add_test(test_plugins plugins/ExtraPluginsTest.cpp plugins/BuiltinPluginsTest.cpp)
-add_dependencies(test_plugins taws_grid_layer taws_rcll_machine taws_planar_arm taws_ring taws_sector taws_zone)
+add_dependencies(test_plugins taws_grid_layer taws_rcll_machine taws_planar_arm taws_ring taws_zone)
 taws_add_test(test_cli cli/RoadmapCliTest.cpp cli/PlanCliTest.cpp cli/InterruptTest.cpp cli/DeterminismTest.cpp
   cli/LimitsTest.cpp)
 add_dependencies(test_cli taws taws_ring taws_zone taws_rcll_machine)
@@ -51,7 +51,7 @@ add_dependencies(test_pddl taws_test_pddl_planner)
 target_compile_definitions(test_pddl PRIVATE
   TAWS_TEST_PDDL_PLANNER="$<TARGET_FILE:taws_test_pddl_planner>")
 taws_add_test(test_bench bench/BaselinesTest.cpp bench/BenchTest.cpp bench/BenchInterruptTest.cpp bench/TinyDataset.cpp)
-add_dependencies(test_bench taws taws_ring taws_zone taws_sector taws_test_pddl_planner)
+add_dependencies(test_bench taws taws_ring taws_zone taws_test_pddl_planner)
 target_compile_definitions(test_bench PRIVATE TAWS_TEST_PDDL_PLANNER="$<TARGET_FILE:taws_test_pddl_planner>")
 # The fuzz targets' seeds and past findings, replayed through the fuzzers' own
 # code (fuzz/fuzz_<reader>.cpp with its entry point renamed) in every build.
@@ -72,6 +72,10 @@ endif()
 # Plugin SDK: the loader's failure paths (misbehaving modules in plugins/bad/),
 # the conformance suite every plugin passes, and the `taws plugins` verb.
 add_subdirectory(plugins/bad)
+# Host-evaluated score primitives: a plugin that only declares them, and
+# plugins built against the frozen version-1 header.
+add_subdirectory(plugins/shapes)
+add_subdirectory(plugins/abi_v1)
 # The SDK example, also built in-tree so that the conformance suite covers it
 # (into tests/, not the built-in plugin folder).
 taws_add_plugin(taws_example_quiet_zone
@@ -79,12 +83,15 @@ taws_add_plugin(taws_example_quiet_zone
   OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins/example)
 target_link_libraries(taws_example_quiet_zone PRIVATE taws_warnings)
 target_sources(test_plugins PRIVATE plugins/LoaderTest.cpp plugins/ConformanceTest.cpp plugins/PluginsCommandTest.cpp
-  plugins/WatchdogTest.cpp)
+  plugins/WatchdogTest.cpp plugins/PrimitivesTest.cpp)
 target_compile_definitions(test_plugins PRIVATE
   TAWS_BAD_PLUGIN_DIR="${TAWS_BAD_PLUGIN_DIR}"
   TAWS_SLEEPY_PLUGIN_DIR="${TAWS_SLEEPY_PLUGIN_DIR}"
-  TAWS_EXAMPLE_PLUGIN="$<TARGET_FILE:taws_example_quiet_zone>")
-add_dependencies(test_plugins taws taws_example_quiet_zone ${TAWS_BAD_PLUGIN_TARGETS})
+  TAWS_EXAMPLE_PLUGIN="$<TARGET_FILE:taws_example_quiet_zone>"
+  TAWS_SHAPES_PLUGIN="$<TARGET_FILE:taws_test_shapes>"
+  TAWS_ABI_V1_PLUGIN_DIR="${TAWS_ABI_V1_PLUGIN_DIR}")
+add_dependencies(test_plugins taws taws_example_quiet_zone taws_test_shapes ${TAWS_BAD_PLUGIN_TARGETS}
+  ${TAWS_ABI_V1_PLUGIN_TARGETS})
 
 # The out-of-tree example against an installed taws: install into a fresh
 # prefix, configure and build sdk/examples/quiet_zone there with

@@ -159,10 +159,8 @@ std::vector<const ActivityPlugin*> PluginSet::activity_views() const { return vi
 std::vector<const PreferencePlugin*> PluginSet::preference_views() const { return views(preferences_); }
 
 RoadmapScores score_roadmap(const Roadmap& roadmap, const PluginSet& plugins, DeviceKind device, const StopToken& stop) {
-  // On the GPU the built-in ring and zone instances are scored by its kernels.
-  const DeviceScoring gpu(device, plugins.host());
-  return RoadmapScores::compute(roadmap, plugins.activity_views(), plugins.preference_views(),
-                                device == DeviceKind::cuda ? &gpu : nullptr, stop);
+  // On the GPU the instances with host-evaluated primitives are scored by its kernels.
+  return RoadmapScores::compute(roadmap, plugins.activity_views(), plugins.preference_views(), device, stop);
 }
 
 std::vector<ActivityName> activity_names(const RoadmapScores& scores) {

@@ -16,6 +16,7 @@
 #include "taws/core/Stopwatch.h"
 #include "taws/map/Inflation.h"
 #include "taws/map/MapIO.h"
+#include "taws/plugins/ScorePrimitives.h"
 #include "plugins/PluginWatchdog.h"
 
 namespace taws {
@@ -404,8 +405,38 @@ void ScoringPlugin::create(const PluginHost& host) {
   }
 }
 
+bool ScoringPlugin::has_evaluate_callback() const {
+  if (activity_) return static_cast<const taws_activity_template*>(ref_.table)->evaluate != nullptr;
+  return static_cast<const taws_preference_template*>(ref_.table)->evaluate != nullptr;
+}
+
 void ScoringPlugin::evaluate(std::span<const double> configs, std::size_t dim, std::size_t first, std::size_t count,
                              float* out, std::size_t stride) const {
+  if (!primitives_) return evaluate_callback(configs, dim, first, count, out, stride);
+  if (count == 0 || configs.empty()) return;
+  if (first > functions_ || count > functions_ - first) {
+    throw Error(context() + ": evaluate asked for functions " + std::to_string(first) + " .. " +
+                std::to_string(first + count) + " of " + std::to_string(functions_));
+  }
+  if (dim < 2) {
+    throw Error(context() + ": the declared primitives read coordinates x and y, the configurations have dimension " +
+                std::to_string(dim));
+  }
+  const std::size_t n = configs.size() / dim;
+  thread_local std::vector<double> xy;  // x | y of the block
+  xy.resize(2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    xy[i] = configs[i * dim];
+    xy[n + i] = configs[i * dim + 1];
+  }
+  Stopwatch clock;
+  primitives_->evaluate(xy.data(), xy.data() + n, n, first, count, out, stride);
+  evaluate_ns_ += static_cast<std::uint64_t>(clock.seconds() * 1e9);
+}
+
+void ScoringPlugin::evaluate_callback(std::span<const double> configs, std::size_t dim, std::size_t first,
+                                     std::size_t count, float* out, std::size_t stride) const {
+  if (!has_evaluate_callback()) throw Error(context() + ": the template has no evaluate callback");
   if (count == 0 || configs.empty()) return;
   thread_local SoaBatch soa;
   soa.fill(configs, dim);
@@ -530,6 +561,28 @@ void read_entries(const Context& context, const std::string& noun, const std::st
 }
 }  // namespace
 
+void ScoringPlugin::read_primitives(const PluginHost& host, taws_score_primitives_fn declare, void (*destroy)(void*),
+                                    std::vector<std::string> ids) {
+  const auto ctx = [this] { return context(); };
+  if (!declare) return;
+  PluginError error;
+  const taws_score_primitives* table = nullptr;
+  const PluginCallWatch watch(watchdog(), "score_primitives", ctx);
+  const taws_status status =
+      owned_call(ctx, "score_primitives", destroy, instance_, [&] { return declare(instance_, &table, error.handle()); });
+  try {
+    watch.check();
+    if (status != TAWS_STATUS_OK) {
+      throw Error(context() + ": score_primitives failed" + (error.message().empty() ? "" : ": " + error.message()));
+    }
+    if (table) primitives_ = std::make_unique<ScorePrimitives>(*table, ids, activity_, host, context());
+  } catch (...) {
+    destroy_quietly(destroy, instance_, ctx);
+    instance_ = nullptr;
+    throw;
+  }
+}
+
 ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const Value& options,
                                const PluginHost& host, const std::string& where)
     : ScoringPlugin(ref, instance_name,
@@ -559,6 +612,15 @@ ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instanc
         activities_.push_back(std::move(a));
       });
   functions_ = activities_.size();
+  std::vector<std::string> ids;
+  for (const ActivityInstance& a : activities_) ids.push_back(a.id);
+  read_primitives(host, TAWS_HAS_FIELD(t, taws_activity_template, score_primitives) ? t->score_primitives : nullptr,
+                  t->destroy, std::move(ids));
+  if (!primitives_ && !t->evaluate) {
+    destroy_quietly(t->destroy, instance_, [this] { return context(); });
+    instance_ = nullptr;
+    throw Error(context() + ": the template has no evaluate and the instance declares no score primitives");
+  }
 }
 
 ActivityPlugin::~ActivityPlugin() {
@@ -588,6 +650,15 @@ PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& ins
         preferences_.push_back({info.id, info.name, info.kind == TAWS_PREFERENCE_HARD});
       });
   functions_ = preferences_.size();
+  std::vector<std::string> ids;
+  for (const PreferenceInstance& f : preferences_) ids.push_back(f.id);
+  read_primitives(host, TAWS_HAS_FIELD(t, taws_preference_template, score_primitives) ? t->score_primitives : nullptr,
+                  t->destroy, std::move(ids));
+  if (!primitives_ && !t->evaluate) {
+    destroy_quietly(t->destroy, instance_, [this] { return context(); });
+    instance_ = nullptr;
+    throw Error(context() + ": the template has no evaluate and the instance declares no score primitives");
+  }
 }
 
 PreferencePlugin::~PreferencePlugin() {
@@ -733,6 +804,28 @@ void PluginCollisionChecker::check_motions(std::span<const double> from, std::sp
   });
 }
 
+void PluginCollisionChecker::call_distances(const taws_batch& from, const taws_batch& to, double* out) const {
+  const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
+  PluginError error;
+  taws_status status = TAWS_STATUS_ERROR;
+  {
+    std::unique_lock lock(serial_, std::defer_lock);
+    if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
+    const auto who = [this] { return context(); };
+    const PluginCallWatch watch(host_->watchdog(), "distances", who);
+    try {
+      status = t->distances(instance_, &from, &to, out, error.handle());
+    } catch (...) {
+      throw Error(context() + ": distances threw an exception across the C boundary");
+    }
+    watch.check();
+  }
+  if (status != TAWS_STATUS_OK) throw Error(context() + ": distances failed: " + error.message());
+  for (std::uint64_t i = 0; i < from.count; ++i) {
+    if (!std::isfinite(out[i]) || out[i] < 0) throw Error(context() + ": distances returned " + format_double(out[i]));
+  }
+}
+
 double PluginCollisionChecker::distance(const double* a, const double* b) const {
   const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
   if (!t->distances) return euclidean_distance(a, b, dimension());
@@ -742,23 +835,46 @@ double PluginCollisionChecker::distance(const double* a, const double* b) const 
     pa[d] = a + d;  // a single configuration: axis d has one element
     pb[d] = b + d;
   }
-  taws_batch ba{sizeof(taws_batch), static_cast<std::uint32_t>(dim), 1, pa.data()};
-  taws_batch bb{sizeof(taws_batch), static_cast<std::uint32_t>(dim), 1, pb.data()};
+  const taws_batch ba{sizeof(taws_batch), static_cast<std::uint32_t>(dim), 1, pa.data()};
+  const taws_batch bb{sizeof(taws_batch), static_cast<std::uint32_t>(dim), 1, pb.data()};
   double out = 0.0;
-  PluginError error;
-  std::unique_lock lock(serial_, std::defer_lock);
-  if (ref_.flags() & TAWS_FLAG_SERIAL) lock.lock();
-  taws_status status = TAWS_STATUS_ERROR;
-  try {
-    status = t->distances(instance_, &ba, &bb, &out, error.handle());
-  } catch (...) {
-    throw Error(context() + ": distances threw an exception across the C boundary");
-  }
-  if (status != TAWS_STATUS_OK) {
-    throw Error(context() + ": distances failed: " + error.message());
-  }
-  if (!std::isfinite(out) || out < 0) throw Error(context() + ": distances returned " + format_double(out));
+  call_distances(ba, bb, &out);
   return out;
+}
+
+void PluginCollisionChecker::motion_costs(std::span<const double> from, std::span<const double> to,
+                                          std::span<const std::uint8_t> valid, std::span<float> cost) const {
+  const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
+  if (!t->distances) return CollisionChecker::motion_costs(from, to, valid, cost);
+  const std::size_t dim = dimension(), n = valid.size();
+  if (from.size() != n * dim || to.size() != n * dim || cost.size() < n) {
+    throw Error(context() + ": motion_costs: batch has the wrong size");
+  }
+  // The valid motions, struct-of-arrays, in one call: the batch is the caller's block.
+  thread_local std::vector<std::size_t> index;
+  thread_local std::vector<double> soa, out;
+  index.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (valid[i]) index.push_back(i);
+  const std::size_t m = index.size();
+  if (m == 0) return;
+  soa.resize(2 * m * dim);
+  out.assign(m, 0.0);
+  std::vector<const double*> fa(dim), ta(dim);
+  for (std::size_t d = 0; d < dim; ++d) {
+    double* f = soa.data() + d * m;
+    double* g = soa.data() + (dim + d) * m;
+    for (std::size_t k = 0; k < m; ++k) {
+      f[k] = from[index[k] * dim + d];
+      g[k] = to[index[k] * dim + d];
+    }
+    fa[d] = f;
+    ta[d] = g;
+  }
+  const taws_batch bf{sizeof(taws_batch), static_cast<std::uint32_t>(dim), m, fa.data()};
+  const taws_batch bt{sizeof(taws_batch), static_cast<std::uint32_t>(dim), m, ta.data()};
+  call_distances(bf, bt, out.data());
+  for (std::size_t k = 0; k < m; ++k) cost[index[k]] = static_cast<float>(out[k]);
 }
 
 }  // namespace taws
