@@ -17,7 +17,61 @@ namespace {
 // Nodes per evaluate call: large enough to amortise the call and the host's
 // checks, small enough that blocks spread over threads.
 constexpr std::size_t kScoreBlock = 1024;
+
+// Instances with host-evaluated primitives, on the GPU: the whole roadmap in
+// one call each, before the blocks (count x n values each). An instance whose
+// call fails is left out (scored on the CPU), with a warning.
+std::map<const ScoringPlugin*, std::vector<float>> score_on_device(const Roadmap& roadmap,
+                                                                  std::span<const ActivityPlugin* const> activities,
+                                                                  std::span<const PreferencePlugin* const> preferences,
+                                                                  kernels::DeviceKind device) {
+  std::map<const ScoringPlugin*, std::vector<float>> on_device;
+  const std::size_t n = roadmap.size(), dim = roadmap.dimension();
+  if (device != kernels::DeviceKind::cuda || dim < 2 || n == 0) return on_device;
+  std::vector<const ScoringPlugin*> all(activities.begin(), activities.end());
+  all.insert(all.end(), preferences.begin(), preferences.end());
+  std::vector<double> x, y;
+  for (const ScoringPlugin* plugin : all) {
+    if (!plugin->primitives()) continue;
+    if (x.empty()) {
+      x.resize(n);
+      y.resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        x[i] = roadmap.coords()[i * dim];
+        y[i] = roadmap.coords()[i * dim + 1];
+      }
+    }
+    std::vector<float> values(plugin->function_count() * n);
+    std::string error;
+    if (plugin->primitives()->evaluate_cuda(x.data(), y.data(), n, values.data(), n, &error)) {
+      on_device.emplace(plugin, std::move(values));
+    } else {
+      log_warning("scoring '" + plugin->instance_name() + "' on the " + kernels::to_string(device) + " failed (" +
+                  error + "); using the CPU");
+    }
+  }
+  return on_device;
+}
 }  // namespace
+
+void RoadmapScores::gather(std::vector<std::vector<std::vector<NodeValue>>> sparse) {
+  const std::size_t n = nodes_, A = activities_.size(), P = preferences_.size();
+  activity_nodes_.resize(A);
+  for (std::size_t a = 0; a < A; ++a)
+    for (auto& block : sparse) activity_nodes_[a].insert(activity_nodes_[a].end(), block[a].begin(), block[a].end());
+  product_.assign(n, 1.0f);
+  penalty_rate_.assign(n, 0.0f);
+  dwell_.assign(n, 1);
+  for (std::size_t p = 0; p < P; ++p) {
+    const bool hard = preferences_[p].info.hard;
+    const float* f = preference_values_.data() + p * n;
+    for (std::size_t i = 0; i < n; ++i) {
+      product_[i] *= f[i];
+      penalty_rate_[i] += 1.0f - f[i];
+      if (hard && f[i] <= 0.0f) dwell_[i] = 0;
+    }
+  }
+}
 
 float RoadmapScores::omega(std::size_t a, NodeId node) const {
   const auto& list = activity_nodes_[a];
@@ -48,33 +102,8 @@ RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const Act
   }
   s.preference_values_.assign(P * n, 1.0f);
 
-  // Instances with host-evaluated primitives, on the GPU: the whole roadmap
-  // in one call each, before the blocks (count x n values each).
-  std::map<const ScoringPlugin*, std::vector<float>> on_device;
-  if (device == kernels::DeviceKind::cuda && dim >= 2 && n > 0) {
-    std::vector<const ScoringPlugin*> all(activities.begin(), activities.end());
-    all.insert(all.end(), preferences.begin(), preferences.end());
-    std::vector<double> x, y;
-    for (const ScoringPlugin* plugin : all) {
-      if (!plugin->primitives()) continue;
-      if (x.empty()) {
-        x.resize(n);
-        y.resize(n);
-        for (std::size_t i = 0; i < n; ++i) {
-          x[i] = roadmap.coords()[i * dim];
-          y[i] = roadmap.coords()[i * dim + 1];
-        }
-      }
-      std::vector<float> values(plugin->function_count() * n);
-      std::string error;
-      if (plugin->primitives()->evaluate_cuda(x.data(), y.data(), n, values.data(), n, &error)) {
-        on_device.emplace(plugin, std::move(values));
-      } else {
-        log_warning("scoring '" + plugin->instance_name() + "' on the " + kernels::to_string(device) + " failed (" +
-                    error + "); using the CPU");
-      }
-    }
-  }
+  const std::map<const ScoringPlugin*, std::vector<float>> on_device =
+      score_on_device(roadmap, activities, preferences, device);
   // out[j * m + i] for all functions of `plugin` at the block's m nodes from `begin`.
   const auto evaluate = [&](const ScoringPlugin& plugin, std::span<const double> configs, std::size_t begin,
                             std::size_t m, float* out) {
@@ -119,24 +148,7 @@ RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const Act
     }
   });
   stop.throw_if_stopped();
-  s.activity_nodes_.resize(A);
-  for (std::size_t a = 0; a < A; ++a)
-    for (std::size_t b = 0; b < blocks; ++b) {
-      auto& src = sparse[b][a];
-      s.activity_nodes_[a].insert(s.activity_nodes_[a].end(), src.begin(), src.end());
-    }
-  s.product_.assign(n, 1.0f);
-  s.penalty_rate_.assign(n, 0.0f);
-  s.dwell_.assign(n, 1);
-  for (std::size_t p = 0; p < P; ++p) {
-    const bool hard = s.preferences_[p].info.hard;
-    const float* f = s.preference_values_.data() + p * n;
-    for (std::size_t i = 0; i < n; ++i) {
-      s.product_[i] *= f[i];
-      s.penalty_rate_[i] += 1.0f - f[i];
-      if (hard && f[i] <= 0.0f) s.dwell_[i] = 0;
-    }
-  }
+  s.gather(std::move(sparse));
   s.seconds_ = clock.seconds();
   return s;
 }

@@ -441,7 +441,7 @@ void key(YAML::Emitter& out, const char* k, bool v) {
   out << YAML::Key << k << YAML::Value << (v ? "true" : "false");
 }
 
-void emit_run(YAML::Emitter& out, const RunOptions& r) {
+void emit_robot_and_roadmap(YAML::Emitter& out, const RunOptions& r) {
   if (!r.map.empty()) key(out, "map", r.map.string());
   key(out, "device", std::string(to_string(r.device)));
   out << YAML::Key << "robot" << YAML::Value << YAML::BeginMap;
@@ -470,6 +470,9 @@ void emit_run(YAML::Emitter& out, const RunOptions& r) {
   key(out, "densify_nodes", std::to_string(r.densify.nodes));
   key(out, "densify_draws", std::to_string(r.densify.draws));
   out << YAML::EndMap;
+}
+
+void emit_plugins_and_task(YAML::Emitter& out, const RunOptions& r) {
   if (r.collision) {
     out << YAML::Key << "collision" << YAML::Value;
     emit_plugin(out, *r.collision, false);
@@ -510,6 +513,9 @@ void emit_run(YAML::Emitter& out, const RunOptions& r) {
     out << YAML::EndMap;
   }
   out << YAML::EndMap;
+}
+
+void emit_search(YAML::Emitter& out, const RunOptions& r) {
   const SamplerOptions& s = r.sampler;
   out << YAML::Key << "sampler" << YAML::Value << YAML::BeginMap;
   key(out, "separation_radius", s.separation_radius);
@@ -555,7 +561,9 @@ void emit_run(YAML::Emitter& out, const RunOptions& r) {
 std::string scenario_yaml(const Scenario& sc) {
   YAML::Emitter out;
   out << YAML::BeginMap;
-  emit_run(out, sc.run);
+  emit_robot_and_roadmap(out, sc.run);
+  emit_plugins_and_task(out, sc.run);
+  emit_search(out, sc.run);
   if (!sc.output.json.empty() || !sc.output.svg.empty() || !sc.output.plan.empty()) {
     out << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
     if (!sc.output.json.empty()) key(out, "json", sc.output.json.string());

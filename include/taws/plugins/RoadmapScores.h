@@ -62,6 +62,10 @@ class RoadmapScores {
   double seconds() const { return seconds_; }
 
  private:
+  // The per-block sparse activity values (merged in block order, so that the
+  // result does not depend on scheduling) and the preference aggregates.
+  void gather(std::vector<std::vector<std::vector<NodeValue>>> sparse);
+
   std::size_t nodes_ = 0;
   std::vector<ScoredActivity> activities_;
   std::vector<ScoredPreference> preferences_;
