@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cstring>
 
-#include "taws/core/Checksum.h"
 #include "fuzz/FuzzSupport.h"
+#include "taws/core/Checksum.h"
 #include "taws/roadmap/RoadmapIO.h"
 
 namespace {

@@ -146,7 +146,9 @@ constexpr int kSettleMs = 10;
 template <class Compute>
 void paired_thread_steps(benchmark::State& state, Compute&& compute) {
   using Clock = std::chrono::steady_clock;
-  const auto seconds = [](Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); };
+  const auto seconds = [](Clock::time_point since) {
+    return std::chrono::duration<double>(Clock::now() - since).count();
+  };
   std::vector<int> cores;  // the first two this process may run on; none where pinning is not possible
 #ifdef __linux__
   cpu_set_t allowed;
@@ -339,25 +341,68 @@ void BM_CacheLineRoundTrip(benchmark::State& state) {
 // The ratios against Boost read five short repetitions, of which perf_report
 // takes the median, so that a burst of other work on the VM in one window
 // does not decide a ratio; the 1 -> 2 thread ratios read the pairs.
-BENCHMARK(BM_TawsAllPairs)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({5000, 1})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.1)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_TawsAllPairsThreadPairs)->ArgName("nodes")->Arg(1000)->Iterations(40)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_TawsAllPairs)
+    ->ArgNames({"nodes", "threads"})
+    ->Args({1000, 1})
+    ->Args({5000, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.1)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_TawsAllPairsThreadPairs)
+    ->ArgName("nodes")
+    ->Arg(1000)
+    ->Iterations(40)
+    ->Unit(benchmark::kMillisecond)
     ->UseManualTime();
-BENCHMARK(BM_TawsAllPairsThreadPairs)->ArgName("nodes")->Arg(5000)->Iterations(7)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_TawsAllPairsThreadPairs)
+    ->ArgName("nodes")
+    ->Arg(5000)
+    ->Iterations(7)
+    ->Unit(benchmark::kMillisecond)
     ->UseManualTime();
-BENCHMARK(BM_BoostDijkstraThreadPairs)->ArgName("nodes")->Arg(1000)->Iterations(9)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_BoostDijkstraThreadPairs)
+    ->ArgName("nodes")
+    ->Arg(1000)
+    ->Iterations(9)
+    ->Unit(benchmark::kMillisecond)
     ->UseManualTime();
-BENCHMARK(BM_TawsFloydWarshall)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_BoostDijkstraAllSources)->ArgNames({"nodes", "threads"})->Args({1000, 1})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.1)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_BoostDijkstraAllSources)->ArgNames({"nodes", "threads"})->Args({5000, 1})->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_TawsFloydWarshall)
+    ->ArgNames({"nodes", "threads"})
+    ->Args({1000, 1})
+    ->Args({1000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_BoostDijkstraAllSources)
+    ->ArgNames({"nodes", "threads"})
+    ->Args({1000, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.1)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_BoostDijkstraAllSources)
+    ->ArgNames({"nodes", "threads"})
+    ->Args({5000, 1})
+    ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_BoostJohnson)->ArgNames({"nodes"})->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_MatrixFirstWrite)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})
-    ->Args({5000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MatrixFirstWrite)
+    ->ArgNames({"nodes", "threads"})
+    ->Args({1000, 1})
+    ->Args({1000, 2})
+    ->Args({5000, 1})
+    ->Args({5000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_CacheLineRoundTrip)->Iterations(20)->Unit(benchmark::kNanosecond)->UseManualTime();
-BENCHMARK(BM_SecondThreadJoin)->ArgName("idle_ms")->Arg(0)->Arg(20)->Iterations(100)->Unit(benchmark::kMicrosecond)
+BENCHMARK(BM_SecondThreadJoin)
+    ->ArgName("idle_ms")
+    ->Arg(0)
+    ->Arg(20)
+    ->Iterations(100)
+    ->Unit(benchmark::kMicrosecond)
     ->UseManualTime();
 
 }  // namespace

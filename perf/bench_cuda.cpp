@@ -25,11 +25,11 @@
 #include "PerfSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/core/Random.h"
+#include "taws/core/Yaml.h"
 #include "taws/kernels/Device.h"
 #include "taws/kernels/MinPlus.h"
 #include "taws/map/MapGenerator.h"
 #include "taws/paths/TravelCosts.h"
-#include "taws/core/Yaml.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/plugins/PluginLoader.h"
 #include "taws/roadmap/RoadmapBuilder.h"
@@ -123,8 +123,7 @@ void BM_CpuFloydWarshall(benchmark::State& state) {
     benchmark::DoNotOptimize(d.data());
   }
   const double minplus = double(n) * double(n) * double(n);
-  state.counters["Gminplus_per_s"] =
-      benchmark::Counter(minplus * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["Gminplus_per_s"] = benchmark::Counter(minplus * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
   state.SetLabel(kernels::to_string(kernels::best_isa()));
 }
 
@@ -175,9 +174,13 @@ void all_pairs(benchmark::State& state, kernels::DeviceKind device, ApspMethod m
   state.counters["edges"] = double(r.edge_count());
 }
 
-void BM_CudaAllPairs(benchmark::State& state, ApspMethod method) { all_pairs(state, kernels::DeviceKind::cuda, method); }
+void BM_CudaAllPairs(benchmark::State& state, ApspMethod method) {
+  all_pairs(state, kernels::DeviceKind::cuda, method);
+}
 // All cores, the engine's default CPU method (row-reusing Dijkstra).
-void BM_CpuAllPairs(benchmark::State& state) { all_pairs(state, kernels::DeviceKind::cpu, ApspMethod::dijkstra); }
+void BM_CpuAllPairs(benchmark::State& state) {
+  all_pairs(state, kernels::DeviceKind::cpu, ApspMethod::dijkstra);
+}
 
 // -------------------------------------------------------- segment checks -- //
 
@@ -223,7 +226,8 @@ const SegmentSetup& segment_setup() {
 void segment_counters(benchmark::State& state, const std::vector<std::uint8_t>& out) {
   std::size_t clear = 0;
   for (auto v : out) clear += v;
-  state.counters["segments_per_s"] = benchmark::Counter(double(kSegments), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["segments_per_s"] =
+      benchmark::Counter(double(kSegments), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["clear_fraction"] = double(clear) / double(kSegments);
 }
 
@@ -342,7 +346,8 @@ const ScoringSetup& scoring_setup() {
     out->rings = std::make_unique<ActivityPlugin>(out->registry->find(PluginKind::activity, "ring"), "doughnuts",
                                                   value_from_yaml(YAML::Load(rings + "]")), *out->host, "bench");
     out->zones = std::make_unique<PreferencePlugin>(out->registry->find(PluginKind::preference, "zone"), "doors",
-                                                    value_from_yaml(YAML::Load("{" + hard + "], " + soft + "]}")), *out->host, "bench");
+                                                    value_from_yaml(YAML::Load("{" + hard + "], " + soft + "]}")),
+                                                    *out->host, "bench");
     for (std::size_t i = 0; i < kScoreNodes; ++i) {
       double x, y;
       free_point(x, y);
@@ -351,8 +356,7 @@ const ScoringSetup& scoring_setup() {
       out->y.push_back(y);
     }
     out->sight.occupied = {out->host->sight_mask().data(), g.width(), g.height()};
-    out->sight.frame = {g.origin().x, g.origin().y, std::cos(g.origin().yaw), std::sin(g.origin().yaw),
-                        g.resolution()};
+    out->sight.frame = {g.origin().x, g.origin().y, std::cos(g.origin().yaw), std::sin(g.origin().yaw), g.resolution()};
     return out;
   }();
   return *s;
@@ -383,8 +387,8 @@ void BM_CudaScoring(benchmark::State& state) {
     kernels::CudaTiming tr, tz;
     if (!kernels::score_rings_cuda(s.x.data(), s.y.data(), kScoreNodes, ring_set(s), &s.sight, rings.data(),
                                    kScoreNodes, &error, &tr) ||
-        !kernels::score_zones_cuda(s.x.data(), s.y.data(), kScoreNodes, zone_set(s), zones.data(), kScoreNodes,
-                                   &error, &tz)) {
+        !kernels::score_zones_cuda(s.x.data(), s.y.data(), kScoreNodes, zone_set(s), zones.data(), kScoreNodes, &error,
+                                   &tz)) {
       return state.SkipWithError(error.c_str());
     }
     kernel_ms += tr.kernel_ms + tz.kernel_ms;
@@ -414,9 +418,11 @@ void BM_CpuScoringPlugins(benchmark::State& state) {
       const std::span<const double> configs(s.coords.data() + 2 * begin, 2 * m);
       std::vector<float> buffer(std::max(kRings, kZones) * m);
       s.rings->evaluate(configs, 2, 0, kRings, buffer.data(), m);
-      for (std::size_t j = 0; j < kRings; ++j) std::copy_n(buffer.data() + j * m, m, rings.data() + j * kScoreNodes + begin);
+      for (std::size_t j = 0; j < kRings; ++j)
+        std::copy_n(buffer.data() + j * m, m, rings.data() + j * kScoreNodes + begin);
       s.zones->evaluate(configs, 2, 0, kZones, buffer.data(), m);
-      for (std::size_t j = 0; j < kZones; ++j) std::copy_n(buffer.data() + j * m, m, zones.data() + j * kScoreNodes + begin);
+      for (std::size_t j = 0; j < kZones; ++j)
+        std::copy_n(buffer.data() + j * m, m, zones.data() + j * kScoreNodes + begin);
     });
   }
   scoring_counters(state, rings);
@@ -430,18 +436,44 @@ constexpr std::int64_t kAllPairsNodes = 10000;
 
 BENCHMARK_CAPTURE(BM_CudaMinPlusPeak, float, false)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(BM_CudaMinPlusPeak, dpx, true)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_CudaFloydWarshall, float, false)->ArgName("nodes")->Arg(kCpuFloydNodes)->Arg(kFloydNodes)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_CudaFloydWarshall, dpx, true)->ArgName("nodes")->Arg(kCpuFloydNodes)->Arg(kFloydNodes)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_CpuFloydWarshall)->ArgName("nodes")->Arg(kCpuFloydNodes)->Unit(benchmark::kMillisecond)->UseRealTime()
+BENCHMARK_CAPTURE(BM_CudaFloydWarshall, float, false)
+    ->ArgName("nodes")
+    ->Arg(kCpuFloydNodes)
+    ->Arg(kFloydNodes)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_CudaFloydWarshall, dpx, true)
+    ->ArgName("nodes")
+    ->Arg(kCpuFloydNodes)
+    ->Arg(kFloydNodes)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK(BM_CpuFloydWarshall)
+    ->ArgName("nodes")
+    ->Arg(kCpuFloydNodes)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
     ->Iterations(1);
-BENCHMARK_CAPTURE(BM_CudaAllPairs, dijkstra, ApspMethod::dijkstra)->ArgName("nodes")->Arg(kAllPairsNodes)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_CudaAllPairs, floyd_warshall, ApspMethod::floyd_warshall)->ArgName("nodes")->Arg(kAllPairsNodes)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_CpuAllPairs)->ArgName("nodes")->Arg(kAllPairsNodes)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(BM_CudaAllPairs, dijkstra, ApspMethod::dijkstra)
+    ->ArgName("nodes")
+    ->Arg(kAllPairsNodes)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_CudaAllPairs, floyd_warshall, ApspMethod::floyd_warshall)
+    ->ArgName("nodes")
+    ->Arg(kAllPairsNodes)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK(BM_CpuAllPairs)
+    ->ArgName("nodes")
+    ->Arg(kAllPairsNodes)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 BENCHMARK(BM_CudaSegments)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(10);
 BENCHMARK(BM_CpuSegmentsTraversal)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 BENCHMARK(BM_CpuSegmentsEngine)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);

@@ -52,10 +52,22 @@ __attribute__((target("avx512f"))) double register_loop_avx512(long trips) {
   for (long t = 0; t < trips; ++t) {
     asm volatile("" : "+v"(b0), "+v"(b1), "+v"(b2), "+v"(b3));
 #define S(c, a, b) TAWS_PEAK_STEP(c, a, b, _mm512_min_ps, _mm512_add_ps)
-    S(c00, a0, b0); S(c01, a0, b1); S(c02, a0, b2); S(c03, a0, b3);
-    S(c10, a1, b0); S(c11, a1, b1); S(c12, a1, b2); S(c13, a1, b3);
-    S(c20, a2, b0); S(c21, a2, b1); S(c22, a2, b2); S(c23, a2, b3);
-    S(c30, a3, b0); S(c31, a3, b1); S(c32, a3, b2); S(c33, a3, b3);
+    S(c00, a0, b0);
+    S(c01, a0, b1);
+    S(c02, a0, b2);
+    S(c03, a0, b3);
+    S(c10, a1, b0);
+    S(c11, a1, b1);
+    S(c12, a1, b2);
+    S(c13, a1, b3);
+    S(c20, a2, b0);
+    S(c21, a2, b1);
+    S(c22, a2, b2);
+    S(c23, a2, b3);
+    S(c30, a3, b0);
+    S(c31, a3, b1);
+    S(c32, a3, b2);
+    S(c33, a3, b3);
 #undef S
   }
   asm volatile("" : : "v"(c00), "v"(c01), "v"(c02), "v"(c03), "v"(c10), "v"(c11), "v"(c12), "v"(c13));
@@ -74,8 +86,14 @@ __attribute__((target("avx2"))) double register_loop_avx2(long trips) {
   for (long t = 0; t < trips; ++t) {
     asm volatile("" : "+x"(b0), "+x"(b1));
 #define S(c, a, b) TAWS_PEAK_STEP(c, a, b, _mm256_min_ps, _mm256_add_ps)
-    S(c00, a0, b0); S(c01, a0, b1); S(c10, a1, b0); S(c11, a1, b1);
-    S(c20, a2, b0); S(c21, a2, b1); S(c30, a3, b0); S(c31, a3, b1);
+    S(c00, a0, b0);
+    S(c01, a0, b1);
+    S(c10, a1, b0);
+    S(c11, a1, b1);
+    S(c20, a2, b0);
+    S(c21, a2, b1);
+    S(c30, a3, b0);
+    S(c31, a3, b1);
 #undef S
   }
   asm volatile("" : : "x"(c00), "x"(c01), "x"(c10), "x"(c11), "x"(c20), "x"(c21), "x"(c30), "x"(c31));
@@ -175,8 +193,10 @@ std::vector<float> random_graph(std::size_t n, unsigned seed) {
   std::vector<float> D(n * n, std::numeric_limits<float>::infinity());
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n; ++j)
-      if (i == j) D[i * n + j] = 0.0f;
-      else if (u(rng) < p) D[i * n + j] = w(rng);
+      if (i == j)
+        D[i * n + j] = 0.0f;
+      else if (u(rng) < p)
+        D[i * n + j] = w(rng);
   return D;
 }
 
@@ -223,8 +243,8 @@ int main(int argc, char** argv) {
   for (Isa isa : simd)
     for (std::size_t threads : {std::size_t(1), all}) {
       if (threads == all && all == 1) continue;
-      const std::string name = std::string("FloydWarshall/") + taws::kernels::to_string(isa) +
-                               "/threads:" + std::to_string(threads);
+      const std::string name =
+          std::string("FloydWarshall/") + taws::kernels::to_string(isa) + "/threads:" + std::to_string(threads);
       benchmark::RegisterBenchmark(name.c_str(), BM_FloydWarshall, isa, threads)
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond);

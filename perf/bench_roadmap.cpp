@@ -114,9 +114,20 @@ void BM_OmplPrmRoadmap(benchmark::State& state) {
   state.counters["vertices_per_s"] = benchmark::Counter(double(nodes), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-BENCHMARK(BM_ExpansionReferencePlusAllPairs)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_TawsBatchRoadmap)->ArgNames({"nodes", "threads"})->Args({1000, 1})->Args({1000, 2})->Args({5000, 1})->Args({5000, 2})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ExpansionReferencePlusAllPairs)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_TawsBatchRoadmap)
+    ->ArgNames({"nodes", "threads"})
+    ->Args({1000, 1})
+    ->Args({1000, 2})
+    ->Args({5000, 1})
+    ->Args({5000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_OmplPrmRoadmap)->ArgName("nodes")->Arg(1000)->Arg(5000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

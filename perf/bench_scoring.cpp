@@ -9,8 +9,8 @@
 
 #include "PerfSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
-#include "taws/map/MapIO.h"
 #include "taws/core/Yaml.h"
+#include "taws/map/MapIO.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/plugins/RoadmapScores.h"
 #include "taws/roadmap/RoadmapBuilder.h"
@@ -39,8 +39,10 @@ const Setup* setup() {
     out->checker = std::make_unique<GridCollisionChecker>(out->map->grid);
     out->registry = std::make_unique<PluginRegistry>();
     out->host = std::make_unique<PluginHost>(out->checker.get(), robis);
-    const Value ring_options = value_from_yaml(YAML::Load("{instances: {file: object_config/simple_house_40doughnuts_variant00.yaml}}"));
-    const Value zone_options = value_from_yaml(YAML::Load("{hard_regions: {file: prefs/prefs_doors.yaml}, soft_regions: {file: prefs/prefs_doors.yaml}}"));
+    const Value ring_options =
+        value_from_yaml(YAML::Load("{instances: {file: object_config/simple_house_40doughnuts_variant00.yaml}}"));
+    const Value zone_options = value_from_yaml(
+        YAML::Load("{hard_regions: {file: prefs/prefs_doors.yaml}, soft_regions: {file: prefs/prefs_doors.yaml}}"));
     out->rings = std::make_unique<ActivityPlugin>(out->registry->find(PluginKind::activity, "ring"), "doughnuts",
                                                   ring_options, *out->host, "bench");
     out->zones = std::make_unique<PreferencePlugin>(out->registry->find(PluginKind::preference, "zone"), "doors",
@@ -120,7 +122,11 @@ void BM_ZoneThroughputOwnEvaluate(benchmark::State& state) {
   throughput(state, *s->zones, true);
 }
 
-BENCHMARK(BM_ScoreRoadmap)->ArgNames({"nodes", "threads"})->Args({10000, 1})->Args({10000, 2})->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_ScoreRoadmap)
+    ->ArgNames({"nodes", "threads"})
+    ->Args({10000, 1})
+    ->Args({10000, 2})
+    ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_RingThroughput)->ArgName("batch")->Arg(1)->Arg(1024)->UseRealTime();
 BENCHMARK(BM_ZoneThroughput)->ArgName("batch")->Arg(1)->Arg(1024)->UseRealTime();

@@ -23,8 +23,8 @@ constexpr double kMaxLength = 2.0;
 struct Scene {
   std::unique_ptr<RosMap> map;
   std::unique_ptr<GridCollisionChecker> checker;
-  std::vector<double> from, to;     // world frame, for the engine
-  std::vector<float> org, dir;      // grid frame, for raw Embree
+  std::vector<double> from, to;  // world frame, for the engine
+  std::vector<float> org, dir;   // grid frame, for raw Embree
   std::vector<std::uint8_t> out;
 };
 
@@ -63,15 +63,17 @@ void BM_RawEmbreeOccluded1(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(0)));
   const RTCScene rtc = sc->checker->scene();
   for (auto _ : state) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kSegments, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        sc->out[i] = embree_segment_clear(rtc, sc->org[2 * i], sc->org[2 * i + 1], 0.0f, sc->dir[2 * i],
-                                          sc->dir[2 * i + 1], 0.0f);
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kSegments, 4096),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                          sc->out[i] = embree_segment_clear(rtc, sc->org[2 * i], sc->org[2 * i + 1], 0.0f,
+                                                            sc->dir[2 * i], sc->dir[2 * i + 1], 0.0f);
+                        }
+                      });
     benchmark::DoNotOptimize(sc->out.data());
   }
-  state.counters["segments_per_s"] = benchmark::Counter(double(kSegments), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["segments_per_s"] =
+      benchmark::Counter(double(kSegments), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_EngineCheckMotions(benchmark::State& state) {
@@ -84,7 +86,8 @@ void BM_EngineCheckMotions(benchmark::State& state) {
   }
   std::size_t valid = 0;
   for (auto v : sc->out) valid += v;
-  state.counters["segments_per_s"] = benchmark::Counter(double(kSegments), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["segments_per_s"] =
+      benchmark::Counter(double(kSegments), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["valid_fraction"] = double(valid) / double(kSegments);
   state.counters["wall_primitives"] = double(sc->checker->wall_count());
 }

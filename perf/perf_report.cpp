@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,7 +25,7 @@ struct Result {
 };
 
 std::map<std::string, Result> results;
-std::set<std::string> medians;  // names whose median aggregate was read
+std::set<std::string> medians;               // names whose median aggregate was read
 std::map<std::string, std::string> skipped;  // name -> the benchmark's error message (e.g. no CUDA device)
 std::string context_text;
 
@@ -184,8 +184,8 @@ void counter_at_least(const std::string& title, const std::string& engine, const
     return;
   }
   const double v = e->counters.at(counter);
-  rows.push_back({title, num(v * scale, 2) + unit, "-", "-", ">= " + num(min * scale, 2) + unit,
-                  v >= min ? "met" : "missed"});
+  rows.push_back(
+      {title, num(v * scale, 2) + unit, "-", "-", ">= " + num(min * scale, 2) + unit, v >= min ? "met" : "missed"});
 }
 
 void counter_at_most(const std::string& title, const std::string& engine, const std::string& counter, double max,
@@ -224,7 +224,10 @@ struct Series {
 class SvgPlot {
  public:
   SvgPlot(std::string title, std::string x_label, std::string y_label, bool log_x, bool log_y)
-      : title_(std::move(title)), x_label_(std::move(x_label)), y_label_(std::move(y_label)), log_x_(log_x),
+      : title_(std::move(title)),
+        x_label_(std::move(x_label)),
+        y_label_(std::move(y_label)),
+        log_x_(log_x),
         log_y_(log_y) {}
   void add(Series s) {
     if (!s.points.empty()) series_.push_back(std::move(s));
@@ -261,8 +264,8 @@ class SvgPlot {
     for (double t : ax.ticks) {
       const double px = kLeft + ax.at(t) * kPlotWidth;
       o << "<line x1=\"" << px << "\" y1=\"" << kTop << "\" x2=\"" << px << "\" y2=\"" << kTop + plot_h()
-        << "\" stroke=\"#ddd\"/>\n<text x=\"" << px << "\" y=\"" << kTop + plot_h() + 16
-        << "\" text-anchor=\"middle\">" << label(t) << "</text>\n";
+        << "\" stroke=\"#ddd\"/>\n<text x=\"" << px << "\" y=\"" << kTop + plot_h() + 16 << "\" text-anchor=\"middle\">"
+        << label(t) << "</text>\n";
     }
     for (double t : ay.ticks) {
       const double py = kTop + (1.0 - ay.at(t)) * plot_h();
@@ -270,9 +273,9 @@ class SvgPlot {
         << "\" stroke=\"#ddd\"/>\n<text x=\"" << kLeft - 6 << "\" y=\"" << py + 4 << "\" text-anchor=\"end\">"
         << label(t) << "</text>\n";
     }
-    o << "<text x=\"" << kLeft + kPlotWidth / 2 << "\" y=\"" << kHeight - 8 << "\" text-anchor=\"middle\">"
-      << x_label_ << "</text>\n<text transform=\"translate(16," << kTop + plot_h() / 2
-      << ") rotate(-90)\" text-anchor=\"middle\">" << y_label_ << "</text>\n";
+    o << "<text x=\"" << kLeft + kPlotWidth / 2 << "\" y=\"" << kHeight - 8 << "\" text-anchor=\"middle\">" << x_label_
+      << "</text>\n<text transform=\"translate(16," << kTop + plot_h() / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+      << y_label_ << "</text>\n";
     const double legend_x = kLeft + kPlotWidth + kGap;
     o << "<rect x=\"" << legend_x << "\" y=\"" << kTop << "\" width=\"" << legend_w << "\" height=\""
       << kLegendRow * double(series_.size()) + kLegendPad << "\" fill=\"none\" stroke=\"#999\"/>\n";
@@ -307,8 +310,8 @@ class SvgPlot {
   static constexpr int kPlotWidth = 520, kHeight = 400, kLeft = 70, kTop = 34, kBottom = 46, kGap = 16;
   // Legend geometry; kCharWidth is a generous average for 12 px sans-serif.
   static constexpr double kLegendRow = 18, kLegendPad = 6, kLegendSwatch = 22, kCharWidth = 7.0;
-  static constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
-                                             "#e377c2", "#17becf"};
+  static constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                             "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
   static constexpr const char* kReferenceColour = "#999999";
   static double plot_h() { return kHeight - kTop - kBottom; }
 
@@ -460,8 +463,9 @@ std::string write_plots(const std::filesystem::path& dir) {
     const Result* one = find(std::string("BM_MatrixFirstWrite/nodes:") + n + "/threads:1/real_time");
     const Result* two = find(std::string("BM_MatrixFirstWrite/nodes:") + n + "/threads:2/real_time");
     if (one && two)
-      md << "A fresh " << n << " x " << n << " matrix written once and unmapped (the memory floor of all-pairs costs): "
-         << num(one->real_ms, 3) << " ms on 1 thread, " << num(two->real_ms, 3) << " ms on 2.\n";
+      md << "A fresh " << n << " x " << n
+         << " matrix written once and unmapped (the memory floor of all-pairs costs): " << num(one->real_ms, 3)
+         << " ms on 1 thread, " << num(two->real_ms, 3) << " ms on 2.\n";
   }
   if (const Result* trip = find("BM_CacheLineRoundTrip/iterations:20/manual_time"))
     md << "A cache line goes from one thread to the other and back in " << num(1e6 * trip->real_ms, 0) << " ns.\n";
@@ -505,13 +509,12 @@ void gpu_rows() {
   absolute("GPU scoring 100 000 nodes, with host transfers", "BM_CudaScoring/iterations:20/real_time", 1.0);
   // CPU vs GPU, same inputs, same run: ratio = CPU time / GPU time.
   speedup("Floyd–Warshall 2048 nodes: GPU (float) vs CPU kernel, all cores",
-          fw + "float/nodes:2048/iterations:3/real_time", "BM_CpuFloydWarshall/nodes:2048/iterations:1/real_time",
-          1.0);
+          fw + "float/nodes:2048/iterations:3/real_time", "BM_CpuFloydWarshall/nodes:2048/iterations:1/real_time", 1.0);
   speedup("all-pairs costs 10 000 nodes: GPU (batched rows) vs CPU (row-reusing Dijkstra, all cores)",
           "BM_CudaAllPairs/dijkstra/nodes:10000/iterations:3/real_time",
           "BM_CpuAllPairs/nodes:10000/iterations:1/real_time", 1.0);
-  speedup("segment checks 4 M: GPU (with transfers) vs CPU traversal, all cores", "BM_CudaSegments/iterations:10/real_time",
-          "BM_CpuSegmentsTraversal/iterations:2/real_time", 1.0);
+  speedup("segment checks 4 M: GPU (with transfers) vs CPU traversal, all cores",
+          "BM_CudaSegments/iterations:10/real_time", "BM_CpuSegmentsTraversal/iterations:2/real_time", 1.0);
   speedup("segment checks 4 M: GPU (with transfers) vs the engine's Embree path, all cores",
           "BM_CudaSegments/iterations:10/real_time", "BM_CpuSegmentsEngine/iterations:2/real_time", 1.0);
   speedup("scoring 100 000 nodes: GPU (with transfers) vs the plugins on the CPU, all cores",
@@ -528,8 +531,10 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) load(argv[i]);
 
   // Foundation (issue: engine foundation).
-  absolute("reference expansion DPRM + all-pairs costs, house, 1 thread", "BM_ExpansionReferencePlusAllPairs/threads:1/real_time", 30.0);
-  absolute("reference expansion DPRM + all-pairs costs, house, 2 threads", "BM_ExpansionReferencePlusAllPairs/threads:2/real_time", 30.0);
+  absolute("reference expansion DPRM + all-pairs costs, house, 1 thread",
+           "BM_ExpansionReferencePlusAllPairs/threads:1/real_time", 30.0);
+  absolute("reference expansion DPRM + all-pairs costs, house, 2 threads",
+           "BM_ExpansionReferencePlusAllPairs/threads:2/real_time", 30.0);
   for (const char* n : {"1000", "5000"}) {
     for (const char* t : {"1", "2"}) {
       speedup(std::string("batch roadmap ") + n + " nodes k=10 vs OMPL PRM, " + t + " thread(s)",
@@ -555,7 +560,8 @@ int main(int argc, char** argv) {
           "BM_BoostJohnson/nodes:1000/real_time", 3.0);
   for (const char* isa : {"avx512", "avx2"}) {
     const std::string kernel = std::string("MinPlusUpdate/") + isa;
-    counter_at_least(std::string("min-plus kernel 2048^3, 1 thread, ") + isa + ": share of the register peak measured in the same run",
+    counter_at_least(std::string("min-plus kernel 2048^3, 1 thread, ") + isa +
+                         ": share of the register peak measured in the same run",
                      kernel, "peak_fraction", 0.5, "", 1.0);
   }
   report_only("batch roadmap 100 000 nodes, 200 m x 200 m generated factory, 2 threads",

@@ -37,20 +37,27 @@ constexpr double kWithinReference = 1.02;
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::filesystem::path dataset = perf::house_map_path().empty() ? std::filesystem::path()
-                                                                  : perf::house_map_path().parent_path().parent_path();
+  std::filesystem::path dataset =
+      perf::house_map_path().empty() ? std::filesystem::path() : perf::house_map_path().parent_path().parent_path();
   std::string problems = "1-40", variants = "0-9", prefs = "prefs_doors.yaml", csv, db;
   double time_limit = 10.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : "";
-    if (a == "--dataset") dataset = v, ++i;
-    else if (a == "--problems") problems = v, ++i;
-    else if (a == "--variants") variants = v, ++i;
-    else if (a == "--time-limit") time_limit = std::atof(v), ++i;
-    else if (a == "--prefs") prefs = v, ++i;
-    else if (a == "--csv") csv = v, ++i;
-    else if (a == "--db") db = v, ++i;
+    if (a == "--dataset")
+      dataset = v, ++i;
+    else if (a == "--problems")
+      problems = v, ++i;
+    else if (a == "--variants")
+      variants = v, ++i;
+    else if (a == "--time-limit")
+      time_limit = std::atof(v), ++i;
+    else if (a == "--prefs")
+      prefs = v, ++i;
+    else if (a == "--csv")
+      csv = v, ++i;
+    else if (a == "--db")
+      db = v, ++i;
     else {
       std::fprintf(stderr, "robis_protocol: unknown argument %s\n", a.c_str());
       return 2;
@@ -68,8 +75,9 @@ int main(int argc, char** argv) {
     c.variants = parse_int_list(variants, "--variants");
     c.time_limit = time_limit;
     c.prefs = resolve_prefs(c.dataset, prefs);
-    c.out = db.empty() ? std::filesystem::temp_directory_path() / ("robis_protocol-" + std::to_string(::getpid()) + ".db")
-                       : std::filesystem::path(db);
+    c.out = db.empty()
+                ? std::filesystem::temp_directory_path() / ("robis_protocol-" + std::to_string(::getpid()) + ".db")
+                : std::filesystem::path(db);
     const SweepSummary s = run_sweep(c, all_jobs(c));
     const SweepResults results = load_sweep(c.out);
     if (db.empty()) {
@@ -116,8 +124,9 @@ int main(int argc, char** argv) {
     }
     std::printf("problems %zu | solved %zu | reported unsolvable %zu | median time to first solution %.1f ms\n", rows,
                 solved, unsolvable, 1e3 * median(first));
-    std::printf("best duration within 2%% of the reference optimum: %zu of %zu (%.1f %%) | stopped as proven optimal: %zu\n",
-                within, compared, compared ? 100.0 * double(within) / double(compared) : 0.0, optimal_stop);
+    std::printf(
+        "best duration within 2%% of the reference optimum: %zu of %zu (%.1f %%) | stopped as proven optimal: %zu\n",
+        within, compared, compared ? 100.0 * double(within) / double(compared) : 0.0, optimal_stop);
     std::printf("hard-constraint violations: %zu | mean best penalty: %.4f | runs crashed %zu, overrun %zu\n",
                 violations, solved ? penalty_sum / double(solved) : 0.0, s.crashed, s.overrun);
     for (const auto& u : unsolved) std::printf("not solved: %s\n", u.c_str());

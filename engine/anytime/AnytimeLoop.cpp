@@ -44,8 +44,8 @@ AnytimeResult infeasible(std::string why) {
 
 // Fixed waypoints only (scenario waypoints.mode: only): nothing to sample, so
 // one planner call over the start and the fixed waypoints with all the time left.
-AnytimeResult run_fixed_only(const TaskSpace& space, Planner& planner, const AnytimeOptions& set,
-                             const StopToken& stop, const AnytimeHooks& hooks) {
+AnytimeResult run_fixed_only(const TaskSpace& space, Planner& planner, const AnytimeOptions& set, const StopToken& stop,
+                             const AnytimeHooks& hooks) {
   AnytimeResult result;
   const Stopwatch& clock = space.clock();
   Stopwatch phase;
@@ -117,8 +117,12 @@ void refine_best(const TaskSpace& space, const AnytimeOptions& set, std::uint64_
 
 }  // namespace
 
-const char* to_string(StopReason reason) { return enum_text<StopReason>(kStopReasons, reason); }
-std::optional<StopReason> parse_stop_reason(std::string_view text) { return enum_parse<StopReason>(kStopReasons, text); }
+const char* to_string(StopReason reason) {
+  return enum_text<StopReason>(kStopReasons, reason);
+}
+std::optional<StopReason> parse_stop_reason(std::string_view text) {
+  return enum_parse<StopReason>(kStopReasons, text);
+}
 
 bool better_solution(const Plan& a, const Plan& b, bool preferences) {
   if (preferences) {
@@ -141,9 +145,12 @@ void record_solution(AnytimeResult& result, Solution s, bool preferences, const 
 std::size_t next_sample_size(std::size_t k, PlanStatus status, const AnytimeOptions& set) {
   switch (status) {
     case PlanStatus::solved:
-    case PlanStatus::unsolvable: return k + set.step;
-    case PlanStatus::timeout: return k > set.step ? k - set.step : 1;
-    case PlanStatus::error: return k;
+    case PlanStatus::unsolvable:
+      return k + set.step;
+    case PlanStatus::timeout:
+      return k > set.step ? k - set.step : 1;
+    case PlanStatus::error:
+      return k;
   }
   return k;
 }
@@ -181,7 +188,8 @@ CallVerdict take_outcome(const TaskSpace& space, PlannerResult& r, const std::ve
                          LoopCounters& counters, AnytimeResult& result) {
   const Stopwatch& clock = space.clock();
   if (r.status == PlanStatus::solved) {
-    record_solution(result, Solution{clock.seconds(), std::move(r.plan), nodes, result.calls.size() - 1, r.optimal, {}, {}},
+    record_solution(result,
+                    Solution{clock.seconds(), std::move(r.plan), nodes, result.calls.size() - 1, r.optimal, {}, {}},
                     space.has_preferences(), hooks);
     if (set.stop_when_optimal && covers_all && r.optimal) {
       result.proven_optimal = true;
@@ -282,12 +290,14 @@ AnytimeResult run_anytime(const TaskSpace& space, Planner& planner, const Anytim
     if (verdict == CallVerdict::stop) break;
     k = bounded_sample_size(k, r.status, set, space, sampler.positive_count());
     counters.since_improvement = result.best != best_before ? 0 : counters.since_improvement + 1;
-    if (set.stagnation_calls > 0 && exhausted && result.best >= 0 && counters.since_improvement >= set.stagnation_calls) {
+    if (set.stagnation_calls > 0 && exhausted && result.best >= 0 &&
+        counters.since_improvement >= set.stagnation_calls) {
       result.stop_reason = StopReason::stagnated;
       break;
     }
   }
-  if (set.refine && result.best >= 0 && !stop.interrupted()) refine_best(space, set, sampler_options.seed, stop, hooks, result);
+  if (set.refine && result.best >= 0 && !stop.interrupted())
+    refine_best(space, set, sampler_options.seed, stop, hooks, result);
   if (result.best >= 0) {
     result.status = PlanStatus::solved;
   } else {

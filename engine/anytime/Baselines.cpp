@@ -84,7 +84,8 @@ TaskModel model_over(const TaskSpace& ws, const RoadmapScores& scores, std::span
   const double threshold = ws.enable_threshold();
   for (std::size_t r = 0; r < ws.task().relevant.size(); ++r) {
     for (const NodeValue& v : scores.activity_nodes(ws.task().relevant[r])) {
-      if (v.value > threshold && position[v.node] >= 0) m.enabled[std::size_t(position[v.node])].push_back(ActivityId(r));
+      if (v.value > threshold && position[v.node] >= 0)
+        m.enabled[std::size_t(position[v.node])].push_back(ActivityId(r));
     }
   }
   m.may_dwell.resize(K);
@@ -116,12 +117,11 @@ void finish(AnytimeResult& result, double time_limit) {
     result.status = PlanStatus::timeout;
     const auto unsolvable = std::count_if(result.calls.begin(), result.calls.end(),
                                           [](const PlannerCall& c) { return c.status == PlanStatus::unsolvable; });
-    result.message = "no plan found within " + format_double(time_limit) + " s (" +
-                     std::to_string(result.calls.size()) + " planner calls" +
-                     (!result.calls.empty() && std::size_t(unsolvable) == result.calls.size()
-                          ? ", every sample unsolvable"
-                          : "") +
-                     ")";
+    result.message =
+        "no plan found within " + format_double(time_limit) + " s (" + std::to_string(result.calls.size()) +
+        " planner calls" +
+        (!result.calls.empty() && std::size_t(unsolvable) == result.calls.size() ? ", every sample unsolvable" : "") +
+        ")";
   }
 }
 
@@ -187,7 +187,9 @@ std::optional<FixedWaypoint> draw_fixed_waypoint(const TaskSpace& ws, std::size_
     checker.check_points(batch, valid);
     configs.clear();
     for (std::size_t i = 0; i < kCandidateBatch; ++i)
-      if (valid[i]) configs.insert(configs.end(), batch.begin() + std::ptrdiff_t(i * dim), batch.begin() + std::ptrdiff_t((i + 1) * dim));
+      if (valid[i])
+        configs.insert(configs.end(), batch.begin() + std::ptrdiff_t(i * dim),
+                       batch.begin() + std::ptrdiff_t((i + 1) * dim));
     const std::size_t m = configs.size() / dim;
     if (m == 0) continue;
     evaluate_activity(ws, a, configs, omega);
@@ -242,8 +244,10 @@ double hash_uniform(const double* q, std::size_t dim, std::uint64_t salt) {
 class PreferenceCastChecker final : public CollisionChecker {
  public:
   PreferenceCastChecker(const TaskSpace& ws, std::uint64_t salt)
-      : ws_(ws), base_(ws.checker()), salt_(salt), start_(ws.roadmap().config(ws.roadmap().start()).begin(),
-                                                           ws.roadmap().config(ws.roadmap().start()).end()) {}
+      : ws_(ws),
+        base_(ws.checker()),
+        salt_(salt),
+        start_(ws.roadmap().config(ws.roadmap().start()).begin(), ws.roadmap().config(ws.roadmap().start()).end()) {}
   void set_salt(std::uint64_t salt) { salt_ = salt; }
   std::size_t dimension() const override { return base_.dimension(); }
   const Bounds& bounds() const override { return base_.bounds(); }
@@ -384,7 +388,8 @@ AnytimeResult run_pprm(const TaskSpace& ws, Planner& planner, const BaselineOpti
     Rng stream = Rng::stream(seed ^ kPprmSalt, iteration);
     bp.seed = stream.next();
     cast.set_salt(Rng::stream(seed ^ kCastSalt, iteration).next());
-    const Roadmap prm = build_batch_roadmap(caster, ws.roadmap().config(ws.roadmap().start()), bp, stop.without_deadline());
+    const Roadmap prm =
+        build_batch_roadmap(caster, ws.roadmap().config(ws.roadmap().start()), bp, stop.without_deadline());
     const TravelCosts costs(prm, {}, stop.without_deadline());
     const RoadmapScores scores = ws.score_points(prm);
     std::vector<NodeId> order{prm.start()};
@@ -405,9 +410,10 @@ AnytimeResult run_pprm(const TaskSpace& ws, Planner& planner, const BaselineOpti
     if (r.status == PlanStatus::solved) {
       std::vector<double> configs;
       for (NodeId n : order) configs.insert(configs.end(), prm.config(n).begin(), prm.config(n).end());
-      record_solution(result, Solution{clock.seconds(), std::move(r.plan), {}, result.calls.size() - 1, r.optimal,
-                                       std::move(configs), {}},
-                      preferences, hooks);
+      record_solution(
+          result,
+          Solution{clock.seconds(), std::move(r.plan), {}, result.calls.size() - 1, r.optimal, std::move(configs), {}},
+          preferences, hooks);
     } else if (r.status == PlanStatus::timeout && stop.interrupted()) {
       result.stop_reason = StopReason::interrupted;
       break;

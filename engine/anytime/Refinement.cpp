@@ -158,7 +158,8 @@ class Refiner {
 
   double length(const std::vector<double>& pts) const {
     double total = 0.0;
-    for (std::size_t i = dim_; i < pts.size(); i += dim_) total += ws_.checker().distance(pts.data() + i - dim_, pts.data() + i);
+    for (std::size_t i = dim_; i < pts.size(); i += dim_)
+      total += ws_.checker().distance(pts.data() + i - dim_, pts.data() + i);
     return total;
   }
 
@@ -255,8 +256,7 @@ std::optional<PlanStops> plan_stops(const TaskSpace& ws, const Refiner& refiner,
 // the radius halving after sweeps that no longer improve.
 class Descent {
  public:
-  Descent(const TaskSpace& ws, const Refiner& refiner, const RefineOptions& o, PlanStops& plan,
-          std::vector<Leg>& legs)
+  Descent(const TaskSpace& ws, const Refiner& refiner, const RefineOptions& o, PlanStops& plan, std::vector<Leg>& legs)
       : ws_(ws),
         refiner_(refiner),
         o_(o),
@@ -273,7 +273,8 @@ class Descent {
     const std::size_t m = stops_.size();
     double radius = mean_edge_length(ws_.roadmap());
     region_boxes(radius);
-    for (std::size_t level = 0; level <= o_.halvings && radius > 0.0 && !stop.stop_requested(); ++level, radius *= 0.5) {
+    for (std::size_t level = 0; level <= o_.halvings && radius > 0.0 && !stop.stop_requested();
+         ++level, radius *= 0.5) {
       for (int sweep = 0; sweep < kSweepsPerRadius && !stop.stop_requested(); ++sweep) {
         bool improved = false;
         for (std::size_t i = 1; i < m && !stop.stop_requested(); ++i) {
@@ -321,7 +322,9 @@ class Descent {
     ws_.checker().check_points(cand, free);
     std::vector<double> valid;
     for (std::size_t c = 0; c < drawn; ++c)
-      if (free[c]) valid.insert(valid.end(), cand.begin() + std::ptrdiff_t(c * dim_), cand.begin() + std::ptrdiff_t((c + 1) * dim_));
+      if (free[c])
+        valid.insert(valid.end(), cand.begin() + std::ptrdiff_t(c * dim_),
+                     cand.begin() + std::ptrdiff_t((c + 1) * dim_));
     return valid;
   }
 
@@ -420,8 +423,10 @@ std::optional<Solution> refined_solution(const TaskSpace& ws, const Refiner& ref
   std::vector<PlanStep> steps = best.plan.steps;
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const auto s = WaypointId(plan.stop_of_step[k]);
-    if (steps[k].kind == PlanStep::Kind::go) steps[k].from = s - 1;
-    else steps[k].from = s;
+    if (steps[k].kind == PlanStep::Kind::go)
+      steps[k].from = s - 1;
+    else
+      steps[k].from = s;
     steps[k].to = s;
   }
   Solution out;

@@ -11,9 +11,9 @@ TaskSpace::TaskSpace(Parts parts) : p_(std::move(parts)) {
   if (!p_.checker || !p_.roadmap || !p_.costs || !p_.scores || !p_.task)
     throw Error("task space: the checker, roadmap, costs, scores and task are all needed");
   if (p_.costs->size() != p_.roadmap->size() || p_.scores->node_count() != p_.roadmap->size())
-    throw Error("task space: the travel costs and scores must be of the roadmap (" + std::to_string(p_.roadmap->size()) +
-                " nodes; costs over " + std::to_string(p_.costs->size()) + ", scores over " +
-                std::to_string(p_.scores->node_count()) + ")");
+    throw Error("task space: the travel costs and scores must be of the roadmap (" +
+                std::to_string(p_.roadmap->size()) + " nodes; costs over " + std::to_string(p_.costs->size()) +
+                ", scores over " + std::to_string(p_.scores->node_count()) + ")");
   if (!(p_.speed > 0.0) || !std::isfinite(p_.speed)) throw Error("task space: speed must be positive");
   const std::size_t n = p_.roadmap->size();
   const ResolvedTask& task = *p_.task;
@@ -64,9 +64,10 @@ TaskModel TaskSpace::build_model(std::span<const NodeId> nodes) const {
   if (K > max_model_waypoints()) {
     // Checked before the K x K matrix exists: a reference run over a huge roadmap must not exhaust memory.
     fail(p_.origin, "roadmap.memory_budget_mib",
-         std::to_string(K) + " waypoints need a " + std::to_string(K) + " x " + std::to_string(K) + " travel matrix of " +
-             format_double(std::ceil(double(K) * double(K) * sizeof(float) / (1024.0 * 1024.0))) + " MiB, above the budget of " +
-             format_double(p_.memory_budget_mib) + " MiB");
+         std::to_string(K) + " waypoints need a " + std::to_string(K) + " x " + std::to_string(K) +
+             " travel matrix of " +
+             format_double(std::ceil(double(K) * double(K) * sizeof(float) / (1024.0 * 1024.0))) +
+             " MiB, above the budget of " + format_double(p_.memory_budget_mib) + " MiB");
   }
   const ResolvedTask& task = *p_.task;
   const RoadmapScores& scores = *p_.scores;
@@ -142,13 +143,15 @@ std::string TaskSpace::infeasibility() const {
     std::size_t ok = 0;
     std::string missing;
     for (std::size_t a : g.activities) {
-      if (doable[std::size_t(model_id[a])]) ++ok;
-      else if (missing.size() < 200) missing += (missing.empty() ? "" : ", ") + acts[a].info.name;
+      if (doable[std::size_t(model_id[a])])
+        ++ok;
+      else if (missing.size() < 200)
+        missing += (missing.empty() ? "" : ", ") + acts[a].info.name;
     }
     if (ok < g.at_least) {
       return "group '" + g.name + "' needs " + std::to_string(g.at_least) + " activities but only " +
-             std::to_string(ok) + " can be done on this roadmap (not doable from any waypoint where the robot may stop: " +
-             missing + ")";
+             std::to_string(ok) +
+             " can be done on this roadmap (not doable from any waypoint where the robot may stop: " + missing + ")";
     }
   }
   return {};

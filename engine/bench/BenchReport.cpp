@@ -51,9 +51,18 @@ constexpr PaperTable1Row kPaperTable1[] = {
     {10, {16, 20, 14}, {{3.88, 0.00}, {9.47, 0.36}, {9.07, 0.30}}, {{5.80, 0.80}, {5.00, 0.00}, {5.00, 0.00}}},
     {60, {27, 103, 65}, {{17.41, 14.66}, {11.14, 1.11}, {18.95, 7.48}}, {{7.12, 1.27}, {12.99, 4.12}, {5.00, 0.00}}},
     {120, {40, 113, 103}, {{36.40, 31.64}, {11.44, 1.24}, {31.22, 20.60}}, {{8.48, 2.31}, {14.19, 3.62}, {5.33, 0.64}}},
-    {240, {47, 113, 159}, {{58.76, 45.79}, {11.72, 1.50}, {48.58, 44.78}}, {{10.01, 3.54}, {14.03, 3.79}, {6.21, 2.10}}},
-    {480, {56, 113, 261}, {{110.68, 99.93}, {11.60, 1.43}, {54.09, 51.10}}, {{10.38, 3.42}, {13.69, 3.88}, {6.17, 2.05}}},
-    {600, {63, 338, 300}, {{174.31, 174.12}, {11.39, 1.42}, {53.55, 52.43}}, {{10.63, 3.37}, {13.35, 4.55}, {6.25, 2.15}}},
+    {240,
+     {47, 113, 159},
+     {{58.76, 45.79}, {11.72, 1.50}, {48.58, 44.78}},
+     {{10.01, 3.54}, {14.03, 3.79}, {6.21, 2.10}}},
+    {480,
+     {56, 113, 261},
+     {{110.68, 99.93}, {11.60, 1.43}, {54.09, 51.10}},
+     {{10.38, 3.42}, {13.69, 3.88}, {6.17, 2.05}}},
+    {600,
+     {63, 338, 300},
+     {{174.31, 174.12}, {11.39, 1.42}, {53.55, 52.43}},
+     {{10.63, 3.37}, {13.35, 4.55}, {6.25, 2.15}}},
 };
 
 // Table 2's rows after "Instances solved".
@@ -70,23 +79,21 @@ struct PaperTable2 {
 };
 
 // Table 2, left: hard constraints.
-constexpr PaperTable2 kPaperTable2Hard = {
-    {63, 337, 304},
-    {{{276.38, 284.23}, {57.13, 52.31}, {15.96, 4.80}},
-     {{10.23, 2.76}, {8.94, 4.51}, {10.53, 4.46}},
-     {{kNone, kNone}, {kNone, kNone}, {kNone, kNone}},
-     {{276.38, 284.23}, {57.13, 52.31}, {61.00, 61.68}},
-     {{10.23, 2.76}, {8.94, 4.51}, {6.05, 1.86}},
-     {{kNone, kNone}, {kNone, kNone}, {kNone, kNone}}}};
+constexpr PaperTable2 kPaperTable2Hard = {{63, 337, 304},
+                                          {{{276.38, 284.23}, {57.13, 52.31}, {15.96, 4.80}},
+                                           {{10.23, 2.76}, {8.94, 4.51}, {10.53, 4.46}},
+                                           {{kNone, kNone}, {kNone, kNone}, {kNone, kNone}},
+                                           {{276.38, 284.23}, {57.13, 52.31}, {61.00, 61.68}},
+                                           {{10.23, 2.76}, {8.94, 4.51}, {6.05, 1.86}},
+                                           {{kNone, kNone}, {kNone, kNone}, {kNone, kNone}}}};
 // Table 2, right: constraints and preferences.
-constexpr PaperTable2 kPaperTable2Prefs = {
-    {61, 335, 311},
-    {{{215.84, 209.21}, {59.66, 56.71}, {16.52, 5.00}},
-     {{10.21, 2.70}, {10.46, 4.96}, {10.76, 4.21}},
-     {{9.80, 3.09}, {16.60, 9.56}, {0.63, 1.08}},
-     {{215.84, 209.21}, {59.66, 56.71}, {42.74, 33.65}},
-     {{10.21, 2.70}, {10.46, 4.96}, {5.61, 1.11}},
-     {{9.80, 3.09}, {16.60, 9.56}, {0.08, 0.16}}}};
+constexpr PaperTable2 kPaperTable2Prefs = {{61, 335, 311},
+                                           {{{215.84, 209.21}, {59.66, 56.71}, {16.52, 5.00}},
+                                            {{10.21, 2.70}, {10.46, 4.96}, {10.76, 4.21}},
+                                            {{9.80, 3.09}, {16.60, 9.56}, {0.63, 1.08}},
+                                            {{215.84, 209.21}, {59.66, 56.71}, {42.74, 33.65}},
+                                            {{10.21, 2.70}, {10.46, 4.96}, {5.61, 1.11}},
+                                            {{9.80, 3.09}, {16.60, 9.56}, {0.08, 0.16}}}};
 
 // ---- Formatting ------------------------------------------------------------
 
@@ -97,11 +104,19 @@ std::string fixed(double v, int digits = 2) {
   return buf;
 }
 
-std::string cell(const Stat& s) { return s.n == 0 ? "-" : fixed(s.mean) + " (" + fixed(s.sd) + ")"; }
-std::string cell(const PaperCell& p) { return std::isnan(p.mean) ? "-" : fixed(p.mean) + " (" + fixed(p.sd) + ")"; }
-std::string percent(std::size_t a, std::size_t b) { return b ? fixed(100.0 * double(a) / double(b), 1) + " %" : "-"; }
+std::string cell(const Stat& s) {
+  return s.n == 0 ? "-" : fixed(s.mean) + " (" + fixed(s.sd) + ")";
+}
+std::string cell(const PaperCell& p) {
+  return std::isnan(p.mean) ? "-" : fixed(p.mean) + " (" + fixed(p.sd) + ")";
+}
+std::string percent(std::size_t a, std::size_t b) {
+  return b ? fixed(100.0 * double(a) / double(b), 1) + " %" : "-";
+}
 
-std::string csv_number(double v) { return std::isfinite(v) ? format_double(v) : ""; }
+std::string csv_number(double v) {
+  return std::isfinite(v) ? format_double(v) : "";
+}
 
 std::string checkpoint_label(double seconds) {
   if (seconds >= 60 && std::fmod(seconds, 60.0) == 0.0) return format_double(seconds / 60.0) + " min";
@@ -159,9 +174,13 @@ std::size_t solved_count(const SweepResults& s, const std::string& approach, dou
   return n;
 }
 
-const SolutionRow* first_solution(const RunResults& r) { return r.solutions.empty() ? nullptr : &r.solutions.front(); }
+const SolutionRow* first_solution(const RunResults& r) {
+  return r.solutions.empty() ? nullptr : &r.solutions.front();
+}
 
-bool no_worse(double a, double b) { return a <= b + kDurationTolerance * std::max(1.0, std::abs(b)); }
+bool no_worse(double a, double b) {
+  return a <= b + kDurationTolerance * std::max(1.0, std::abs(b));
+}
 
 // The sweep of a given preference kind, or null.
 const SweepResults* sweep_of_kind(const std::vector<SweepResults>& sweeps, std::initializer_list<const char*> kinds) {
@@ -294,13 +313,26 @@ void table2_side(const SweepResults* s, const PaperTable2& paper, const char* si
           const SolutionRow* f = first_solution(r);
           const SolutionRow* b = best_by(r, kEnd, s->preferences());
           switch (metric) {
-            case kTimeFirst: v.push_back(f->seconds); break;
-            case kFirstDuration: v.push_back(f->duration); break;
-            case kFirstPenalty: v.push_back(f->penalty); break;
-            case kTimeBest: v.push_back(b->seconds); break;
-            case kBestDuration: v.push_back(b->duration); break;
-            case kBestPenalty: v.push_back(b->penalty); break;
-            default: break;
+            case kTimeFirst:
+              v.push_back(f->seconds);
+              break;
+            case kFirstDuration:
+              v.push_back(f->duration);
+              break;
+            case kFirstPenalty:
+              v.push_back(f->penalty);
+              break;
+            case kTimeBest:
+              v.push_back(b->seconds);
+              break;
+            case kBestDuration:
+              v.push_back(b->duration);
+              break;
+            case kBestPenalty:
+              v.push_back(b->penalty);
+              break;
+            default:
+              break;
           }
         }
       }
@@ -350,8 +382,10 @@ void gap_table(const std::vector<SweepResults>& sweeps, const SweepResults* refe
       any = true;
       std::sort(gaps.begin(), gaps.end());
       const Stat st = stat_of(gaps);
-      const double median = gaps.size() % 2 ? gaps[gaps.size() / 2] : 0.5 * (gaps[gaps.size() / 2 - 1] + gaps[gaps.size() / 2]);
-      const auto optimal = std::size_t(std::count_if(gaps.begin(), gaps.end(), [](double g) { return g <= kOptimalGap; }));
+      const double median =
+          gaps.size() % 2 ? gaps[gaps.size() / 2] : 0.5 * (gaps[gaps.size() / 2 - 1] + gaps[gaps.size() / 2]);
+      const auto optimal =
+          std::size_t(std::count_if(gaps.begin(), gaps.end(), [](double g) { return g <= kOptimalGap; }));
       const auto near = std::size_t(std::count_if(gaps.begin(), gaps.end(), [](double g) { return g <= kNearGap; }));
       m << "| " << a << " | " << gaps.size() << " | " << fixed(st.mean, 4) << " | " << fixed(median, 4) << " | "
         << fixed(gaps.back(), 4) << " | " << optimal << " (" << percent(optimal, gaps.size()) << ") | " << near << " ("
@@ -429,9 +463,9 @@ void headline_durations(const SweepResults& s, const std::vector<std::string>& p
       }
     }
     m << "- TAWS best duration <= " << b << "'s on " << wins << " of " << n << " problems (" << percent(wins, n)
-      << "; a problem only one of them solved counts for that one); on the " << common << " both solved: "
-      << common_wins << " (" << percent(common_wins, common) << "); within 2 % of " << b << "'s or better: " << near
-      << " (" << percent(near, n) << ").\n";
+      << "; a problem only one of them solved counts for that one); on the " << common
+      << " both solved: " << common_wins << " (" << percent(common_wins, common) << "); within 2 % of " << b
+      << "'s or better: " << near << " (" << percent(near, n) << ").\n";
   }
   if (baselines.size() == 2) {
     for (const std::string& p : problems) {
@@ -586,7 +620,9 @@ constexpr const char* kColourTawsFirst = "#66a61e";
 constexpr const char* kColourTaws = "#1b9e77";
 
 // Spreads the variants of one problem size a little along x so that points do not hide each other.
-double jitter(const RunRow& r, double offset) { return double(r.doughnuts) + offset + 0.04 * (double(r.variant) - 4.5); }
+double jitter(const RunRow& r, double offset) {
+  return double(r.doughnuts) + offset + 0.04 * (double(r.variant) - 4.5);
+}
 
 std::string figure3(const SweepResults& s) {
   Series pts{"problems solved by both", kColourTaws, {}};
@@ -597,10 +633,10 @@ std::string figure3(const SweepResults& s) {
     pts.points.emplace_back(f, t);
     below += no_worse(t, f);
   }
-  return chart_svg("Figure 3: best plan duration, TAWS (y) vs FWPG (x)", "FWPG best plan duration (s)",
-                   "TAWS best plan duration (s)", {pts}, true,
-                   "on or below the line (TAWS no longer): " + std::to_string(below) + " of " +
-                       std::to_string(pts.points.size()));
+  return chart_svg(
+      "Figure 3: best plan duration, TAWS (y) vs FWPG (x)", "FWPG best plan duration (s)",
+      "TAWS best plan duration (s)", {pts}, true,
+      "on or below the line (TAWS no longer): " + std::to_string(below) + " of " + std::to_string(pts.points.size()));
 }
 
 std::string figure_vs_size(const SweepResults& s, int which) {
@@ -635,8 +671,8 @@ std::string figure_vs_size(const SweepResults& s, int which) {
                      "doughnuts in the problem (NN)", "penalty", series, false,
                      prefs ? "problems solved by TAWS and FWPG" : "no preferences in this sweep");
   }
-  return chart_svg("Figure 6: best plan duration vs problem size", "doughnuts in the problem (NN)",
-                   "plan duration (s)", series, false, "problems solved by TAWS and FWPG");
+  return chart_svg("Figure 6: best plan duration vs problem size", "doughnuts in the problem (NN)", "plan duration (s)",
+                   series, false, "problems solved by TAWS and FWPG");
 }
 
 }  // namespace
@@ -728,8 +764,8 @@ Tables build_tables(const std::vector<SweepResults>& sweeps, const ReportOptions
        "Ours beside the paper's (Keren et al. 2021, Table 2). At the end of each run; statistics on the problems "
        "every approach solved (n); penalty = Eq. 2 over the preference plugins at the plan's waypoints.\n\n";
   c << "table,side,metric,approach,n,mean,sd,paper_mean,paper_sd\n";
-  table2_side(sweep_of_kind(sweeps, {"hard"}), kPaperTable2Hard, "constraints", "Constraints (hard preferences only)", m,
-              c);
+  table2_side(sweep_of_kind(sweeps, {"hard"}), kPaperTable2Hard, "constraints", "Constraints (hard preferences only)",
+              m, c);
   table2_side(sweep_of_kind(sweeps, {"hard+soft", "soft"}), kPaperTable2Prefs, "preferences",
               "Constraints and preferences", m, c);
   t.table2_md = m.str();

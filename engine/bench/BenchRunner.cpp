@@ -25,12 +25,12 @@
 #include "taws/core/Parse.h"
 #include "taws/core/Stopwatch.h"
 #include "taws/pddl/PddlExport.h"
+#include "taws/pipeline/Approach.h"
+#include "taws/pipeline/Workspace.h"
 #include "taws/planners/EmbeddedPlanner.h"
 #include "taws/planners/ExternalPlanner.h"
 #include "taws/scenario/RobisConverter.h"
 #include "taws/scenario/Scenario.h"
-#include "taws/pipeline/Approach.h"
-#include "taws/pipeline/Workspace.h"
 
 namespace taws {
 
@@ -122,9 +122,12 @@ std::string clock_text(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
   const auto s = static_cast<long long>(seconds + 0.5);
   char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof buf, "%lldh%02lldm", s / 3600, (s / 60) % 60);
-  else if (s >= 60) std::snprintf(buf, sizeof buf, "%lldm%02llds", s / 60, s % 60);
-  else std::snprintf(buf, sizeof buf, "%llds", s);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%lldh%02lldm", s / 3600, (s / 60) % 60);
+  else if (s >= 60)
+    std::snprintf(buf, sizeof buf, "%lldm%02llds", s / 60, s % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%llds", s);
   return buf;
 }
 
@@ -228,7 +231,8 @@ SolutionRow solution_row(const Workspace& ws, const BenchJob& job, const Solutio
   r.duration = s.plan.duration;
   r.penalty = s.plan.penalty;
   r.distance = travel_distance(ws.space(), s.plan);
-  r.waypoints = static_cast<long long>(s.configs.empty() ? s.nodes.size() : s.configs.size() / ws.roadmap().dimension());
+  r.waypoints =
+      static_cast<long long>(s.configs.empty() ? s.nodes.size() : s.configs.size() / ws.roadmap().dimension());
   r.call = static_cast<long long>(s.call);
   r.hard_violations = static_cast<long long>(hard_violations(ws.space(), s));
   return r;
@@ -263,7 +267,8 @@ void maybe_inject_fault(const BenchJob& job) {
   int code = 0;
   try {
     std::unique_ptr<tbb::global_control> threads;
-    if (c.threads > 0) threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, c.threads);
+    if (c.threads > 0)
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, c.threads);
     maybe_inject_fault(job);
     ResultsDb db(c.out);
     run_job(c, job, db);
@@ -379,8 +384,10 @@ void validate(const BenchConfig& c) {
   } else if (!c.planner_command.empty()) {
     throw Error("--planner-command: needs an external planner (--planner popf, ...)");
   }
-  if (!(c.time_limit > 0) || !std::isfinite(c.time_limit)) throw Error("--time-limit: expected a positive number of seconds");
-  if (!(c.call_limit > 0) || !std::isfinite(c.call_limit)) throw Error("--call-limit: expected a positive number of seconds");
+  if (!(c.time_limit > 0) || !std::isfinite(c.time_limit))
+    throw Error("--time-limit: expected a positive number of seconds");
+  if (!(c.call_limit > 0) || !std::isfinite(c.call_limit))
+    throw Error("--call-limit: expected a positive number of seconds");
   if (c.problems.empty()) throw Error("--problems: expected at least one problem size");
   if (c.variants.empty()) throw Error("--variants: expected at least one variant");
   if (c.start.size() != 2) throw Error("--start: expected X,Y");
@@ -393,10 +400,12 @@ void validate(const BenchConfig& c) {
     for (int vv : c.variants) {
       const ProblemId p{nn, vv};
       if (!std::filesystem::exists(objects_file(c.dataset, p))) {
-        fail(objects_file(c.dataset, p).string(), "", "missing: --problems/--variants name a problem the dataset lacks");
+        fail(objects_file(c.dataset, p).string(), "",
+             "missing: --problems/--variants name a problem the dataset lacks");
       }
       if (!std::filesystem::exists(problem_file(c.dataset, p))) {
-        fail(problem_file(c.dataset, p).string(), "", "missing: --problems/--variants name a problem the dataset lacks");
+        fail(problem_file(c.dataset, p).string(), "",
+             "missing: --problems/--variants name a problem the dataset lacks");
       }
     }
   }
@@ -527,10 +536,14 @@ namespace {
 
 // One finished run in the summary, by the status it was recorded with.
 void count_run(SweepSummary& summary, const std::string& status) {
-  if (status == kRunDone) ++summary.done;
-  else if (status == kRunOverrun) ++summary.overrun;
-  else if (status == kRunError) ++summary.errors;
-  else ++summary.crashed;
+  if (status == kRunDone)
+    ++summary.done;
+  else if (status == kRunOverrun)
+    ++summary.overrun;
+  else if (status == kRunError)
+    ++summary.errors;
+  else
+    ++summary.crashed;
 }
 
 // Records the sweep's settings in its database (which refuses those of another
@@ -583,8 +596,8 @@ struct ChildEnd {
 };
 
 // Waits for child `pid`, killing it past `wall_limit` seconds or once `stop` says so.
-ChildEnd wait_for_child(pid_t pid, const Stopwatch& clock, double wall_limit, const BenchConfig& c,
-                        const BenchJob& job, const StopToken& stop, SweepProgress& progress) {
+ChildEnd wait_for_child(pid_t pid, const Stopwatch& clock, double wall_limit, const BenchConfig& c, const BenchJob& job,
+                        const StopToken& stop, SweepProgress& progress) {
   ChildEnd end;
   int status = 0;
   while (true) {
@@ -594,8 +607,8 @@ ChildEnd wait_for_child(pid_t pid, const Stopwatch& clock, double wall_limit, co
       ::kill(pid, SIGKILL);
       ::waitpid(pid, &status, 0);
       end.failure = kRunOverrun;
-      end.message = "still running after " + format_double(wall_limit) + " s (time limit " + format_double(c.time_limit) +
-                    " s plus margin); killed";
+      end.message = "still running after " + format_double(wall_limit) + " s (time limit " +
+                    format_double(c.time_limit) + " s plus margin); killed";
       break;
     }
     if (stop.stop_requested()) {
@@ -610,7 +623,8 @@ ChildEnd wait_for_child(pid_t pid, const Stopwatch& clock, double wall_limit, co
   }
   if (end.failure.empty() && WIFSIGNALED(status)) {
     end.failure = kRunCrashed;
-    end.message = std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+    end.message =
+        std::string("killed by signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
   } else if (end.failure.empty() && WIFEXITED(status) && WEXITSTATUS(status) != 0) {
     end.failure = kRunCrashed;
     end.message = "exited with status " + std::to_string(WEXITSTATUS(status));

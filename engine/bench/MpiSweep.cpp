@@ -96,13 +96,15 @@ int run_mpi_sweep(BenchConfig c, const StopToken& stop) {
       std::fprintf(stderr, "taws: error: merging into %s: %s\n", merged.c_str(), e.what());
       code = kExitBadInput;
     }
-    if (total[kFailedRanks] > 0) code = kExitBadInput;
-    else if (total[kInterrupted] > 0 && code == kExitOk) code = kExitInterrupted;
-    const nlohmann::json summary = {{"out", merged.string()},       {"ranks", size},
-                                    {"jobs", total[kJobs]},          {"skipped", total[kSkipped]},
-                                    {"done", total[kDone]},          {"crashed", total[kCrashed]},
-                                    {"overrun", total[kOverrun]},    {"errors", total[kErrors]},
-                                    {"merged_runs", copied},         {"interrupted", total[kInterrupted] > 0}};
+    if (total[kFailedRanks] > 0)
+      code = kExitBadInput;
+    else if (total[kInterrupted] > 0 && code == kExitOk)
+      code = kExitInterrupted;
+    const nlohmann::json summary = {{"out", merged.string()},     {"ranks", size},
+                                    {"jobs", total[kJobs]},       {"skipped", total[kSkipped]},
+                                    {"done", total[kDone]},       {"crashed", total[kCrashed]},
+                                    {"overrun", total[kOverrun]}, {"errors", total[kErrors]},
+                                    {"merged_runs", copied},      {"interrupted", total[kInterrupted] > 0}};
     std::printf("%s\n", summary.dump().c_str());
     std::fflush(stdout);
   }

@@ -115,7 +115,8 @@ class Statement {
   bool null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
   std::string text(int col) const {
     const auto* p = sqlite3_column_text(stmt_, col);
-    return p ? std::string(reinterpret_cast<const char*>(p), std::size_t(sqlite3_column_bytes(stmt_, col))) : std::string();
+    return p ? std::string(reinterpret_cast<const char*>(p), std::size_t(sqlite3_column_bytes(stmt_, col)))
+             : std::string();
   }
   double real(int col) const { return sqlite3_column_double(stmt_, col); }
   long long integer(int col) const { return sqlite3_column_int64(stmt_, col); }
@@ -169,11 +170,32 @@ RunRow read_run(const Statement& s) {
 }
 
 void bind_run_values(Statement& s, const RunRow& r) {
-  s.bind(r.doughnuts).bind(r.variant).bind(r.status).bind(r.result).bind(r.message).bind(r.stop_reason)
-      .bind(r.attempt).bind(r.started_at).bind(r.wall_seconds).bind(r.roadmap_seconds).bind(r.roadmap_nodes)
-      .bind(r.planner_calls).bind(r.mean_waypoints).bind(r.solutions).bind(r.first_seconds).bind(r.first_duration)
-      .bind(r.first_penalty).bind(r.best_seconds).bind(r.best_duration).bind(r.best_penalty).bind(r.best_distance)
-      .bind(r.best_waypoints).bind(r.hard_violations).bind(r.proven_optimal).bind(r.host).bind(r.worker);
+  s.bind(r.doughnuts)
+      .bind(r.variant)
+      .bind(r.status)
+      .bind(r.result)
+      .bind(r.message)
+      .bind(r.stop_reason)
+      .bind(r.attempt)
+      .bind(r.started_at)
+      .bind(r.wall_seconds)
+      .bind(r.roadmap_seconds)
+      .bind(r.roadmap_nodes)
+      .bind(r.planner_calls)
+      .bind(r.mean_waypoints)
+      .bind(r.solutions)
+      .bind(r.first_seconds)
+      .bind(r.first_duration)
+      .bind(r.first_penalty)
+      .bind(r.best_seconds)
+      .bind(r.best_duration)
+      .bind(r.best_penalty)
+      .bind(r.best_distance)
+      .bind(r.best_waypoints)
+      .bind(r.hard_violations)
+      .bind(r.proven_optimal)
+      .bind(r.host)
+      .bind(r.worker);
 }
 
 }  // namespace
@@ -291,15 +313,22 @@ std::vector<SolutionRow> ResultsDb::solutions() const {
 void ResultsDb::begin_run(const RunRow& row) {
   exec("BEGIN IMMEDIATE");
   try {
-    Statement ins(db_, "INSERT OR IGNORE INTO runs(approach, problem, doughnuts, variant, status) VALUES(?, ?, ?, ?, ?)",
-                  file_);
+    Statement ins(
+        db_, "INSERT OR IGNORE INTO runs(approach, problem, doughnuts, variant, status) VALUES(?, ?, ?, ?, ?)", file_);
     ins.bind(row.approach).bind(row.problem).bind(row.doughnuts).bind(row.variant).bind(kRunRunning).run();
-    Statement up(db_,
-                 "UPDATE runs SET status = ?, result = NULL, message = NULL, stop_reason = NULL, attempt = attempt + 1, "
-                 "started_at = ?, wall_seconds = NULL, solutions = 0, first_seconds = NULL, best_seconds = NULL, "
-                 "best_duration = NULL, host = ?, worker = ? WHERE approach = ? AND problem = ?",
-                 file_);
-    up.bind(kRunRunning).bind(row.started_at).bind(row.host).bind(row.worker).bind(row.approach).bind(row.problem).run();
+    Statement up(
+        db_,
+        "UPDATE runs SET status = ?, result = NULL, message = NULL, stop_reason = NULL, attempt = attempt + 1, "
+        "started_at = ?, wall_seconds = NULL, solutions = 0, first_seconds = NULL, best_seconds = NULL, "
+        "best_duration = NULL, host = ?, worker = ? WHERE approach = ? AND problem = ?",
+        file_);
+    up.bind(kRunRunning)
+        .bind(row.started_at)
+        .bind(row.host)
+        .bind(row.worker)
+        .bind(row.approach)
+        .bind(row.problem)
+        .run();
     Statement del(db_, "DELETE FROM solutions WHERE approach = ? AND problem = ?", file_);
     del.bind(row.approach).bind(row.problem).run();
     exec("COMMIT");
@@ -310,12 +339,22 @@ void ResultsDb::begin_run(const RunRow& row) {
 }
 
 void ResultsDb::add_solution(const SolutionRow& r) {
-  Statement s(db_,
-              "INSERT OR IGNORE INTO solutions(approach, problem, idx, seconds, duration, penalty, distance, waypoints, "
-              "call, hard_violations) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-              file_);
-  s.bind(r.approach).bind(r.problem).bind(r.index).bind(r.seconds).bind(r.duration).bind(r.penalty).bind(r.distance)
-      .bind(r.waypoints).bind(r.call).bind(r.hard_violations).run();
+  Statement s(
+      db_,
+      "INSERT OR IGNORE INTO solutions(approach, problem, idx, seconds, duration, penalty, distance, waypoints, "
+      "call, hard_violations) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+      file_);
+  s.bind(r.approach)
+      .bind(r.problem)
+      .bind(r.index)
+      .bind(r.seconds)
+      .bind(r.duration)
+      .bind(r.penalty)
+      .bind(r.distance)
+      .bind(r.waypoints)
+      .bind(r.call)
+      .bind(r.hard_violations)
+      .run();
 }
 
 void ResultsDb::finish_run(const RunRow& r) {
@@ -349,8 +388,8 @@ std::size_t ResultsDb::merge_from(const std::filesystem::path& other) {
     for (const auto& [key, value] : theirs) {
       const auto it = ours.find(key);
       if (key != "checkpoints" && key != "approaches" && it != ours.end() && it->second != value) {
-        fail(other.string(), "meta." + key, "made with '" + value + "', but " + file_.string() + " with '" +
-                                                it->second + "': not the same sweep");
+        fail(other.string(), "meta." + key,
+             "made with '" + value + "', but " + file_.string() + " with '" + it->second + "': not the same sweep");
       }
     }
   }
@@ -359,14 +398,16 @@ std::size_t ResultsDb::merge_from(const std::filesystem::path& other) {
   try {
     exec("BEGIN IMMEDIATE");
     exec("CREATE TEMP TABLE IF NOT EXISTS merge_keys(approach TEXT, problem TEXT); DELETE FROM merge_keys;");
-    exec("INSERT INTO merge_keys SELECT s.approach, s.problem FROM src.runs s LEFT JOIN main.runs m "
-         "ON m.approach = s.approach AND m.problem = s.problem "
-         "WHERE s.status != 'running' AND (m.status IS NULL OR m.status = 'running')");
+    exec(
+        "INSERT INTO merge_keys SELECT s.approach, s.problem FROM src.runs s LEFT JOIN main.runs m "
+        "ON m.approach = s.approach AND m.problem = s.problem "
+        "WHERE s.status != 'running' AND (m.status IS NULL OR m.status = 'running')");
     exec("DELETE FROM main.solutions WHERE (approach, problem) IN (SELECT approach, problem FROM merge_keys)");
     exec(std::string("INSERT OR REPLACE INTO main.runs(") + kRunColumns + ") SELECT " + kRunColumns +
          " FROM src.runs WHERE (approach, problem) IN (SELECT approach, problem FROM merge_keys)");
-    exec("INSERT OR IGNORE INTO main.solutions SELECT * FROM src.solutions "
-         "WHERE (approach, problem) IN (SELECT approach, problem FROM merge_keys)");
+    exec(
+        "INSERT OR IGNORE INTO main.solutions SELECT * FROM src.solutions "
+        "WHERE (approach, problem) IN (SELECT approach, problem FROM merge_keys)");
     exec("INSERT OR IGNORE INTO main.meta SELECT * FROM src.meta");
     Statement count(db_, "SELECT count(*) FROM merge_keys", file_);
     if (count.step()) copied = static_cast<std::size_t>(count.integer(0));

@@ -5,17 +5,16 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "taws/bench/BenchRunner.h"
 #include "bench/MpiSweep.h"
 #include "cli/Commands.h"
 #include "cli/Signals.h"
+#include "taws/bench/BenchRunner.h"
 #include "taws/core/Error.h"
 #include "taws/core/Log.h"
 
 namespace taws::cli {
 
 namespace {
-
 
 struct BenchOptions {
   std::string dataset, approaches = "taws,fwpg,pprm", problems = "1-40", variants = "0-9";
@@ -63,8 +62,8 @@ int run_bench(const BenchOptions& o) {
   // A path given on the command line is relative to the current directory (every run sees the same binary).
   const bool binary_path = o.planner != "custom" && o.planner_command.find('/') != std::string::npos &&
                            o.planner_command.find('{') == std::string::npos;
-  c.planner_command = binary_path ? std::filesystem::absolute(o.planner_command).lexically_normal().string()
-                                  : o.planner_command;
+  c.planner_command =
+      binary_path ? std::filesystem::absolute(o.planner_command).lexically_normal().string() : o.planner_command;
   c.start = parse_point(o.start, "--start");
   c.seed = o.seed;
   c.roadmap = o.roadmap;
@@ -91,14 +90,16 @@ int run_bench(const BenchOptions& o) {
 #ifdef TAWS_HAVE_MPI
     return run_mpi_sweep(c, stop);
 #else
-    throw Error("--mpi: this taws was built without MPI (install libopenmpi-dev and rebuild), and each rank would "
-                "run the whole sweep");
+    throw Error(
+        "--mpi: this taws was built without MPI (install libopenmpi-dev and rebuild), and each rank would "
+        "run the whole sweep");
 #endif
   }
   const SweepSummary s = run_sweep(c, shard_jobs(all_jobs(c), c.shard_index, c.shard_count), stop);
-  std::cout << nlohmann::json{{"out", c.out.string()},  {"jobs", s.jobs},       {"skipped", s.skipped},
-                              {"done", s.done},         {"crashed", s.crashed}, {"overrun", s.overrun},
-                              {"errors", s.errors},     {"interrupted", s.interrupted}}
+  std::cout << nlohmann::json{{"out", c.out.string()}, {"jobs", s.jobs},
+                              {"skipped", s.skipped},  {"done", s.done},
+                              {"crashed", s.crashed},  {"overrun", s.overrun},
+                              {"errors", s.errors},    {"interrupted", s.interrupted}}
                    .dump()
             << std::endl;
   if (s.interrupted) {

@@ -14,8 +14,8 @@ struct Command {
 
 // Exit codes shared by every verb.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;    // the run worked but found no answer (no plan, ...)
-inline constexpr int kExitBadInput = 2;   // bad input or usage; nothing was written
+inline constexpr int kExitFailure = 1;        // the run worked but found no answer (no plan, ...)
+inline constexpr int kExitBadInput = 2;       // bad input or usage; nothing was written
 inline constexpr int kExitPluginOverrun = 3;  // a plugin callback ran past plugins.call_limit
 inline constexpr int kExitInterrupted = 130;  // SIGINT / SIGTERM; the best result so far was kept
 

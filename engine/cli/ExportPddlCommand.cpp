@@ -9,9 +9,9 @@
 #include "taws/core/Log.h"
 #include "taws/core/Random.h"
 #include "taws/pddl/PddlExport.h"
+#include "taws/pipeline/Workspace.h"
 #include "taws/sampling/WaypointSampler.h"
 #include "taws/scenario/Scenario.h"
-#include "taws/pipeline/Workspace.h"
 
 namespace taws::cli {
 
@@ -49,8 +49,7 @@ int run_export(const ExportOptions& o) {
   } else {
     const WaypointSampler sampler(ws.roadmap(), space.combined_score(), sc.run.sampler);
     if (sampler.positive_count() == 0 && space.fixed_nodes().empty())
-      throw Error(sc.file.string() +
-                  ": no roadmap node has a positive combined score; nothing to sample");
+      throw Error(sc.file.string() + ": no roadmap node has a positive combined score; nothing to sample");
     Rng rng(sc.run.sampler.seed);
     nodes = space.with_fixed_nodes(sampler.draw(o.waypoints, rng));
   }
@@ -85,14 +84,13 @@ int run_export(const ExportOptions& o) {
 Command add_export_pddl_command(CLI::App& app) {
   auto o = std::make_shared<ExportOptions>();
   CLI::App* sub = app.add_subcommand(
-      "export-pddl",
-      "Write one waypoint sample as PDDL (domain, problem, waypoints.yaml) for any planner");
+      "export-pddl", "Write one waypoint sample as PDDL (domain, problem, waypoints.yaml) for any planner");
   sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
   sub->add_option("-o,--out", o->out, "Output directory")->required();
-  sub->add_option("--waypoints", o->waypoints,
-                  "Waypoints to draw besides the start (0 = every candidate node)");
-  sub->add_option("--seed", o->seed, "Sampler seed (overrides sampler.seed)")
-      ->each([o](const std::string&) { o->seed_given = true; });
+  sub->add_option("--waypoints", o->waypoints, "Waypoints to draw besides the start (0 = every candidate node)");
+  sub->add_option("--seed", o->seed, "Sampler seed (overrides sampler.seed)")->each([o](const std::string&) {
+    o->seed_given = true;
+  });
   sub->add_flag("--no-cache", o->no_cache, "Ignore roadmap.cache");
   sub->add_option("--threads", o->threads, "Worker threads (0 = all cores)");
   return {sub, [o] { return run_export(*o); }};

@@ -12,9 +12,9 @@
 #include "taws/core/Parse.h"
 #include "taws/core/Stopwatch.h"
 #include "taws/map/MapGenerator.h"
+#include "taws/map/MapIO.h"
 #include "taws/scenario/ExampleScenario.h"
 #include "taws/scenario/Scenario.h"
-#include "taws/map/MapIO.h"
 
 namespace taws::cli {
 
@@ -71,7 +71,8 @@ int run_generate_map(const GenerateMapOptions& o, const CLI::App& sub) {
 
   if (!o.scenario.empty()) {
     require_output_dir(o.scenario, "--scenario");
-    if (!has_yaml_extension(o.scenario)) throw Error("--scenario: expected a .yaml file name, got '" + o.scenario + "'");
+    if (!has_yaml_extension(o.scenario))
+      throw Error("--scenario: expected a .yaml file name, got '" + o.scenario + "'");
   }
 
   const Stopwatch clock;
@@ -138,8 +139,9 @@ Command add_generate_map_command(CLI::App& app) {
   sub->add_option("--wall-thickness", o->wall_thickness, "Wall thickness in metres")->capture_default_str();
   sub->add_option("--door-width", o->door_width, "Door width in metres (default: 2 m gates, 0.9-1.2 m house doors)");
   sub->add_flag("--unknown-border", o->unknown_border, "Mark cells outside the outer wall unknown, as in a SLAM map");
-  sub->add_option("--scenario", o->scenario, "Factory: also write a ready-to-run scenario (a delivery through three machines, "
-                                             "doorways hard, first-aid spots soft)");
+  sub->add_option("--scenario", o->scenario,
+                  "Factory: also write a ready-to-run scenario (a delivery through three machines, "
+                  "doorways hard, first-aid spots soft)");
   sub->add_option("--robot-radius", o->robot_radius, "Robot radius for --scenario")->capture_default_str();
   sub->add_option("-o,--out", o->out, "Output map YAML; OUT.pgm and OUT.features.yaml are written beside it")
       ->required();

@@ -8,11 +8,11 @@
 
 #include "cli/Commands.h"
 #include "taws/core/Error.h"
+#include "taws/core/Format.h"
+#include "taws/core/Log.h"
+#include "taws/core/Parse.h"
 #include "taws/core/StopToken.h"
 #include "taws/version.h"
-#include "taws/core/Format.h"
-#include "taws/core/Parse.h"
-#include "taws/core/Log.h"
 
 namespace taws::cli {
 
@@ -63,15 +63,9 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "Print progress notes on stderr");
   app.add_flag("-q,--quiet", quiet, "Print only errors on stderr");
   const std::vector<cli::Command> commands = {
-      cli::add_plan_command(app),
-      cli::add_convert_command(app),
-      cli::add_export_pddl_command(app),
-      cli::add_validate_command(app),
-      cli::add_bench_command(app),
-      cli::add_report_command(app),
-      cli::add_roadmap_command(app),
-      cli::add_generate_map_command(app),
-      cli::add_plugins_command(app),
+      cli::add_plan_command(app),     cli::add_convert_command(app),      cli::add_export_pddl_command(app),
+      cli::add_validate_command(app), cli::add_bench_command(app),        cli::add_report_command(app),
+      cli::add_roadmap_command(app),  cli::add_generate_map_command(app), cli::add_plugins_command(app),
   };
   try {
     app.parse(argc, argv);

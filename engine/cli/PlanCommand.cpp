@@ -55,8 +55,7 @@ void apply_planner_options(const PlanOptions& o, Scenario& sc) {
     p.command = resolve_planner_command(p.preset, o.planner_command, std::filesystem::current_path());
   }
   if (!o.planner_pddl.empty()) {
-    if (p.kind != PlannerKind::external)
-      throw Error("--planner-pddl: needs an external planner (--planner popf, ...)");
+    if (p.kind != PlannerKind::external) throw Error("--planner-pddl: needs an external planner (--planner popf, ...)");
     p.flavour = parse_pddl_flavour(o.planner_pddl);
     if (!p.flavour)
       fail(sc.file.string(), "planner.options.pddl",
@@ -158,24 +157,26 @@ Command add_plan_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("plan", "Sample task-aware waypoints and plan (the main job)");
   sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
   sub->add_option("--time-limit", o->time_limit, "Total seconds, roadmap included (overrides anytime.time_limit)");
-  sub->add_option("--seed", o->seed, "Sampler seed (overrides sampler.seed)")->each([o](const std::string&) { o->seed_given = true; });
+  sub->add_option("--seed", o->seed, "Sampler seed (overrides sampler.seed)")->each([o](const std::string&) {
+    o->seed_given = true;
+  });
   sub->add_option("--json", o->json, "Also write the JSON report to a file");
   sub->add_option("--svg", o->svg, "Draw the map, scores, roadmap, waypoints and route");
   sub->add_option("--plan", o->plan, "Write the plan in POPF text form");
-  sub->add_flag("--reference", o->reference, "Solve over the whole roadmap instead of samples (the optimality yardstick)");
+  sub->add_flag("--reference", o->reference,
+                "Solve over the whole roadmap instead of samples (the optimality yardstick)");
   sub->add_flag("--no-cache", o->no_cache, "Ignore roadmap.cache");
   sub->add_flag("--print-scenario", o->print_scenario,
                 "Print the scenario with every option resolved (defaults and overrides applied) as YAML, and exit");
   sub->add_option("--threads", o->threads, "Worker threads (0 = all cores)");
-  sub->add_option(
-      "--planner", o->planner,
-      "embedded | popf | optic | lpg | fast-downward | enhsp | custom (overrides planner:)");
+  sub->add_option("--planner", o->planner,
+                  "embedded | popf | optic | lpg | fast-downward | enhsp | custom (overrides planner:)");
   sub->add_option("--planner-command", o->planner_command,
                   "The planner's binary, or a command template with {domain} {problem} {plan}");
-  sub->add_option("--planner-pddl", o->planner_pddl,
-                  "PDDL for the external planner: temporal | classical | numeric");
-  sub->add_option("--device", o->device, "Where segment checks, all-pairs costs and built-in scoring run: cpu, cuda or auto "
-                                         "(overrides the scenario's device, default auto)")
+  sub->add_option("--planner-pddl", o->planner_pddl, "PDDL for the external planner: temporal | classical | numeric");
+  sub->add_option("--device", o->device,
+                  "Where segment checks, all-pairs costs and built-in scoring run: cpu, cuda or auto "
+                  "(overrides the scenario's device, default auto)")
       ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
   return {sub, [o, sub] { return run_plan(*o, *sub); }};
 }

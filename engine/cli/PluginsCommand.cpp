@@ -47,8 +47,7 @@ struct SearchEntry {
 
 // The registry's search path, labelled. PluginRegistry lists the explicit
 // paths first, then TAWS_PLUGIN_PATH, then the built-in folder.
-std::vector<SearchEntry> labelled_search_path(const PluginRegistry& registry,
-                                              std::size_t explicit_count) {
+std::vector<SearchEntry> labelled_search_path(const PluginRegistry& registry, std::size_t explicit_count) {
   const auto& search = registry.search_path();
   const fs::path builtin = PluginRegistry::builtin_folder();
   std::vector<SearchEntry> out;
@@ -125,8 +124,7 @@ json option_json(const taws_option_decl& d) {
   }
   if (d.type == TAWS_OPTION_RECORDS) {
     json fields = json::array();
-    for (std::uint32_t f = 0; f < d.field_count && d.fields; ++f)
-      fields.push_back(field_json(d.fields[f]));
+    for (std::uint32_t f = 0; f < d.field_count && d.fields; ++f) fields.push_back(field_json(d.fields[f]));
     j["fields"] = fields;
     if (d.default_key) j["default_key"] = d.default_key;
   }
@@ -137,8 +135,7 @@ json library_json(const std::shared_ptr<PluginLibrary>& lib) {
   json templates = json::array();
   for (const PluginTemplateRef& ref : templates_of(lib)) {
     json options = json::array();
-    for (std::uint32_t i = 0; i < ref.option_count(); ++i)
-      options.push_back(option_json(ref.options()[i]));
+    for (std::uint32_t i = 0; i < ref.option_count(); ++i) options.push_back(option_json(ref.options()[i]));
     templates.push_back({{"kind", to_string(ref.kind)},
                          {"name", ref.name()},
                          {"description", ref.description()},
@@ -198,20 +195,16 @@ int run_list(const PluginsOptions& o) {
 
   if (o.json) {
     json path = json::array(), libs = json::array(), failed = json::array();
-    for (const SearchEntry& e : entries)
-      path.push_back({{"path", e.path.string()}, {"source", e.source}});
+    for (const SearchEntry& e : entries) path.push_back({{"path", e.path.string()}, {"source", e.source}});
     for (const auto& lib : libraries) libs.push_back(library_json(lib));
-    for (const auto& [file, error] : failures)
-      failed.push_back({{"path", file.string()}, {"error", error}});
-    std::cout << json{{"search_path", path}, {"libraries", libs}, {"failures", failed}}.dump(2)
-              << std::endl;
+    for (const auto& [file, error] : failures) failed.push_back({{"path", file.string()}, {"error", error}});
+    std::cout << json{{"search_path", path}, {"libraries", libs}, {"failures", failed}}.dump(2) << std::endl;
     return kExitOk;
   }
   std::cout << "Search path (explicit --path, TAWS_PLUGIN_PATH, built-in; never the current "
                "directory):\n";
   if (entries.empty()) std::cout << kIndent << "(empty)\n";
-  for (const SearchEntry& e : entries)
-    std::cout << kIndent << e.path.string() << " (" << e.source << ")\n";
+  for (const SearchEntry& e : entries) std::cout << kIndent << e.path.string() << " (" << e.source << ")\n";
   for (const auto& lib : libraries) {
     std::cout << "\n";
     print_library(std::cout, lib);
@@ -240,12 +233,11 @@ int run_describe(const PluginsOptions& o) {
 
 Command add_plugins_command(CLI::App& app) {
   auto o = std::make_shared<PluginsOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "plugins", "List the plugin libraries on the search path with their templates and options");
-  sub->add_option(
-      "--path", o->paths,
-      "Plugin folder or library file to search first (repeatable); then TAWS_PLUGIN_PATH, then the "
-      "built-in folder");
+  CLI::App* sub =
+      app.add_subcommand("plugins", "List the plugin libraries on the search path with their templates and options");
+  sub->add_option("--path", o->paths,
+                  "Plugin folder or library file to search first (repeatable); then TAWS_PLUGIN_PATH, then the "
+                  "built-in folder");
   sub->add_flag("--json", o->json, "Print JSON instead of text");
   CLI::App* describe = sub->add_subcommand("describe", "Describe one plugin library file");
   describe->add_option("library", o->describe_file, "The plugin library (.so)")->required();

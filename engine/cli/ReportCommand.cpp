@@ -2,9 +2,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli/Commands.h"
 #include "taws/bench/BenchReport.h"
 #include "taws/bench/BenchRunner.h"
-#include "cli/Commands.h"
 #include "taws/core/Error.h"
 
 namespace taws::cli {

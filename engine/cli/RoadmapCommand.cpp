@@ -60,7 +60,8 @@ Roadmap make_roadmap(const RoadmapOptions& o, const CLI::App& sub, const GridCol
   Roadmap roadmap;
   if (!o.load.empty()) {
     roadmap = load_roadmap(o.load);
-    if (roadmap.dimension() != 2) throw Error(o.load + ": roadmap is " + std::to_string(roadmap.dimension()) + "-D, the map is 2-D");
+    if (roadmap.dimension() != 2)
+      throw Error(o.load + ": roadmap is " + std::to_string(roadmap.dimension()) + "-D, the map is 2-D");
     if (roadmap.provenance.source != checker.source_key()) {
       log_warning(o.load + ": roadmap was built on another map or robot radius than " + o.map);
     }
@@ -137,16 +138,15 @@ nlohmann::json roadmap_summary(const RoadmapOptions& o, const Roadmap& roadmap, 
 
 int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
   set_thread_limit(o.threads);
-  for (const auto& [path, option] : {std::pair{o.out, "--out"}, {o.graphml, "--graphml"}, {o.json, "--json"},
-                                     {o.svg, "--svg"}}) {
+  for (const auto& [path, option] :
+       {std::pair{o.out, "--out"}, {o.graphml, "--graphml"}, {o.json, "--json"}, {o.svg, "--svg"}}) {
     require_output_dir(path, option);
   }
   const DeviceKind device = resolve_device(o.device, "--device");
   if (o.load.empty()) {
     // Refuse a roadmap that cannot fit before reading the map.
-    const std::uint64_t degree = o.strategy == "batch" && o.connect == "knn" && !sub.count("--connect-radius")
-                                     ? o.k
-                                     : kRadiusDegreeEstimate;
+    const std::uint64_t degree =
+        o.strategy == "batch" && o.connect == "knn" && !sub.count("--connect-radius") ? o.k : kRadiusDegreeEstimate;
     if (const std::string why = roadmap_size_problem(o.nodes, 2, degree); !why.empty()) throw Error("--nodes: " + why);
   }
   install_stop_signals();  // builds and all-pairs costs stop at the next check; nothing is written
@@ -183,20 +183,25 @@ Command add_roadmap_command(CLI::App& app) {
   sub->add_option("--nodes", o->nodes, "Node target")->capture_default_str();
   sub->add_option("--start", o->start, "Robot start X,Y in metres (default: the free cell nearest the map centre)");
   sub->add_option("--seed", o->seed, "Random seed")->capture_default_str();
-  sub->add_option("--robot-radius", o->robot_radius, "Robot radius in metres; inflates obstacles")->capture_default_str();
+  sub->add_option("--robot-radius", o->robot_radius, "Robot radius in metres; inflates obstacles")
+      ->capture_default_str();
   sub->add_flag("--unknown-free", o->unknown_free, "Treat unknown map cells as free");
   sub->add_option("--connect-radius", o->connect_radius, "Connection radius in metres")->capture_default_str();
-  sub->add_option("--min-separation", o->min_separation, "Expansion: minimum distance between nodes")->capture_default_str();
-  sub->add_option("--casting-distance", o->casting_distance, "Expansion: longest cast from a node")->capture_default_str();
+  sub->add_option("--min-separation", o->min_separation, "Expansion: minimum distance between nodes")
+      ->capture_default_str();
+  sub->add_option("--casting-distance", o->casting_distance, "Expansion: longest cast from a node")
+      ->capture_default_str();
   sub->add_option("--attempts", o->attempts, "Expansion: candidates drawn before stopping")->capture_default_str();
   sub->add_option("--k", o->k, "Batch: neighbours per node")->capture_default_str();
   sub->add_option("--connect", o->connect, "Batch: knn or radius")->capture_default_str();
   sub->add_option("--sampler", o->sampler, "Batch: uniform or halton")->capture_default_str();
   sub->add_option("--apsp", o->apsp, "All-pairs method: auto, dijkstra or floyd-warshall")->capture_default_str();
-  sub->add_option("--memory-budget", o->memory_budget_mib, "MiB for the all-pairs matrix before rows are computed on demand")
+  sub->add_option("--memory-budget", o->memory_budget_mib,
+                  "MiB for the all-pairs matrix before rows are computed on demand")
       ->capture_default_str();
   sub->add_option("--threads", o->threads, "Worker threads (0 = all cores)")->capture_default_str();
-  sub->add_option("--device", o->device, "Where segment checks and all-pairs costs run: cpu, cuda or auto (cuda when a GPU is present)")
+  sub->add_option("--device", o->device,
+                  "Where segment checks and all-pairs costs run: cpu, cuda or auto (cuda when a GPU is present)")
       ->check(CLI::IsMember({"cpu", "cuda", "auto"}))
       ->capture_default_str();
   sub->add_option("--out", o->out, "Save the roadmap (binary, checksummed)");

@@ -31,14 +31,9 @@ int run_validate(const ValidateOptions& o) {
   if (plan.actions.empty()) throw Error(o.plan + ": no plan in it");
   const std::vector<PlanAction>& actions = plan.actions;
   std::string source = "plan file";
-  if (plan.printed_plans > 0)
-    source = "the last of " + std::to_string(plan.printed_plans) + " printed plans";
-  const ExternalPlanCheck check =
-      check_external_plan(actions, task.model, task.names, !o.ignore_times);
-  nlohmann::json out = {{"valid", check.valid},
-                        {"model", task.source},
-                        {"plan", source},
-                        {"actions", actions.size()}};
+  if (plan.printed_plans > 0) source = "the last of " + std::to_string(plan.printed_plans) + " printed plans";
+  const ExternalPlanCheck check = check_external_plan(actions, task.model, task.names, !o.ignore_times);
+  nlohmann::json out = {{"valid", check.valid}, {"model", task.source}, {"plan", source}, {"actions", actions.size()}};
   if (check.valid) {
     out["duration"] = check.plan.duration;
     out["penalty"] = check.plan.penalty;
@@ -53,17 +48,14 @@ int run_validate(const ValidateOptions& o) {
 
 Command add_validate_command(CLI::App& app) {
   auto o = std::make_shared<ValidateOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "validate", "Check a plan from any planner against a task exported by export-pddl");
+  CLI::App* sub =
+      app.add_subcommand("validate", "Check a plan from any planner against a task exported by export-pddl");
   sub->add_option("dir", o->dir, "Folder written by taws export-pddl")->required();
-  sub->add_option(
-         "--plan", o->plan,
-         "Plan file or planner output (POPF/OPTIC/LPG-td/ENHSP timed, Fast Downward sas_plan)")
+  sub->add_option("--plan", o->plan,
+                  "Plan file or planner output (POPF/OPTIC/LPG-td/ENHSP timed, Fast Downward sas_plan)")
       ->required();
-  sub->add_option("--domain", o->domain,
-                  "Read the task from this PDDL domain instead of DIR/model.json");
-  sub->add_option("--problem", o->problem,
-                  "Read the task from this PDDL problem instead of DIR/model.json");
+  sub->add_option("--domain", o->domain, "Read the task from this PDDL domain instead of DIR/model.json");
+  sub->add_option("--problem", o->problem, "Read the task from this PDDL problem instead of DIR/model.json");
   sub->add_flag("--ignore-times", o->ignore_times,
                 "Check the actions' order only, timed by the model (e.g. ENHSP's step numbers)");
   return {sub, [o] { return run_validate(*o); }};

@@ -31,7 +31,8 @@ void EmbreeScene::commit() {
 
 void EmbreeScene::check(const char* what) const {
   const RTCError err = rtcGetDeviceError(device_);
-  if (err != RTC_ERROR_NONE) throw Error(std::string("embree: ") + what + " failed (error " + std::to_string(int(err)) + ")");
+  if (err != RTC_ERROR_NONE)
+    throw Error(std::string("embree: ") + what + " failed (error " + std::to_string(int(err)) + ")");
 }
 
 }  // namespace taws

@@ -41,8 +41,8 @@ GridCollisionChecker::GridCollisionChecker(const OccupancyGrid& grid, GridCollis
   build_scene();
   if (options_.device == kernels::DeviceKind::cuda) {
     std::string error;
-    device_grid_ = std::make_unique<kernels::CudaGrid>(kernels::GridMask{inflated_.data(), grid_.width(), grid_.height()},
-                                                       &error);
+    device_grid_ =
+        std::make_unique<kernels::CudaGrid>(kernels::GridMask{inflated_.data(), grid_.width(), grid_.height()}, &error);
     if (!device_grid_->valid()) {
       log_warning("segment checks stay on the CPU: " + error);
       device_grid_.reset();
@@ -95,8 +95,8 @@ void GridCollisionChecker::build_scene() {
     RTCGeometry geom = rtcNewGeometry(scene_->device(), RTC_GEOMETRY_TYPE_QUAD);
     auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                            3 * sizeof(float), vertices.size() / 3));
-    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
-                                                              4 * sizeof(unsigned), wall_count_));
+    auto* ib = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, 4 * sizeof(unsigned), wall_count_));
     if (!vb || !ib) throw Error("embree: cannot allocate the wall buffers");
     std::copy(vertices.begin(), vertices.end(), vb);
     std::copy(quads.begin(), quads.end(), ib);
@@ -148,7 +148,8 @@ void GridCollisionChecker::check_points(std::span<const double> configs, std::sp
 void GridCollisionChecker::check_motions(std::span<const double> from, std::span<const double> to,
                                          std::span<std::uint8_t> valid) const {
   const std::size_t n = valid.size();
-  if (from.size() != 2 * n || to.size() != 2 * n) throw Error("check_motions: expected 2 coordinates per configuration");
+  if (from.size() != 2 * n || to.size() != 2 * n)
+    throw Error("check_motions: expected 2 coordinates per configuration");
   if (device_grid_ && n >= kDeviceMinBatch) {
     // The GPU walks the exact traversal, whose answers equal segment_free's. Its
     // endpoint test is made here too: a walk cut short by rounding skips the end cell.

@@ -152,8 +152,7 @@ void check_options(const MeshCollisionOptions& options) {
   }
   const Bounds& b = options.bounds;
   if (b.lower.empty() && b.upper.empty()) return;
-  if (b.lower.size() != 3 || b.upper.size() != 3)
-    fail("", "bounds", "expected 3 lower and 3 upper values");
+  if (b.lower.size() != 3 || b.upper.size() != 3) fail("", "bounds", "expected 3 lower and 3 upper values");
   for (int d = 0; d < 3; ++d) {
     if (!std::isfinite(b.lower[d]) || !std::isfinite(b.upper[d]) || !(b.lower[d] < b.upper[d])) {
       fail("", "bounds", "expected finite values with lower < upper on every axis");
@@ -163,8 +162,7 @@ void check_options(const MeshCollisionOptions& options) {
 
 }  // namespace
 
-MeshCollisionChecker::MeshCollisionChecker(std::vector<TriangleMesh> meshes,
-                                           MeshCollisionOptions options)
+MeshCollisionChecker::MeshCollisionChecker(std::vector<TriangleMesh> meshes, MeshCollisionOptions options)
     : options_(std::move(options)), mesh_count_(meshes.size()) {
   check_options(options_);
   // Validate and gather the meshes into one vertex and one index array.
@@ -177,27 +175,23 @@ MeshCollisionChecker::MeshCollisionChecker(std::vector<TriangleMesh> meshes,
     if (mesh.triangles.size() % 3 != 0) fail("", field, "expected 3 vertex indices per triangle");
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
       const double v = mesh.vertices[i];
-      if (!std::isfinite(v))
-        fail("", field, "vertex " + std::to_string(i / 3) + ": expected finite coordinates");
+      if (!std::isfinite(v)) fail("", field, "vertex " + std::to_string(i / 3) + ": expected finite coordinates");
       lo[i % 3] = std::min(lo[i % 3], v);
       hi[i % 3] = std::max(hi[i % 3], v);
     }
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
       if (mesh.triangles[i] >= mesh.vertex_count()) {
         fail("", field,
-             "triangle " + std::to_string(i / 3) + ": vertex index " +
-                 std::to_string(mesh.triangles[i]) + " out of range (" +
-                 std::to_string(mesh.vertex_count()) + " vertices)");
+             "triangle " + std::to_string(i / 3) + ": vertex index " + std::to_string(mesh.triangles[i]) +
+                 " out of range (" + std::to_string(mesh.vertex_count()) + " vertices)");
       }
     }
     total_vertices += mesh.vertex_count();
   }
-  if (total_vertices > std::numeric_limits<std::uint32_t>::max())
-    fail("", "meshes", "too many vertices");
+  if (total_vertices > std::numeric_limits<std::uint32_t>::max()) fail("", "meshes", "too many vertices");
 
   if (options_.bounds.lower.empty()) {
-    if (total_vertices == 0)
-      fail("", "bounds", "expected explicit bounds when the meshes have no vertices");
+    if (total_vertices == 0) fail("", "bounds", "expected explicit bounds when the meshes have no vertices");
     bounds_.lower.resize(3);
     bounds_.upper.resize(3);
     for (int d = 0; d < 3; ++d) {
@@ -223,8 +217,7 @@ MeshCollisionChecker::MeshCollisionChecker(std::vector<TriangleMesh> meshes,
       vertices_.push_back(static_cast<float>(double(meshes[m].vertices[i]) - origin_[i % 3]));
     }
     for (std::uint32_t index : meshes[m].triangles) triangles_.push_back(base + index);
-    triangle_mesh_.insert(triangle_mesh_.end(), meshes[m].triangle_count(),
-                          static_cast<std::uint32_t>(m));
+    triangle_mesh_.insert(triangle_mesh_.end(), meshes[m].triangle_count(), static_cast<std::uint32_t>(m));
     meshes[m] = TriangleMesh{};  // release as we go
   }
   build_triangle_scene();
@@ -240,16 +233,13 @@ MeshCollisionChecker::~MeshCollisionChecker() = default;
 void MeshCollisionChecker::build_triangle_scene() {
   triangle_scene_ = std::make_unique<EmbreeScene>();
   // Parity rays install their filter through the intersect context.
-  rtcSetSceneFlags(triangle_scene_->scene(),
-                   RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+  rtcSetSceneFlags(triangle_scene_->scene(), RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   if (triangle_count() > 0) {
     RTCGeometry geom = rtcNewGeometry(triangle_scene_->device(), RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                           RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                           vertices_.size() / 3));
-    auto* ib = static_cast<std::uint32_t*>(
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                3 * sizeof(std::uint32_t), triangle_count()));
+    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                           3 * sizeof(float), vertices_.size() / 3));
+    auto* ib = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                   3 * sizeof(std::uint32_t), triangle_count()));
     if (!vb || !ib) {
       rtcReleaseGeometry(geom);
       throw Error("embree: cannot allocate the triangle buffers");
@@ -270,12 +260,10 @@ struct SweptPieces {
   std::vector<float> spheres;           // x y z r
 };
 
-SweptPieces swept_pieces(const std::vector<float>& vertices, const std::vector<std::uint32_t>& triangles,
-                         double r) {
+SweptPieces swept_pieces(const std::vector<float>& vertices, const std::vector<std::uint32_t>& triangles, double r) {
   const float rf = float_at_least(r);
   const auto vertex = [&](std::uint32_t i) {
-    return Vec3{vertices[3 * std::size_t(i)], vertices[3 * std::size_t(i) + 1],
-                vertices[3 * std::size_t(i) + 2]};
+    return Vec3{vertices[3 * std::size_t(i)], vertices[3 * std::size_t(i) + 1], vertices[3 * std::size_t(i) + 2]};
   };
   SweptPieces out;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
@@ -310,8 +298,8 @@ SweptPieces swept_pieces(const std::vector<float>& vertices, const std::vector<s
     // A zero-length edge adds nothing: its point is the end of another edge
     // or a collapsed triangle's sphere.
     if (a == b) continue;
-    out.capsule_vertices.insert(out.capsule_vertices.end(), {float(a[0]), float(a[1]), float(a[2]), rf,
-                                                             float(b[0]), float(b[1]), float(b[2]), rf});
+    out.capsule_vertices.insert(out.capsule_vertices.end(),
+                                {float(a[0]), float(a[1]), float(a[2]), rf, float(b[0]), float(b[1]), float(b[2]), rf});
   }
   return out;
 }
@@ -333,10 +321,10 @@ std::size_t attach_swept_pieces(EmbreeScene& scene, const SweptPieces& pieces) {
   const std::size_t face_count = pieces.face_vertices.size() / 9;
   if (face_count > 0) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vb = static_cast<float*>(new_swept_buffer(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3,
-                                                    3 * sizeof(float), 3 * face_count));
-    auto* ib = static_cast<std::uint32_t*>(new_swept_buffer(geom, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT3,
-                                                            3 * sizeof(std::uint32_t), face_count));
+    auto* vb = static_cast<float*>(
+        new_swept_buffer(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * face_count));
+    auto* ib = static_cast<std::uint32_t*>(
+        new_swept_buffer(geom, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t), face_count));
     std::copy(pieces.face_vertices.begin(), pieces.face_vertices.end(), vb);
     for (std::size_t k = 0; k < 3 * face_count; ++k) ib[k] = static_cast<std::uint32_t>(k);
     scene.attach(geom);
@@ -344,13 +332,13 @@ std::size_t attach_swept_pieces(EmbreeScene& scene, const SweptPieces& pieces) {
   const std::size_t capsule_count = pieces.capsule_vertices.size() / 8;
   if (capsule_count > 0) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
-    auto* vb = static_cast<float*>(new_swept_buffer(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT4,
-                                                    4 * sizeof(float), 2 * capsule_count));
-    auto* ib = static_cast<std::uint32_t*>(new_swept_buffer(geom, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT,
-                                                            sizeof(std::uint32_t), capsule_count));
+    auto* vb = static_cast<float*>(
+        new_swept_buffer(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 2 * capsule_count));
+    auto* ib = static_cast<std::uint32_t*>(
+        new_swept_buffer(geom, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT, sizeof(std::uint32_t), capsule_count));
     // No neighbour flags: every segment gets both end spheres.
-    auto* flags = static_cast<std::uint8_t*>(new_swept_buffer(
-        geom, RTC_BUFFER_TYPE_FLAGS, RTC_FORMAT_UCHAR, sizeof(std::uint8_t), capsule_count));
+    auto* flags = static_cast<std::uint8_t*>(
+        new_swept_buffer(geom, RTC_BUFFER_TYPE_FLAGS, RTC_FORMAT_UCHAR, sizeof(std::uint8_t), capsule_count));
     std::copy(pieces.capsule_vertices.begin(), pieces.capsule_vertices.end(), vb);
     for (std::size_t k = 0; k < capsule_count; ++k) {
       ib[k] = static_cast<std::uint32_t>(2 * k);
@@ -361,8 +349,8 @@ std::size_t attach_swept_pieces(EmbreeScene& scene, const SweptPieces& pieces) {
   const std::size_t sphere_count = pieces.spheres.size() / 4;
   if (sphere_count > 0) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-    auto* vb = static_cast<float*>(new_swept_buffer(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT4,
-                                                    4 * sizeof(float), sphere_count));
+    auto* vb = static_cast<float*>(
+        new_swept_buffer(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT4, 4 * sizeof(float), sphere_count));
     std::copy(pieces.spheres.begin(), pieces.spheres.end(), vb);
     scene.attach(geom);
   }
@@ -398,18 +386,15 @@ MeshCollisionChecker::Point MeshCollisionChecker::to_scene(const double* q) cons
   return {q[0] - origin_[0], q[1] - origin_[1], q[2] - origin_[2]};
 }
 
-double MeshCollisionChecker::nearest_distance2(const Point& p, double stop_below2,
-                                               double search_radius) const {
+double MeshCollisionChecker::nearest_distance2(const Point& p, double stop_below2, double search_radius) const {
   if (triangles_.empty()) return kInfinity;
-  NearestQuery state{
-      vertices_.data(), triangles_.data(), {p[0], p[1], p[2]}, kInfinity, stop_below2};
+  NearestQuery state{vertices_.data(), triangles_.data(), {p[0], p[1], p[2]}, kInfinity, stop_below2};
   RTCPointQuery query;
   query.x = static_cast<float>(p[0]);
   query.y = static_cast<float>(p[1]);
   query.z = static_cast<float>(p[2]);
   query.time = 0.0f;
-  query.radius = std::isfinite(search_radius) ? float_at_least(search_radius)
-                                              : std::numeric_limits<float>::infinity();
+  query.radius = std::isfinite(search_radius) ? float_at_least(search_radius) : std::numeric_limits<float>::infinity();
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
   rtcPointQuery(triangle_scene_->scene(), &query, &context, nearest_callback, &state);
@@ -501,18 +486,15 @@ void run_batch(std::size_t n, std::size_t grain, const Fn& fn) {
     for (std::size_t i = 0; i < n; ++i) fn(i);
     return;
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i < r.end(); ++i) fn(i);
-                    });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) fn(i);
+  });
 }
 }  // namespace
 
-void MeshCollisionChecker::check_points(std::span<const double> configs,
-                                        std::span<std::uint8_t> valid) const {
+void MeshCollisionChecker::check_points(std::span<const double> configs, std::span<std::uint8_t> valid) const {
   const std::size_t n = valid.size();
-  if (configs.size() != 3 * n)
-    throw Error("check_points: expected 3 coordinates per configuration");
+  if (configs.size() != 3 * n) throw Error("check_points: expected 3 coordinates per configuration");
   run_batch(n, kParallelGrain, [&](std::size_t i) { valid[i] = point_free(&configs[3 * i]); });
 }
 
@@ -522,8 +504,7 @@ void MeshCollisionChecker::check_motions(std::span<const double> from, std::span
   if (from.size() != 3 * n || to.size() != 3 * n) {
     throw Error("check_motions: expected 3 coordinates per configuration");
   }
-  run_batch(n, kParallelGrain,
-            [&](std::size_t i) { valid[i] = segment_free(&from[3 * i], &to[3 * i]); });
+  run_batch(n, kParallelGrain, [&](std::size_t i) { valid[i] = segment_free(&from[3 * i], &to[3 * i]); });
 }
 
 std::string MeshCollisionChecker::source_key() const {

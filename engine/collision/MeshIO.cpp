@@ -98,8 +98,7 @@ TriangleMesh parse_obj(const std::string& text, const std::string& file) {
     std::string_view line = all.substr(pos, end - pos);
     pos = end + 1;
     ++line_number;
-    if (const auto hash = line.find('#'); hash != std::string_view::npos)
-      line = line.substr(0, hash);
+    if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
     split_blanks(line, tokens);
     if (tokens.empty()) continue;
     const auto where = [&] { return "line " + std::to_string(line_number); };
@@ -107,11 +106,9 @@ TriangleMesh parse_obj(const std::string& text, const std::string& file) {
       if (tokens.size() < 4) fail(file, where(), "vertex: expected 3 coordinates 'v x y z'");
       double c[3];
       for (int d = 0; d < 3; ++d) {
-        if (!parse_double(tokens[1 + d], c[d]))
-          fail(file, where(), "vertex: bad number " + quote_text(tokens[1 + d]));
+        if (!parse_double(tokens[1 + d], c[d])) fail(file, where(), "vertex: bad number " + quote_text(tokens[1 + d]));
       }
-      if (mesh.vertex_count() >= kMaxVertices)
-        fail(file, where(), "too many vertices (at most 2^32 - 1)");
+      if (mesh.vertex_count() >= kMaxVertices) fail(file, where(), "too many vertices (at most 2^32 - 1)");
       if (!push_vertex(mesh, c[0], c[1], c[2])) {
         fail(file, where(), "vertex: coordinates must be finite single-precision numbers");
       }
@@ -124,16 +121,14 @@ TriangleMesh parse_obj(const std::string& text, const std::string& file) {
         const std::string_view index_text = tokens[k].substr(0, tokens[k].find('/'));
         long long index = 0;
         if (!parse_integer(index_text, index) || index == 0) {
-          fail(
-              file, where(),
-              "face: bad vertex index " + quote_text(tokens[k]) + " (expected a non-zero integer)");
+          fail(file, where(), "face: bad vertex index " + quote_text(tokens[k]) + " (expected a non-zero integer)");
         }
         // Positive indices count from 1; negative ones back from the latest vertex.
         const long long resolved = index > 0 ? index - 1 : count + index;
         if (resolved < 0 || resolved >= count) {
           fail(file, where(),
-               "face: vertex index " + std::to_string(index) + " out of range (" +
-                   std::to_string(count) + " vertices defined so far)");
+               "face: vertex index " + std::to_string(index) + " out of range (" + std::to_string(count) +
+                   " vertices defined so far)");
         }
         corners.push_back(static_cast<std::uint32_t>(resolved));
       }
@@ -228,8 +223,7 @@ PlyHeader parse_ply_header(std::string_view data, const std::string& file) {
     const std::string where = "header line " + std::to_string(line_number);
     split_blanks(line, tokens);
     if (line_number == 1) {
-      if (tokens.size() != 1 || tokens[0] != "ply")
-        fail(file, where, "expected the magic line 'ply'");
+      if (tokens.size() != 1 || tokens[0] != "ply") fail(file, where, "expected the magic line 'ply'");
       continue;
     }
     if (tokens.empty()) continue;
@@ -241,8 +235,7 @@ PlyHeader parse_ply_header(std::string_view data, const std::string& file) {
       return header;
     }
     if (key == "format") {
-      if (tokens.size() != 3)
-        fail(file, where, "expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
+      if (tokens.size() != 3) fail(file, where, "expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
       if (tokens[1] == "ascii") {
         header.format = PlyFormat::ascii;
       } else if (tokens[1] == "binary_little_endian") {
@@ -266,21 +259,16 @@ PlyHeader parse_ply_header(std::string_view data, const std::string& file) {
       PlyProperty property;
       if (tokens.size() == 5 && tokens[1] == "list") {
         property.is_list = true;
-        if (!parse_ply_type(tokens[2], property.count_type) ||
-            !is_integer_type(property.count_type)) {
-          fail(file, where,
-               "list count type " + quote_text(tokens[2]) + ": expected an integer type");
+        if (!parse_ply_type(tokens[2], property.count_type) || !is_integer_type(property.count_type)) {
+          fail(file, where, "list count type " + quote_text(tokens[2]) + ": expected an integer type");
         }
-        if (!parse_ply_type(tokens[3], property.type))
-          fail(file, where, "unknown type " + quote_text(tokens[3]));
+        if (!parse_ply_type(tokens[3], property.type)) fail(file, where, "unknown type " + quote_text(tokens[3]));
         property.name = std::string(tokens[4]);
       } else if (tokens.size() == 3) {
-        if (!parse_ply_type(tokens[1], property.type))
-          fail(file, where, "unknown type " + quote_text(tokens[1]));
+        if (!parse_ply_type(tokens[1], property.type)) fail(file, where, "unknown type " + quote_text(tokens[1]));
         property.name = std::string(tokens[2]);
       } else {
-        fail(file, where,
-             "expected 'property <type> <name>' or 'property list <count type> <type> <name>'");
+        fail(file, where, "expected 'property <type> <name>' or 'property list <count type> <type> <name>'");
       }
       header.elements.back().properties.push_back(std::move(property));
     } else {
@@ -314,8 +302,7 @@ class PlyBody {
     std::memcpy(bytes, data_.data() + pos_, size);
     pos_ += size;
     const bool file_little = format_ == PlyFormat::binary_little_endian;
-    if (file_little != (std::endian::native == std::endian::little))
-      std::reverse(bytes, bytes + size);
+    if (file_little != (std::endian::native == std::endian::little)) std::reverse(bytes, bytes + size);
     return decode(type, bytes);
   }
 
@@ -387,8 +374,7 @@ TriangleMesh parse_ply(std::string_view data, const std::string& file) {
   }
   if (!vertex) fail(file, "header", "missing header element 'element vertex'");
   if (!face) fail(file, "header", "missing header element 'element face'");
-  if (vertex->count > kMaxVertices)
-    fail(file, "element vertex", "too many vertices (at most 2^32 - 1)");
+  if (vertex->count > kMaxVertices) fail(file, "element vertex", "too many vertices (at most 2^32 - 1)");
   std::size_t coordinate[3];
   for (int d = 0; d < 3; ++d) {
     const char* name = d == 0 ? "x" : d == 1 ? "y" : "z";
@@ -398,8 +384,7 @@ TriangleMesh parse_ply(std::string_view data, const std::string& file) {
     }
   }
   std::size_t indices = find_property(*face, "vertex_indices");
-  if (indices == face->properties.size())
-    indices = find_property(*face, "vertex_index");  // common alias
+  if (indices == face->properties.size()) indices = find_property(*face, "vertex_index");  // common alias
   if (indices == face->properties.size() || !face->properties[indices].is_list) {
     fail(file, "element face", "missing list property 'vertex_indices'");
   }
@@ -413,8 +398,7 @@ TriangleMesh parse_ply(std::string_view data, const std::string& file) {
   const auto vertex_count = static_cast<double>(vertex->count);
   for (const auto& element : header.elements) {
     // Every value takes at least one byte, so this never reserves more than the file holds.
-    if (&element == vertex)
-      mesh.vertices.reserve(3 * std::min<std::uint64_t>(element.count, body.remaining()));
+    if (&element == vertex) mesh.vertices.reserve(3 * std::min<std::uint64_t>(element.count, body.remaining()));
     for (std::uint64_t i = 0; i < element.count; ++i) {
       body.set_context(element, i);
       double xyz[3] = {0.0, 0.0, 0.0};
@@ -433,17 +417,15 @@ TriangleMesh parse_ply(std::string_view data, const std::string& file) {
         if (count < 0) body.error(property.name + ": negative list length");
         const bool corner_list = &element == face && p == indices;
         if (corner_list) {
-          if (count < 3)
-            body.error("face has " + std::to_string(long(count)) +
-                       " vertices, expected at least 3");
+          if (count < 3) body.error("face has " + std::to_string(long(count)) + " vertices, expected at least 3");
           corners.clear();
         }
         for (double k = 0; k < count; ++k) {
           const double value = body.read(property.type);
           if (!corner_list) continue;
           if (value < 0 || value >= vertex_count) {
-            body.error("vertex index " + std::to_string(static_cast<long long>(value)) +
-                       " out of range (" + std::to_string(vertex->count) + " vertices)");
+            body.error("vertex index " + std::to_string(static_cast<long long>(value)) + " out of range (" +
+                       std::to_string(vertex->count) + " vertices)");
           }
           corners.push_back(static_cast<std::uint32_t>(value));
         }
@@ -460,8 +442,7 @@ TriangleMesh parse_ply(std::string_view data, const std::string& file) {
 
 std::string lower_extension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   return ext;
 }
 
@@ -511,8 +492,7 @@ void save_obj(const TriangleMesh& mesh, const std::filesystem::path& path) {
   write_file_atomic(path, out);
 }
 
-void append_box(TriangleMesh& mesh, const std::array<double, 3>& lo,
-                const std::array<double, 3>& hi) {
+void append_box(TriangleMesh& mesh, const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
   for (int d = 0; d < 3; ++d) {
     if (!std::isfinite(lo[d]) || !std::isfinite(hi[d]) || !(lo[d] <= hi[d])) {
       throw Error("append_box: expected finite corners with lo <= hi on every axis");
@@ -544,8 +524,7 @@ TriangleMesh make_box(const std::array<double, 3>& lo, const std::array<double, 
 }
 
 void append_mesh(TriangleMesh& mesh, const TriangleMesh& other) {
-  if (mesh.vertex_count() + other.vertex_count() > kMaxVertices)
-    throw Error("append_mesh: too many vertices");
+  if (mesh.vertex_count() + other.vertex_count() > kMaxVertices) throw Error("append_mesh: too many vertices");
   const auto base = static_cast<std::uint32_t>(mesh.vertex_count());
   mesh.vertices.insert(mesh.vertices.end(), other.vertices.begin(), other.vertices.end());
   for (std::uint32_t index : other.triangles) mesh.triangles.push_back(base + index);

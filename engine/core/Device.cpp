@@ -11,10 +11,16 @@ constexpr EnumName<DeviceRequest> kRequests[] = {
     {DeviceRequest::cpu, "cpu"}, {DeviceRequest::cuda, "cuda"}, {DeviceRequest::automatic, "auto"}};
 }  // namespace
 
-const char* to_string(DeviceRequest r) { return enum_text<DeviceRequest>(kRequests, r); }
-std::optional<DeviceRequest> parse_device_request(std::string_view t) { return enum_parse<DeviceRequest>(kRequests, t); }
+const char* to_string(DeviceRequest r) {
+  return enum_text<DeviceRequest>(kRequests, r);
+}
+std::optional<DeviceRequest> parse_device_request(std::string_view t) {
+  return enum_parse<DeviceRequest>(kRequests, t);
+}
 
-DeviceKind resolve_device(DeviceRequest request, const std::string& field) { return resolve_device(to_string(request), field); }
+DeviceKind resolve_device(DeviceRequest request, const std::string& field) {
+  return resolve_device(to_string(request), field);
+}
 
 DeviceKind resolve_device(const std::string& request, const std::string& field) {
   std::string note, error;

@@ -20,7 +20,7 @@ constexpr std::size_t kHugePage = std::size_t(2) << 20;
 // gain on big mappings but only get in each other's way over a few huge
 // pages, so a mapping up to this size is faulted in by one call.
 constexpr std::size_t kPopulateChunk = std::size_t(16) << 20;
-}
+}  // namespace
 
 void* map_large(std::size_t bytes, std::size_t* mapped) {
   *mapped = 0;

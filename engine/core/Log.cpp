@@ -24,8 +24,12 @@ void emit(std::string_view prefix, std::string_view message) {
 }
 }  // namespace
 
-void set_log_level(LogLevel l) { level.store(static_cast<int>(l)); }
-LogLevel log_level() { return static_cast<LogLevel>(level.load()); }
+void set_log_level(LogLevel l) {
+  level.store(static_cast<int>(l));
+}
+LogLevel log_level() {
+  return static_cast<LogLevel>(level.load());
+}
 void log_warning(std::string_view m) {
   if (level.load() >= static_cast<int>(LogLevel::warning)) emit("warning: ", m);
 }
@@ -43,7 +47,9 @@ bool Progress::enabled() {
 Progress::Progress(std::string label, std::size_t total)
     : label_(std::move(label)), total_(total), started_(now_seconds()), active_(enabled()) {}
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+  finish();
+}
 
 void Progress::update(std::size_t done) {
   if (!active_ || finished_) return;
@@ -58,8 +64,7 @@ void Progress::update(std::size_t done) {
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar.resize(kWidth, '.');
   std::lock_guard lock(stderr_mutex);
-  std::fprintf(stderr, "\r%s [%s] %zu/%zu  %.1fs  eta %.1fs ", label_.c_str(), bar.c_str(), done, total_,
-               elapsed, eta);
+  std::fprintf(stderr, "\r%s [%s] %zu/%zu  %.1fs  eta %.1fs ", label_.c_str(), bar.c_str(), done, total_, elapsed, eta);
   std::fflush(stderr);
 }
 

@@ -6,10 +6,14 @@ namespace taws {
 
 const char* to_string(StopCause cause) {
   switch (cause) {
-    case StopCause::none: return "none";
-    case StopCause::requested: return "stop requested";
-    case StopCause::deadline: return "deadline reached";
-    case StopCause::call_limit: return "call limit reached";
+    case StopCause::none:
+      return "none";
+    case StopCause::requested:
+      return "stop requested";
+    case StopCause::deadline:
+      return "deadline reached";
+    case StopCause::call_limit:
+      return "call limit reached";
   }
   return "none";
 }

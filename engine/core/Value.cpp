@@ -75,10 +75,14 @@ bool operator==(const Value& a, const Value& b) {
 
 std::string describe(const Value& v) {
   switch (v.kind()) {
-    case Value::Kind::null: return "nothing";
-    case Value::Kind::scalar: return "'" + v.text() + "'";
-    case Value::Kind::list: return "a list";
-    case Value::Kind::map: return "a mapping";
+    case Value::Kind::null:
+      return "nothing";
+    case Value::Kind::scalar:
+      return "'" + v.text() + "'";
+    case Value::Kind::list:
+      return "a list";
+    case Value::Kind::map:
+      return "a mapping";
   }
   return "nothing";
 }

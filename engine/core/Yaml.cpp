@@ -19,8 +19,10 @@ Value value_from_yaml(const YAML::Node& n) {
 
 YAML::Node value_to_yaml(const Value& v) {
   switch (v.kind()) {
-    case Value::Kind::null: return YAML::Node(YAML::NodeType::Null);
-    case Value::Kind::scalar: return YAML::Node(v.text());
+    case Value::Kind::null:
+      return YAML::Node(YAML::NodeType::Null);
+    case Value::Kind::scalar:
+      return YAML::Node(v.text());
     case Value::Kind::list: {
       YAML::Node out(YAML::NodeType::Sequence);
       for (const Value& item : v.items()) out.push_back(value_to_yaml(item));

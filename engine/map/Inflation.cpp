@@ -22,8 +22,10 @@ void dt_1d(const double* f, std::size_t n, double* d, std::size_t* v, double* z)
     while (k >= 0) {
       const double vk = static_cast<double>(v[k]);
       s = ((f[qi] + q * q) - (f[v[k]] + vk * vk)) / (2.0 * q - 2.0 * vk);
-      if (s <= z[k]) --k;
-      else break;
+      if (s <= z[k])
+        --k;
+      else
+        break;
     }
     if (k < 0) {
       k = 0;

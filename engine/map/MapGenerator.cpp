@@ -21,10 +21,10 @@ constexpr const char* kWho = "map generator";
 
 // Limits on the parameters.
 constexpr double kMinSideM = 5.0;
-constexpr double kMaxResolution = 0.25;      // coarser and doors / machines lose their shape
+constexpr double kMaxResolution = 0.25;          // coarser and doors / machines lose their shape
 constexpr std::uint64_t kMaxCells = 1ULL << 28;  // what load_ros_map accepts back
 constexpr double kMaxWallThickness = 0.5;
-constexpr double kMinDoorCells = 3.0;        // a door narrower than this may rasterize shut
+constexpr double kMinDoorCells = 3.0;  // a door narrower than this may rasterize shut
 
 // A SLAM-like unknown band outside the outer wall, thinner on small maps.
 constexpr double kUnknownBorderM = 1.0;
@@ -89,9 +89,13 @@ bool intersects(const RectM& a, const RectM& b) {
   return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
 }
 
-RectM inflate(const RectM& r, double d) { return {r.x0 - d, r.y0 - d, r.x1 + d, r.y1 + d}; }
+RectM inflate(const RectM& r, double d) {
+  return {r.x0 - d, r.y0 - d, r.x1 + d, r.y1 + d};
+}
 
-bool contains(const RectM& r, const Point2& p) { return p.x >= r.x0 && p.x <= r.x1 && p.y >= r.y0 && p.y <= r.y1; }
+bool contains(const RectM& r, const Point2& p) {
+  return p.x >= r.x0 && p.x <= r.x1 && p.y >= r.y0 && p.y <= r.y1;
+}
 
 double distance_to_rect(const RectM& r, const Point2& p) {
   const double dx = std::max({r.x0 - p.x, 0.0, p.x - r.x1});
@@ -302,7 +306,8 @@ std::uint32_t carve_from(Raster& raster, const FreeRuns& runs, DisjointSets& set
         if (from[n] != 0 || cls[n] == kBlocked) continue;
         from[n] = static_cast<std::uint8_t>(d + 1);
         if (cls[n] == kOther) {
-          const std::uint32_t reached = runs.label_at(static_cast<std::uint32_t>(nx) + w.x0, static_cast<std::uint32_t>(ny) + w.y0);
+          const std::uint32_t reached =
+              runs.label_at(static_cast<std::uint32_t>(nx) + w.x0, static_cast<std::uint32_t>(ny) + w.y0);
           // Walk back to the source, opening the wall cells on the way.
           std::uint32_t k = n;
           while (from[k] != 5) {
@@ -365,8 +370,8 @@ PartitionRules rules_for(const MapGeneratorParams& p) {
     // A few halls: at least two where the floor allows, more ever less likely.
     r = {kMinHallSide, kMaxHallSide, {1.0, 0.5, 0.2, 0.0}, 0.0, kHallDoorSpacing, kHallDoorWidth, kHallDoorWidth};
   } else {
-    r = {kMinRoomSide, kMaxRoomSide, {kRoomSplitProbability}, kRoomSplitArea, kRoomDoorSpacing, kRoomDoorMin,
-         kRoomDoorMax};
+    r = {kMinRoomSide, kMaxRoomSide, {kRoomSplitProbability}, kRoomSplitArea, kRoomDoorSpacing,
+         kRoomDoorMin, kRoomDoorMax};
   }
   if (p.door_width) r.door_min = r.door_max = *p.door_width;
   return r;
@@ -429,7 +434,8 @@ class Layout {
     std::size_t n = 1 + static_cast<std::size_t>(length / rules_.door_spacing);
     while (n > 0 && length / double(n) < rules_.door_max + 2.0 * end_margin) --n;
     std::vector<double> widths(n);
-    for (double& w : widths) w = rules_.door_min == rules_.door_max ? rules_.door_min : rng_.uniform(rules_.door_min, rules_.door_max);
+    for (double& w : widths)
+      w = rules_.door_min == rules_.door_max ? rules_.door_min : rng_.uniform(rules_.door_min, rules_.door_max);
     return widths;
   }
 
@@ -583,8 +589,8 @@ void furnish_factory(GeneratedMap& map, const Layout& layout, const std::vector<
   // Machines go into square slots tiling each hall, each slot big enough for
   // a machine and its clearance in either orientation: no two machines or a
   // machine and a wall come closer than the clearances, by construction.
-  const double slot_side = std::max(kMachineLength + 2.0 * kMachineEndClearance,
-                                    kMachineDepth + 2.0 * kMachineSideClearance) + kSlotSlack;
+  const double slot_side =
+      std::max(kMachineLength + 2.0 * kMachineEndClearance, kMachineDepth + 2.0 * kMachineSideClearance) + kSlotSlack;
   struct Slot {
     RectM rect;
     std::size_t hall;
@@ -614,8 +620,8 @@ void furnish_factory(GeneratedMap& map, const Layout& layout, const std::vector<
     if (count > slots.size()) {
       fail(kWho, "machines",
            std::to_string(count) + " machines do not fit in this " + number_text(p.width_m) + " x " +
-               number_text(p.height_m) + " m factory with their clearances (at most " +
-               std::to_string(slots.size()) + ")");
+               number_text(p.height_m) + " m factory with their clearances (at most " + std::to_string(slots.size()) +
+               ")");
     }
   } else {
     const auto by_area = static_cast<std::size_t>(std::llround(floor_area / kFloorAreaPerMachine));
@@ -652,10 +658,14 @@ void furnish_factory(GeneratedMap& map, const Layout& layout, const std::vector<
         if (!(hi > lo)) continue;
         const double along = aid_rng.uniform(lo, hi);
         Point2 q;
-        if (side == 0) q = {along, f.y0 + kFirstAidWallOffset};
-        else if (side == 1) q = {along, f.y1 - kFirstAidWallOffset};
-        else if (side == 2) q = {f.x0 + kFirstAidWallOffset, along};
-        else q = {f.x1 - kFirstAidWallOffset, along};
+        if (side == 0)
+          q = {along, f.y0 + kFirstAidWallOffset};
+        else if (side == 1)
+          q = {along, f.y1 - kFirstAidWallOffset};
+        else if (side == 2)
+          q = {f.x0 + kFirstAidWallOffset, along};
+        else
+          q = {f.x1 - kFirstAidWallOffset, along};
         bool ok = true;
         for (const std::size_t d : halls[h].doors) ok = ok && !contains(layout.door_zone(map.doors[d]), q);
         for (const RectM& m : hall_machines[h]) ok = ok && distance_to_rect(m, q) >= kFirstAidClearance;
@@ -704,10 +714,14 @@ void furnish_house(GeneratedMap& map, const Layout& layout, const std::vector<Le
         if (w > allowed.width() || h > allowed.height()) continue;
         double x0 = rng.uniform(allowed.x0, allowed.x1 - w);
         double y0 = rng.uniform(allowed.y0, allowed.y1 - h);
-        if (side == 0) y0 = f.y0;
-        else if (side == 1) y0 = f.y1 - h;
-        else if (side == 2) x0 = f.x0;
-        else if (side == 3) x0 = f.x1 - w;
+        if (side == 0)
+          y0 = f.y0;
+        else if (side == 1)
+          y0 = f.y1 - h;
+        else if (side == 2)
+          x0 = f.x0;
+        else if (side == 3)
+          x0 = f.x1 - w;
         const RectM piece{x0, y0, x0 + w, y0 + h};
         bool ok = true;
         for (const RectM& o : placed) ok = ok && !intersects(inflate(piece, kFurnitureGap), o);
@@ -730,11 +744,16 @@ void furnish_house(GeneratedMap& map, const Layout& layout, const std::vector<Le
   std::size_t bedrooms = 0, others = 0;
   for (std::size_t rank = 0; rank < order.size(); ++rank) {
     std::string& n = names[order[rank]];
-    if (rank == 0) n = "living room";
-    else if (rank == 1) n = "kitchen";
-    else if (rank + 1 == order.size() && order.size() >= 4) n = "bathroom";
-    else if (bedrooms < kMaxBedrooms) n = "bedroom " + std::to_string(++bedrooms);
-    else n = "room " + std::to_string(++others);
+    if (rank == 0)
+      n = "living room";
+    else if (rank == 1)
+      n = "kitchen";
+    else if (rank + 1 == order.size() && order.size() >= 4)
+      n = "bathroom";
+    else if (bedrooms < kMaxBedrooms)
+      n = "bedroom " + std::to_string(++bedrooms);
+    else
+      n = "room " + std::to_string(++others);
   }
   for (std::size_t i = 0; i < rooms.size(); ++i) map.rooms.push_back({names[i], rooms[i].floor});
 }
@@ -760,8 +779,10 @@ bool separates(const Raster& raster, const FreeRuns& runs, const RectM& r) {
     if (two || x < 0 || y < 0 || x >= raster.width || y >= raster.height) return;
     const std::uint32_t l = runs.label_at(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y));
     if (l == kNoLabel) return;
-    if (first == kNoLabel) first = l;
-    else if (l != first) two = true;
+    if (first == kNoLabel)
+      first = l;
+    else if (l != first)
+      two = true;
   };
   for (std::int64_t x = std::int64_t(c.x0) - 1; x <= std::int64_t(c.x1); ++x) {
     look(x, std::int64_t(c.y0) - 1);
@@ -822,13 +843,14 @@ void validate(const MapGeneratorParams& p, const PartitionRules& rules) {
     const double widest = rules.min_side - p.wall_thickness - 2.0 * kDoorEndMargin;
     if (!positive(w) || w < kMinDoorCells * p.resolution) {
       fail(kWho, "door_width",
-           "expected at least " + number_text(kMinDoorCells) + " cells (" +
-               number_text(kMinDoorCells * p.resolution) + " m), got " + number_text(w));
+           "expected at least " + number_text(kMinDoorCells) + " cells (" + number_text(kMinDoorCells * p.resolution) +
+               " m), got " + number_text(w));
     }
     if (w > widest) {
       fail(kWho, "door_width",
            number_text(w) + " m does not fit the " + to_string(p.style) + " style's narrowest wall (at most " +
-               number_text(std::floor(widest * 1000.0) / 1000.0) + " m with " + number_text(p.wall_thickness) + " m walls)");
+               number_text(std::floor(widest * 1000.0) / 1000.0) + " m with " + number_text(p.wall_thickness) +
+               " m walls)");
     }
   }
   if (p.machines && *p.machines > 0 && p.style != MapStyle::factory) {
@@ -853,7 +875,9 @@ void emit_rect(YAML::Emitter& out, const RectM& r) {
 
 }  // namespace
 
-const char* to_string(MapStyle style) { return style == MapStyle::factory ? "factory" : "house"; }
+const char* to_string(MapStyle style) {
+  return style == MapStyle::factory ? "factory" : "house";
+}
 
 MapStyle parse_map_style(std::string_view text, std::string_view field) {
   if (text == "factory") return MapStyle::factory;

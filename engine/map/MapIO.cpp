@@ -66,14 +66,19 @@ double yaml_number(const YAML::Node& node, const std::string& file, const std::s
 
 const char* to_string(MapMode mode) {
   switch (mode) {
-    case MapMode::trinary: return "trinary";
-    case MapMode::scale: return "scale";
-    case MapMode::raw: return "raw";
+    case MapMode::trinary:
+      return "trinary";
+    case MapMode::scale:
+      return "scale";
+    case MapMode::raw:
+      return "raw";
   }
   return "?";
 }
 
-GrayImage read_pgm(const std::filesystem::path& path) { return parse_pgm(read_file(path), path.string()); }
+GrayImage read_pgm(const std::filesystem::path& path) {
+  return parse_pgm(read_file(path), path.string());
+}
 
 GrayImage parse_pgm(const std::string& data, const std::string& file) {
   if (data.size() < 2 || data[0] != 'P' || (data[1] != '5' && data[1] != '2')) {
@@ -86,8 +91,9 @@ GrayImage parse_pgm(const std::string& data, const std::string& file) {
   const std::uint64_t maxval = cur.number("maxval");
   if (width == 0 || height == 0) fail(file, "size", "image has zero width or height");
   if (width * height > kMaxMapCells) {
-    fail(file, "size", std::to_string(width) + "x" + std::to_string(height) + " exceeds the limit of " +
-                           std::to_string(kMaxMapCells) + " cells");
+    fail(file, "size",
+         std::to_string(width) + "x" + std::to_string(height) + " exceeds the limit of " +
+             std::to_string(kMaxMapCells) + " cells");
   }
   if (maxval == 0 || maxval > 65535) fail(file, "maxval", "expected 1..65535");
   // The raster must be there before its pixels are allocated: a short file
@@ -103,12 +109,14 @@ GrayImage parse_pgm(const std::string& data, const std::string& file) {
     ++cur.pos;
     const std::size_t need = count * bytes_per;
     if (data.size() - cur.pos < need) {
-      fail(file, "", "truncated PGM: expected " + std::to_string(need) + " bytes of pixels, found " +
-                         std::to_string(data.size() - cur.pos));
+      fail(file, "",
+           "truncated PGM: expected " + std::to_string(need) + " bytes of pixels, found " +
+               std::to_string(data.size() - cur.pos));
     }
   } else if (count > (data.size() - cur.pos + 1) / 2) {
-    fail(file, "", "truncated PGM: " + std::to_string(width) + "x" + std::to_string(height) +
-                       " pixels cannot fit in the " + std::to_string(data.size() - cur.pos) + " bytes left");
+    fail(file, "",
+         "truncated PGM: " + std::to_string(width) + "x" + std::to_string(height) + " pixels cannot fit in the " +
+             std::to_string(data.size() - cur.pos) + " bytes left");
   }
   GrayImage img;
   img.width = static_cast<std::uint32_t>(width);
@@ -172,16 +180,23 @@ RosMap parse_ros_map_yaml(const std::string& text, const std::filesystem::path& 
 
   if (const YAML::Node negate = yaml_child(root, "negate")) {
     const std::string s = negate.IsScalar() ? negate.Scalar() : "";
-    if (s == "0" || s == "false" || s == "False") map.negate = false;
-    else if (s == "1" || s == "true" || s == "True") map.negate = true;
-    else fail(file, "negate", "expected 0 or 1, got '" + s + "'");
+    if (s == "0" || s == "false" || s == "False")
+      map.negate = false;
+    else if (s == "1" || s == "true" || s == "True")
+      map.negate = true;
+    else
+      fail(file, "negate", "expected 0 or 1, got '" + s + "'");
   }
   if (const YAML::Node mode = yaml_child(root, "mode")) {
     const std::string s = mode.IsScalar() ? mode.Scalar() : "";
-    if (s == "trinary") map.mode = MapMode::trinary;
-    else if (s == "scale") map.mode = MapMode::scale;
-    else if (s == "raw") map.mode = MapMode::raw;
-    else fail(file, "mode", "expected trinary, scale or raw, got '" + s + "'");
+    if (s == "trinary")
+      map.mode = MapMode::trinary;
+    else if (s == "scale")
+      map.mode = MapMode::scale;
+    else if (s == "raw")
+      map.mode = MapMode::raw;
+    else
+      fail(file, "mode", "expected trinary, scale or raw, got '" + s + "'");
   }
 
   map.resolution = resolution;
@@ -201,8 +216,10 @@ void apply_map_image(RosMap& map, const GrayImage& img) {
         const int v = static_cast<int>(color);
         const auto value = static_cast<std::int8_t>(v > 127 ? v - 256 : v);
         CellState state = CellState::unknown;
-        if (value >= 0 && value > map.occupied_thresh * 100.0) state = CellState::occupied;
-        else if (value >= 0 && value < map.free_thresh * 100.0) state = CellState::free;
+        if (value >= 0 && value > map.occupied_thresh * 100.0)
+          state = CellState::occupied;
+        else if (value >= 0 && value < map.free_thresh * 100.0)
+          state = CellState::free;
         map.grid.set(x, y, state, value);
         continue;
       }
@@ -224,8 +241,8 @@ void apply_map_image(RosMap& map, const GrayImage& img) {
 void save_ros_map(const OccupancyGrid& grid, const std::filesystem::path& yaml_path) {
   std::filesystem::path pgm_path = yaml_path;
   pgm_path.replace_extension(".pgm");
-  std::string header = "P5\n# taws occupancy grid\n" + std::to_string(grid.width()) + " " +
-                       std::to_string(grid.height()) + "\n255\n";
+  std::string header =
+      "P5\n# taws occupancy grid\n" + std::to_string(grid.width()) + " " + std::to_string(grid.height()) + "\n255\n";
   std::string raster(std::size_t(grid.width()) * grid.height(), '\0');
   for (std::uint32_t row = 0; row < grid.height(); ++row) {
     const std::uint32_t y = grid.height() - row - 1;

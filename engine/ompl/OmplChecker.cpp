@@ -69,7 +69,9 @@ class Scratch {
 
 // Out-of-bounds states are invalid, as for OMPL's own planners (and SO(2)
 // values outside [-pi, pi] would break its distance and interpolation).
-bool state_valid(const ob::SpaceInformation& si, const ob::State* s) { return si.satisfiesBounds(s) && si.isValid(s); }
+bool state_valid(const ob::SpaceInformation& si, const ob::State* s) {
+  return si.satisfiesBounds(s) && si.isValid(s);
+}
 
 }  // namespace
 

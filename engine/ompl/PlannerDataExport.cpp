@@ -42,7 +42,8 @@ void to_planner_data(const Roadmap& roadmap, const ob::SpaceInformationPtr& si, 
     space->copyFromReals(states.back(), reals);
     const ob::PlannerDataVertex vertex(states.back());
     const unsigned index = i == roadmap.start() ? out.addStartVertex(vertex) : out.addVertex(vertex);
-    if (index != i) throw Error("planner data export: vertex " + std::to_string(i) + " was numbered " + std::to_string(index));
+    if (index != i)
+      throw Error("planner data export: vertex " + std::to_string(i) + " was numbered " + std::to_string(index));
   }
   for (const Edge& e : roadmap.edges()) {
     const ob::Cost cost(double(e.weight));
@@ -96,8 +97,9 @@ Roadmap from_planner_data(const ob::PlannerData& data, const FromPlannerDataOpti
   std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
     return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.weight < y.weight;
   });
-  edges.erase(std::unique(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) { return x.a == y.a && x.b == y.b; }),
-              edges.end());
+  edges.erase(
+      std::unique(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) { return x.a == y.a && x.b == y.b; }),
+      edges.end());
 
   const NodeId start = data.numStartVertices() > 0 ? NodeId(data.getStartIndex(0)) : 0;
   Roadmap roadmap;

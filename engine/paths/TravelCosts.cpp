@@ -12,8 +12,8 @@
 
 #include "taws/core/Error.h"
 #include "taws/core/LargeArray.h"
-#include "taws/core/MemoryBudget.h"
 #include "taws/core/Log.h"
+#include "taws/core/MemoryBudget.h"
 #include "taws/core/Random.h"
 #include "taws/core/Stopwatch.h"
 #include "taws/kernels/MinPlus.h"
@@ -55,11 +55,17 @@ struct SpreadStep {
   std::uint64_t mask;
 };
 // Bits 0..31 to the even bits.
-constexpr SpreadStep kSpreadBy1[] = {{16, 0x0000ffff0000ffffull}, {8, 0x00ff00ff00ff00ffull}, {4, 0x0f0f0f0f0f0f0f0full},
-                                     {2, 0x3333333333333333ull}, {1, 0x5555555555555555ull}};
+constexpr SpreadStep kSpreadBy1[] = {{16, 0x0000ffff0000ffffull},
+                                     {8, 0x00ff00ff00ff00ffull},
+                                     {4, 0x0f0f0f0f0f0f0f0full},
+                                     {2, 0x3333333333333333ull},
+                                     {1, 0x5555555555555555ull}};
 // Bits 0..20 to every third bit.
-constexpr SpreadStep kSpreadBy2[] = {{32, 0x001f00000000ffffull}, {16, 0x001f0000ff0000ffull}, {8, 0x100f00f00f00f00full},
-                                     {4, 0x10c30c30c30c30c3ull}, {2, 0x1249249249249249ull}};
+constexpr SpreadStep kSpreadBy2[] = {{32, 0x001f00000000ffffull},
+                                     {16, 0x001f0000ff0000ffull},
+                                     {8, 0x100f00f00f00f00full},
+                                     {4, 0x10c30c30c30c30c3ull},
+                                     {2, 0x1249249249249249ull}};
 template <std::size_t N>
 std::uint64_t spread_bits(std::uint64_t x, const SpreadStep (&steps)[N]) {
   for (const auto& [shift, mask] : steps) x = (x | x << shift) & mask;
@@ -89,10 +95,10 @@ std::vector<NodeId> source_order(const Roadmap& r) {
       q[d] = static_cast<std::uint64_t>(t * double((std::uint64_t(1) << bits) - 1));
     }
     // Bit b of coordinate d goes to bit b * dim + d.
-    const std::uint64_t key =
-        dim == 3   ? spread_bits(q[0], kSpreadBy2) | spread_bits(q[1], kSpreadBy2) << 1 | spread_bits(q[2], kSpreadBy2) << 2
-        : dim == 2 ? spread_bits(q[0], kSpreadBy1) | spread_bits(q[1], kSpreadBy1) << 1
-                   : q[0];
+    const std::uint64_t key = dim == 3 ? spread_bits(q[0], kSpreadBy2) | spread_bits(q[1], kSpreadBy2) << 1 |
+                                             spread_bits(q[2], kSpreadBy2) << 2
+                              : dim == 2 ? spread_bits(q[0], kSpreadBy1) | spread_bits(q[1], kSpreadBy1) << 1
+                                         : q[0];
     keys[i] = {key, i};
   }
   std::sort(keys.begin(), keys.end());
@@ -106,7 +112,8 @@ std::vector<NodeId> source_order(const Roadmap& r) {
   std::vector<NodeId> order;
   order.reserve(n);
   for (const auto& [_, g] : shuffled)
-    for (std::size_t k = g * kSourcesPerGroup; k < std::min(n, (g + 1) * kSourcesPerGroup); ++k) order.push_back(keys[k].second);
+    for (std::size_t k = g * kSourcesPerGroup; k < std::min(n, (g + 1) * kSourcesPerGroup); ++k)
+      order.push_back(keys[k].second);
   return order;
 }
 
@@ -199,8 +206,8 @@ class RowReusingRun {
 
   void compute(std::size_t k, std::vector<float>& row, kernels::DijkstraWorkspace& ws) {
     const NodeId s = order_[k];
-    kernels::dijkstra_reusing_rows(g_, s, row.data(), ws, rank_.data(), std::uint32_t(reuse_limit(k)),
-                                   matrix_.data(), n_);
+    kernels::dijkstra_reusing_rows(g_, s, row.data(), ws, rank_.data(), std::uint32_t(reuse_limit(k)), matrix_.data(),
+                                   n_);
     if (state(k).fetch_or(kPublishing, std::memory_order_acq_rel) & kPublishing) return;  // the other was first
     std::copy(row.begin(), row.end(), matrix_.data() + std::size_t(s) * n_);
     state(k).fetch_or(kFinished, std::memory_order_release);
@@ -268,7 +275,8 @@ void dijkstra_all_sources(const Roadmap& roadmap, LargeArray<float>& matrix, con
   // most.
   RowReusingRun run(roadmap, matrix, token);
   const int slots = std::max(1, tbb::this_task_arena::max_concurrency());
-  tbb::parallel_for(0, slots, [&](int) { run.work(); }, tbb::static_partitioner());
+  tbb::parallel_for(
+      0, slots, [&](int) { run.work(); }, tbb::static_partitioner());
   token.throw_if_stopped();
 }
 
@@ -276,9 +284,12 @@ void dijkstra_all_sources(const Roadmap& roadmap, LargeArray<float>& matrix, con
 
 const char* to_string(ApspMethod m) {
   switch (m) {
-    case ApspMethod::automatic: return "auto";
-    case ApspMethod::dijkstra: return "dijkstra";
-    case ApspMethod::floyd_warshall: return "floyd-warshall";
+    case ApspMethod::automatic:
+      return "auto";
+    case ApspMethod::dijkstra:
+      return "dijkstra";
+    case ApspMethod::floyd_warshall:
+      return "floyd-warshall";
   }
   return "?";
 }
@@ -306,8 +317,7 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
     if (options.method == ApspMethod::floyd_warshall) {
       if (!shortfall.empty()) throw Error("apsp: floyd-warshall: " + shortfall);
       throw Error("apsp: floyd-warshall needs the whole " + std::to_string(std::size_t(matrix_bytes)) +
-                  "-byte matrix, above the memory budget of " + std::to_string(options.memory_budget_bytes) +
-                  " bytes");
+                  "-byte matrix, above the memory budget of " + std::to_string(options.memory_budget_bytes) + " bytes");
     }
     method_ = ApspMethod::dijkstra;
     cache_capacity_ = std::max<std::size_t>(1, options.memory_budget_bytes / std::max<std::size_t>(1, 4 * n_));
@@ -358,8 +368,8 @@ TravelCosts::TravelCosts(const Roadmap& roadmap, const TravelCostOptions& option
                // Every source in one batched call; the rows equal plain Dijkstra's.
                std::vector<std::uint32_t> sources(n_);
                for (std::size_t i = 0; i < n_; ++i) sources[i] = std::uint32_t(i);
-               return kernels::multi_source_shortest_paths_cuda(csr_view(roadmap), sources.data(), n_,
-                                                                matrix_.data(), n_, error);
+               return kernels::multi_source_shortest_paths_cuda(csr_view(roadmap), sources.data(), n_, matrix_.data(),
+                                                                n_, error);
              })) {
     dijkstra_all_sources(roadmap, matrix_, stop);
   }

@@ -19,8 +19,7 @@ Sexpr empty_and(std::size_t line) {
   return e;
 }
 
-std::vector<PddlParameter> parameters_of(const Sexpr& list, std::size_t first,
-                                         const std::string& name) {
+std::vector<PddlParameter> parameters_of(const Sexpr& list, std::size_t first, const std::string& name) {
   std::vector<PddlParameter> out;
   for (auto& [n, t] : parse_typed_list(list.items, first, name)) {
     if (n.empty() || n[0] != '?') sexpr_error(name, list, "expected a variable (?name), got '" + n + "'");
@@ -30,8 +29,7 @@ std::vector<PddlParameter> parameters_of(const Sexpr& list, std::size_t first,
 }
 
 // (name ?a ?b - t) skeletons; functions may be followed by "- number".
-std::vector<PddlSignature> signatures_of(const Sexpr& section, const std::string& name,
-                                         bool functions) {
+std::vector<PddlSignature> signatures_of(const Sexpr& section, const std::string& name, bool functions) {
   std::vector<PddlSignature> out;
   for (std::size_t i = 1; i < section.items.size(); ++i) {
     const Sexpr& s = section.items[i];
@@ -41,8 +39,7 @@ std::vector<PddlSignature> signatures_of(const Sexpr& section, const std::string
         continue;
       }
       sexpr_error(name, s,
-          std::string("expected a ") + (functions ? "function" : "predicate") +
-              " declaration (name ?args)");
+                  std::string("expected a ") + (functions ? "function" : "predicate") + " declaration (name ?args)");
     }
     if (s.items.empty()) sexpr_error(name, s, "empty declaration");
     PddlSignature sig;

@@ -40,8 +40,7 @@ WaypointFile model_waypoints(const Roadmap& r, const std::vector<std::uint32_t>&
     if (w.pose.size() == 2) {
       double theta = 0.0;  // heading free: ROSPlan writes 0
       for (const RosWaypoint& g : given)
-        if (g.pose.size() >= 3 &&
-            std::hypot(g.pose[0] - w.pose[0], g.pose[1] - w.pose[1]) < kSameWaypoint)
+        if (g.pose.size() >= 3 && std::hypot(g.pose[0] - w.pose[0], g.pose[1] - w.pose[1]) < kSameWaypoint)
           theta = g.pose[2];
       w.pose.push_back(theta);
     }
@@ -64,8 +63,7 @@ nlohmann::json task_model_json(const TaskModel& m) {
     travel.push_back(std::move(row));
   }
   json acts = json::array();
-  for (const auto& a : m.activities)
-    acts.push_back({{"id", a.id}, {"name", a.name}, {"duration", a.duration}});
+  for (const auto& a : m.activities) acts.push_back({{"id", a.id}, {"name", a.name}, {"duration", a.duration}});
   json goal = json::array();
   for (const auto& g : m.goal)
     goal.push_back({{"name", g.name}, {"activities", g.activities}, {"at_least", g.at_least}});
@@ -89,8 +87,7 @@ TaskModel task_model_from_json(const nlohmann::json& j, const std::string& where
   m.travel.resize(k * k);
   for (std::size_t i = 0; i < k; ++i) {
     if (!travel[i].is_array() || travel[i].size() != k)
-      fail(where, "travel",
-           "expected " + std::to_string(k) + " x " + std::to_string(k) + " entries");
+      fail(where, "travel", "expected " + std::to_string(k) + " x " + std::to_string(k) + " entries");
     for (std::size_t c = 0; c < k; ++c) {
       const auto& v = travel[i][c];
       if (v.is_null())
@@ -102,15 +99,13 @@ TaskModel task_model_from_json(const nlohmann::json& j, const std::string& where
     }
   }
   for (const auto& a : field<nlohmann::json>(j, "activities", where))
-    m.activities.push_back({field<std::string>(a, "id", where),
-                            field<std::string>(a, "name", where),
+    m.activities.push_back({field<std::string>(a, "id", where), field<std::string>(a, "name", where),
                             field<double>(a, "duration", where)});
   m.enabled = field<std::vector<std::vector<ActivityId>>>(j, "enabled", where);
   m.may_dwell = field<std::vector<std::uint8_t>>(j, "may_dwell", where);
   m.penalty_rate = field<std::vector<double>>(j, "penalty_rate", where);
   for (const auto& g : field<nlohmann::json>(j, "goal", where))
-    m.goal.push_back({field<std::string>(g, "name", where),
-                      field<std::vector<ActivityId>>(g, "activities", where),
+    m.goal.push_back({field<std::string>(g, "name", where), field<std::vector<ActivityId>>(g, "activities", where),
                       field<std::uint32_t>(g, "at_least", where)});
   for (const auto& p : field<nlohmann::json>(j, "precedence", where)) {
     if (!p.is_array() || p.size() != 2) fail(where, "precedence", "expected [before, after] pairs");
@@ -131,12 +126,11 @@ TaskModel task_model_from_json(const nlohmann::json& j, const std::string& where
   return m;
 }
 
-std::vector<std::pair<std::string, std::uintmax_t>> write_task_export(
-    const std::filesystem::path& dir, const TaskExport& task) {
+std::vector<std::pair<std::string, std::uintmax_t>> write_task_export(const std::filesystem::path& dir,
+                                                                      const TaskExport& task) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (!std::filesystem::is_directory(dir))
-    fail(dir.string(), "", "cannot create the output directory");
+  if (!std::filesystem::is_directory(dir)) fail(dir.string(), "", "cannot create the output directory");
   const PddlNames names = make_pddl_names(task.model, task.vocabulary);
   std::vector<std::pair<std::string, std::uintmax_t>> written;
   const auto put = [&](const std::string& name, const std::string& text) {
@@ -178,8 +172,7 @@ LoadedTask load_task_export(const std::filesystem::path& dir, const std::filesys
     }
     if (!j.is_object() || j.value("format", "") != kFormat)
       fail(where, "format", std::string("expected \"") + kFormat + "\"");
-    if (j.value("version", 0) != kVersion)
-      fail(where, "version", "expected " + std::to_string(kVersion));
+    if (j.value("version", 0) != kVersion) fail(where, "version", "expected " + std::to_string(kVersion));
     PddlVocabulary v;
     v.robot = field<std::string>(j, "robot", where);
     v.actions = field<std::vector<std::string>>(j, "actions", where);
@@ -192,8 +185,7 @@ LoadedTask load_task_export(const std::filesystem::path& dir, const std::filesys
   }
   const std::filesystem::path d = domain.empty() ? dir / "domain.pddl" : domain;
   const std::filesystem::path p = problem.empty() ? dir / "problem.pddl" : problem;
-  PddlTask t =
-      model_from_pddl(load_pddl_domain(d.string()), load_pddl_problem(p.string()), p.string());
+  PddlTask t = model_from_pddl(load_pddl_domain(d.string()), load_pddl_problem(p.string()), p.string());
   out.model = std::move(t.model);
   out.names = std::move(t.names);
   out.source = d.string() + " + " + p.string();

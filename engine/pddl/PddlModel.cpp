@@ -32,9 +32,8 @@ void literals(const Sexpr& e, bool positive, std::vector<Literal>& out) {
     literals(e.items[2], positive, out);
   } else if (h == "not" && e.items.size() == 2) {
     literals(e.items[1], !positive, out);
-  } else if (h == "forall" || h == "exists" || h == "imply" || h == "or" || h == "when" ||
-             h == "increase" || h == "decrease" || h == "assign" || h == "=" || h == ">=" ||
-             h == "<=" || h == ">" || h == "<") {
+  } else if (h == "forall" || h == "exists" || h == "imply" || h == "or" || h == "when" || h == "increase" ||
+             h == "decrease" || h == "assign" || h == "=" || h == ">=" || h == "<=" || h == ">" || h == "<") {
     // Not a plain fact.
   } else if (!h.empty()) {
     out.push_back({&e, positive});
@@ -90,8 +89,7 @@ struct ActivityRef {
 // Reads one task stage by stage; the stages share the problem's indexes.
 class PddlReader {
  public:
-  PddlReader(const PddlDomain& domain, const PddlProblem& problem, const std::string& where,
-             PddlTask& out)
+  PddlReader(const PddlDomain& domain, const PddlProblem& problem, const std::string& where, PddlTask& out)
       : domain_(domain), problem_(problem), where_(where), out_(out) {}
 
   void read(double cost_scale);
@@ -142,8 +140,7 @@ std::string PddlReader::key(const std::string& predicate, const std::vector<std:
   return k;
 }
 
-bool PddlReader::has_fact(const std::string& predicate,
-                          const std::vector<std::string>& args) const {
+bool PddlReader::has_fact(const std::string& predicate, const std::vector<std::string>& args) const {
   return fact_keys_.count(key(predicate, args)) > 0;
 }
 
@@ -170,11 +167,10 @@ void PddlReader::read(double cost_scale) {
   names.problem_name = problem_.name;
 
   const PddlAction* go = domain_.action(kGoto);
-  if (!go)
-    fail(where_, "domain", std::string("expected a ") + kGoto + " action (ROSPlan conventions)");
+  if (!go) fail(where_, "domain", std::string("expected a ") + kGoto + " action (ROSPlan conventions)");
   // Seconds in temporal and numeric domains; integer cost units in classical ones (no fluents).
-  const bool seconds = go->durative || domain_.has_requirement(":fluents") ||
-                       domain_.has_requirement(":numeric-fluents");
+  const bool seconds =
+      go->durative || domain_.has_requirement(":fluents") || domain_.has_requirement(":numeric-fluents");
   scale_ = seconds ? 1.0 : cost_scale;
 
   for (const auto& f : problem_.facts) fact_keys_.insert(key(f.predicate, f.args));
@@ -204,13 +200,11 @@ void PddlReader::read_start() {
   PddlNames& names = out_.names;
   const auto at = problem_.facts_of("robot_at");
   if (at.size() != 1 || at[0].args.size() != 2)
-    fail(where_, "init",
-         "expected exactly one (robot_at ROBOT WAYPOINT) fact, got " + std::to_string(at.size()));
+    fail(where_, "init", "expected exactly one (robot_at ROBOT WAYPOINT) fact, got " + std::to_string(at.size()));
   names.robot = at[0].args[0];
   std::vector<std::string> wps = objects_of("waypoint");
   const auto start = std::find(wps.begin(), wps.end(), at[0].args[1]);
-  if (start == wps.end())
-    fail(where_, "init", "robot_at: '" + at[0].args[1] + "' is not a waypoint object");
+  if (start == wps.end()) fail(where_, "init", "robot_at: '" + at[0].args[1] + "' is not a waypoint object");
   std::rotate(wps.begin(), start,
               start + 1);  // the start becomes waypoint 0, the others keep their order
   names.waypoints = wps;
@@ -224,18 +218,15 @@ void PddlReader::read_travel(const PddlAction& go) {
   std::vector<Literal> go_condition;
   literals(go.condition, true, go_condition);
   bool need_reachable = false;
-  for (const Literal& l : go_condition)
-    need_reachable = need_reachable || l.atom->head() == "reachable";
+  for (const Literal& l : go_condition) need_reachable = need_reachable || l.atom->head() == "reachable";
   m.travel.assign(k * k, std::numeric_limits<float>::infinity());
   for (std::size_t i = 0; i < k; ++i) m.travel[i * k + i] = 0.0f;
   for (const PddlFluent& f : problem_.fluents) {
     if (f.function != "distance" || f.args.size() != 2) continue;
     const auto a = wp_index_.find(f.args[0]), b = wp_index_.find(f.args[1]);
     if (a == wp_index_.end() || b == wp_index_.end())
-      fail(where_, "init",
-           "(distance " + f.args[0] + " " + f.args[1] + "): not two waypoint objects");
-    if (f.value < 0)
-      fail(where_, "init", "(distance " + f.args[0] + " " + f.args[1] + ") is negative");
+      fail(where_, "init", "(distance " + f.args[0] + " " + f.args[1] + "): not two waypoint objects");
+    if (f.value < 0) fail(where_, "init", "(distance " + f.args[0] + " " + f.args[1] + ") is negative");
     if (a->second == b->second) continue;
     if (need_reachable && !has_fact("reachable", {f.args[0], f.args[1]})) continue;
     m.travel[std::size_t(a->second) * k + b->second] = static_cast<float>(f.value / scale_);
@@ -260,8 +251,7 @@ Template PddlReader::read_template(const PddlAction& a) const {
   }
   if (!wp || !obj)
     fail(where_, "domain",
-         "action '" + a.name +
-             "': expected parameters (robot, waypoint, object[, order]) as in inspect_doughnut");
+         "action '" + a.name + "': expected parameters (robot, waypoint, object[, order]) as in inspect_doughnut");
   t.wp = *wp;
   t.obj = *obj;
   const std::string& pw = a.parameters[t.wp].name;
@@ -272,21 +262,18 @@ Template PddlReader::read_template(const PddlAction& a) const {
   for (const Literal& l : cond) {
     if (!l.positive) continue;
     if (t.available.empty() && args_are(*l.atom, {&pw, &po})) t.available = l.atom->head();
-    if (t.group && t.group_predicate.empty() &&
-        args_are(*l.atom, {&po, &a.parameters[*t.group].name}))
+    if (t.group && t.group_predicate.empty() && args_are(*l.atom, {&po, &a.parameters[*t.group].name}))
       t.group_predicate = l.atom->head();
     if (args_are(*l.atom, {&po})) {
       for (const Literal& e : eff)
-        if (!e.positive && e.atom->head() == l.atom->head() && args_are(*e.atom, {&po}))
-          t.pending = l.atom->head();
+        if (!e.positive && e.atom->head() == l.atom->head() && args_are(*e.atom, {&po})) t.pending = l.atom->head();
     }
   }
   for (const Literal& e : eff)
     if (e.positive && t.done.empty() && args_are(*e.atom, {&po})) t.done = e.atom->head();
   if (t.available.empty())
     fail(where_, "domain",
-         "action '" + a.name + "': no condition (P " + pw + " " + po +
-             ") saying where it can be done");
+         "action '" + a.name + "': no condition (P " + pw + " " + po + ") saying where it can be done");
   // Duration: durative (= ?duration X); classical (increase (total-cost) X).
   const Sexpr* value = nullptr;
   if (a.durative) {
@@ -308,8 +295,8 @@ Template PddlReader::read_template(const PddlAction& a) const {
     t.function = value->head();
   } else {
     fail(where_, "domain",
-         "action '" + a.name + "': expected a number or (FUNCTION " + po +
-             ") as its duration, got " + to_string(*value));
+         "action '" + a.name + "': expected a number or (FUNCTION " + po + ") as its duration, got " +
+             to_string(*value));
   }
   return t;
 }
@@ -323,8 +310,7 @@ void PddlReader::list_activities() {
       if (!t.group_predicate.empty()) {
         bool grouped = false;
         for (const auto& f : problem_.facts)
-          grouped =
-              grouped || (f.predicate == t.group_predicate && f.args.size() == 2 && f.args[0] == o);
+          grouped = grouped || (f.predicate == t.group_predicate && f.args.size() == 2 && f.args[0] == o);
         if (!grouped) continue;
       }
       acts_.push_back({ti, o});
@@ -332,11 +318,9 @@ void PddlReader::list_activities() {
   }
   // Model order = the objects' declaration order (what the writer keeps).
   std::map<std::string, std::size_t> declared;
-  for (std::size_t i = 0; i < problem_.objects.size(); ++i)
-    declared.emplace(problem_.objects[i].first, i);
-  std::stable_sort(acts_.begin(), acts_.end(), [&](const ActivityRef& a, const ActivityRef& b) {
-    return declared[a.object] < declared[b.object];
-  });
+  for (std::size_t i = 0; i < problem_.objects.size(); ++i) declared.emplace(problem_.objects[i].first, i);
+  std::stable_sort(acts_.begin(), acts_.end(),
+                   [&](const ActivityRef& a, const ActivityRef& b) { return declared[a.object] < declared[b.object]; });
 }
 
 // The activities with their durations, and the action names they come from.
@@ -355,9 +339,7 @@ void PddlReader::add_activities() {
           found = true;
         }
       }
-      if (!found)
-        fail(where_, "init",
-             "no (= (" + t.function + " " + acts_[a].object + ") VALUE) for its duration");
+      if (!found) fail(where_, "init", "no (= (" + t.function + " " + acts_[a].object + ") VALUE) for its duration");
     }
     m.activities.push_back({acts_[a].object, t.action->name + " " + acts_[a].object, duration});
     names.objects.push_back(acts_[a].object);
@@ -386,11 +368,9 @@ void PddlReader::add_activities() {
 void PddlReader::read_enabled() {
   TaskModel& m = out_.model;
   const std::size_t k = out_.names.waypoints.size();
-  std::map<std::pair<std::string, std::string>, std::vector<ActivityId>>
-      by_availability;  // (predicate, object)
+  std::map<std::pair<std::string, std::string>, std::vector<ActivityId>> by_availability;  // (predicate, object)
   for (std::size_t a = 0; a < acts_.size(); ++a)
-    by_availability[{templates_[acts_[a].tmpl].available, acts_[a].object}].push_back(
-        ActivityId(a));
+    by_availability[{templates_[acts_[a].tmpl].available, acts_[a].object}].push_back(ActivityId(a));
   m.enabled.assign(k, {});
   for (const auto& f : problem_.facts) {
     if (f.args.size() != 2) continue;
@@ -424,8 +404,7 @@ void PddlReader::read_membership() {
 void PddlReader::read_goal() {
   std::vector<const Sexpr*> parts;
   if (problem_.goal.head() == "and") {
-    for (std::size_t i = 1; i < problem_.goal.items.size(); ++i)
-      parts.push_back(&problem_.goal.items[i]);
+    for (std::size_t i = 1; i < problem_.goal.items.size(); ++i) parts.push_back(&problem_.goal.items[i]);
   } else if (problem_.goal.is_list && !problem_.goal.items.empty()) {
     parts.push_back(&problem_.goal);
   }
@@ -443,14 +422,11 @@ void PddlReader::read_goal_part(const Sexpr& g, const std::set<std::string>& don
     RequirementGroup& rg = group(order);
     rg.activities = members_[order];
     const double kneed = number_atom(g.items[2], where_, "goal");
-    if (kneed < 0 || kneed != std::floor(kneed))
-      fail(where_, "goal", "expected a whole count in " + to_string(g));
+    if (kneed < 0 || kneed != std::floor(kneed)) fail(where_, "goal", "expected a whole count in " + to_string(g));
     rg.at_least = static_cast<std::uint32_t>(kneed);
   } else if (done_predicates.count(h) && g.items.size() == 2 && !g.items[1].is_list) {
     const auto a = activity_of(g.items[1].atom);
-    if (!a)
-      fail(where_, "goal",
-           to_string(g) + ": '" + g.items[1].atom + "' is not an activity any action can do");
+    if (!a) fail(where_, "goal", to_string(g) + ": '" + g.items[1].atom + "' is not an activity any action can do");
     std::string order = "goal";
     for (const auto& [o, list] : members_)
       if (std::find(list.begin(), list.end(), *a) != list.end()) order = o;
@@ -467,8 +443,7 @@ void PddlReader::read_goal_part(const Sexpr& g, const std::set<std::string>& don
     while (c != g.items[2].atom && steps <= problem_.facts.size()) {
       std::string next;
       for (const auto& f : problem_.facts_of("count_step"))
-        if (f.args.size() == 3 && f.args[0] == order && f.args[1] == c && f.args[2] != c)
-          next = f.args[2];
+        if (f.args.size() == 3 && f.args[0] == order && f.args[1] == c && f.args[2] != c) next = f.args[2];
       if (next.empty()) fail(where_, "goal", to_string(g) + ": no count_step chain leads there");
       c = next;
       ++steps;
@@ -506,8 +481,8 @@ void PddlReader::read_groups_and_precedence() {
 
 }  // namespace
 
-PddlTask model_from_pddl(const PddlDomain& domain, const PddlProblem& problem,
-                         const std::string& where, double cost_scale) {
+PddlTask model_from_pddl(const PddlDomain& domain, const PddlProblem& problem, const std::string& where,
+                         double cost_scale) {
   PddlTask out;
   PddlReader(domain, problem, where, out).read(cost_scale);
   return out;

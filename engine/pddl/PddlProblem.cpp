@@ -123,6 +123,8 @@ PddlProblem parse_pddl_problem(const std::string& text, const std::string& name)
   return p;
 }
 
-PddlProblem load_pddl_problem(const std::string& path) { return parse_pddl_problem(read_file(path), path); }
+PddlProblem load_pddl_problem(const std::string& path) {
+  return parse_pddl_problem(read_file(path), path);
+}
 
 }  // namespace taws

@@ -16,19 +16,16 @@ namespace {
 constexpr const char* kWhere = "PDDL export";
 constexpr const char* kGotoAction = "goto_waypoint";
 // Types and words a generated name must not take.
-const std::set<std::string> kReservedTypes = {"waypoint", "robot",  "order",
-                                              "count",    "object", "number"};
+const std::set<std::string> kReservedTypes = {"waypoint", "robot", "order", "count", "object", "number"};
 const std::set<std::string> kReservedWords = {
-    "and",        "or",         "not",      "imply",   "forall",   "exists",   "when",
-    "at",         "over",       "start",    "end",     "all",      "either",   "define",
-    "domain",     "problem",    "object",   "number",  "increase", "decrease", "assign",
-    "total-cost", "total-time", "minimize", "maximize"};
+    "and",      "or",       "not",    "imply",      "forall",     "exists",   "when",    "at",     "over",
+    "start",    "end",      "all",    "either",     "define",     "domain",   "problem", "object", "number",
+    "increase", "decrease", "assign", "total-cost", "total-time", "minimize", "maximize"};
 
 // "inspect_doughnut" -> "doughnut"; "scan" -> "scan_target".
 std::string type_of_action(const std::string& action) {
   const std::size_t cut = action.find('_');
-  std::string type = cut == std::string::npos || cut + 1 >= action.size() ? action + "_target"
-                                                                          : action.substr(cut + 1);
+  std::string type = cut == std::string::npos || cut + 1 >= action.size() ? action + "_target" : action.substr(cut + 1);
   if (kReservedTypes.count(type) || kReservedWords.count(type)) type += "_item";
   return type;
 }
@@ -127,13 +124,11 @@ struct Writer {
     if (durative()) d << "\t(visited ?wp - waypoint)\n";
     d << "\t(" << names.done << " ?e - " << at << ")\n";
     d << "\t(" << names.pending << " ?e - " << at << ")\n";
-    for (const auto& a : names.actions)
-      d << "\t(" << a.available << " ?from - waypoint ?e - " << a.type << ")\n";
+    for (const auto& a : names.actions) d << "\t(" << a.available << " ?from - waypoint ?e - " << a.type << ")\n";
     d << "\t(part_of ?e - " << at << " ?o - order)\n";
     if (precedence) d << "\t(before ?b ?a - " << at << ")\n";
     if (reachable_needed) d << "\t(reachable ?from ?to - waypoint)\n";
-    if (counting)
-      d << "\t(order_count ?o - order ?n - count)\n\t(count_step ?o - order ?n ?m - count)\n";
+    if (counting) d << "\t(order_count ?o - order ?n - count)\n\t(count_step ?o - order ?n ?m - count)\n";
     d << ")\n\n";
 
     const char* number = flavour == PddlFlavour::classical ? " - number" : "";
@@ -141,8 +136,7 @@ struct Writer {
     d << "\t(distance ?a ?b - waypoint)" << number << "\n";
     if (flavour != PddlFlavour::classical) d << "\t(order_complete ?o - order)\n";
     for (const auto& a : names.actions)
-      if (!a.constant_duration)
-        d << "\t(" << a.duration_function << " ?e - " << a.type << ")" << number << "\n";
+      if (!a.constant_duration) d << "\t(" << a.duration_function << " ?e - " << a.type << ")" << number << "\n";
     if (flavour != PddlFlavour::temporal) d << "\t(total-cost)" << number << "\n";
     d << ")\n\n";
   }
@@ -162,8 +156,7 @@ struct Writer {
     } else {
       d << "(:action " << kGotoAction << "\n";
       d << "\t:parameters (?v - robot ?from ?to - waypoint)\n";
-      d << "\t:precondition (and (robot_at ?v ?from)"
-        << (reachable_needed ? " (reachable ?from ?to)" : "") << ")\n";
+      d << "\t:precondition (and (robot_at ?v ?from)" << (reachable_needed ? " (reachable ?from ?to)" : "") << ")\n";
       d << "\t:effect (and (not (robot_at ?v ?from)) (robot_at ?v ?to) (increase (total-cost) "
            "(distance ?from ?to)))\n)\n\n";
     }
@@ -174,12 +167,10 @@ struct Writer {
     const std::string& at = names.activity_type;
     const std::string duration =
         a.constant_duration
-            ? (flavour == PddlFlavour::classical ? std::to_string(classical_cost(a.duration))
-                                                 : pddl_number(a.duration))
+            ? (flavour == PddlFlavour::classical ? std::to_string(classical_cost(a.duration)) : pddl_number(a.duration))
             : "(" + a.duration_function + " ?p)";
     const std::string wait =
-        precedence ? "(forall (?b - " + at + ") (imply (before ?b ?p) (" + names.done + " ?b)))"
-                   : "";
+        precedence ? "(forall (?b - " + at + ") (imply (before ?b ?p) (" + names.done + " ?b)))" : "";
     d << ";; " << a.action << ": an activity of the task, done from a waypoint that enables it\n";
     if (durative()) {
       // robot_at is released while the activity runs, so the one robot does one thing at a time.
@@ -203,8 +194,8 @@ struct Writer {
       d << "(:action " << a.action << "\n";
       d << "\t:parameters (?v - robot ?from - waypoint ?p - " << a.type << " ?o - order"
         << (counting ? " ?n ?m - count" : "") << ")\n";
-      d << "\t:precondition (and (robot_at ?v ?from) (" << a.available << " ?from ?p) ("
-        << names.pending << " ?p) (part_of ?p ?o)";
+      d << "\t:precondition (and (robot_at ?v ?from) (" << a.available << " ?from ?p) (" << names.pending
+        << " ?p) (part_of ?p ?o)";
       if (counting) d << " (order_count ?o ?n) (count_step ?o ?n ?m)";
       if (precedence) d << "\n\t\t" << wait;
       d << ")\n";
@@ -237,8 +228,7 @@ struct Writer {
     for (std::size_t a = 0; a < n;) {
       const std::string& type = names.actions[names.action_of[a]].type;
       p << "   ";
-      for (; a < n && names.actions[names.action_of[a]].type == type; ++a)
-        p << " " << names.objects[a];
+      for (; a < n && names.actions[names.action_of[a]].type == type; ++a) p << " " << names.objects[a];
       p << " - " << type << "\n";
     }
     p << "   ";
@@ -260,19 +250,16 @@ struct Writer {
     p << "(:init\n";
     p << "    (robot_at " << names.robot << " " << names.waypoints[0] << ")\n";
     for (std::size_t w = 0; w < k; ++w) {
-      if (!model.may_dwell[w])
-        continue;  // a hard preference forbids stopping there: nothing is doable
+      if (!model.may_dwell[w]) continue;  // a hard preference forbids stopping there: nothing is doable
       for (ActivityId a : model.enabled[w])
-        p << "    (" << names.actions[names.action_of[a]].available << " " << names.waypoints[w]
-          << " " << names.objects[a] << ")\n";
+        p << "    (" << names.actions[names.action_of[a]].available << " " << names.waypoints[w] << " "
+          << names.objects[a] << ")\n";
     }
     for (std::size_t a = 0; a < n; ++a)
       p << "    (part_of " << names.objects[a] << " " << names.group_object(ActivityId(a)) << ")\n";
-    for (std::size_t a = 0; a < n; ++a)
-      p << "    (" << names.pending << " " << names.objects[a] << ")\n";
+    for (std::size_t a = 0; a < n; ++a) p << "    (" << names.pending << " " << names.objects[a] << ")\n";
     for (const Precedence& pair : model.precedence)
-      p << "    (before " << names.objects[pair.before] << " " << names.objects[pair.after]
-        << ")\n";
+      p << "    (before " << names.objects[pair.before] << " " << names.objects[pair.after] << ")\n";
     if (flavour != PddlFlavour::classical) {
       for (const auto& g : names.groups) p << "    (= (order_complete " << g << ") 0)\n";
       if (!names.ungrouped.empty()) p << "    (= (order_complete " << names.ungrouped << ") 0)\n";
@@ -285,11 +272,9 @@ struct Writer {
         const std::uint32_t top = filler ? 0 : model.goal[g].at_least;
         p << "    (order_count " << o << " " << names.counters[0] << ")\n";
         for (std::uint32_t c = 0; c < top; ++c)
-          p << "    (count_step " << o << " " << names.counters[c] << " " << names.counters[c + 1]
-            << ")\n";
+          p << "    (count_step " << o << " " << names.counters[c] << " " << names.counters[c + 1] << ")\n";
         // Past k the count stays at k: more members may be done (e.g. as predecessors).
-        p << "    (count_step " << o << " " << names.counters[top] << " " << names.counters[top]
-          << ")\n";
+        p << "    (count_step " << o << " " << names.counters[top] << " " << names.counters[top] << ")\n";
       }
     }
     for (const auto& a : names.actions) {
@@ -297,9 +282,7 @@ struct Writer {
       for (ActivityId id : a.activities) {
         const double d = model.activities[id].duration;
         p << "    (= (" << a.duration_function << " " << names.objects[id] << ") "
-          << (flavour == PddlFlavour::classical ? std::to_string(classical_cost(d))
-                                                : pddl_number(d))
-          << ")\n";
+          << (flavour == PddlFlavour::classical ? std::to_string(classical_cost(d)) : pddl_number(d)) << ")\n";
       }
     }
     if (flavour != PddlFlavour::temporal) p << "    (= (total-cost) 0)\n";
@@ -307,12 +290,9 @@ struct Writer {
       for (std::size_t j = 0; j < k; ++j) {
         const float t = model.travel_time(WaypointId(i), WaypointId(j));
         if (i == j || !std::isfinite(t)) continue;
-        if (reachable_needed)
-          p << "    (reachable " << names.waypoints[i] << " " << names.waypoints[j] << ")\n";
+        if (reachable_needed) p << "    (reachable " << names.waypoints[i] << " " << names.waypoints[j] << ")\n";
         p << "    (= (distance " << names.waypoints[i] << " " << names.waypoints[j] << ") "
-          << (flavour == PddlFlavour::classical ? std::to_string(classical_cost(double(t)))
-                                                : pddl_number(t))
-          << ")\n";
+          << (flavour == PddlFlavour::classical ? std::to_string(classical_cost(double(t))) : pddl_number(t)) << ")\n";
       }
     }
     p << ")\n";
@@ -327,8 +307,7 @@ struct Writer {
       if (flavour != PddlFlavour::classical) {
         p << " (>= (order_complete " << names.groups[g] << ") " << group.at_least << ")";
       } else if (group.at_least == group.activities.size()) {
-        for (ActivityId a : group.activities)
-          p << " (" << names.done << " " << names.objects[a] << ")";
+        for (ActivityId a : group.activities) p << " (" << names.done << " " << names.objects[a] << ")";
       } else {
         p << " (order_count " << names.groups[g] << " " << names.counters[group.at_least] << ")";
       }
@@ -410,27 +389,24 @@ PddlNames make_pddl_names(const TaskModel& model, const PddlVocabulary& vocabula
   const std::size_t n = model.activities.size();
   if (vocabulary.actions.size() > n)
     fail(kWhere, "actions",
-         "the vocabulary names " + std::to_string(vocabulary.actions.size()) +
-             " activity actions but the model has " + std::to_string(n) + " activities");
+         "the vocabulary names " + std::to_string(vocabulary.actions.size()) + " activity actions but the model has " +
+             std::to_string(n) + " activities");
   PddlNames names;
   names.domain_name = pddl_name(vocabulary.domain_name, "domain");
   names.problem_name = pddl_name(vocabulary.problem_name, "problem");
   NameTable objects;
-  for (std::size_t w = 0; w < k; ++w)
-    names.waypoints.push_back(objects.claim("wp" + std::to_string(w)));
+  for (std::size_t w = 0; w < k; ++w) names.waypoints.push_back(objects.claim("wp" + std::to_string(w)));
   names.robot = objects.claim(pddl_name(vocabulary.robot, "robot"));
 
   // Templates in order of first use.
   names.action_of.resize(n);
   for (std::size_t a = 0; a < n; ++a) {
-    const std::string wanted = a < vocabulary.actions.size() && !vocabulary.actions[a].empty()
-                                   ? vocabulary.actions[a]
-                                   : kDefaultActivityAction;
+    const std::string wanted = a < vocabulary.actions.size() && !vocabulary.actions[a].empty() ? vocabulary.actions[a]
+                                                                                               : kDefaultActivityAction;
     const std::string action = pddl_name(wanted, "do");
     if (action == kGotoAction)
       fail(kWhere, "actions",
-           "activity '" + model.activities[a].id +
-               "': the action name goto_waypoint is reserved for travel");
+           "activity '" + model.activities[a].id + "': the action name goto_waypoint is reserved for travel");
     auto found = names.action(action);
     if (!found) {
       PddlActionNames t;
@@ -452,9 +428,8 @@ PddlNames make_pddl_names(const TaskModel& model, const PddlVocabulary& vocabula
     if (!t.constant_duration) t.duration_function = t.action + "_duration";
   }
   // The reference names for the inspection of one kind of thing; generic ones otherwise.
-  const bool all_inspections =
-      std::all_of(names.actions.begin(), names.actions.end(),
-                  [](const PddlActionNames& t) { return t.action.rfind("inspect_", 0) == 0; });
+  const bool all_inspections = std::all_of(names.actions.begin(), names.actions.end(),
+                                           [](const PddlActionNames& t) { return t.action.rfind("inspect_", 0) == 0; });
   if (!all_inspections) {
     names.pending = "not_done";
     names.done = "done";
@@ -468,9 +443,8 @@ PddlNames make_pddl_names(const TaskModel& model, const PddlVocabulary& vocabula
       names.activity_type += "_item";
   }
   // Predicate names must not collide with one another.
-  std::set<std::string> predicates = {"robot_at",   "visited",   "part_of",
-                                      "before",     "reachable", "order_count",
-                                      "count_step", names.done,  names.pending};
+  std::set<std::string> predicates = {"robot_at",    "visited",    "part_of",  "before",     "reachable",
+                                      "order_count", "count_step", names.done, names.pending};
   for (const auto& t : names.actions) {
     if (!predicates.insert(t.available).second)
       fail(kWhere, "actions",
@@ -490,22 +464,20 @@ PddlNames make_pddl_names(const TaskModel& model, const PddlVocabulary& vocabula
   }
   if (std::find(names.group_of.begin(), names.group_of.end(), -1) != names.group_of.end())
     names.ungrouped = objects.claim("ungrouped");
-  for (std::uint32_t c = 0; c <= top; ++c)
-    names.counters.push_back(objects.claim("n" + std::to_string(c)));
+  for (std::uint32_t c = 0; c <= top; ++c) names.counters.push_back(objects.claim("n" + std::to_string(c)));
   return names;
 }
 
 PddlText write_pddl(const TaskModel& model, const PddlNames& names, PddlFlavour flavour) {
   validate_model(model);
-  if (names.waypoints.size() != model.waypoint_count() ||
-      names.objects.size() != model.activities.size() || names.groups.size() != model.goal.size())
+  if (names.waypoints.size() != model.waypoint_count() || names.objects.size() != model.activities.size() ||
+      names.groups.size() != model.goal.size())
     fail(kWhere, "names", "the PDDL names were made for another model");
   Writer w{model, names, flavour};
   for (float t : model.travel) w.reachable_needed = w.reachable_needed || !std::isfinite(t);
   w.precedence = !model.precedence.empty();
   if (flavour == PddlFlavour::classical) {
-    for (const auto& g : model.goal)
-      w.counting = w.counting || (g.at_least > 0 && g.at_least < g.activities.size());
+    for (const auto& g : model.goal) w.counting = w.counting || (g.at_least > 0 && g.at_least < g.activities.size());
   }
   return {w.domain(), w.problem()};
 }

@@ -77,8 +77,7 @@ bool read_tail(std::string_view s, PlanAction& a) {
   const std::size_t close = s.find(']');
   if (close == std::string_view::npos) return false;
   std::string_view inside = trim(s.substr(1, close - 1));
-  if (inside.size() >= 2 && (inside[0] == 'D' || inside[0] == 'd') && inside[1] == ':')
-    inside.remove_prefix(2);
+  if (inside.size() >= 2 && (inside[0] == 'D' || inside[0] == 'd') && inside[1] == ':') inside.remove_prefix(2);
   const auto d = read_number(inside);
   if (!d) return false;
   a.duration = *d;
@@ -90,8 +89,7 @@ std::optional<PlanAction> timed_line(std::string_view line, std::size_t number) 
   PlanAction a;
   a.line = number;
   std::string_view s = trim(line);
-  if (s.empty() || !(std::isdigit(static_cast<unsigned char>(s.front())) || s.front() == '.'))
-    return std::nullopt;
+  if (s.empty() || !(std::isdigit(static_cast<unsigned char>(s.front())) || s.front() == '.')) return std::nullopt;
   const auto t = read_number(s);
   if (!t || *t < 0) return std::nullopt;
   s = trim(s);
@@ -180,8 +178,8 @@ PlanText read_plan_text(std::string_view text, const std::string& name) {
   return out;
 }
 
-MappedPlan map_plan(const std::vector<PlanAction>& actions, const TaskModel& model,
-                    const PddlNames& names, bool use_times) {
+MappedPlan map_plan(const std::vector<PlanAction>& actions, const TaskModel& model, const PddlNames& names,
+                    bool use_times) {
   MappedPlan out;
   const auto refuse = [&](const PlanAction& a, const std::string& why) {
     out.ok = false;
@@ -189,14 +187,12 @@ MappedPlan map_plan(const std::vector<PlanAction>& actions, const TaskModel& mod
     return out;
   };
   const bool timed =
-      use_times && std::all_of(actions.begin(), actions.end(),
-                               [](const PlanAction& a) { return a.start.has_value(); });
+      use_times && std::all_of(actions.begin(), actions.end(), [](const PlanAction& a) { return a.start.has_value(); });
   std::vector<PlanStep> steps;
   for (const PlanAction& a : actions) {
     PlanStep step;
     if (a.args.size() < 3)
-      return refuse(a, "expected at least 3 arguments (robot, waypoint, ...), got " +
-                           std::to_string(a.args.size()));
+      return refuse(a, "expected at least 3 arguments (robot, waypoint, ...), got " + std::to_string(a.args.size()));
     if (a.args[0] != names.robot)
       return refuse(a, "robot '" + a.args[0] + "' is not the task's robot '" + names.robot + "'");
     const auto from = names.waypoint(a.args[1]);
@@ -210,9 +206,7 @@ MappedPlan map_plan(const std::vector<PlanAction>& actions, const TaskModel& mod
       step.duration = double(model.travel_time(*from, *to));
     } else {
       const auto action = names.action(a.name);
-      if (!action)
-        return refuse(
-            a, "unknown action (the task's actions: goto_waypoint and its activity templates)");
+      if (!action) return refuse(a, "unknown action (the task's actions: goto_waypoint and its activity templates)");
       std::optional<ActivityId> found;
       std::string other;
       for (std::size_t i = 0; i < names.objects.size(); ++i) {
@@ -231,11 +225,9 @@ MappedPlan map_plan(const std::vector<PlanAction>& actions, const TaskModel& mod
         bool member = false;
         for (std::size_t g = 0; g < model.goal.size() && g < names.groups.size(); ++g)
           if (names.groups[g] == a.args[3])
-            member = member ||
-                     std::find(model.goal[g].activities.begin(), model.goal[g].activities.end(),
-                               *found) != model.goal[g].activities.end();
-        if (!member)
-          return refuse(a, "'" + a.args[2] + "' is part of " + order + ", not '" + a.args[3] + "'");
+            member = member || std::find(model.goal[g].activities.begin(), model.goal[g].activities.end(), *found) !=
+                                   model.goal[g].activities.end();
+        if (!member) return refuse(a, "'" + a.args[2] + "' is part of " + order + ", not '" + a.args[3] + "'");
       }
       step.kind = PlanStep::Kind::act;
       step.from = step.to = *from;
@@ -278,8 +270,7 @@ std::string write_timed_plan(const Plan& plan, const PddlNames& names) {
     end = start + round3(s.duration);
     std::string action;
     if (s.kind == PlanStep::Kind::go) {
-      action = "(goto_waypoint " + names.robot + " " + names.waypoints[s.from] + " " +
-               names.waypoints[s.to] + ")";
+      action = "(goto_waypoint " + names.robot + " " + names.waypoints[s.from] + " " + names.waypoints[s.to] + ")";
     } else {
       action = "(" + names.actions[names.action_of[s.activity]].action + " " + names.robot + " " +
                names.waypoints[s.to] + " " + names.objects[s.activity];
@@ -291,9 +282,8 @@ std::string write_timed_plan(const Plan& plan, const PddlNames& names) {
   return out;
 }
 
-ExternalPlanCheck check_external_plan(const std::vector<PlanAction>& actions,
-                                      const TaskModel& model, const PddlNames& names,
-                                      bool use_times, double tolerance) {
+ExternalPlanCheck check_external_plan(const std::vector<PlanAction>& actions, const TaskModel& model,
+                                      const PddlNames& names, bool use_times, double tolerance) {
   ExternalPlanCheck out;
   MappedPlan mapped = map_plan(actions, model, names, use_times);
   if (!mapped.ok) {

@@ -66,7 +66,8 @@ struct Parser {
       ++pos;
     }
     e.atom.reserve(pos - start);
-    for (std::size_t i = start; i < pos; ++i) e.atom.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(text[i]))));
+    for (std::size_t i = start; i < pos; ++i)
+      e.atom.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(text[i]))));
     return e;
   }
 };

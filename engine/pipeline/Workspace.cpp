@@ -30,7 +30,8 @@ std::vector<const Plugin*> views(const std::vector<std::unique_ptr<Plugin>>& plu
 }
 
 // A roadmap with nodes and edges added, keeping the provenance of the one it extends.
-std::shared_ptr<const Roadmap> extended(const Roadmap& base, std::vector<double> coords, const std::vector<Edge>& edges) {
+std::shared_ptr<const Roadmap> extended(const Roadmap& base, std::vector<double> coords,
+                                        const std::vector<Edge>& edges) {
   auto out = std::make_shared<Roadmap>(base.dimension(), std::move(coords), edges, base.start());
   out->provenance = base.provenance;
   return out;
@@ -57,8 +58,12 @@ std::vector<Edge> join(const CollisionChecker& checker, const double* q, NodeId 
 
 }  // namespace
 
-const char* to_string(WaypointMode mode) { return enum_text<WaypointMode>(kWaypointModes, mode); }
-std::optional<WaypointMode> parse_waypoint_mode(std::string_view t) { return enum_parse<WaypointMode>(kWaypointModes, t); }
+const char* to_string(WaypointMode mode) {
+  return enum_text<WaypointMode>(kWaypointModes, mode);
+}
+std::optional<WaypointMode> parse_waypoint_mode(std::string_view t) {
+  return enum_parse<WaypointMode>(kWaypointModes, t);
+}
 
 // ------------------------------------------------------------------ stages --
 
@@ -78,8 +83,9 @@ Scene load_scene(const RunOptions& o, DeviceKind device) {
     scene.map = std::move(map);
   }
   if (o.robot.start.size() != scene.checker->dimension()) {
-    fail(o.origin, "robot.start", "expected " + std::to_string(scene.checker->dimension()) + " coordinates, got " +
-                                      std::to_string(o.robot.start.size()));
+    fail(o.origin, "robot.start",
+         "expected " + std::to_string(scene.checker->dimension()) + " coordinates, got " +
+             std::to_string(o.robot.start.size()));
   }
   return scene;
 }
@@ -139,13 +145,14 @@ PluginSet::PluginSet(const RunOptions& o, const CollisionChecker& checker)
     host_ = std::make_unique<PluginHost>(&checker, o.base_dir, o.plugins.calls);
   }
   for (const PluginSpec& spec : o.activities) {
-    activities_.push_back(std::make_unique<ActivityPlugin>(registry_->find(PluginKind::activity, spec.plugin, spec.library),
-                                                           spec.instance_name(), spec.options, *host_, spec.where));
+    activities_.push_back(
+        std::make_unique<ActivityPlugin>(registry_->find(PluginKind::activity, spec.plugin, spec.library),
+                                         spec.instance_name(), spec.options, *host_, spec.where));
   }
   for (const PluginSpec& spec : o.preferences) {
-    preferences_.push_back(std::make_unique<PreferencePlugin>(
-        registry_->find(PluginKind::preference, spec.plugin, spec.library), spec.instance_name(), spec.options, *host_,
-        spec.where));
+    preferences_.push_back(
+        std::make_unique<PreferencePlugin>(registry_->find(PluginKind::preference, spec.plugin, spec.library),
+                                           spec.instance_name(), spec.options, *host_, spec.where));
   }
 }
 
@@ -155,10 +162,15 @@ PluginSet::~PluginSet() {
   preferences_.clear();
 }
 
-std::vector<const ActivityPlugin*> PluginSet::activity_views() const { return views(activities_); }
-std::vector<const PreferencePlugin*> PluginSet::preference_views() const { return views(preferences_); }
+std::vector<const ActivityPlugin*> PluginSet::activity_views() const {
+  return views(activities_);
+}
+std::vector<const PreferencePlugin*> PluginSet::preference_views() const {
+  return views(preferences_);
+}
 
-RoadmapScores score_roadmap(const Roadmap& roadmap, const PluginSet& plugins, DeviceKind device, const StopToken& stop) {
+RoadmapScores score_roadmap(const Roadmap& roadmap, const PluginSet& plugins, DeviceKind device,
+                            const StopToken& stop) {
   // On the GPU the instances with host-evaluated primitives are scored by its kernels.
   return RoadmapScores::compute(roadmap, plugins.activity_views(), plugins.preference_views(), device, stop);
 }
@@ -231,7 +243,8 @@ Workspace::Workspace(RunOptions options, const StopToken& stop, WorkspaceOptions
 Workspace::~Workspace() = default;
 
 void Workspace::rescore() {
-  scores_ = std::make_shared<const RoadmapScores>(score_roadmap(*roadmap_, *plugins_, device_, stop_.without_deadline()));
+  scores_ =
+      std::make_shared<const RoadmapScores>(score_roadmap(*roadmap_, *plugins_, device_, stop_.without_deadline()));
 }
 
 PddlVocabulary Workspace::pddl_vocabulary() const {
@@ -282,7 +295,9 @@ void Workspace::densify() {
     checker.check_points(block, valid);
     std::vector<double> configs;
     for (std::size_t i = 0; i < kBatch; ++i)
-      if (valid[i]) configs.insert(configs.end(), block.begin() + std::ptrdiff_t(i * dim), block.begin() + std::ptrdiff_t((i + 1) * dim));
+      if (valid[i])
+        configs.insert(configs.end(), block.begin() + std::ptrdiff_t(i * dim),
+                       block.begin() + std::ptrdiff_t((i + 1) * dim));
     const std::size_t m = configs.size() / dim;
     if (m == 0) continue;
     // Hard preferences first: only places where the robot may stop count.

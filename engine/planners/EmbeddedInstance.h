@@ -24,8 +24,12 @@ struct Cost {
   double duration = 0.0;
 };
 
-inline Cost operator+(Cost a, Cost b) { return {a.penalty + b.penalty, a.duration + b.duration}; }
-inline Cost operator-(Cost a, Cost b) { return {a.penalty - b.penalty, a.duration - b.duration}; }
+inline Cost operator+(Cost a, Cost b) {
+  return {a.penalty + b.penalty, a.duration + b.duration};
+}
+inline Cost operator-(Cost a, Cost b) {
+  return {a.penalty - b.penalty, a.duration - b.duration};
+}
 
 // Infinite operands (an unset bound) do not widen the tolerance.
 inline double penalty_slack(double a, double b) {
@@ -70,9 +74,9 @@ struct Step {
 using Sequence = std::vector<Step>;
 
 struct Group {
-  std::size_t index = 0;             // in model.goal
-  std::vector<ActivityId> members;   // doable members only
-  std::uint32_t need = 0;            // at_least (> 0)
+  std::size_t index = 0;            // in model.goal
+  std::vector<ActivityId> members;  // doable members only
+  std::uint32_t need = 0;           // at_least (> 0)
 };
 
 struct Instance {

@@ -3,10 +3,10 @@
 #include <utility>
 #include <vector>
 
-#include "taws/core/Error.h"
 #include "planners/EmbeddedInstance.h"
 #include "planners/SubsetDp.h"
 #include "planners/VisitSearch.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 
@@ -34,7 +34,9 @@ Plan make_plan(const TaskModel& model, const embedded::Sequence& sequence) {
   return evaluate_plan(model, std::move(steps));
 }
 
-embedded::Cost cost_of(const Plan& plan) { return {plan.penalty, plan.duration}; }
+embedded::Cost cost_of(const Plan& plan) {
+  return {plan.penalty, plan.duration};
+}
 
 }  // namespace
 

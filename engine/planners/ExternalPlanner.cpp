@@ -9,11 +9,11 @@
 #include <fstream>
 #include <map>
 
+#include "planners/Subprocess.h"
 #include "taws/core/Error.h"
 #include "taws/core/Log.h"
 #include "taws/pddl/PlanParser.h"
 #include "taws/planners/EmbeddedPlanner.h"
-#include "planners/Subprocess.h"
 
 namespace taws {
 
@@ -42,8 +42,7 @@ class PrivateDir {
   PrivateDir() {
     std::string pattern = (std::filesystem::temp_directory_path() / "taws-planner-XXXXXX").string();
     if (!::mkdtemp(pattern.data()))
-      throw Error("external planner: cannot create a temporary directory: " +
-                  std::string(strerror(errno)));
+      throw Error("external planner: cannot create a temporary directory: " + std::string(strerror(errno)));
     path_ = pattern;
   }
   ~PrivateDir() {
@@ -89,10 +88,8 @@ std::string last_line(const std::string& s) {
     b = b == std::string::npos ? 0 : b + 1;
     std::string line = s.substr(b, end - b);
     while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.front())))
-      line.erase(line.begin());
-    if (!line.empty())
-      return line.size() > kQuotedLine ? line.substr(0, kQuotedLine) + "..." : line;
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.front()))) line.erase(line.begin());
+    if (!line.empty()) return line.size() > kQuotedLine ? line.substr(0, kQuotedLine) + "..." : line;
     if (b == 0) break;
     end = b - 1;
   }
@@ -111,8 +108,7 @@ std::optional<long> plan_file_number(std::string name) {
     }
   }
   if (name == "plan") return -1;
-  if (name.size() < 6 || name.rfind("plan", 0) != 0 || (name[4] != '.' && name[4] != '_'))
-    return std::nullopt;
+  if (name.size() < 6 || name.rfind("plan", 0) != 0 || (name[4] != '.' && name[4] != '_')) return std::nullopt;
   if (name.find_first_not_of("0123456789", 5) != std::string::npos) return std::nullopt;
   return std::strtol(name.c_str() + 5, nullptr, 10);
 }
@@ -166,9 +162,8 @@ const char* to_string(PlannerPreset preset) {
 }
 
 std::optional<PlannerPreset> parse_planner_preset(std::string_view text) {
-  for (PlannerPreset p :
-       {PlannerPreset::popf, PlannerPreset::optic, PlannerPreset::lpg, PlannerPreset::fast_downward,
-        PlannerPreset::enhsp, PlannerPreset::custom})
+  for (PlannerPreset p : {PlannerPreset::popf, PlannerPreset::optic, PlannerPreset::lpg, PlannerPreset::fast_downward,
+                          PlannerPreset::enhsp, PlannerPreset::custom})
     if (text == to_string(p)) return p;
   return std::nullopt;
 }
@@ -198,8 +193,7 @@ std::string preset_template(PlannerPreset preset, std::string_view binary) {
       return "{bin} --plan-file {plan} {domain} {problem} --search astar(lmcut())";
     case PlannerPreset::enhsp: {
       const bool jar = binary.size() >= 4 && binary.substr(binary.size() - 4) == ".jar";
-      return std::string(jar ? "java -jar " : "") +
-             "{bin} -o {domain} -f {problem} -planout {plan}";
+      return std::string(jar ? "java -jar " : "") + "{bin} -o {domain} -f {problem} -planout {plan}";
     }
     case PlannerPreset::custom:
       return "";
@@ -207,8 +201,7 @@ std::string preset_template(PlannerPreset preset, std::string_view binary) {
   return "";
 }
 
-std::vector<std::string> planner_argv(std::string_view command_template,
-                                      const PlannerFiles& files) {
+std::vector<std::string> planner_argv(std::string_view command_template, const PlannerFiles& files) {
   const std::string where = "planner command '" + std::string(command_template) + "'";
   // Tokens first (so a substituted path with spaces stays one argument), then placeholders.
   std::vector<std::string> tokens;
@@ -259,8 +252,7 @@ std::vector<std::string> planner_argv(std::string_view command_template,
       const std::string key = t.substr(i + 1, close - i - 1);
       const auto it = values.find(key);
       if (it == values.end() || (key == "bin" && files.bin.empty()))
-        throw Error(where + ": unknown placeholder {" + key +
-                    "} (expected {domain}, {problem}, {plan}, {dir}" +
+        throw Error(where + ": unknown placeholder {" + key + "} (expected {domain}, {problem}, {plan}, {dir}" +
                     (files.bin.empty() ? "" : ", {bin}") + ")");
       out += *it->second;
       i = close;
@@ -281,9 +273,8 @@ ExternalPlanner::ExternalPlanner(ExternalPlannerOptions options) : options_(std:
     template_ = preset_template(options_.preset, c);
   }
   // Parse once now so a bad template fails before any planning.
-  PlannerFiles probe{
-      options_.preset == PlannerPreset::custom || c.find('{') != std::string::npos ? "" : c, "d",
-      "p", "o", "t"};
+  PlannerFiles probe{options_.preset == PlannerPreset::custom || c.find('{') != std::string::npos ? "" : c, "d", "p",
+                     "o", "t"};
   planner_argv(template_, probe);
 }
 
@@ -300,15 +291,13 @@ struct Outcome {
 };
 
 // The call's files copied to keep_dir/call-N for inspection; a failure is only logged.
-void keep_call_files(const std::filesystem::path& dir, const std::filesystem::path& keep_dir,
-                     std::size_t call, const std::string& who) {
+void keep_call_files(const std::filesystem::path& dir, const std::filesystem::path& keep_dir, std::size_t call,
+                     const std::string& who) {
   std::error_code ec;
   const auto target = keep_dir / ("call-" + std::to_string(call));
   std::filesystem::create_directories(target, ec);
-  std::filesystem::copy(dir, target,
-                        std::filesystem::copy_options::recursive |
-                            std::filesystem::copy_options::overwrite_existing,
-                        ec);
+  std::filesystem::copy(
+      dir, target, std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing, ec);
   if (ec) log_warning(who + ": cannot keep its files in " + target.string() + ": " + ec.message());
 }
 
@@ -331,13 +320,11 @@ std::vector<Candidate> plan_file_candidates(const std::filesystem::path& dir, st
 // The newest candidate the validator accepts. A finished planner's last plan is its answer; a
 // killed one's last may be cut short, so fall back. `rejection`: why the newest was rejected.
 std::optional<Plan> accepted_plan(const std::vector<Candidate>& candidates, const TaskModel& model,
-                                  const PddlNames& names, bool use_times, bool stopped,
-                                  std::string& rejection) {
+                                  const PddlNames& names, bool use_times, bool stopped, std::string& rejection) {
   for (std::size_t i = candidates.size(); i-- > 0;) {
     const Candidate& c = candidates[i];
-    const ExternalPlanCheck check = c.unreadable.empty()
-                                        ? check_external_plan(c.actions, model, names, use_times)
-                                        : ExternalPlanCheck{false, c.unreadable, {}};
+    const ExternalPlanCheck check = c.unreadable.empty() ? check_external_plan(c.actions, model, names, use_times)
+                                                         : ExternalPlanCheck{false, c.unreadable, {}};
     if (check.valid) return check.plan;
     if (rejection.empty()) rejection = c.source + ": " + check.reason;
     if (!stopped) break;
@@ -351,27 +338,23 @@ std::optional<Outcome> exit_outcome(const std::string& who, bool fd, const Subpr
   if (!unsolvable.empty()) return Outcome{PlanStatus::unsolvable, who + ": " + unsolvable};
   if (fd && (run.exit_code == kFdTranslateUnsolvable || run.exit_code == kFdSearchUnsolvable ||
              run.exit_code == kFdSearchUnsolvedIncomplete))
-    return Outcome{PlanStatus::unsolvable,
-                   who + ": exit code " + std::to_string(run.exit_code) + " (no plan exists)"};
+    return Outcome{PlanStatus::unsolvable, who + ": exit code " + std::to_string(run.exit_code) + " (no plan exists)"};
   if (fd && (run.exit_code == kFdTranslateOutOfTime || run.exit_code == kFdSearchOutOfTime))
-    return Outcome{PlanStatus::timeout, who + ": its own time limit ran out (exit code " +
-                                            std::to_string(run.exit_code) + ")"};
-  if (run.exit_code == kTimeoutCommandExpired)
     return Outcome{PlanStatus::timeout,
-                   who + ": its own time limit ran out (exit code 124, as `timeout` reports)"};
+                   who + ": its own time limit ran out (exit code " + std::to_string(run.exit_code) + ")"};
+  if (run.exit_code == kTimeoutCommandExpired)
+    return Outcome{PlanStatus::timeout, who + ": its own time limit ran out (exit code 124, as `timeout` reports)"};
   // Out of memory is capacity too: the anytime loop should shrink the sample, as after a timeout.
   if (fd && (run.exit_code == kFdTranslateOutOfMemory || run.exit_code == kFdSearchOutOfMemory ||
              run.exit_code == kFdSearchOutOfMemoryAndTime))
-    return Outcome{PlanStatus::timeout,
-                   who + ": out of memory (exit code " + std::to_string(run.exit_code) + ")"};
+    return Outcome{PlanStatus::timeout, who + ": out of memory (exit code " + std::to_string(run.exit_code) + ")"};
   return std::nullopt;
 }
 
 // What a call without an accepted plan comes to: the validator's rejection, the planner's own
 // verdict, or how the process ended.
-Outcome no_plan_outcome(const std::string& who, const ExternalPlannerOptions& options,
-                        const SubprocessResult& run, const StopToken& stop,
-                        const PlannerOutput& printed, const std::string& out,
+Outcome no_plan_outcome(const std::string& who, const ExternalPlannerOptions& options, const SubprocessResult& run,
+                        const StopToken& stop, const PlannerOutput& printed, const std::string& out,
                         const std::string& err, const std::string& rejection) {
   const bool stopped = run.killed_at_deadline || run.output_overflow;
   if (!rejection.empty() && !stopped)
@@ -384,27 +367,22 @@ Outcome no_plan_outcome(const std::string& who, const ExternalPlannerOptions& op
     if (std::optional<Outcome> o = exit_outcome(who, fd, run, unsolvable)) return std::move(*o);
   }
   if (run.output_overflow)
-    return {PlanStatus::error, who + ": stopped after more than " +
-                                   std::to_string(options.output_limit_bytes >> 20) +
-                                   " MiB of output"};
+    return {PlanStatus::error,
+            who + ": stopped after more than " + std::to_string(options.output_limit_bytes >> 20) + " MiB of output"};
   if (run.killed_at_deadline) {
-    std::string m =
-        who + (stop.interrupted() ? ": interrupted" : ": no plan within the time limit");
+    std::string m = who + (stop.interrupted() ? ": interrupted" : ": no plan within the time limit");
     if (!rejection.empty()) m += " (last printed plan rejected: " + rejection + ")";
     return {PlanStatus::timeout, m};
   }
   const std::string said = last_line(err).empty() ? last_line(out) : last_line(err);
   if (!run.exited && run.signal == SIGXCPU)
-    return {PlanStatus::timeout,
-            who + ": its CPU time limit ran out (" + signal_name(run.signal) + ")"};
+    return {PlanStatus::timeout, who + ": its CPU time limit ran out (" + signal_name(run.signal) + ")"};
   if (!run.exited)
-    return {PlanStatus::error,
-            who + ": ended by " + signal_name(run.signal) + (said.empty() ? "" : ": " + said)};
+    return {PlanStatus::error, who + ": ended by " + signal_name(run.signal) + (said.empty() ? "" : ": " + said)};
   if (run.exit_code != 0)
-    return {PlanStatus::error, who + ": exit code " + std::to_string(run.exit_code) +
-                                   (said.empty() ? "" : ": " + said)};
-  return {PlanStatus::error,
-          who + ": finished without a plan" + (said.empty() ? "" : ": " + said)};
+    return {PlanStatus::error,
+            who + ": exit code " + std::to_string(run.exit_code) + (said.empty() ? "" : ": " + said)};
+  return {PlanStatus::error, who + ": finished without a plan" + (said.empty() ? "" : ": " + said)};
 }
 
 }  // namespace
@@ -442,16 +420,15 @@ PlannerResult ExternalPlanner::solve(const TaskModel& model, const StopToken& st
   } catch (const Error& e) {
     return done(PlanStatus::error, e.what());
   }
-  const std::filesystem::path domain = dir->path() / "domain.pddl",
-                              problem = dir->path() / "problem.pddl", plan = dir->path() / "plan";
+  const std::filesystem::path domain = dir->path() / "domain.pddl", problem = dir->path() / "problem.pddl",
+                              plan = dir->path() / "plan";
   std::vector<std::string> argv;
   try {
     write_scratch(domain, text.domain);
     write_scratch(problem, text.problem);
-    const bool uses_bin =
-        options_.preset != PlannerPreset::custom && options_.command.find('{') == std::string::npos;
-    argv = planner_argv(template_, {uses_bin ? options_.command : "", domain.string(),
-                                    problem.string(), plan.string(), dir->path().string()});
+    const bool uses_bin = options_.preset != PlannerPreset::custom && options_.command.find('{') == std::string::npos;
+    argv = planner_argv(template_, {uses_bin ? options_.command : "", domain.string(), problem.string(), plan.string(),
+                                    dir->path().string()});
   } catch (const Error& e) {
     return done(PlanStatus::error, who + ": " + e.what());
   }
@@ -465,14 +442,12 @@ PlannerResult ExternalPlanner::solve(const TaskModel& model, const StopToken& st
   so.output_limit_bytes = options_.output_limit_bytes;
   const SubprocessResult run = run_subprocess(argv, stop, so);
   if (!options_.keep_dir.empty()) keep_call_files(dir->path(), options_.keep_dir, calls_, who);
-  if (!run.started)
-    return done(PlanStatus::error, who + ": cannot run '" + argv[0] + "': " + run.start_error);
+  if (!run.started) return done(PlanStatus::error, who + ": cannot run '" + argv[0] + "': " + run.start_error);
   const std::string out = read_bounded(so.stdout_file, options_.output_limit_bytes);
   const std::string err = read_bounded(so.stderr_file, options_.output_limit_bytes);
   last_output_ = tail(out, kOutputTail) + tail(err, kOutputTail);
   if (run.group_left_running)
-    log_warning(who + ": processes of its group outlived SIGKILL (pgid " + std::to_string(run.pid) +
-                ")");
+    log_warning(who + ": processes of its group outlived SIGKILL (pgid " + std::to_string(run.pid) + ")");
 
   // Candidate plans, oldest first: the plan files it wrote, else the plans it printed.
   std::vector<Candidate> candidates = plan_file_candidates(dir->path(), options_.output_limit_bytes);
@@ -483,8 +458,8 @@ PlannerResult ExternalPlanner::solve(const TaskModel& model, const StopToken& st
   }
   const bool stopped = run.killed_at_deadline || run.output_overflow;
   std::string rejection;
-  if (std::optional<Plan> p = accepted_plan(candidates, model, names,
-                                            flavour() == PddlFlavour::temporal, stopped, rejection)) {
+  if (std::optional<Plan> p =
+          accepted_plan(candidates, model, names, flavour() == PddlFlavour::temporal, stopped, rejection)) {
     result.plan = std::move(*p);
     return done(PlanStatus::solved);
   }

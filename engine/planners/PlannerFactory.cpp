@@ -9,8 +9,12 @@ namespace {
 constexpr EnumName<PlannerKind> kKinds[] = {{PlannerKind::embedded, "embedded"}, {PlannerKind::external, "external"}};
 }  // namespace
 
-const char* to_string(PlannerKind kind) { return enum_text<PlannerKind>(kKinds, kind); }
-std::optional<PlannerKind> parse_planner_kind(std::string_view text) { return enum_parse<PlannerKind>(kKinds, text); }
+const char* to_string(PlannerKind kind) {
+  return enum_text<PlannerKind>(kKinds, kind);
+}
+std::optional<PlannerKind> parse_planner_kind(std::string_view text) {
+  return enum_parse<PlannerKind>(kKinds, text);
+}
 
 std::string resolve_planner_command(PlannerPreset preset, const std::string& command,
                                     const std::filesystem::path& base_dir) {

@@ -32,8 +32,7 @@ constexpr auto kLongestPoll = std::chrono::milliseconds(10);
 // How long to wait for the group to vanish after SIGKILL (zombies excluded).
 constexpr double kGroupGoneSeconds = 5.0;
 // Signals a planner must see with their default action even if taws changed them.
-constexpr int kDefaultSignals[] = {SIGPIPE, SIGINT,  SIGTERM, SIGHUP, SIGQUIT,
-                                   SIGCHLD, SIGALRM, SIGUSR1, SIGUSR2};
+constexpr int kDefaultSignals[] = {SIGPIPE, SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGCHLD, SIGALRM, SIGUSR1, SIGUSR2};
 
 std::uint64_t bytes_in(const std::filesystem::path& p) {
   struct stat st {};
@@ -147,8 +146,7 @@ void configure_spawn(SpawnSetup& setup, const SubprocessOptions& options) {
   ::posix_spawn_file_actions_addclosefrom_np(&setup.actions_, STDERR_FILENO + 1);
 #endif
   // A new process group (pgid = its pid), an empty signal mask, default signal actions.
-  ::posix_spawnattr_setflags(
-      &setup.attr_, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  ::posix_spawnattr_setflags(&setup.attr_, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
   ::posix_spawnattr_setpgroup(&setup.attr_, 0);
   sigset_t mask;
   sigemptyset(&mask);
@@ -170,8 +168,7 @@ bool watch(pid_t pid, const PidFd& pidfd, const StopToken& stop, const Subproces
       r.killed_at_deadline = true;
       return false;
     }
-    if (bytes_in(options.stdout_file) + bytes_in(options.stderr_file) >
-        options.output_limit_bytes) {
+    if (bytes_in(options.stdout_file) + bytes_in(options.stderr_file) > options.output_limit_bytes) {
       r.output_overflow = true;
       return false;
     }
@@ -238,10 +235,9 @@ SubprocessResult run_subprocess(const std::vector<std::string>& argv, const Stop
 
   pid_t pid = -1;
   const bool search_path = program.find('/') == std::string::npos;
-  const int rc = search_path ? ::posix_spawnp(&pid, program.c_str(), &setup.actions_, &setup.attr_,
-                                              args.data(), environ)
-                             : ::posix_spawn(&pid, program.c_str(), &setup.actions_, &setup.attr_,
-                                             args.data(), environ);
+  const int rc = search_path
+                     ? ::posix_spawnp(&pid, program.c_str(), &setup.actions_, &setup.attr_, args.data(), environ)
+                     : ::posix_spawn(&pid, program.c_str(), &setup.actions_, &setup.attr_, args.data(), environ);
   if (rc != 0) {
     r.start_error = std::strerror(rc);
     r.seconds = clock.seconds();

@@ -22,12 +22,11 @@
 namespace taws {
 
 struct SubprocessOptions {
-  std::filesystem::path working_dir;  // empty: the caller's
-  std::filesystem::path stdout_file;  // required
-  std::filesystem::path stderr_file;  // required
-  double grace_seconds = 0.5;         // SIGTERM -> SIGKILL
-  std::uint64_t output_limit_bytes = std::uint64_t(64)
-                                     << 20;  // stdout + stderr; past it the group is killed
+  std::filesystem::path working_dir;                           // empty: the caller's
+  std::filesystem::path stdout_file;                           // required
+  std::filesystem::path stderr_file;                           // required
+  double grace_seconds = 0.5;                                  // SIGTERM -> SIGKILL
+  std::uint64_t output_limit_bytes = std::uint64_t(64) << 20;  // stdout + stderr; past it the group is killed
 };
 
 struct SubprocessResult {
@@ -38,9 +37,8 @@ struct SubprocessResult {
   int signal = 0;                   // the signal that ended it, if any
   bool killed_at_deadline = false;  // we stopped it: deadline or interrupt
   bool output_overflow = false;     // we stopped it: too much output
-  bool group_left_running =
-      false;       // processes of its group outlived the final SIGKILL wait (should not happen)
-  pid_t pid = -1;  // also the process group id
+  bool group_left_running = false;  // processes of its group outlived the final SIGKILL wait (should not happen)
+  pid_t pid = -1;                   // also the process group id
   double seconds = 0.0;
 };
 

@@ -17,10 +17,10 @@
 #include <numeric>
 #include <vector>
 
+#include "planners/EmbeddedInstance.h"
 #include "taws/core/StopToken.h"
 #include "taws/core/Stopwatch.h"
 #include "taws/kernels/MinPlus.h"
-#include "planners/EmbeddedInstance.h"
 
 namespace taws::embedded {
 
@@ -51,8 +51,8 @@ class SubsetDp {
   void prepare();
   Cost lower_bound(std::uint32_t subset) const;
   bool goal_reached(std::uint32_t subset) const;
-  void arrive(const float* dur, const double* pen, std::vector<std::uint32_t>& rows, float* y, double* y_pen,
-              float* x, float* scratch, std::vector<char>& class_used) const;
+  void arrive(const float* dur, const double* pen, std::vector<std::uint32_t>& rows, float* y, double* y_pen, float* x,
+              float* scratch, std::vector<char>& class_used) const;
   // f[S][u]: duration, last activity, penalty (penalty objective only), per subset whether initialised.
   struct Table {
     std::unique_ptr<float[]> dur;
@@ -73,10 +73,10 @@ class SubsetDp {
   Sequence walk_back(const Table& table, std::uint32_t subset, std::uint32_t u) const;
 
   const Instance& in_;
-  std::size_t r_ = 0;                  // relevant activities
-  std::size_t n_ = 0;                  // candidate waypoints; index 0 is the start
-  std::vector<WaypointId> wp_;         // candidate -> model waypoint
-  std::vector<float> travel_;          // n x n among candidates
+  std::size_t r_ = 0;                              // relevant activities
+  std::size_t n_ = 0;                              // candidate waypoints; index 0 is the start
+  std::vector<WaypointId> wp_;                     // candidate -> model waypoint
+  std::vector<float> travel_;                      // n x n among candidates
   std::vector<std::vector<std::uint32_t>> sites_;  // per activity index: candidate indices
   std::vector<std::uint32_t> pred_mask_;
   std::vector<float> dur_f_;
@@ -85,7 +85,7 @@ class SubsetDp {
   std::vector<std::vector<std::uint32_t>> by_duration_, by_penalty_;  // group members, cheapest first
   std::vector<double> min_penalty_;                                   // per activity index, over its sites
   std::vector<std::uint32_t> reach_class_;  // candidates with the same set of reachable candidates
-  std::size_t classes_ = 1;  // with penalties only; else one
+  std::size_t classes_ = 1;                 // with penalties only; else one
 };
 
 inline SubsetDp::SubsetDp(const Instance& in) : in_(in) {
@@ -154,8 +154,7 @@ inline void SubsetDp::prepare() {
     for (std::uint32_t c = 0; c < representative.size(); ++c) {
       const std::size_t j = representative[c];
       bool same = true;
-      for (std::size_t t = 0; t < n_ && same; ++t)
-        same = (travel_[i * n_ + t] < kInf) == (travel_[j * n_ + t] < kInf);
+      for (std::size_t t = 0; t < n_ && same; ++t) same = (travel_[i * n_ + t] < kInf) == (travel_[j * n_ + t] < kInf);
       if (same) {
         cls = c;
         break;
@@ -213,9 +212,8 @@ inline void SubsetDp::arrive(const float* dur, const double* pen, std::vector<st
   }
   // Least penalty first: rows in penalty order, one min-plus product per penalty level
   // (within tolerance) that brings a reachability class not seen yet.
-  std::sort(rows.begin(), rows.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return pen[a] < pen[b] || (pen[a] == pen[b] && a < b);
-  });
+  std::sort(rows.begin(), rows.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return pen[a] < pen[b] || (pen[a] == pen[b] && a < b); });
   std::size_t used = 0;
   std::vector<std::uint32_t> marked;
   for (std::size_t i = 0; i < rows.size() && used < classes_;) {
@@ -294,8 +292,8 @@ inline SubsetDp::Table SubsetDp::make_table(std::uint32_t subsets) const {
 
 // From subset s, with y[u] (and y_pen[u]) the best arrival at each candidate:
 // "do a at u" for each ready activity a, into the states of s + a.
-inline void SubsetDp::expand(Table& table, std::uint32_t s, const std::vector<std::uint32_t>& ready,
-                             const float* y, const double* y_pen, const Cost& best) const {
+inline void SubsetDp::expand(Table& table, std::uint32_t s, const std::vector<std::uint32_t>& ready, const float* y,
+                             const double* y_pen, const Cost& best) const {
   const bool by_penalty = in_.order.by_penalty();
   for (std::uint32_t i : ready) {
     const std::uint32_t next = s | (std::uint32_t(1) << i);

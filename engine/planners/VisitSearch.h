@@ -20,10 +20,10 @@
 #include <numeric>
 #include <vector>
 
+#include "planners/EmbeddedInstance.h"
 #include "taws/core/Random.h"
 #include "taws/core/StopToken.h"
 #include "taws/core/Stopwatch.h"
-#include "planners/EmbeddedInstance.h"
 
 namespace taws::embedded {
 
@@ -35,8 +35,8 @@ struct Visit {
 struct Tour {
   std::vector<Visit> visits;
   Cost cost;
-  std::vector<int> visit_of;          // per activity: its visit, or -1 when not done
-  std::vector<std::uint32_t> count;   // per group: members done
+  std::vector<int> visit_of;         // per activity: its visit, or -1 when not done
+  std::vector<std::uint32_t> count;  // per group: members done
 };
 
 class VisitSearch {
@@ -72,7 +72,7 @@ class VisitSearch {
 
   struct Insertion {
     bool feasible = false;
-    bool merge = false;      // into visits[position]; otherwise a new visit at index `position`
+    bool merge = false;  // into visits[position]; otherwise a new visit at index `position`
     std::size_t position = 0;
     WaypointId waypoint = 0;
     Cost delta;
@@ -156,9 +156,8 @@ inline bool VisitSearch::goal_ok(const Tour& t) const {
 }
 
 inline void VisitSearch::insert_sorted(std::vector<ActivityId>& acts, ActivityId a) const {
-  const auto pos = std::upper_bound(acts.begin(), acts.end(), a, [&](ActivityId x, ActivityId y) {
-    return in_.topo_rank[x] < in_.topo_rank[y];
-  });
+  const auto pos = std::upper_bound(acts.begin(), acts.end(), a,
+                                    [&](ActivityId x, ActivityId y) { return in_.topo_rank[x] < in_.topo_rank[y]; });
   acts.insert(pos, a);
 }
 
@@ -242,7 +241,8 @@ inline std::vector<ActivityId> VisitSearch::missing_chain(const Tour& t, Activit
     chain.push_back(b);
     for (ActivityId p : in_.preds[b]) stack.push_back(p);
   }
-  std::sort(chain.begin(), chain.end(), [&](ActivityId x, ActivityId y) { return in_.topo_rank[x] < in_.topo_rank[y]; });
+  std::sort(chain.begin(), chain.end(),
+            [&](ActivityId x, ActivityId y) { return in_.topo_rank[x] < in_.topo_rank[y]; });
   return chain;
 }
 
@@ -291,7 +291,8 @@ inline bool VisitSearch::repair(Tour& t, double noise, const StopToken& stop) {
             ++covered;
           }
         }
-        const double factor = (noise > 0.0 ? 1.0 + noise * rng_.uniform() : 1.0) / double(std::max<std::size_t>(1, covered));
+        const double factor =
+            (noise > 0.0 ? 1.0 + noise * rng_.uniform() : 1.0) / double(std::max<std::size_t>(1, covered));
         const Cost score{delta.penalty * factor, delta.duration * factor};
         if (!found || in_.order.less(score, best_score)) {
           found = true;
@@ -320,8 +321,8 @@ inline bool VisitSearch::repair_by_place(Tour& t, double noise, const StopToken&
     if (goal_ok(t)) return true;
     if (stop.stop_requested()) return false;
     const auto ready = [&](ActivityId a) {
-      return t.visit_of[a] < 0 && std::all_of(in_.preds[a].begin(), in_.preds[a].end(),
-                                              [&](ActivityId p) { return t.visit_of[p] >= 0; });
+      return t.visit_of[a] < 0 &&
+             std::all_of(in_.preds[a].begin(), in_.preds[a].end(), [&](ActivityId p) { return t.visit_of[p] >= 0; });
     };
     places.clear();
     for (std::size_t g = 0; g < in_.groups.size(); ++g) {
@@ -425,8 +426,8 @@ inline bool VisitSearch::drop_unneeded(Tour& t) const {
       for (ActivityId a : v.acts) {
         const int g = in_.group_of[a];
         if (g >= 0 && t.count[g] <= in_.groups[g].need) continue;
-        const bool needed = std::any_of(in_.succs[a].begin(), in_.succs[a].end(),
-                                        [&](ActivityId s) { return t.visit_of[s] >= 0; });
+        const bool needed =
+            std::any_of(in_.succs[a].begin(), in_.succs[a].end(), [&](ActivityId s) { return t.visit_of[s] >= 0; });
         if (needed) continue;
         const Cost before = t.cost;
         remove_activity(t, a);
@@ -465,8 +466,9 @@ inline bool VisitSearch::choose_waypoints(Tour& t) const {
         if (w == current) return -1.0;
         return hop(prev, w) + (has_next ? hop(w, next) : 0.0);
       };
-      std::nth_element(layer.begin(), layer.begin() + std::ptrdiff_t(kMaxLayerCandidates), layer.end(),
-                       [&](WaypointId x, WaypointId y) { return detour(x) < detour(y) || (detour(x) == detour(y) && x < y); });
+      std::nth_element(
+          layer.begin(), layer.begin() + std::ptrdiff_t(kMaxLayerCandidates), layer.end(),
+          [&](WaypointId x, WaypointId y) { return detour(x) < detour(y) || (detour(x) == detour(y) && x < y); });
       layer.resize(kMaxLayerCandidates);
     }
   }
@@ -567,8 +569,7 @@ inline bool VisitSearch::or_opt(Tour& t) const {
         const WaypointId prev = at(t, std::ptrdiff_t(i) - 1);
         const bool has_next = i + len < nv;
         const WaypointId next = has_next ? t.visits[i + len].waypoint : 0;
-        const double removed =
-            has_next ? hop(prev, next) - hop(prev, first) - hop(last, next) : -hop(prev, first);
+        const double removed = has_next ? hop(prev, next) - hop(prev, first) - hop(last, next) : -hop(prev, first);
         // The rest of the tour without the segment: rest[q]; insert before rest[q] (q == size: at the end).
         std::vector<std::size_t> rest;
         for (std::size_t m = 0; m < nv; ++m)
@@ -621,7 +622,8 @@ inline bool VisitSearch::swap_members(Tour& t) const {
     if (members.size() <= in_.groups[g].need) continue;
     for (ActivityId outgoing : members) {
       if (t.visit_of[outgoing] < 0) continue;
-      if (std::any_of(in_.succs[outgoing].begin(), in_.succs[outgoing].end(), [&](ActivityId s) { return t.visit_of[s] >= 0; }))
+      if (std::any_of(in_.succs[outgoing].begin(), in_.succs[outgoing].end(),
+                      [&](ActivityId s) { return t.visit_of[s] >= 0; }))
         continue;
       Tour without = t;
       remove_activity(without, outgoing);
@@ -804,7 +806,8 @@ inline void VisitSearch::search(const StopToken& stop, std::uint64_t stagnation,
       since_best = 0;
     }
     const bool close_to_best =
-        (!in_.order.by_penalty() || trial.cost.penalty <= best_.cost.penalty + penalty_slack(trial.cost.penalty, best_.cost.penalty)) &&
+        (!in_.order.by_penalty() ||
+         trial.cost.penalty <= best_.cost.penalty + penalty_slack(trial.cost.penalty, best_.cost.penalty)) &&
         trial.cost.duration <= best_.cost.duration * (1.0 + kAcceptDeviation);
     if (better(trial.cost, current.cost) || close_to_best) current = std::move(trial);
     if (since_best > 0 && since_best % kRestartAfter == 0) current = best_;

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <set>
 
+#include "plugins/PluginWatchdog.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/collision/GridTraversal.h"
 #include "taws/core/Error.h"
@@ -17,7 +18,6 @@
 #include "taws/map/Inflation.h"
 #include "taws/map/MapIO.h"
 #include "taws/plugins/ScorePrimitives.h"
-#include "plugins/PluginWatchdog.h"
 
 namespace taws {
 
@@ -29,7 +29,9 @@ struct PluginHost::LoadedGrid {
 
 namespace {
 
-std::string str(const char* s) { return s ? std::string(s) : std::string(); }
+std::string str(const char* s) {
+  return s ? std::string(s) : std::string();
+}
 
 // Copies `full` into a caller's struct of possibly smaller (older) size.
 template <class T>
@@ -71,9 +73,12 @@ struct HostApiImpl {
 
   static void log(const taws_host*, taws_log_level level, const char* message) {
     const std::string m = "plugin: " + str(message);
-    if (level >= TAWS_LOG_WARNING) log_warning(m);
-    else if (level == TAWS_LOG_INFO) log_info(m);
-    else log_debug(m);
+    if (level >= TAWS_LOG_WARNING)
+      log_warning(m);
+    else if (level == TAWS_LOG_INFO)
+      log_info(m);
+    else
+      log_debug(m);
   }
 
   static taws_status option_bool(const taws_options* o, const char* name, std::int32_t* out) {
@@ -120,15 +125,20 @@ struct HostApiImpl {
   static taws_status record_get(const taws_options* o, const char* name, std::uint64_t i, const char* field, Out* out) {
     const OptionScalar* f = field_of(o, name, i, field);
     if (!f || !out || !std::holds_alternative<T>(*f)) return TAWS_STATUS_INVALID_ARGUMENT;
-    if constexpr (std::is_same_v<T, std::string>) *out = std::get<T>(*f).c_str();
-    else if constexpr (std::is_same_v<T, bool>) *out = std::get<T>(*f) ? 1 : 0;
-    else *out = std::get<T>(*f);
+    if constexpr (std::is_same_v<T, std::string>)
+      *out = std::get<T>(*f).c_str();
+    else if constexpr (std::is_same_v<T, bool>)
+      *out = std::get<T>(*f) ? 1 : 0;
+    else
+      *out = std::get<T>(*f);
     return TAWS_STATUS_OK;
   }
-  static taws_status record_bool(const taws_options* o, const char* n, std::uint64_t i, const char* f, std::int32_t* out) {
+  static taws_status record_bool(const taws_options* o, const char* n, std::uint64_t i, const char* f,
+                                 std::int32_t* out) {
     return record_get<bool>(o, n, i, f, out);
   }
-  static taws_status record_int(const taws_options* o, const char* n, std::uint64_t i, const char* f, std::int64_t* out) {
+  static taws_status record_int(const taws_options* o, const char* n, std::uint64_t i, const char* f,
+                                std::int64_t* out) {
     return record_get<std::int64_t>(o, n, i, f, out);
   }
   static taws_status record_real(const taws_options* o, const char* n, std::uint64_t i, const char* f, double* out) {
@@ -141,7 +151,8 @@ struct HostApiImpl {
   static taws_status record_real_list(const taws_options* o, const char* n, std::uint64_t i, const char* f,
                                       const double** values, std::uint64_t* count) {
     const OptionScalar* s = field_of(o, n, i, f);
-    if (!s || !values || !count || !std::holds_alternative<std::vector<double>>(*s)) return TAWS_STATUS_INVALID_ARGUMENT;
+    if (!s || !values || !count || !std::holds_alternative<std::vector<double>>(*s))
+      return TAWS_STATUS_INVALID_ARGUMENT;
     const auto& list = std::get<std::vector<double>>(*s);
     *values = list.data();
     *count = list.size();
@@ -367,7 +378,9 @@ std::string config_text(std::span<const double> configs, std::size_t dim, std::s
 }  // namespace
 
 ScoringPlugin::ScoringPlugin(PluginTemplateRef ref, std::string instance_name, PluginOptions options)
-    : ref_(std::move(ref)), instance_name_(std::move(instance_name)), template_name_(ref_.name()),
+    : ref_(std::move(ref)),
+      instance_name_(std::move(instance_name)),
+      template_name_(ref_.name()),
       options_(std::move(options)) {}
 
 ScoringPlugin::~ScoringPlugin() = default;
@@ -392,8 +405,10 @@ void ScoringPlugin::create(const PluginHost& host) {
     const auto who = [this] { return context(); };
     const PluginCallWatch watch(watchdog(), "create", who);
     try {
-      if (activity_) status = static_cast<const taws_activity_template*>(ref_.table)->create(&args, &instance_);
-      else status = static_cast<const taws_preference_template*>(ref_.table)->create(&args, &instance_);
+      if (activity_)
+        status = static_cast<const taws_activity_template*>(ref_.table)->create(&args, &instance_);
+      else
+        status = static_cast<const taws_preference_template*>(ref_.table)->create(&args, &instance_);
     } catch (...) {
       throw Error(context() + ": create threw an exception across the C boundary");
     }
@@ -435,7 +450,7 @@ void ScoringPlugin::evaluate(std::span<const double> configs, std::size_t dim, s
 }
 
 void ScoringPlugin::evaluate_callback(std::span<const double> configs, std::size_t dim, std::size_t first,
-                                     std::size_t count, float* out, std::size_t stride) const {
+                                      std::size_t count, float* out, std::size_t stride) const {
   if (!has_evaluate_callback()) throw Error(context() + ": the template has no evaluate callback");
   if (count == 0 || configs.empty()) return;
   thread_local SoaBatch soa;
@@ -462,8 +477,10 @@ void ScoringPlugin::evaluate_callback(std::span<const double> configs, std::size
     const auto who = [this] { return context(); };
     const PluginCallWatch watch(watchdog(), "evaluate", who);
     try {
-      if (activity_) status = static_cast<const taws_activity_template*>(ref_.table)->evaluate(&args);
-      else status = static_cast<const taws_preference_template*>(ref_.table)->evaluate(&args);
+      if (activity_)
+        status = static_cast<const taws_activity_template*>(ref_.table)->evaluate(&args);
+      else
+        status = static_cast<const taws_preference_template*>(ref_.table)->evaluate(&args);
     } catch (...) {
       throw Error(context() + ": evaluate threw an exception across the C boundary");
     }
@@ -478,8 +495,9 @@ void ScoringPlugin::evaluate_callback(std::span<const double> configs, std::size
       const float v = out[j * stride + i];
       const bool ok = activity_ ? (v >= 0.0f && v <= 1.0f) : (v >= 0.0f && std::isfinite(v));
       if (!ok) {
-        const std::string what = activity_ ? "activity '" + static_cast<const ActivityPlugin*>(this)->activities()[first + j].id + "'"
-                                           : "preference '" + static_cast<const PreferencePlugin*>(this)->preferences()[first + j].id + "'";
+        const std::string what =
+            activity_ ? "activity '" + static_cast<const ActivityPlugin*>(this)->activities()[first + j].id + "'"
+                      : "preference '" + static_cast<const PreferencePlugin*>(this)->preferences()[first + j].id + "'";
         const std::string value = std::isnan(v) ? std::string("NaN (or no value)") : format_double(v);
         throw Error(context() + ": returned " + value + " for " + what + " at " + config_text(configs, dim, i) +
                     (activity_ ? ", expected a value in [0, 1]" : ", expected a finite value >= 0"));
@@ -488,7 +506,9 @@ void ScoringPlugin::evaluate_callback(std::span<const double> configs, std::size
   }
 }
 
-double ScoringPlugin::evaluate_seconds() const { return double(evaluate_ns_.load()) * 1e-9; }
+double ScoringPlugin::evaluate_seconds() const {
+  return double(evaluate_ns_.load()) * 1e-9;
+}
 
 namespace {
 void check_text(const char* s, const std::string& what, const std::string& context) {
@@ -551,7 +571,8 @@ void read_entries(const Context& context, const std::string& noun, const std::st
       check_text(info.id, noun + " " + std::to_string(i) + " id", context());
       check_text(info.name, noun + " " + std::to_string(i) + " name", context());
       check(info);
-      if (!ids.insert(info.id).second) throw Error(context() + ": two " + nouns + " with id '" + std::string(info.id) + "'");
+      if (!ids.insert(info.id).second)
+        throw Error(context() + ": two " + nouns + " with id '" + std::string(info.id) + "'");
       take(info);
     } catch (...) {
       destroy_quietly(destroy, instance, context);
@@ -568,8 +589,8 @@ void ScoringPlugin::read_primitives(const PluginHost& host, taws_score_primitive
   PluginError error;
   const taws_score_primitives* table = nullptr;
   const PluginCallWatch watch(watchdog(), "score_primitives", ctx);
-  const taws_status status =
-      owned_call(ctx, "score_primitives", destroy, instance_, [&] { return declare(instance_, &table, error.handle()); });
+  const taws_status status = owned_call(ctx, "score_primitives", destroy, instance_,
+                                        [&] { return declare(instance_, &table, error.handle()); });
   try {
     watch.check();
     if (status != TAWS_STATUS_OK) {
@@ -585,8 +606,9 @@ void ScoringPlugin::read_primitives(const PluginHost& host, taws_score_primitive
 
 ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const Value& options,
                                const PluginHost& host, const std::string& where)
-    : ScoringPlugin(ref, instance_name,
-                    PluginOptions::parse(ref.options(), ref.option_count(), options, ref.name(), where, host.base_dir())) {
+    : ScoringPlugin(
+          ref, instance_name,
+          PluginOptions::parse(ref.options(), ref.option_count(), options, ref.name(), where, host.base_dir())) {
   if (ref_.kind != PluginKind::activity) throw Error(context() + ": not an activity template");
   activity_ = true;
   create(host);
@@ -625,14 +647,16 @@ ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instanc
 
 ActivityPlugin::~ActivityPlugin() {
   if (instance_) {
-    destroy_quietly(static_cast<const taws_activity_template*>(ref_.table)->destroy, instance_, [this] { return context(); });
+    destroy_quietly(static_cast<const taws_activity_template*>(ref_.table)->destroy, instance_,
+                    [this] { return context(); });
   }
 }
 
 PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& instance_name, const Value& options,
                                    const PluginHost& host, const std::string& where)
-    : ScoringPlugin(ref, instance_name,
-                    PluginOptions::parse(ref.options(), ref.option_count(), options, ref.name(), where, host.base_dir())) {
+    : ScoringPlugin(
+          ref, instance_name,
+          PluginOptions::parse(ref.options(), ref.option_count(), options, ref.name(), where, host.base_dir())) {
   if (ref_.kind != PluginKind::preference) throw Error(context() + ": not a preference template");
   activity_ = false;
   create(host);
@@ -640,7 +664,9 @@ PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& ins
   read_entries<taws_preference_info>(
       [this] { return context(); }, "preference", "preferences", t->destroy, instance_,
       [&](std::uint64_t* n, taws_error* e) { return t->preference_count(instance_, n, e); },
-      [&](std::uint64_t i, taws_preference_info* info, taws_error* e) { return t->preference_info(instance_, i, info, e); },
+      [&](std::uint64_t i, taws_preference_info* info, taws_error* e) {
+        return t->preference_info(instance_, i, info, e);
+      },
       [&](const taws_preference_info& info) {
         if (info.kind != TAWS_PREFERENCE_HARD && info.kind != TAWS_PREFERENCE_SOFT) {
           throw Error(context() + ": preference '" + std::string(info.id) + "' is neither hard nor soft");
@@ -663,7 +689,8 @@ PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& ins
 
 PreferencePlugin::~PreferencePlugin() {
   if (instance_) {
-    destroy_quietly(static_cast<const taws_preference_template*>(ref_.table)->destroy, instance_, [this] { return context(); });
+    destroy_quietly(static_cast<const taws_preference_template*>(ref_.table)->destroy, instance_,
+                    [this] { return context(); });
   }
 }
 
@@ -676,7 +703,8 @@ constexpr std::size_t kCollisionGrain = 256;  // configurations per parallel tas
 PluginCollisionChecker::PluginCollisionChecker(PluginTemplateRef ref, const std::string& instance_name,
                                                const Value& options, const std::filesystem::path& base_dir,
                                                const std::string& where, PluginCallPolicy policy)
-    : ref_(std::move(ref)), instance_name_(instance_name),
+    : ref_(std::move(ref)),
+      instance_name_(instance_name),
       options_(PluginOptions::parse(ref_.options(), ref_.option_count(), options, ref_.name(), where, base_dir)),
       host_(std::make_unique<PluginHost>(static_cast<const CollisionChecker*>(nullptr), base_dir, std::move(policy))) {
   if (ref_.kind != PluginKind::collision) throw Error(context() + ": not a collision back end");
@@ -725,13 +753,14 @@ PluginCollisionChecker::PluginCollisionChecker(PluginTemplateRef ref, const std:
 
 PluginCollisionChecker::~PluginCollisionChecker() {
   if (instance_) {
-    destroy_quietly(static_cast<const taws_collision_backend*>(ref_.table)->destroy, instance_, [this] { return context(); });
+    destroy_quietly(static_cast<const taws_collision_backend*>(ref_.table)->destroy, instance_,
+                    [this] { return context(); });
   }
 }
 
 std::string PluginCollisionChecker::context() const {
-  return "collision plugin '" + ref_.name() + "' (instance '" + instance_name_ + "', " +
-         ref_.library->path().string() + ")";
+  return "collision plugin '" + ref_.name() + "' (instance '" + instance_name_ + "', " + ref_.library->path().string() +
+         ")";
 }
 
 std::string PluginCollisionChecker::describe() const {
@@ -739,7 +768,8 @@ std::string PluginCollisionChecker::describe() const {
 }
 
 template <class Prepare>
-void PluginCollisionChecker::run_validity(const char* callback, std::span<std::uint8_t> valid, Prepare&& prepare) const {
+void PluginCollisionChecker::run_validity(const char* callback, std::span<std::uint8_t> valid,
+                                          Prepare&& prepare) const {
   const std::size_t n = valid.size();
   const auto run = [&](std::size_t b, std::size_t e) {
     PluginError error;
@@ -787,7 +817,8 @@ void PluginCollisionChecker::check_points(std::span<const double> configs, std::
 void PluginCollisionChecker::check_motions(std::span<const double> from, std::span<const double> to,
                                            std::span<std::uint8_t> valid) const {
   const std::size_t dim = dimension(), n = valid.size();
-  if (from.size() != n * dim || to.size() != n * dim) throw Error(context() + ": check_motions: batch has the wrong size");
+  if (from.size() != n * dim || to.size() != n * dim)
+    throw Error(context() + ": check_motions: batch has the wrong size");
   const auto* t = static_cast<const taws_collision_backend*>(ref_.table);
   run_validity("check_motions", valid, [&](std::size_t b, std::size_t e, taws_error* error) {
     thread_local SoaBatch sa, sb;

@@ -15,7 +15,9 @@ namespace taws {
 
 namespace {
 
-std::string str(const char* s) { return s ? std::string(s) : std::string(); }
+std::string str(const char* s) {
+  return s ? std::string(s) : std::string();
+}
 
 template <class T>
 bool covers(const T* p, std::size_t needed) {
@@ -40,9 +42,12 @@ bool evaluates(const Template* t) {
 
 const char* to_string(PluginKind kind) {
   switch (kind) {
-    case PluginKind::activity: return "activity";
-    case PluginKind::preference: return "preference";
-    case PluginKind::collision: return "collision";
+    case PluginKind::activity:
+      return "activity";
+    case PluginKind::preference:
+      return "preference";
+    case PluginKind::collision:
+      return "collision";
   }
   return "?";
 }
@@ -83,17 +88,18 @@ std::shared_ptr<PluginLibrary> PluginLibrary::open(const std::filesystem::path& 
     fail(name, "", "plugin entry point threw an exception across the C boundary");
   }
   if (status == TAWS_STATUS_ABI_MISMATCH) {
-    fail(name, "", "plugin ABI version mismatch: this taws speaks version " + std::to_string(TAWS_ABI_VERSION) +
-                       (error.message().empty() ? "" : " (" + error.message() + ")"));
+    fail(name, "",
+         "plugin ABI version mismatch: this taws speaks version " + std::to_string(TAWS_ABI_VERSION) +
+             (error.message().empty() ? "" : " (" + error.message() + ")"));
   }
   if (status != TAWS_STATUS_OK) {
     fail(name, "", "plugin initialisation failed" + (error.message().empty() ? "" : ": " + error.message()));
   }
   if (!covers(table, kLibraryV1)) fail(name, "", "plugin returned no library table or a truncated one");
   if (table->abi_version != TAWS_ABI_VERSION) {
-    fail(name, "", "plugin ABI version mismatch: the library was built for version " +
-                       std::to_string(table->abi_version) + ", this taws speaks version " +
-                       std::to_string(TAWS_ABI_VERSION));
+    fail(name, "",
+         "plugin ABI version mismatch: the library was built for version " + std::to_string(table->abi_version) +
+             ", this taws speaks version " + std::to_string(TAWS_ABI_VERSION));
   }
   if (!table->name || !*table->name) fail(name, "", "plugin library table has no name");
   const auto bad = [&](const std::string& what) { fail(name, "", "malformed plugin table: " + what); };
@@ -136,9 +142,15 @@ PluginLibrary::~PluginLibrary() {
   if (handle_) ::dlclose(handle_);
 }
 
-std::string PluginLibrary::name() const { return str(table_->name); }
-std::string PluginLibrary::version() const { return str(table_->version); }
-std::string PluginLibrary::description() const { return str(table_->description); }
+std::string PluginLibrary::name() const {
+  return str(table_->name);
+}
+std::string PluginLibrary::version() const {
+  return str(table_->version);
+}
+std::string PluginLibrary::description() const {
+  return str(table_->description);
+}
 
 const taws_activity_template* PluginLibrary::find_activity_template(const std::string& n) const {
   for (std::uint32_t i = 0; i < table_->activity_template_count; ++i)
@@ -158,41 +170,56 @@ const taws_collision_backend* PluginLibrary::find_collision_backend(const std::s
 
 std::string PluginTemplateRef::name() const {
   switch (kind) {
-    case PluginKind::activity: return str(static_cast<const taws_activity_template*>(table)->name);
-    case PluginKind::preference: return str(static_cast<const taws_preference_template*>(table)->name);
-    case PluginKind::collision: return str(static_cast<const taws_collision_backend*>(table)->name);
+    case PluginKind::activity:
+      return str(static_cast<const taws_activity_template*>(table)->name);
+    case PluginKind::preference:
+      return str(static_cast<const taws_preference_template*>(table)->name);
+    case PluginKind::collision:
+      return str(static_cast<const taws_collision_backend*>(table)->name);
   }
   return {};
 }
 std::string PluginTemplateRef::description() const {
   switch (kind) {
-    case PluginKind::activity: return str(static_cast<const taws_activity_template*>(table)->description);
-    case PluginKind::preference: return str(static_cast<const taws_preference_template*>(table)->description);
-    case PluginKind::collision: return str(static_cast<const taws_collision_backend*>(table)->description);
+    case PluginKind::activity:
+      return str(static_cast<const taws_activity_template*>(table)->description);
+    case PluginKind::preference:
+      return str(static_cast<const taws_preference_template*>(table)->description);
+    case PluginKind::collision:
+      return str(static_cast<const taws_collision_backend*>(table)->description);
   }
   return {};
 }
 const taws_option_decl* PluginTemplateRef::options() const {
   switch (kind) {
-    case PluginKind::activity: return static_cast<const taws_activity_template*>(table)->options;
-    case PluginKind::preference: return static_cast<const taws_preference_template*>(table)->options;
-    case PluginKind::collision: return static_cast<const taws_collision_backend*>(table)->options;
+    case PluginKind::activity:
+      return static_cast<const taws_activity_template*>(table)->options;
+    case PluginKind::preference:
+      return static_cast<const taws_preference_template*>(table)->options;
+    case PluginKind::collision:
+      return static_cast<const taws_collision_backend*>(table)->options;
   }
   return nullptr;
 }
 std::uint32_t PluginTemplateRef::option_count() const {
   switch (kind) {
-    case PluginKind::activity: return static_cast<const taws_activity_template*>(table)->option_count;
-    case PluginKind::preference: return static_cast<const taws_preference_template*>(table)->option_count;
-    case PluginKind::collision: return static_cast<const taws_collision_backend*>(table)->option_count;
+    case PluginKind::activity:
+      return static_cast<const taws_activity_template*>(table)->option_count;
+    case PluginKind::preference:
+      return static_cast<const taws_preference_template*>(table)->option_count;
+    case PluginKind::collision:
+      return static_cast<const taws_collision_backend*>(table)->option_count;
   }
   return 0;
 }
 std::uint32_t PluginTemplateRef::flags() const {
   switch (kind) {
-    case PluginKind::activity: return static_cast<const taws_activity_template*>(table)->flags;
-    case PluginKind::preference: return static_cast<const taws_preference_template*>(table)->flags;
-    case PluginKind::collision: return static_cast<const taws_collision_backend*>(table)->flags;
+    case PluginKind::activity:
+      return static_cast<const taws_activity_template*>(table)->flags;
+    case PluginKind::preference:
+      return static_cast<const taws_preference_template*>(table)->flags;
+    case PluginKind::collision:
+      return static_cast<const taws_collision_backend*>(table)->flags;
   }
   return 0;
 }
@@ -202,8 +229,8 @@ std::filesystem::path PluginRegistry::builtin_folder() {
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     const auto dir = exe.parent_path();
-    for (const auto& candidate : {dir / ".." / "plugins", dir / ".." / "lib" / "taws" / "plugins",
-                                  dir / ".." / "lib64" / "taws" / "plugins"}) {
+    for (const auto& candidate :
+         {dir / ".." / "plugins", dir / ".." / "lib" / "taws" / "plugins", dir / ".." / "lib64" / "taws" / "plugins"}) {
       if (std::filesystem::is_directory(candidate, ec)) return std::filesystem::weakly_canonical(candidate, ec);
     }
   }
@@ -263,9 +290,15 @@ std::vector<std::filesystem::path> libraries_in(const std::filesystem::path& ent
 PluginTemplateRef lookup(const std::shared_ptr<PluginLibrary>& lib, PluginKind kind, const std::string& name) {
   const void* t = nullptr;
   switch (kind) {
-    case PluginKind::activity: t = lib->find_activity_template(name); break;
-    case PluginKind::preference: t = lib->find_preference_template(name); break;
-    case PluginKind::collision: t = lib->find_collision_backend(name); break;
+    case PluginKind::activity:
+      t = lib->find_activity_template(name);
+      break;
+    case PluginKind::preference:
+      t = lib->find_preference_template(name);
+      break;
+    case PluginKind::collision:
+      t = lib->find_collision_backend(name);
+      break;
   }
   return t ? PluginTemplateRef{lib, kind, t} : PluginTemplateRef{};
 }
@@ -316,8 +349,9 @@ PluginTemplateRef PluginRegistry::find(PluginKind kind, const std::string& name,
   std::string msg = "no " + std::string(to_string(kind)) + " plugin named '" + name + "' in " +
                     (where.empty() ? std::string("an empty search path") : where) +
                     " (give its library, or add its folder to TAWS_PLUGIN_PATH)";
-  if (!errors.empty()) msg += "; libraries that failed to load: " + errors.front() +
-                              (errors.size() > 1 ? " (and " + std::to_string(errors.size() - 1) + " more)" : "");
+  if (!errors.empty())
+    msg += "; libraries that failed to load: " + errors.front() +
+           (errors.size() > 1 ? " (and " + std::to_string(errors.size() - 1) + " more)" : "");
   throw Error(msg);
 }
 

@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "taws/core/Error.h"
-#include "taws/core/Yaml.h"
 #include "taws/core/Format.h"
+#include "taws/core/Yaml.h"
 
 namespace taws {
 
@@ -20,8 +20,12 @@ constexpr std::size_t kMaxRecords = std::size_t(1) << 20;
 constexpr std::size_t kMaxListValues = std::size_t(1) << 24;
 constexpr std::uintmax_t kMaxRecordsFileBytes = std::uintmax_t(256) << 20;
 
-std::string str(const char* s) { return s ? std::string(s) : std::string(); }
-bool bounded(double lo, double hi) { return !(lo == 0.0 && hi == 0.0); }
+std::string str(const char* s) {
+  return s ? std::string(s) : std::string();
+}
+bool bounded(double lo, double hi) {
+  return !(lo == 0.0 && hi == 0.0);
+}
 
 // Prefix for messages: "WHERE: plugin 'NAME': option 'OPT'[: record I (ID)][: field 'F']".
 struct Context {
@@ -35,10 +39,14 @@ struct Context {
   }
 };
 
-std::string describe_node(const Value& n) { return describe(n); }
+std::string describe_node(const Value& n) {
+  return describe(n);
+}
 
 // A default as the plugin declares it: YAML text ("0.5", "[1, 2]", "name").
-Value parse_default(const char* text) { return value_from_yaml(YAML::Load(text)); }
+Value parse_default(const char* text) {
+  return value_from_yaml(YAML::Load(text));
+}
 
 bool parse_bool(const Value& n, const Context& c) {
   if (n.is_scalar()) {
@@ -86,7 +94,8 @@ void flatten(const Value& n, std::vector<double>& out, const Context& c) {
 OptionScalar parse_scalar(taws_option_type type, const Value& n, double lo, double hi, const char* choices,
                           const std::filesystem::path& base_dir, const Context& c) {
   switch (type) {
-    case TAWS_OPTION_BOOL: return parse_bool(n, c);
+    case TAWS_OPTION_BOOL:
+      return parse_bool(n, c);
     case TAWS_OPTION_INT: {
       const std::int64_t v = parse_int(n, c);
       check_range(double(v), lo, hi, c);
@@ -130,7 +139,8 @@ OptionScalar parse_scalar(taws_option_type type, const Value& n, double lo, doub
       }
       return v;
     }
-    case TAWS_OPTION_RECORDS: break;
+    case TAWS_OPTION_RECORDS:
+      break;
   }
   c.fail("unsupported option type");
 }
@@ -175,8 +185,7 @@ std::vector<OptionRecord> parse_records(const taws_option_decl& d, const Value& 
   if (list->size() > kMaxRecords) {
     c.fail("expected at most " + std::to_string(kMaxRecords) + " records, got " + std::to_string(list->size()));
   }
-  if (bounded(d.min_value, d.max_value) &&
-      (double(list->size()) < d.min_value || double(list->size()) > d.max_value)) {
+  if (bounded(d.min_value, d.max_value) && (double(list->size()) < d.min_value || double(list->size()) > d.max_value)) {
     c.fail("expected " + format_double(d.min_value) + " to " + format_double(d.max_value) + " records, got " +
            std::to_string(list->size()));
   }
@@ -218,13 +227,20 @@ std::vector<OptionRecord> parse_records(const taws_option_decl& d, const Value& 
 
 const char* to_string(taws_option_type type) {
   switch (type) {
-    case TAWS_OPTION_BOOL: return "bool";
-    case TAWS_OPTION_INT: return "int";
-    case TAWS_OPTION_REAL: return "real";
-    case TAWS_OPTION_STRING: return "string";
-    case TAWS_OPTION_PATH: return "path";
-    case TAWS_OPTION_REAL_LIST: return "real list";
-    case TAWS_OPTION_RECORDS: return "records";
+    case TAWS_OPTION_BOOL:
+      return "bool";
+    case TAWS_OPTION_INT:
+      return "int";
+    case TAWS_OPTION_REAL:
+      return "real";
+    case TAWS_OPTION_STRING:
+      return "string";
+    case TAWS_OPTION_PATH:
+      return "path";
+    case TAWS_OPTION_REAL_LIST:
+      return "real list";
+    case TAWS_OPTION_RECORDS:
+      return "records";
   }
   return "?";
 }
@@ -279,8 +295,10 @@ const OptionValue* PluginOptions::find(const std::string& name) const {
 
 std::string describe_option(const taws_option_decl& d) {
   std::string s = str(d.name) + " (" + to_string(d.type);
-  if (d.default_value) s += ", default " + str(d.default_value);
-  else s += ", required";
+  if (d.default_value)
+    s += ", default " + str(d.default_value);
+  else
+    s += ", required";
   if (bounded(d.min_value, d.max_value)) {
     s += std::string(d.type == TAWS_OPTION_REAL_LIST || d.type == TAWS_OPTION_RECORDS ? ", length " : ", range ") +
          "[" + format_double(d.min_value) + ", " + format_double(d.max_value) + "]";

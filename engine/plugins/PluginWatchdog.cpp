@@ -36,8 +36,10 @@ void PluginWatchdog::add(PluginCallWatch* w) {
 
 void PluginWatchdog::remove(PluginCallWatch* w) {
   std::lock_guard lock(mutex_);
-  if (w->prev_) w->prev_->next_ = w->next_;
-  else head_ = w->next_;
+  if (w->prev_)
+    w->prev_->next_ = w->next_;
+  else
+    head_ = w->next_;
   if (w->next_) w->next_->prev_ = w->prev_;
 }
 
@@ -52,13 +54,17 @@ void PluginWatchdog::run() {
         const std::string message = w->overrun_message(std::chrono::duration<double>(now - w->start_).count());
         // The handler may end the process (the command line does); the call it
         // reports stays registered meanwhile, so the lock is kept.
-        if (policy_.on_overrun) policy_.on_overrun(message);
-        else log_warning(message + "; the run stops");
+        if (policy_.on_overrun)
+          policy_.on_overrun(message);
+        else
+          log_warning(message + "; the run stops");
       }
       if (!w->overran_.load() && w->deadline_ < wake_at_) wake_at_ = w->deadline_;
     }
-    if (wake_at_ == Clock::time_point::max()) cv_.wait(lock);
-    else cv_.wait_until(lock, wake_at_);
+    if (wake_at_ == Clock::time_point::max())
+      cv_.wait(lock);
+    else
+      cv_.wait_until(lock, wake_at_);
   }
 }
 
@@ -75,15 +81,17 @@ PluginCallWatch::~PluginCallWatch() {
 }
 
 std::string PluginCallWatch::overrun_message(double ran) const {
-  return thunk_(describe_) + ": " + callback_ + " has been running for " + format_double(std::round(ran * 10.0) / 10.0) +
-         " s, over its limit of " + format_double(dog_->limit()) + " s (plugins.call_limit)";
+  return thunk_(describe_) + ": " + callback_ + " has been running for " +
+         format_double(std::round(ran * 10.0) / 10.0) + " s, over its limit of " + format_double(dog_->limit()) +
+         " s (plugins.call_limit)";
 }
 
 void PluginCallWatch::check() const {
   if (!dog_ || !overran_.load()) return;
   const double ran = std::chrono::duration<double>(Clock::now() - start_).count();
   throw Error(thunk_(describe_) + ": " + callback_ + " ran for " + format_double(std::round(ran * 10.0) / 10.0) +
-              " s, over its limit of " + format_double(dog_->limit()) + " s (plugins.call_limit); its result is not used");
+              " s, over its limit of " + format_double(dog_->limit()) +
+              " s (plugins.call_limit); its result is not used");
 }
 
 }  // namespace taws

@@ -52,8 +52,7 @@ class PluginCallWatch {
  public:
   template <class Describe>
   PluginCallWatch(PluginWatchdog* dog, const char* callback, const Describe& describe)
-      : PluginCallWatch(dog, callback, &describe,
-                        [](const void* d) { return (*static_cast<const Describe*>(d))(); }) {}
+      : PluginCallWatch(dog, callback, &describe, [](const void* d) { return (*static_cast<const Describe*>(d))(); }) {}
   // `describe` must outlive the watch: a temporary would dangle.
   template <class Describe>
   PluginCallWatch(PluginWatchdog* dog, const char* callback, const Describe&& describe) = delete;

@@ -22,9 +22,9 @@ constexpr std::size_t kScoreBlock = 1024;
 // one call each, before the blocks (count x n values each). An instance whose
 // call fails is left out (scored on the CPU), with a warning.
 std::map<const ScoringPlugin*, std::vector<float>> score_on_device(const Roadmap& roadmap,
-                                                                  std::span<const ActivityPlugin* const> activities,
-                                                                  std::span<const PreferencePlugin* const> preferences,
-                                                                  kernels::DeviceKind device) {
+                                                                   std::span<const ActivityPlugin* const> activities,
+                                                                   std::span<const PreferencePlugin* const> preferences,
+                                                                   kernels::DeviceKind device) {
   std::map<const ScoringPlugin*, std::vector<float>> on_device;
   const std::size_t n = roadmap.size(), dim = roadmap.dimension();
   if (device != kernels::DeviceKind::cuda || dim < 2 || n == 0) return on_device;
@@ -75,13 +75,14 @@ void RoadmapScores::gather(std::vector<std::vector<std::vector<NodeValue>>> spar
 
 float RoadmapScores::omega(std::size_t a, NodeId node) const {
   const auto& list = activity_nodes_[a];
-  const auto it = std::lower_bound(list.begin(), list.end(), node, [](const NodeValue& v, NodeId n) { return v.node < n; });
+  const auto it =
+      std::lower_bound(list.begin(), list.end(), node, [](const NodeValue& v, NodeId n) { return v.node < n; });
   return it != list.end() && it->node == node ? it->value : 0.0f;
 }
 
 RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const ActivityPlugin* const> activities,
-                                     std::span<const PreferencePlugin* const> preferences,
-                                     kernels::DeviceKind device, const StopToken& stop) {
+                                     std::span<const PreferencePlugin* const> preferences, kernels::DeviceKind device,
+                                     const StopToken& stop) {
   Stopwatch clock;
   RoadmapScores s;
   const std::size_t n = roadmap.size(), dim = roadmap.dimension();
@@ -94,9 +95,9 @@ RoadmapScores RoadmapScores::compute(const Roadmap& roadmap, std::span<const Act
   // Every preference value and, at worst, every activity value at every node:
   // refused before allocating when it cannot fit.
   const double score_bytes = double(n) * (double(P) * sizeof(float) + double(A) * sizeof(NodeValue));
-  if (const std::string why = memory_shortfall(score_bytes, "scoring " + std::to_string(A) + " activities and " +
-                                                              std::to_string(P) + " preferences at " +
-                                                              std::to_string(n) + " nodes");
+  if (const std::string why =
+          memory_shortfall(score_bytes, "scoring " + std::to_string(A) + " activities and " + std::to_string(P) +
+                                            " preferences at " + std::to_string(n) + " nodes");
       !why.empty()) {
     throw Error("plugins: " + why);
   }

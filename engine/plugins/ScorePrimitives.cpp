@@ -13,7 +13,7 @@ namespace taws {
 namespace {
 
 // Limits that keep one declaration from asking the GPU for absurd loops.
-constexpr std::uint32_t kMaxPrimitives = 256;      // per function
+constexpr std::uint32_t kMaxPrimitives = 256;  // per function
 constexpr std::uint32_t kMaxPolygonVertices = 1u << 20;
 
 // The size of the version-1 structs: what struct_size must at least be.
@@ -23,23 +23,40 @@ constexpr std::size_t kPrimitiveV1 = offsetof(taws_primitive, outside) + sizeof(
 
 const char* kind_name(std::uint32_t kind) {
   switch (kind) {
-    case TAWS_PRIMITIVE_DISC: return "disc";
-    case TAWS_PRIMITIVE_ANNULUS: return "annulus";
-    case TAWS_PRIMITIVE_SECTOR: return "sector";
-    case TAWS_PRIMITIVE_POLYGON: return "polygon";
-    case TAWS_PRIMITIVE_LINE_OF_SIGHT: return "line_of_sight";
-    case TAWS_PRIMITIVE_VALUES: return "values";
-    case TAWS_PRIMITIVE_EPSILON: return "epsilon";
-    case TAWS_PRIMITIVE_GAUSSIAN: return "gaussian";
-    case TAWS_PRIMITIVE_NORMAL_DIP: return "normal_dip";
-    case TAWS_PRIMITIVE_SMOOTH: return "smooth";
-    default: return nullptr;
+    case TAWS_PRIMITIVE_DISC:
+      return "disc";
+    case TAWS_PRIMITIVE_ANNULUS:
+      return "annulus";
+    case TAWS_PRIMITIVE_SECTOR:
+      return "sector";
+    case TAWS_PRIMITIVE_POLYGON:
+      return "polygon";
+    case TAWS_PRIMITIVE_LINE_OF_SIGHT:
+      return "line_of_sight";
+    case TAWS_PRIMITIVE_VALUES:
+      return "values";
+    case TAWS_PRIMITIVE_EPSILON:
+      return "epsilon";
+    case TAWS_PRIMITIVE_GAUSSIAN:
+      return "gaussian";
+    case TAWS_PRIMITIVE_NORMAL_DIP:
+      return "normal_dip";
+    case TAWS_PRIMITIVE_SMOOTH:
+      return "smooth";
+    default:
+      return nullptr;
   }
 }
 
-bool is_region(std::uint32_t kind) { return kind >= TAWS_PRIMITIVE_DISC && kind <= TAWS_PRIMITIVE_POLYGON; }
-bool is_profile(std::uint32_t kind) { return kind >= TAWS_PRIMITIVE_VALUES && kind <= TAWS_PRIMITIVE_SMOOTH; }
-bool is_round(std::uint32_t kind) { return kind >= TAWS_PRIMITIVE_DISC && kind <= TAWS_PRIMITIVE_SECTOR; }
+bool is_region(std::uint32_t kind) {
+  return kind >= TAWS_PRIMITIVE_DISC && kind <= TAWS_PRIMITIVE_POLYGON;
+}
+bool is_profile(std::uint32_t kind) {
+  return kind >= TAWS_PRIMITIVE_VALUES && kind <= TAWS_PRIMITIVE_SMOOTH;
+}
+bool is_round(std::uint32_t kind) {
+  return kind >= TAWS_PRIMITIVE_DISC && kind <= TAWS_PRIMITIVE_SECTOR;
+}
 
 std::uint32_t allowed_flags(std::uint32_t kind) {
   if (is_round(kind)) return TAWS_PRIMITIVE_OPEN;
@@ -60,7 +77,8 @@ class Reader {
       : ids_(ids), activity_(activity), host_(host), context_(context) {}
 
   void read(const taws_score_primitives& table, kernels::ScoreProgramData& data) {
-    if (table.struct_size < kTableV1) fail("the table is truncated (struct_size " + std::to_string(table.struct_size) + ")");
+    if (table.struct_size < kTableV1)
+      fail("the table is truncated (struct_size " + std::to_string(table.struct_size) + ")");
     if (table.version == 0 || table.version > TAWS_SCORE_PRIMITIVES_VERSION) {
       const std::string reads = TAWS_SCORE_PRIMITIVES_VERSION == 1
                                     ? std::string("version 1")
@@ -87,9 +105,7 @@ class Reader {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& message) const {
-    throw Error(context_ + ": score_primitives: " + message);
-  }
+  [[noreturn]] void fail(const std::string& message) const { throw Error(context_ + ": score_primitives: " + message); }
   std::string where() const {
     std::string s = "function " + std::to_string(function_) + " ('" + ids_[function_] + "')";
     if (primitive_ != kNone) s += ", primitive " + std::to_string(primitive_) + " (" + kind_ + ")";
@@ -98,7 +114,8 @@ class Reader {
   [[noreturn]] void fail_here(const std::string& message) const { fail(where() + ": " + message); }
 
   void finite(const char* field, double v) const {
-    if (!std::isfinite(v)) fail_here(std::string("field '") + field + "' must be a finite number, got " + format_double(v));
+    if (!std::isfinite(v))
+      fail_here(std::string("field '") + field + "' must be a finite number, got " + format_double(v));
   }
   void positive(const char* field, double v) const {
     if (!(std::isfinite(v) && v > 0.0)) {
@@ -106,7 +123,8 @@ class Reader {
     }
   }
   void unit(const char* field, double v) const {
-    if (!(v >= 0.0 && v <= 1.0)) fail_here(std::string("field '") + field + "' must be in [0, 1], got " + format_double(v));
+    if (!(v >= 0.0 && v <= 1.0))
+      fail_here(std::string("field '") + field + "' must be in [0, 1], got " + format_double(v));
   }
   // A value the function may take: [0, 1] for activities, finite >= 0 for preferences.
   void value(const char* field, float v) const {
@@ -171,22 +189,42 @@ class Reader {
       const taws_primitive& p = element(f.primitives, pstride, k);
       const bool open = (p.flags & TAWS_PRIMITIVE_OPEN) != 0;
       switch (p.kind) {
-        case TAWS_PRIMITIVE_DISC: builder.add_disc(p.x, p.y, p.radius, open); break;
-        case TAWS_PRIMITIVE_ANNULUS: builder.add_annulus(p.x, p.y, p.inner, p.outer, open); break;
-        case TAWS_PRIMITIVE_SECTOR: builder.add_sector(p.x, p.y, p.inner, p.outer, p.angle, p.arclen, open); break;
-        case TAWS_PRIMITIVE_POLYGON: builder.add_polygon(p.points, p.point_count); break;
-        default: break;
+        case TAWS_PRIMITIVE_DISC:
+          builder.add_disc(p.x, p.y, p.radius, open);
+          break;
+        case TAWS_PRIMITIVE_ANNULUS:
+          builder.add_annulus(p.x, p.y, p.inner, p.outer, open);
+          break;
+        case TAWS_PRIMITIVE_SECTOR:
+          builder.add_sector(p.x, p.y, p.inner, p.outer, p.angle, p.arclen, open);
+          break;
+        case TAWS_PRIMITIVE_POLYGON:
+          builder.add_polygon(p.points, p.point_count);
+          break;
+        default:
+          break;
       }
     }
     if (profile) {
       const taws_primitive& p = *profile;
       switch (p.kind) {
-        case TAWS_PRIMITIVE_VALUES: builder.set_values(p.inside, p.outside); break;
-        case TAWS_PRIMITIVE_EPSILON: builder.set_epsilon(p.epsilon); break;
-        case TAWS_PRIMITIVE_GAUSSIAN: builder.set_gaussian(p.x, p.y, p.mean, p.std_dev, p.outside); break;
-        case TAWS_PRIMITIVE_NORMAL_DIP: builder.set_normal_dip(p.x, p.y, p.mean, p.std_dev, p.outside); break;
-        case TAWS_PRIMITIVE_SMOOTH: builder.set_smooth(p.epsilon, p.std_dev); break;
-        default: break;
+        case TAWS_PRIMITIVE_VALUES:
+          builder.set_values(p.inside, p.outside);
+          break;
+        case TAWS_PRIMITIVE_EPSILON:
+          builder.set_epsilon(p.epsilon);
+          break;
+        case TAWS_PRIMITIVE_GAUSSIAN:
+          builder.set_gaussian(p.x, p.y, p.mean, p.std_dev, p.outside);
+          break;
+        case TAWS_PRIMITIVE_NORMAL_DIP:
+          builder.set_normal_dip(p.x, p.y, p.mean, p.std_dev, p.outside);
+          break;
+        case TAWS_PRIMITIVE_SMOOTH:
+          builder.set_smooth(p.epsilon, p.std_dev);
+          break;
+        default:
+          break;
       }
     }
     for (std::uint32_t k = 0; k < f.primitive_count; ++k) {
@@ -219,18 +257,23 @@ class Reader {
           positive("arclen", p.arclen);
         }
         break;
-      case TAWS_PRIMITIVE_POLYGON: check_polygon(p); break;
+      case TAWS_PRIMITIVE_POLYGON:
+        check_polygon(p);
+        break;
       case TAWS_PRIMITIVE_LINE_OF_SIGHT:
         finite("x", p.x);
         finite("y", p.y);
         value("outside", p.outside);
-        if (!host_.grid_scene()) fail_here("line of sight needs a 2-D map scene; this scene has no line-of-sight layer");
+        if (!host_.grid_scene())
+          fail_here("line of sight needs a 2-D map scene; this scene has no line-of-sight layer");
         break;
       case TAWS_PRIMITIVE_VALUES:
         value("inside", p.inside);
         value("outside", p.outside);
         break;
-      case TAWS_PRIMITIVE_EPSILON: unit("epsilon", p.epsilon); break;
+      case TAWS_PRIMITIVE_EPSILON:
+        unit("epsilon", p.epsilon);
+        break;
       case TAWS_PRIMITIVE_GAUSSIAN:
       case TAWS_PRIMITIVE_NORMAL_DIP:
         finite("x", p.x);
@@ -243,7 +286,8 @@ class Reader {
         unit("epsilon", p.epsilon);
         positive("std_dev", p.std_dev);
         break;
-      default: break;
+      default:
+        break;
     }
   }
 
@@ -258,7 +302,8 @@ class Reader {
       const std::uint32_t j = (i + 1) % p.point_count;
       const double x0 = p.points[2 * i], y0 = p.points[2 * i + 1];
       if (!std::isfinite(x0) || !std::isfinite(y0)) {
-        fail_here("vertex " + std::to_string(i) + " is not finite (" + format_double(x0) + ", " + format_double(y0) + ")");
+        fail_here("vertex " + std::to_string(i) + " is not finite (" + format_double(x0) + ", " + format_double(y0) +
+                  ")");
       }
       twice_area += x0 * p.points[2 * j + 1] - p.points[2 * j] * y0;
     }

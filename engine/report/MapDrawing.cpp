@@ -36,7 +36,8 @@ void draw_map(Svg& svg, const OccupancyGrid& grid, const std::vector<std::uint8_
   draw_boxes(svg, grid, unknown, "#c8c8c8", 1.0);
   if (inflated) {
     std::vector<std::uint8_t> margin(grid.cell_count());
-    for (std::size_t i = 0; i < grid.cell_count(); ++i) margin[i] = (*inflated)[i] && grid.states()[i] == CellState::free;
+    for (std::size_t i = 0; i < grid.cell_count(); ++i)
+      margin[i] = (*inflated)[i] && grid.states()[i] == CellState::free;
     draw_boxes(svg, grid, margin, "#f0d8d8", 1.0);
   }
   draw_boxes(svg, grid, occupied, "#303030", 1.0);
@@ -48,7 +49,8 @@ void draw_roadmap(Svg& svg, const Roadmap& r, double edge_opacity) {
   const bool planar = r.dimension() >= 2;
   const auto y = [&](NodeId i) { return planar ? r.coord(i, 1) : 0.0; };
   svg.begin_group("roadmap");
-  for (const Edge& e : r.edges()) svg.line(r.coord(e.a, 0), y(e.a), r.coord(e.b, 0), y(e.b), "#3060c0", 0.8, edge_opacity);
+  for (const Edge& e : r.edges())
+    svg.line(r.coord(e.a, 0), y(e.a), r.coord(e.b, 0), y(e.b), "#3060c0", 0.8, edge_opacity);
   for (NodeId i = 0; i < r.size(); ++i) svg.circle(r.coord(i, 0), y(i), 1.6, "#1a3a80");
   svg.circle(r.coord(r.start(), 0), y(r.start()), 5.0, "#20a040", "white", 1.0);
   svg.end_group();

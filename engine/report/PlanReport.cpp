@@ -11,7 +11,9 @@ namespace taws {
 
 namespace {
 
-std::string wp(std::size_t i) { return "wp" + std::to_string(i); }
+std::string wp(std::size_t i) {
+  return "wp" + std::to_string(i);
+}
 
 std::string fixed3(double v) {
   char buf[64];
@@ -54,8 +56,10 @@ std::vector<double> go_route(const Workspace& ws, const Solution& s, std::size_t
   if (!s.routes.empty()) return s.routes[g];
   const std::size_t dim = ws.roadmap().dimension();
   if (!s.configs.empty()) {  // legs of another roadmap (baselines): their ends
-    std::vector<double> out(s.configs.begin() + std::ptrdiff_t(step.from * dim), s.configs.begin() + std::ptrdiff_t((step.from + 1) * dim));
-    out.insert(out.end(), s.configs.begin() + std::ptrdiff_t(step.to * dim), s.configs.begin() + std::ptrdiff_t((step.to + 1) * dim));
+    std::vector<double> out(s.configs.begin() + std::ptrdiff_t(step.from * dim),
+                            s.configs.begin() + std::ptrdiff_t((step.from + 1) * dim));
+    out.insert(out.end(), s.configs.begin() + std::ptrdiff_t(step.to * dim),
+               s.configs.begin() + std::ptrdiff_t((step.to + 1) * dim));
     return out;
   }
   std::vector<double> out;
@@ -80,7 +84,8 @@ double plan_distance(const Workspace& ws, const Solution& s) {
       total += ws.costs().cost(s.nodes[step.from], s.nodes[step.to]);
     } else {
       const std::vector<double>& r = s.routes[g];
-      for (std::size_t i = dim; i < r.size(); i += dim) total += ws.checker().distance(r.data() + i - dim, r.data() + i);
+      for (std::size_t i = dim; i < r.size(); i += dim)
+        total += ws.checker().distance(r.data() + i - dim, r.data() + i);
     }
     ++g;
   }
@@ -128,7 +133,8 @@ nlohmann::json run_json(const Workspace& ws, const AnytimeResult& r, const std::
   out["duration"] = best ? nlohmann::json(best->plan.duration) : nlohmann::json(nullptr);
   out["distance"] = best ? nlohmann::json(plan_distance(ws, *best)) : nlohmann::json(nullptr);
   out["penalty"] = best ? nlohmann::json(best->plan.penalty) : nlohmann::json(nullptr);
-  out["first_solution_seconds"] = r.solutions.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.solutions.front().seconds);
+  out["first_solution_seconds"] =
+      r.solutions.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.solutions.front().seconds);
   out["best_solution_seconds"] = best ? nlohmann::json(best->seconds) : nlohmann::json(nullptr);
   out["planner_calls"] = r.calls.size();
   double waypoints = 0.0;
@@ -139,7 +145,9 @@ nlohmann::json run_json(const Workspace& ws, const AnytimeResult& r, const std::
   out["stop_reason"] = to_string(r.stop_reason);
   nlohmann::json sols = nlohmann::json::array();
   for (const Solution& s : r.solutions) {
-    sols.push_back({{"seconds", s.seconds}, {"duration", s.plan.duration}, {"penalty", s.plan.penalty},
+    sols.push_back({{"seconds", s.seconds},
+                    {"duration", s.plan.duration},
+                    {"penalty", s.plan.penalty},
                     {"waypoints", waypoint_count(ws, s)}});
   }
   out["solutions"] = std::move(sols);
@@ -147,7 +155,10 @@ nlohmann::json run_json(const Workspace& ws, const AnytimeResult& r, const std::
   PhaseTimes p = ws.phases();
   p.sampling = r.phases.sampling;
   p.planning = r.phases.planning;
-  out["phases"] = {{"roadmap", p.roadmap}, {"apsp", p.apsp}, {"scoring", p.scoring}, {"sampling", p.sampling},
+  out["phases"] = {{"roadmap", p.roadmap},
+                   {"apsp", p.apsp},
+                   {"scoring", p.scoring},
+                   {"sampling", p.sampling},
                    {"planning", p.planning}};
   out["roadmap"] = {{"nodes", ws.roadmap().size()},
                     {"edges", ws.roadmap().edge_count()},
@@ -162,9 +173,9 @@ nlohmann::json run_json(const Workspace& ws, const AnytimeResult& r, const std::
 std::string plan_popf_text(const Workspace& ws, const Solution& s) {
   std::string out = "; taws plan: duration " + fixed3(s.plan.duration) + " s, penalty " + fixed3(s.plan.penalty) + "\n";
   for (const PlanStep& step : s.plan.steps) {
-    std::string action = step.kind == PlanStep::Kind::go
-                             ? "(goto_waypoint " + ws.options().robot.name + " " + wp(step.from) + " " + wp(step.to) + ")"
-                             : action_text(ws, step.activity, step.to);
+    std::string action = step.kind == PlanStep::Kind::go ? "(goto_waypoint " + ws.options().robot.name + " " +
+                                                               wp(step.from) + " " + wp(step.to) + ")"
+                                                         : action_text(ws, step.activity, step.to);
     out += fixed3(step.start) + ": " + action + "  [" + fixed3(step.duration) + "]\n";
   }
   return out;

@@ -16,11 +16,20 @@ std::string xml_escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -47,8 +56,7 @@ void Svg::rect(double x0, double y0, double x1, double y1, const std::string& fi
   body_ << "/>\n";
 }
 
-void Svg::line(double x0, double y0, double x1, double y1, const std::string& stroke, double width_px,
-               double opacity) {
+void Svg::line(double x0, double y0, double x1, double y1, const std::string& stroke, double width_px, double opacity) {
   body_ << "<line x1=\"" << num(px(x0)) << "\" y1=\"" << num(py(y0)) << "\" x2=\"" << num(px(x1)) << "\" y2=\""
         << num(py(y1)) << "\" stroke=\"" << stroke << "\" stroke-width=\"" << num(width_px) << "\"";
   if (opacity < 1.0) body_ << " stroke-opacity=\"" << num(opacity) << "\"";
@@ -79,13 +87,17 @@ void Svg::text(double x, double y, const std::string& t, double size_px, const s
         << num(size_px) << "\" fill=\"" << fill << "\">" << xml_escape(t) << "</text>\n";
 }
 
-void Svg::begin_group(const std::string& id) { body_ << "<g id=\"" << xml_escape(id) << "\">\n"; }
-void Svg::end_group() { body_ << "</g>\n"; }
+void Svg::begin_group(const std::string& id) {
+  body_ << "<g id=\"" << xml_escape(id) << "\">\n";
+}
+void Svg::end_group() {
+  body_ << "</g>\n";
+}
 
 std::string Svg::str() const {
   std::ostringstream out;
-  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\""
-      << num(width_) << "\" height=\"" << num(height_) << "\" viewBox=\"0 0 " << num(width_) << ' ' << num(height_)
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << num(width_)
+      << "\" height=\"" << num(height_) << "\" viewBox=\"0 0 " << num(width_) << ' ' << num(height_)
       << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << body_.str() << "</svg>\n";
   return out.str();

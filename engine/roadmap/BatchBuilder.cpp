@@ -2,18 +2,18 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <span>
-#include <cmath>
 #include <sstream>
 
+#include "core/Scratch.h"
 #include "taws/core/EnumNames.h"
 #include "taws/core/Error.h"
 #include "taws/core/Format.h"
 #include "taws/core/MemoryBudget.h"
 #include "taws/core/Random.h"
-#include "core/Scratch.h"
 #include "taws/core/Stopwatch.h"
 #include "taws/roadmap/NearestNeighbors.h"
 #include "taws/roadmap/RoadmapBuilder.h"
@@ -31,7 +31,7 @@ constexpr std::size_t kMotionBlock = 1024;
 // Below this many nodes the neighbour queries run on the calling thread.
 constexpr std::size_t kSerialNodes = 512;
 
-constexpr std::array<unsigned, 32> kPrimes = {2,  3,  5,  7,  11, 13, 17, 19, 23,  29,  31,  37,  41,  43,  47,  53,
+constexpr std::array<unsigned, 32> kPrimes = {2,  3,  5,  7,  11, 13, 17, 19, 23, 29,  31,  37,  41,  43,  47,  53,
                                               59, 61, 67, 71, 73, 79, 83, 89, 97, 101, 103, 107, 109, 113, 127, 131};
 
 double radical_inverse(std::uint64_t i, unsigned base) {
@@ -48,18 +48,31 @@ double radical_inverse(std::uint64_t i, unsigned base) {
 }  // namespace
 
 namespace {
-constexpr EnumName<SampleSequence> kSequences[] = {{SampleSequence::uniform, "uniform"}, {SampleSequence::halton, "halton"}};
+constexpr EnumName<SampleSequence> kSequences[] = {{SampleSequence::uniform, "uniform"},
+                                                   {SampleSequence::halton, "halton"}};
 constexpr EnumName<ConnectRule> kConnectRules[] = {{ConnectRule::k_nearest, "knn"}, {ConnectRule::radius, "radius"}};
 constexpr EnumName<RoadmapStrategy> kStrategies[] = {{RoadmapStrategy::expansion, "expansion"},
                                                      {RoadmapStrategy::batch, "batch"}};
 }  // namespace
 
-const char* to_string(SampleSequence s) { return enum_text<SampleSequence>(kSequences, s); }
-const char* to_string(ConnectRule c) { return enum_text<ConnectRule>(kConnectRules, c); }
-const char* to_string(RoadmapStrategy s) { return enum_text<RoadmapStrategy>(kStrategies, s); }
-std::optional<SampleSequence> parse_sample_sequence(std::string_view t) { return enum_parse<SampleSequence>(kSequences, t); }
-std::optional<ConnectRule> parse_connect_rule(std::string_view t) { return enum_parse<ConnectRule>(kConnectRules, t); }
-std::optional<RoadmapStrategy> parse_roadmap_strategy(std::string_view t) { return enum_parse<RoadmapStrategy>(kStrategies, t); }
+const char* to_string(SampleSequence s) {
+  return enum_text<SampleSequence>(kSequences, s);
+}
+const char* to_string(ConnectRule c) {
+  return enum_text<ConnectRule>(kConnectRules, c);
+}
+const char* to_string(RoadmapStrategy s) {
+  return enum_text<RoadmapStrategy>(kStrategies, s);
+}
+std::optional<SampleSequence> parse_sample_sequence(std::string_view t) {
+  return enum_parse<SampleSequence>(kSequences, t);
+}
+std::optional<ConnectRule> parse_connect_rule(std::string_view t) {
+  return enum_parse<ConnectRule>(kConnectRules, t);
+}
+std::optional<RoadmapStrategy> parse_roadmap_strategy(std::string_view t) {
+  return enum_parse<RoadmapStrategy>(kStrategies, t);
+}
 
 Roadmap build_roadmap(const CollisionChecker& checker, std::span<const double> start, const RoadmapOptions& o,
                       const StopToken& stop) {
@@ -74,8 +87,10 @@ std::string describe(const RoadmapOptions& o) {
 std::string describe(const BatchParams& p) {
   std::ostringstream s;
   s << "nodes=" << p.nodes << ";sampler=" << to_string(p.sampler) << ";connect=" << to_string(p.connect);
-  if (p.connect == ConnectRule::k_nearest) s << ";k=" << p.k;
-  else s << ";radius=" << format_double(p.radius);
+  if (p.connect == ConnectRule::k_nearest)
+    s << ";k=" << p.k;
+  else
+    s << ";radius=" << format_double(p.radius);
   s << ";seed=" << p.seed;
   return s.str();
 }
@@ -85,7 +100,9 @@ namespace {
 void check_batch_params(const CollisionChecker& checker, std::span<const double> start, const BatchParams& p) {
   const std::size_t dim = checker.dimension();
   if (p.nodes == 0) throw Error("nodes: expected at least 1");
-  if (const std::string why = roadmap_size_problem(p.nodes, dim, p.connect == ConnectRule::k_nearest ? p.k : kRadiusDegreeEstimate); !why.empty()) {
+  if (const std::string why =
+          roadmap_size_problem(p.nodes, dim, p.connect == ConnectRule::k_nearest ? p.k : kRadiusDegreeEstimate);
+      !why.empty()) {
     throw Error("nodes: " + why);
   }
   if (p.connect == ConnectRule::k_nearest && p.k == 0) throw Error("k: expected at least 1");
@@ -106,7 +123,7 @@ struct SampleCount {
 // Valid samples appended to `coords` (which holds the start) until there are
 // p.nodes or the draws run out.
 SampleCount draw_samples(const CollisionChecker& checker, const BatchParams& p, const StopToken& stop,
-                           std::vector<double>& coords) {
+                         std::vector<double>& coords) {
   const std::size_t dim = checker.dimension();
   const Bounds& bounds = checker.bounds();
   std::vector<double> shift(dim);  // Cranley–Patterson rotation of the Halton points
@@ -275,7 +292,8 @@ void check_pair_motions(const CollisionChecker& checker, const std::vector<doubl
     double* const t = to.data();
     if (dim == 2) {  // the common case, without a copy call per coordinate pair
       for (std::size_t e = begin; e < end; ++e) {
-        const std::size_t a = std::size_t(pairs[e].first) * 2, z = std::size_t(pairs[e].second) * 2, o = (e - begin) * 2;
+        const std::size_t a = std::size_t(pairs[e].first) * 2, z = std::size_t(pairs[e].second) * 2,
+                          o = (e - begin) * 2;
         f[o] = xs[a];
         f[o + 1] = xs[a + 1];
         t[o] = xs[z];

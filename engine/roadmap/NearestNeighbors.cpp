@@ -8,8 +8,8 @@
 
 #include <tbb/parallel_for.h>
 
-#include "taws/core/Error.h"
 #include "core/Scratch.h"
+#include "taws/core/Error.h"
 
 namespace taws {
 
@@ -28,9 +28,9 @@ struct CoordsAdaptor {
 };
 
 using DynamicTree = nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, CoordsAdaptor>,
-                                                                CoordsAdaptor, -1, NodeId>;
-using StaticTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CoordsAdaptor>,
-                                                       CoordsAdaptor, -1, NodeId>;
+                                                               CoordsAdaptor, -1, NodeId>;
+using StaticTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CoordsAdaptor>, CoordsAdaptor, -1, NodeId>;
 
 // Upper bound on grid cells; a coarser cell is used beyond it.
 constexpr double kMaxGridCells = 1 << 24;
@@ -153,8 +153,8 @@ class IncrementalNeighbors::Impl {
   std::size_t cell_of(const double* q) const {
     std::size_t c = 0, stride = 1;
     for (std::size_t d = 0; d < dim_; ++d) {
-      const auto i = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((q[d] - lo_[d]) * inv_cell_)), 0,
-                                              n_[d] - 1);
+      const auto i =
+          std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((q[d] - lo_[d]) * inv_cell_)), 0, n_[d] - 1);
       c += static_cast<std::size_t>(i) * stride;
       stride *= static_cast<std::size_t>(n_[d]);
     }
@@ -179,9 +179,15 @@ IncrementalNeighbors::IncrementalNeighbors(std::size_t dimension, const Bounds& 
                                            const std::vector<double>& coords)
     : impl_(std::make_unique<Impl>(dimension, bounds, cell, coords)) {}
 IncrementalNeighbors::~IncrementalNeighbors() = default;
-void IncrementalNeighbors::add(NodeId id) { impl_->add(id); }
-std::size_t IncrementalNeighbors::size() const { return impl_->size(); }
-bool IncrementalNeighbors::any_within(const double* q, double r) const { return impl_->any_within(q, r); }
+void IncrementalNeighbors::add(NodeId id) {
+  impl_->add(id);
+}
+std::size_t IncrementalNeighbors::size() const {
+  return impl_->size();
+}
+bool IncrementalNeighbors::any_within(const double* q, double r) const {
+  return impl_->any_within(q, r);
+}
 void IncrementalNeighbors::within(const double* q, double r, std::vector<NodeId>& out) const {
   impl_->within(q, r, out);
 }
@@ -195,8 +201,10 @@ class StaticNeighbors::Impl {
     n_ = dim ? coords.size() / dim : 0;
     // About k/2 points per cell: the first ring of cells around the query then usually holds the k nearest.
     points_per_cell_ = std::max(kMinPointsPerCell, double(k_hint) / 2.0);
-    if (dim <= 3 && n_ > 0) build_grid();
-    else tree_ = std::make_unique<StaticTree>(dim, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(12));
+    if (dim <= 3 && n_ > 0)
+      build_grid();
+    else
+      tree_ = std::make_unique<StaticTree>(dim, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(12));
   }
 
   // k nearest of q by (squared distance, id), skipping `exclude`.
@@ -211,9 +219,12 @@ class StaticNeighbors::Impl {
     if (tree_) {
       tree_nearest(q, k, exclude, best);
     } else {
-      if (dim_ == 1) grid_nearest<1>(q, k, exclude, best);
-      else if (dim_ == 2) grid_nearest<2>(q, k, exclude, best);
-      else grid_nearest<3>(q, k, exclude, best);
+      if (dim_ == 1)
+        grid_nearest<1>(q, k, exclude, best);
+      else if (dim_ == 2)
+        grid_nearest<2>(q, k, exclude, best);
+      else
+        grid_nearest<3>(q, k, exclude, best);
     }
     for (std::size_t i = 0; i < best.size(); ++i) out[i] = best[i].second;
     return best.size();
@@ -228,7 +239,8 @@ class StaticNeighbors::Impl {
       nanoflann::RadiusResultSet<double, NodeId> rs(r2 * (1.0 + 1e-12), hits);
       tree_->findNeighbors(rs, q, nanoflann::SearchParams(32, 0.0f, false));
       for (const auto& h : hits) {
-        if (h.first != i && sq_dist(q, coords_.data() + std::size_t(h.first) * dim_, dim_) <= r2) out.push_back(h.first);
+        if (h.first != i && sq_dist(q, coords_.data() + std::size_t(h.first) * dim_, dim_) <= r2)
+          out.push_back(h.first);
       }
     } else {
       std::int64_t lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
@@ -283,7 +295,8 @@ class StaticNeighbors::Impl {
     ScratchVector<std::uint32_t> cell_of_point(n_);
     for (std::size_t i = 0; i < n_; ++i) {
       const double* p = coords_.data() + i * dim_;
-      const std::size_t c = cell_of(cell_index(p[0], 0), dim_ > 1 ? cell_index(p[1], 1) : 0, dim_ > 2 ? cell_index(p[2], 2) : 0);
+      const std::size_t c =
+          cell_of(cell_index(p[0], 0), dim_ > 1 ? cell_index(p[1], 1) : 0, dim_ > 2 ? cell_index(p[2], 2) : 0);
       cell_of_point[i] = static_cast<std::uint32_t>(c);
       ++cell_start_[c + 1];
     }
@@ -398,8 +411,10 @@ class StaticNeighbors::Impl {
   std::size_t gather_block(const std::int64_t (&c)[3], const double (&base)[3], BlockBuffers<D>& b) const {
     for (int d = 0; d < D; ++d) b.cand[d].clear();
     b.cand_ids.clear();
-    const std::int64_t zlo = D > 2 ? std::max<std::int64_t>(0, c[2] - 1) : 0, zhi = D > 2 ? std::min(cells_[2] - 1, c[2] + 1) : 0;
-    const std::int64_t ylo = D > 1 ? std::max<std::int64_t>(0, c[1] - 1) : 0, yhi = D > 1 ? std::min(cells_[1] - 1, c[1] + 1) : 0;
+    const std::int64_t zlo = D > 2 ? std::max<std::int64_t>(0, c[2] - 1) : 0,
+                       zhi = D > 2 ? std::min(cells_[2] - 1, c[2] + 1) : 0;
+    const std::int64_t ylo = D > 1 ? std::max<std::int64_t>(0, c[1] - 1) : 0,
+                       yhi = D > 1 ? std::min(cells_[1] - 1, c[1] + 1) : 0;
     const std::int64_t xlo = std::max<std::int64_t>(0, c[0] - 1), xhi = std::min(cells_[0] - 1, c[0] + 1);
     std::size_t m = 0;
     for (std::int64_t z = zlo; z <= zhi; ++z)
@@ -410,7 +425,8 @@ class StaticNeighbors::Impl {
         for (int d = 0; d < D; ++d) b.cand[d].resize(m);
         b.cand_ids.resize(m);
         for (std::uint32_t t = first; t < last; ++t) {
-          for (int d = 0; d < D; ++d) b.cand[d][at + t - first] = static_cast<float>(sorted_coords_[std::size_t(t) * D + d] - base[d]);
+          for (int d = 0; d < D; ++d)
+            b.cand[d][at + t - first] = static_cast<float>(sorted_coords_[std::size_t(t) * D + d] - base[d]);
           b.cand_ids[at + t - first] = sorted_ids_[t];
         }
       }
@@ -556,9 +572,12 @@ class StaticNeighbors::Impl {
     }
     const std::size_t cells = cell_start_.size() - 1;
     const auto run = [&](std::size_t b, std::size_t e) {
-      if (dim_ == 1) grid_all_nearest<1>(k, out, count, b, e);
-      else if (dim_ == 2) grid_all_nearest<2>(k, out, count, b, e);
-      else grid_all_nearest<3>(k, out, count, b, e);
+      if (dim_ == 1)
+        grid_all_nearest<1>(k, out, count, b, e);
+      else if (dim_ == 2)
+        grid_all_nearest<2>(k, out, count, b, e);
+      else
+        grid_all_nearest<3>(k, out, count, b, e);
     };
     if (n_ < kSerialPoints) return run(0, cells);
     // Chunks of about n / 64 points: an interrupt stops the rest.
@@ -569,7 +588,8 @@ class StaticNeighbors::Impl {
     stop.throw_if_stopped();
   }
 
-  void tree_nearest(const double* q, std::size_t k, NodeId exclude, std::vector<std::pair<double, NodeId>>& best) const {
+  void tree_nearest(const double* q, std::size_t k, NodeId exclude,
+                    std::vector<std::pair<double, NodeId>>& best) const {
     const std::size_t want = std::min(n_, k + (exclude != kNone ? 1 : 0));
     thread_local std::vector<NodeId> idx;
     thread_local std::vector<double> d2;
@@ -612,6 +632,8 @@ std::size_t StaticNeighbors::nearest(NodeId i, std::size_t k, NodeId* out) const
 void StaticNeighbors::nearest(const double* q, std::size_t k, std::vector<NodeId>& out) const {
   impl_->nearest(q, k, Impl::kNone, out);
 }
-void StaticNeighbors::within(NodeId i, double r, std::vector<NodeId>& out) const { impl_->within(i, r, out); }
+void StaticNeighbors::within(NodeId i, double r, std::vector<NodeId>& out) const {
+  impl_->within(i, r, out);
+}
 
 }  // namespace taws

@@ -91,8 +91,8 @@ bool Roadmap::connected() const {
 }
 
 std::size_t Roadmap::memory_bytes() const {
-  return coords_.size() * sizeof(double) + offsets_.size() * sizeof(std::uint64_t) +
-         targets_.size() * sizeof(NodeId) + weights_.size() * sizeof(float);
+  return coords_.size() * sizeof(double) + offsets_.size() * sizeof(std::uint64_t) + targets_.size() * sizeof(NodeId) +
+         weights_.size() * sizeof(float);
 }
 
 Roadmap keep_component(std::size_t dimension, const std::vector<double>& coords, const std::vector<Edge>& edges,

@@ -43,8 +43,12 @@ static_assert(sizeof(FileHeader) == 64);
 // What the roadmap is, not how long it took: the file stays byte-identical for
 // the same inputs and seed whatever the machine or thread count.
 nlohmann::json provenance_json(const RoadmapProvenance& p) {
-  return {{"strategy", p.strategy},           {"parameters", p.parameters}, {"attempts", p.attempts},
-          {"motion_checks", p.motion_checks}, {"point_checks", p.point_checks}, {"stop_reason", p.stop_reason},
+  return {{"strategy", p.strategy},
+          {"parameters", p.parameters},
+          {"attempts", p.attempts},
+          {"motion_checks", p.motion_checks},
+          {"point_checks", p.point_checks},
+          {"stop_reason", p.stop_reason},
           {"source", p.source}};
 }
 
@@ -110,8 +114,9 @@ Roadmap parse_roadmap(const std::string& bytes, const std::string& name) {
   }
   if (h.dimension == 0 || h.dimension > 1024) return refuse("corrupt roadmap file (dimension)");
   if (h.nodes == 0 || h.nodes > kMaxFileNodes) return refuse("corrupt roadmap file (node count)");
-  __extension__ const unsigned __int128 need = static_cast<unsigned __int128>(h.nodes) * h.dimension * 8 + (h.nodes + 1) * 8 +
-                                 static_cast<std::uint64_t>(h.directed_edges) * 8 + h.provenance_bytes;
+  __extension__ const unsigned __int128 need = static_cast<unsigned __int128>(h.nodes) * h.dimension * 8 +
+                                               (h.nodes + 1) * 8 + static_cast<std::uint64_t>(h.directed_edges) * 8 +
+                                               h.provenance_bytes;
   const std::size_t have = bytes.size() - sizeof(FileHeader);
   if (need != have) {
     return refuse(need > have ? "truncated roadmap file" : "corrupt roadmap file (trailing bytes)");
@@ -151,8 +156,8 @@ Roadmap parse_roadmap(const std::string& bytes, const std::string& name) {
   for (double c : coords) {
     if (!std::isfinite(c)) return refuse("invalid roadmap (node coordinates)");
   }
-  Roadmap r = Roadmap::from_csr(dim, std::move(coords), std::move(offsets), std::move(targets), std::move(weights),
-                                h.start);
+  Roadmap r =
+      Roadmap::from_csr(dim, std::move(coords), std::move(offsets), std::move(targets), std::move(weights), h.start);
   try {
     const auto j = nlohmann::json::parse(prov);
     r.provenance.strategy = j.value("strategy", "");
@@ -168,7 +173,9 @@ Roadmap parse_roadmap(const std::string& bytes, const std::string& name) {
   return r;
 }
 
-Roadmap load_roadmap(const std::filesystem::path& path) { return parse_roadmap(read_file(path), path.string()); }
+Roadmap load_roadmap(const std::filesystem::path& path) {
+  return parse_roadmap(read_file(path), path.string());
+}
 
 void write_graphml(const Roadmap& r, const std::filesystem::path& path) {
   std::ostringstream out;

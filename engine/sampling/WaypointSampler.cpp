@@ -13,7 +13,9 @@ constexpr EnumName<ScoredActivities> kScoredActivities[] = {{ScoredActivities::t
                                                             {ScoredActivities::all, "all"}};
 }  // namespace
 
-const char* to_string(ScoredActivities s) { return enum_text<ScoredActivities>(kScoredActivities, s); }
+const char* to_string(ScoredActivities s) {
+  return enum_text<ScoredActivities>(kScoredActivities, s);
+}
 std::optional<ScoredActivities> parse_scored_activities(std::string_view text) {
   return enum_parse<ScoredActivities>(kScoredActivities, text);
 }
@@ -84,7 +86,8 @@ WaypointSampler::WaypointSampler(const Roadmap& roadmap, std::vector<double> sco
     positive_ = w.size() - 1;
   }
   pristine_ = FenwickTree(w);
-  if (options.separation_radius > 0.0) neighbours_ = std::make_unique<StaticNeighbors>(roadmap.dimension(), roadmap.coords());
+  if (options.separation_radius > 0.0)
+    neighbours_ = std::make_unique<StaticNeighbors>(roadmap.dimension(), roadmap.coords());
 }
 
 std::vector<NodeId> WaypointSampler::draw(std::size_t k, Rng& rng) const {

@@ -50,8 +50,8 @@ std::string example_scenario_yaml(const GeneratedMap& map, const ExampleScenario
     << (C.empty() ? "" : " and put it into " + C) << ".\n"
     << "# Doorways are hard constraints (never stop there); first-aid spots soft ones.\n"
     << "map: " << files.map << "\n"
-    << "robot:\n  start: [" << format_double(sx) << ", " << format_double(sy) << "]\n  radius: "
-    << format_double(robot_radius) << "\n  speed: 0.8\n"
+    << "robot:\n  start: [" << format_double(sx) << ", " << format_double(sy)
+    << "]\n  radius: " << format_double(robot_radius) << "\n  speed: 0.8\n"
     << "roadmap:\n  strategy: batch\n  nodes: 3000\n  k: 12\n  sampler: halton\n  seed: 1\n"
     << "activities:\n  - plugin: rcll_machine\n    name: machines\n    pddl_action: use_machine\n    options:\n"
     << "      machines: {file: " << files.features << ", key: machines}\n      reach: 0.6\n"

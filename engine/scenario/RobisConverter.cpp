@@ -49,7 +49,9 @@ YAML::Node parse_yaml(const std::string& text, const std::string& name) {
   }
 }
 
-YAML::Node load_yaml(const std::filesystem::path& p) { return parse_yaml(read_file(p), p.string()); }
+YAML::Node load_yaml(const std::filesystem::path& p) {
+  return parse_yaml(read_file(p), p.string());
+}
 
 std::vector<std::string> record_names(const YAML::Node& list, const std::string& file, const std::string& key) {
   std::vector<std::string> out;
@@ -57,7 +59,8 @@ std::vector<std::string> record_names(const YAML::Node& list, const std::string&
   if (!list.IsSequence()) fail(file, key, "expected a list of objects");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node n = yaml_child(list[i], "name");
-    if (!list[i].IsMap() || !n || !n.IsScalar()) fail(file, key + "[" + std::to_string(i) + "]", "expected {name, x, y, ...}");
+    if (!list[i].IsMap() || !n || !n.IsScalar())
+      fail(file, key + "[" + std::to_string(i) + "]", "expected {name, x, y, ...}");
     out.push_back(n.Scalar());
   }
   return out;
@@ -68,7 +71,8 @@ std::vector<std::string> record_names(const YAML::Node& list, const std::string&
 RobisObjects parse_robis_objects(const std::string& text, const std::string& objects_file) {
   const YAML::Node objects = parse_yaml(text, objects_file);
   if (!objects.IsMap() || !yaml_child(objects, "doughnuts")) {
-    fail(objects_file, "doughnuts", "missing: expected a ROB-IS object configuration (doughnuts: [...], bananas: [...])");
+    fail(objects_file, "doughnuts",
+         "missing: expected a ROB-IS object configuration (doughnuts: [...], bananas: [...])");
   }
   RobisObjects out;
   out.doughnuts = record_names(yaml_child(objects, "doughnuts"), objects_file, "doughnuts");
@@ -117,8 +121,9 @@ std::vector<RobisGroup> robis_task_groups(const PddlProblem& problem, const std:
       const auto it = members.find(order);
       if (it == members.end()) fail(problem_file, ":goal", "order '" + order + "' has no part_of objects");
       if (!(k >= 0) || k > double(it->second.size()) || k != std::floor(k)) {
-        fail(problem_file, ":goal", "order '" + order + "' needs " + g->items[2].atom + " objects but has " +
-                                        std::to_string(it->second.size()));
+        fail(problem_file, ":goal",
+             "order '" + order + "' needs " + g->items[2].atom + " objects but has " +
+                 std::to_string(it->second.size()));
       }
       groups.push_back({order, it->second, static_cast<std::uint32_t>(k)});
     } else if (g->head() == "inspected" && g->items.size() == 2 && !g->items[1].is_list) {
@@ -126,8 +131,8 @@ std::vector<RobisGroup> robis_task_groups(const PddlProblem& problem, const std:
       if (!known.count(obj)) fail(problem_file, ":goal", "object '" + obj + "' is not in " + objects_file);
       groups.push_back({"inspect_" + obj, {obj}, 1});
     } else {
-      fail(problem_file, ":goal", "unsupported goal " + to_string(*g) +
-                                      " (expected (>= (order_complete ORDER) K) or (inspected OBJECT))");
+      fail(problem_file, ":goal",
+           "unsupported goal " + to_string(*g) + " (expected (>= (order_complete ORDER) K) or (inspected OBJECT))");
     }
   }
   if (groups.empty()) fail(problem_file, ":goal", "the goal asks for nothing");
@@ -157,8 +162,8 @@ std::string convert_robis(const RobisInputs& in, const std::filesystem::path& di
     << "robot:\n  name: kenny\n  start: [" << format_double(in.start[0]) << ", " << format_double(in.start[1]) << "]\n"
     << "  radius: 0.0\n  speed: 1.0\n"
     << "roadmap:\n  strategy: expansion\n  nodes: 2000\n  min_separation: " << format_double(kMinSeparation)
-    << "\n  casting_distance: " << format_double(kCastingDistance) << "\n  connect_radius: "
-    << format_double(kConnectRadius) << "\n  attempts: " << kAttempts << "\n  seed: 1\n"
+    << "\n  casting_distance: " << format_double(kCastingDistance)
+    << "\n  connect_radius: " << format_double(kConnectRadius) << "\n  attempts: " << kAttempts << "\n  seed: 1\n"
     << "activities:\n"
     << "  - plugin: ring\n    name: doughnuts\n    pddl_action: inspect_doughnut\n    options:\n"
     << "      instances: {file: " << quoted(rel(in.objects, dir)) << ", key: doughnuts}\n"

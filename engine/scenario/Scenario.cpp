@@ -5,9 +5,9 @@
 #include <set>
 
 #include "taws/core/AtomicFile.h"
-#include "taws/core/MemoryBudget.h"
 #include "taws/core/Error.h"
 #include "taws/core/Format.h"
+#include "taws/core/MemoryBudget.h"
 #include "taws/core/Parse.h"
 #include "taws/core/Yaml.h"
 
@@ -18,7 +18,8 @@ namespace {
 // Reads one mapping, refusing keys it does not know.
 class Section {
  public:
-  Section(const YAML::Node& node, std::string path, const std::string& file) : node_(node), path_(std::move(path)), file_(file) {
+  Section(const YAML::Node& node, std::string path, const std::string& file)
+      : node_(node), path_(std::move(path)), file_(file) {
     if (node_ && !node_.IsNull() && !node_.IsMap()) fail_here("", "expected a mapping");
   }
   bool present() const { return node_ && node_.IsMap(); }
@@ -39,7 +40,10 @@ class Section {
     }
   }
   YAML::Node get(const std::string& key) const { return yaml_child(node_, key); }
-  bool has(const std::string& key) const { const auto n = get(key); return n && !n.IsNull(); }
+  bool has(const std::string& key) const {
+    const auto n = get(key);
+    return n && !n.IsNull();
+  }
 
   double number(const std::string& key, double fallback) const {
     const YAML::Node n = get(key);
@@ -87,7 +91,8 @@ class Section {
     if (!n.IsScalar()) fail_here(key, "expected text");
     return n.Scalar();
   }
-  std::string choice(const std::string& key, const std::string& fallback, std::initializer_list<const char*> options) const {
+  std::string choice(const std::string& key, const std::string& fallback,
+                     std::initializer_list<const char*> options) const {
     const std::string v = text(key, fallback);
     std::string list;
     for (const char* o : options) {
@@ -98,7 +103,8 @@ class Section {
   }
   // An enum named by text: `parse` turns the chosen text into its value.
   template <class E, class Parse>
-  E option(const std::string& key, const char* fallback, std::initializer_list<const char*> options, Parse&& parse) const {
+  E option(const std::string& key, const char* fallback, std::initializer_list<const char*> options,
+           Parse&& parse) const {
     return *parse(choice(key, fallback, options));
   }
   std::vector<double> numbers(const std::string& key) const {
@@ -194,8 +200,10 @@ void parse_roadmap(const Section& top, const std::filesystem::path& base, RunOpt
 
 void parse_plugins(const Section& top, const std::filesystem::path& base, RunOptions& run) {
   if (top.has("collision")) run.collision = parse_plugin(top.sub("collision"), base);
-  if (run.map.empty() && !run.collision) top.fail_here("map", "missing, expected a ROS map YAML (or a collision plugin)");
-  if (!run.map.empty() && run.collision) top.fail_here("collision", "give either a map or a collision plugin, not both");
+  if (run.map.empty() && !run.collision)
+    top.fail_here("map", "missing, expected a ROS map YAML (or a collision plugin)");
+  if (!run.map.empty() && run.collision)
+    top.fail_here("collision", "give either a map or a collision plugin, not both");
 
   const Section plugins = top.sub("plugins");
   plugins.allow({"paths", "call_limit"});
@@ -225,14 +233,16 @@ void parse_task(const Section& top, TaskSpec& spec) {
   if (!task.present()) top.fail_here("task", "missing, expected {groups: [...]}");
   task.allow({"groups", "precedence", "durations"});
   const YAML::Node groups = task.get("groups");
-  if (!groups || !groups.IsSequence() || groups.size() == 0) task.fail_here("groups", "expected a non-empty list of groups");
+  if (!groups || !groups.IsSequence() || groups.size() == 0)
+    task.fail_here("groups", "expected a non-empty list of groups");
   for (std::size_t i = 0; i < groups.size(); ++i) {
     const Section g(groups[i], "task.groups[" + std::to_string(i) + "]", top.file());
     g.allow({"name", "activities", "at_least"});
     TaskGroupSpec group;
     group.name = g.text("name", "group_" + std::to_string(i));
     const YAML::Node acts = g.get("activities");
-    if (!acts || !acts.IsSequence() || acts.size() == 0) g.fail_here("activities", "expected a non-empty list of activity ids");
+    if (!acts || !acts.IsSequence() || acts.size() == 0)
+      g.fail_here("activities", "expected a non-empty list of activity ids");
     for (const auto& a : acts) {
       if (!a.IsScalar()) g.fail_here("activities", "expected activity ids");
       group.activities.push_back(a.Scalar());
@@ -274,7 +284,8 @@ void parse_sampler(const Section& top, SamplerOptions& o) {
   o.separation_radius = smp.non_negative("separation_radius", o.separation_radius);
   o.suppression = smp.non_negative("suppression", o.suppression);
   if (o.suppression > 1.0) smp.fail_here("suppression", "expected a factor in [0, 1]");
-  o.score_activities = smp.option<ScoredActivities>("score_activities", "task", {"task", "all"}, parse_scored_activities);
+  o.score_activities =
+      smp.option<ScoredActivities>("score_activities", "task", {"task", "all"}, parse_scored_activities);
   o.enable_threshold = smp.non_negative("enable_threshold", 0.0);
   if (o.enable_threshold >= 1.0) smp.fail_here("enable_threshold", "expected a value in [0, 1)");
   o.uniform_fallback = smp.flag("uniform_fallback", false);
@@ -327,7 +338,8 @@ void parse_planner(const Section& top, const std::filesystem::path& base, Planne
   pl.allow({"embedded", "external", "command", "options"});
   if (!pl.has("external")) return;
   o.kind = PlannerKind::external;
-  o.preset = *parse_planner_preset(pl.choice("external", "", {"popf", "optic", "lpg", "fast-downward", "enhsp", "custom"}));
+  o.preset =
+      *parse_planner_preset(pl.choice("external", "", {"popf", "optic", "lpg", "fast-downward", "enhsp", "custom"}));
   o.command = pl.text("command", "");
   if (o.command.empty()) pl.fail_here("command", "missing: the planner binary or a command template");
   o.command = resolve_planner_command(o.preset, o.command, base);
@@ -382,20 +394,25 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   return sc;
 }
 
-Scenario load_scenario(const std::filesystem::path& file) { return parse_scenario(read_file(file), file); }
+Scenario load_scenario(const std::filesystem::path& file) {
+  return parse_scenario(read_file(file), file);
+}
 
 namespace {
 
 // A scalar as YAML must read it back: text that would read as another type (or as nothing) is quoted.
 void emit_value(YAML::Emitter& out, const Value& v) {
   switch (v.kind()) {
-    case Value::Kind::null: out << YAML::Null; return;
+    case Value::Kind::null:
+      out << YAML::Null;
+      return;
     case Value::Kind::scalar: {
-      const bool plain = v.type() != Value::Type::text ||
-                         (Value::plain(v.text()).type() == Value::Type::text && !v.text().empty() &&
-                          v.text() != "~" && v.text() != "null");
-      if (plain) out << v.text();
-      else out << YAML::DoubleQuoted << v.text();
+      const bool plain = v.type() != Value::Type::text || (Value::plain(v.text()).type() == Value::Type::text &&
+                                                           !v.text().empty() && v.text() != "~" && v.text() != "null");
+      if (plain)
+        out << v.text();
+      else
+        out << YAML::DoubleQuoted << v.text();
       return;
     }
     case Value::Kind::list:
@@ -436,7 +453,9 @@ template <class T>
 void key(YAML::Emitter& out, const char* k, const T& v) {
   out << YAML::Key << k << YAML::Value << v;
 }
-void key(YAML::Emitter& out, const char* k, double v) { out << YAML::Key << k << YAML::Value << format_double(v); }
+void key(YAML::Emitter& out, const char* k, double v) {
+  out << YAML::Key << k << YAML::Value << format_double(v);
+}
 void key(YAML::Emitter& out, const char* k, bool v) {
   out << YAML::Key << k << YAML::Value << (v ? "true" : "false");
 }

@@ -14,7 +14,9 @@ namespace {
 // Penalties are sums of products; compare them relative to their size.
 constexpr double kPenaltyRelativeTolerance = 1e-6;
 
-std::string wp(WaypointId w) { return "wp" + std::to_string(w); }
+std::string wp(WaypointId w) {
+  return "wp" + std::to_string(w);
+}
 
 std::string activity_text(const TaskModel& model, ActivityId a) {
   if (a >= model.activities.size()) return "activity #" + std::to_string(a);

@@ -32,7 +32,8 @@ void validate_model(const TaskModel& model) {
          "expected " + std::to_string(k) + " x " + std::to_string(k) + " entries, got " +
              std::to_string(model.travel.size()));
   if (model.may_dwell.size() != k)
-    fail(kWhere, "may_dwell", "expected " + std::to_string(k) + " entries, got " + std::to_string(model.may_dwell.size()));
+    fail(kWhere, "may_dwell",
+         "expected " + std::to_string(k) + " entries, got " + std::to_string(model.may_dwell.size()));
   if (model.penalty_rate.size() != k)
     fail(kWhere, "penalty_rate",
          "expected " + std::to_string(k) + " entries, got " + std::to_string(model.penalty_rate.size()));
@@ -40,8 +41,8 @@ void validate_model(const TaskModel& model) {
   for (std::size_t a = 0; a < n; ++a) {
     const double d = model.activities[a].duration;
     if (!std::isfinite(d) || d < 0.0)
-      fail(kWhere, "activities", activity_label(model, ActivityId(a)) + ": duration must be finite and >= 0, got " +
-                                     std::to_string(d));
+      fail(kWhere, "activities",
+           activity_label(model, ActivityId(a)) + ": duration must be finite and >= 0, got " + std::to_string(d));
   }
   for (std::size_t w = 0; w < k; ++w) {
     const double rate = model.penalty_rate[w];

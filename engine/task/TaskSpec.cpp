@@ -31,7 +31,8 @@ ResolvedTask resolve_task(const TaskSpec& spec, const std::vector<ActivityName>&
       fail(origin, field, "unknown activity '" + ref + "' (the activity plugins provide: " + known + ")");
     }
     if (it->second.size() > 1) {
-      fail(origin, field, "activity '" + ref + "' is provided by several plugin instances; write it as instance:" + ref);
+      fail(origin, field,
+           "activity '" + ref + "' is provided by several plugin instances; write it as instance:" + ref);
     }
     return it->second.front();
   };
@@ -51,8 +52,9 @@ ResolvedTask resolve_task(const TaskSpec& spec, const std::vector<ActivityName>&
     for (const std::string& ref : sg.activities) {
       const std::size_t a = lookup(ref, field);
       if (owner[a] >= 0) {
-        fail(origin, field, "activity '" + ref + "' already belongs to group '" + task.groups[std::size_t(owner[a])].name +
-                                "' (groups must be disjoint)");
+        fail(origin, field,
+             "activity '" + ref + "' already belongs to group '" + task.groups[std::size_t(owner[a])].name +
+                 "' (groups must be disjoint)");
       }
       if (std::find(group.activities.begin(), group.activities.end(), a) != group.activities.end()) {
         fail(origin, field, "activity '" + ref + "' is listed twice");

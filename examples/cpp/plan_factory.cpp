@@ -11,11 +11,14 @@ int main(int argc, char** argv) {
   run.robot = {.start = {11.975, 7.975}, .radius = 0.2, .speed = 0.8};
   run.roadmap.strategy = taws::RoadmapStrategy::batch;
   run.roadmap.batch = {.nodes = 3000, .sampler = taws::SampleSequence::halton, .k = 12};
-  const taws::Value machines = taws::Value::map({{"file", (dir / "factory.features.yaml").string()}, {"key", "machines"}});
-  run.activities.push_back({.plugin = "rcll_machine", .options = taws::Value::map({{"machines", machines}, {"reach", 0.6}}),
+  const taws::Value machines =
+      taws::Value::map({{"file", (dir / "factory.features.yaml").string()}, {"key", "machines"}});
+  run.activities.push_back({.plugin = "rcll_machine",
+                            .options = taws::Value::map({{"machines", machines}, {"reach", 0.6}}),
                             .pddl_action = "use_machine"});
   run.task.groups = {{.name = "delivery", .activities = {"C-BS.output", "C-CS1.input", "C-CS1.output", "C-DS.input"}}};
-  run.task.precedence = {{"C-BS.output", "C-CS1.input"}, {"C-CS1.input", "C-CS1.output"}, {"C-CS1.output", "C-DS.input"}};
+  run.task.precedence = {
+      {"C-BS.output", "C-CS1.input"}, {"C-CS1.input", "C-CS1.output"}, {"C-CS1.output", "C-DS.input"}};
   run.anytime.time_limit = 10;
 
   const taws::Workspace ws(run);

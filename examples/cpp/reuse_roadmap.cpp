@@ -15,8 +15,10 @@ int main(int argc, char** argv) {
   run.roadmap.strategy = taws::RoadmapStrategy::batch;
   run.roadmap.batch = {.nodes = 3000, .sampler = taws::SampleSequence::halton, .k = 12};
   run.densify.nodes = 0;  // keep the roadmap as built, so that every task shares it
-  const taws::Value machines = taws::Value::map({{"file", (dir / "factory.features.yaml").string()}, {"key", "machines"}});
-  run.activities.push_back({.plugin = "rcll_machine", .options = taws::Value::map({{"machines", machines}, {"reach", 0.6}}),
+  const taws::Value machines =
+      taws::Value::map({{"file", (dir / "factory.features.yaml").string()}, {"key", "machines"}});
+  run.activities.push_back({.plugin = "rcll_machine",
+                            .options = taws::Value::map({{"machines", machines}, {"reach", 0.6}}),
                             .pddl_action = "use_machine"});
   run.anytime.time_limit = 5;
 

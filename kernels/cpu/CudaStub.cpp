@@ -17,9 +17,15 @@ bool no_cuda(std::string* error) {
 
 struct CudaGrid::Impl {};
 
-bool cuda_compiled() { return false; }
-int cuda_device_count() { return 0; }
-std::string cuda_device_description() { return kNoCuda; }
+bool cuda_compiled() {
+  return false;
+}
+int cuda_device_count() {
+  return 0;
+}
+std::string cuda_device_description() {
+  return kNoCuda;
+}
 
 CudaGrid::CudaGrid(const GridMask& mask, std::string* error) : width_(mask.width), height_(mask.height) {
   no_cuda(error);
@@ -44,6 +50,8 @@ bool score_primitives_cuda(const ScoreProgram&, const double*, const double*, st
                            const SightGrid*, std::string* error, CudaTiming*) {
   return no_cuda(error);
 }
-bool cuda_minplus_peak(double*, bool, std::string* error) { return no_cuda(error); }
+bool cuda_minplus_peak(double*, bool, std::string* error) {
+  return no_cuda(error);
+}
 
 }  // namespace taws::kernels

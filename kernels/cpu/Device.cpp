@@ -7,7 +7,6 @@
 
 #include <algorithm>
 
-
 namespace taws::kernels {
 
 namespace {
@@ -19,8 +18,10 @@ constexpr std::size_t kItemGrain = 1024;
 
 const char* to_string(DeviceKind kind) {
   switch (kind) {
-    case DeviceKind::cpu: return "cpu";
-    case DeviceKind::cuda: return "cuda";
+    case DeviceKind::cpu:
+      return "cpu";
+    case DeviceKind::cuda:
+      return "cuda";
   }
   return "?";
 }
@@ -73,12 +74,13 @@ void multi_source_shortest_paths(const CsrView& graph, const std::uint32_t* sour
 void segments_clear(const GridMask& grid, const double* segments, std::size_t count, std::uint8_t* out,
                     bool exempt_end_cell) {
   const auto blocked = [&](std::uint64_t i) { return grid.blocked[i] != 0; };
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, kItemGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      const double* s = segments + 4 * i;
-      out[i] = walk::segment_clear(grid.width, grid.height, s[0], s[1], s[2], s[3], exempt_end_cell, blocked);
-    }
-  });
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, count, kItemGrain), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+          const double* s = segments + 4 * i;
+          out[i] = walk::segment_clear(grid.width, grid.height, s[0], s[1], s[2], s[3], exempt_end_cell, blocked);
+        }
+      });
 }
 
 }  // namespace taws::kernels

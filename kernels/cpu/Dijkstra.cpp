@@ -13,8 +13,12 @@ namespace {
 inline std::uint64_t pack(float cost, std::uint32_t node) {
   return (std::uint64_t(std::bit_cast<std::uint32_t>(cost)) << 32) | node;
 }
-inline float key_cost(std::uint64_t key) { return std::bit_cast<float>(static_cast<std::uint32_t>(key >> 32)); }
-inline std::uint32_t key_node(std::uint64_t key) { return static_cast<std::uint32_t>(key); }
+inline float key_cost(std::uint64_t key) {
+  return std::bit_cast<float>(static_cast<std::uint32_t>(key >> 32));
+}
+inline std::uint32_t key_node(std::uint64_t key) {
+  return static_cast<std::uint32_t>(key);
+}
 
 // A 4-ary min-heap with lazy deletion (stale entries are skipped when popped).
 class QuadHeap {

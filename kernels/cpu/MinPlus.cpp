@@ -20,9 +20,12 @@ constexpr std::size_t kFloydChunkBlocks = 4;
 
 void block_closure(float* D, std::size_t ld, std::size_t n, Isa isa) {
   switch (isa) {
-    case Isa::avx512: return avx512::block_closure(D, ld, n);
-    case Isa::avx2: return avx2::block_closure(D, ld, n);
-    case Isa::scalar: return scalar::block_closure(D, ld, n);
+    case Isa::avx512:
+      return avx512::block_closure(D, ld, n);
+    case Isa::avx2:
+      return avx2::block_closure(D, ld, n);
+    case Isa::scalar:
+      return scalar::block_closure(D, ld, n);
   }
 }
 
@@ -43,9 +46,12 @@ Isa detect() {
 bool isa_supported(Isa isa) {
   __builtin_cpu_init();
   switch (isa) {
-    case Isa::scalar: return true;
-    case Isa::avx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-    case Isa::avx512: return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+    case Isa::scalar:
+      return true;
+    case Isa::avx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case Isa::avx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
   }
   return false;
 }
@@ -57,9 +63,12 @@ Isa best_isa() {
 
 const char* to_string(Isa isa) {
   switch (isa) {
-    case Isa::scalar: return "scalar";
-    case Isa::avx2: return "avx2";
-    case Isa::avx512: return "avx512";
+    case Isa::scalar:
+      return "scalar";
+    case Isa::avx2:
+      return "avx2";
+    case Isa::avx512:
+      return "avx512";
   }
   return "?";
 }
@@ -67,22 +76,30 @@ const char* to_string(Isa isa) {
 void minplus_update(float* C, std::size_t ldc, const float* A, std::size_t lda, const float* B, std::size_t ldb,
                     std::size_t m, std::size_t n, std::size_t depth, Isa isa) {
   switch (isa) {
-    case Isa::avx512: return avx512::minplus_update(C, ldc, A, lda, B, ldb, m, n, depth);
-    case Isa::avx2: return avx2::minplus_update(C, ldc, A, lda, B, ldb, m, n, depth);
-    case Isa::scalar: return scalar::minplus_update(C, ldc, A, lda, B, ldb, m, n, depth);
+    case Isa::avx512:
+      return avx512::minplus_update(C, ldc, A, lda, B, ldb, m, n, depth);
+    case Isa::avx2:
+      return avx2::minplus_update(C, ldc, A, lda, B, ldb, m, n, depth);
+    case Isa::scalar:
+      return scalar::minplus_update(C, ldc, A, lda, B, ldb, m, n, depth);
   }
 }
 
 void minplus_vector(float* y, const float* x, const float* M, std::size_t ldm, std::size_t rows, std::size_t cols,
                     Isa isa) {
   switch (isa) {
-    case Isa::avx512: return avx512::minplus_vector(y, x, M, ldm, rows, cols);
-    case Isa::avx2: return avx2::minplus_vector(y, x, M, ldm, rows, cols);
-    case Isa::scalar: return scalar::minplus_vector(y, x, M, ldm, rows, cols);
+    case Isa::avx512:
+      return avx512::minplus_vector(y, x, M, ldm, rows, cols);
+    case Isa::avx2:
+      return avx2::minplus_vector(y, x, M, ldm, rows, cols);
+    case Isa::scalar:
+      return scalar::minplus_vector(y, x, M, ldm, rows, cols);
   }
 }
 
-void floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa) { floyd_warshall(D, n, ld, isa, StopCheck{}); }
+void floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa) {
+  floyd_warshall(D, n, ld, isa, StopCheck{});
+}
 
 bool floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa, StopCheck stop) {
   const auto stopped = [stop] { return stop(); };

@@ -27,7 +27,9 @@ __m256i lane_mask(std::size_t count) {
 
 // min(c, a + b) exactly as the reference std::min(c, a + b): _mm256_min_ps(x, y)
 // returns y unless x < y, so the candidate goes first and ties keep c.
-inline __m256 relax(__m256 c, __m256 a, __m256 b) { return _mm256_min_ps(_mm256_add_ps(a, b), c); }
+inline __m256 relax(__m256 c, __m256 a, __m256 b) {
+  return _mm256_min_ps(_mm256_add_ps(a, b), c);
+}
 
 // Masked: the last vector of each row is partial. vmaskmovps is slow on some cores,
 // so full tiles use plain loads and stores.
@@ -58,8 +60,10 @@ void tile_kernel(std::size_t depth, const float* Ap, const float* Bp, float* C, 
   for (std::size_t i = 0; i < Rows; ++i)
 #pragma GCC unroll 4
     for (std::size_t v = 0; v < Vecs; ++v) {
-      if (!Masked || v + 1 < Vecs) _mm256_storeu_ps(C + i * ldc + v * kLanes, acc[i][v]);
-      else _mm256_maskstore_ps(C + i * ldc + v * kLanes, last, acc[i][v]);
+      if (!Masked || v + 1 < Vecs)
+        _mm256_storeu_ps(C + i * ldc + v * kLanes, acc[i][v]);
+      else
+        _mm256_maskstore_ps(C + i * ldc + v * kLanes, last, acc[i][v]);
     }
 }
 
@@ -82,8 +86,8 @@ struct Kernel {
   static constexpr std::size_t kKc = 256;
   static constexpr std::size_t kMc = 120;
 
-  static void tile(std::size_t rows, std::size_t cols, std::size_t depth, const float* Ap, const float* Bp,
-                   float* C, std::size_t ldc) {
+  static void tile(std::size_t rows, std::size_t cols, std::size_t depth, const float* Ap, const float* Bp, float* C,
+                   std::size_t ldc) {
     if (rows == kMr && cols == kNr) return tile_kernel<kTileRows, kTileVecs, false>(depth, Ap, Bp, C, ldc, __m256i{});
     const std::size_t vecs = (cols + kLanes - 1) / kLanes;
     kTiles[rows - 1][vecs - 1](depth, Ap, Bp, C, ldc, lane_mask(cols - (vecs - 1) * kLanes));
@@ -123,8 +127,10 @@ void vector_chunk(float* y, const float* x, const float* M, std::size_t ldm, std
   }
 #pragma GCC unroll 8
   for (std::size_t v = 0; v < Vecs; ++v) {
-    if (v + 1 < Vecs) _mm256_storeu_ps(y + v * kLanes, acc[v]);
-    else _mm256_maskstore_ps(y + v * kLanes, last, acc[v]);
+    if (v + 1 < Vecs)
+      _mm256_storeu_ps(y + v * kLanes, acc[v]);
+    else
+      _mm256_maskstore_ps(y + v * kLanes, last, acc[v]);
   }
 }
 
@@ -149,6 +155,8 @@ void minplus_vector(float* y, const float* x, const float* M, std::size_t ldm, s
   }
 }
 
-void block_closure(float* D, std::size_t ld, std::size_t n) { Blocked::block_closure(D, ld, n); }
+void block_closure(float* D, std::size_t ld, std::size_t n) {
+  Blocked::block_closure(D, ld, n);
+}
 
 }  // namespace taws::kernels::avx2

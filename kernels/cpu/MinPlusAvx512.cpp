@@ -32,7 +32,9 @@ __mmask16 lane_mask(std::size_t count) {
 
 // min(c, a + b) exactly as the reference std::min(c, a + b): _mm512_min_ps(x, y)
 // returns y unless x < y, so the candidate goes first and ties keep c.
-inline __m512 relax(__m512 c, __m512 a, __m512 b) { return _mm512_min_ps(_mm512_add_ps(a, b), c); }
+inline __m512 relax(__m512 c, __m512 a, __m512 b) {
+  return _mm512_min_ps(_mm512_add_ps(a, b), c);
+}
 
 template <std::size_t Rows, std::size_t Vecs>
 void tile_kernel(std::size_t depth, const float* Ap, const float* Bp, float* C, std::size_t ldc, __mmask16 last) {
@@ -61,8 +63,10 @@ void tile_kernel(std::size_t depth, const float* Ap, const float* Bp, float* C, 
   for (std::size_t i = 0; i < Rows; ++i)
 #pragma GCC unroll 4
     for (std::size_t v = 0; v < Vecs; ++v) {
-      if (v + 1 < Vecs) _mm512_storeu_ps(C + i * ldc + v * kLanes, acc[i][v]);
-      else _mm512_mask_storeu_ps(C + i * ldc + v * kLanes, last, acc[i][v]);
+      if (v + 1 < Vecs)
+        _mm512_storeu_ps(C + i * ldc + v * kLanes, acc[i][v]);
+      else
+        _mm512_mask_storeu_ps(C + i * ldc + v * kLanes, last, acc[i][v]);
     }
 }
 
@@ -85,10 +89,9 @@ struct Kernel {
   static constexpr std::size_t kKc = 256;
   static constexpr std::size_t kMc = 128;
 
-  static void tile(std::size_t rows, std::size_t cols, std::size_t depth, const float* Ap, const float* Bp,
-                   float* C, std::size_t ldc) {
-    if (rows == kMr && cols == kNr)
-      return tile_kernel<kTileRows, kTileVecs>(depth, Ap, Bp, C, ldc, lane_mask(kLanes));
+  static void tile(std::size_t rows, std::size_t cols, std::size_t depth, const float* Ap, const float* Bp, float* C,
+                   std::size_t ldc) {
+    if (rows == kMr && cols == kNr) return tile_kernel<kTileRows, kTileVecs>(depth, Ap, Bp, C, ldc, lane_mask(kLanes));
     const std::size_t vecs = (cols + kLanes - 1) / kLanes;
     kTiles[rows - 1][vecs - 1](depth, Ap, Bp, C, ldc, lane_mask(cols - (vecs - 1) * kLanes));
   }
@@ -128,8 +131,10 @@ void vector_chunk(float* y, const float* x, const float* M, std::size_t ldm, std
   }
 #pragma GCC unroll 8
   for (std::size_t v = 0; v < Vecs; ++v) {
-    if (v + 1 < Vecs) _mm512_storeu_ps(y + v * kLanes, acc[v]);
-    else _mm512_mask_storeu_ps(y + v * kLanes, last, acc[v]);
+    if (v + 1 < Vecs)
+      _mm512_storeu_ps(y + v * kLanes, acc[v]);
+    else
+      _mm512_mask_storeu_ps(y + v * kLanes, last, acc[v]);
   }
 }
 
@@ -154,7 +159,9 @@ void minplus_vector(float* y, const float* x, const float* M, std::size_t ldm, s
   }
 }
 
-void block_closure(float* D, std::size_t ld, std::size_t n) { Blocked::block_closure(D, ld, n); }
+void block_closure(float* D, std::size_t ld, std::size_t n) {
+  Blocked::block_closure(D, ld, n);
+}
 
 }  // namespace taws::kernels::avx512
 

@@ -6,15 +6,14 @@
 
 namespace taws::kernels {
 
-#define TAWS_MINPLUS_DECLARE(ns)                                                                              \
-  namespace ns {                                                                                              \
-  void minplus_update(float* C, std::size_t ldc, const float* A, std::size_t lda, const float* B,             \
-                      std::size_t ldb, std::size_t m, std::size_t n, std::size_t depth);                      \
-  void minplus_vector(float* y, const float* x, const float* M, std::size_t ldm, std::size_t rows,            \
-                      std::size_t cols);                                                                      \
-  /* Floyd–Warshall in place on one n x n block (phase 1 of the blocked driver):        */                    \
-  /* for k, for i: a = D[i][k]; D[i][j] = min(D[i][j], a + D[k][j]) for all j.          */                    \
-  void block_closure(float* D, std::size_t ld, std::size_t n);                                                \
+#define TAWS_MINPLUS_DECLARE(ns)                                                                                      \
+  namespace ns {                                                                                                      \
+  void minplus_update(float* C, std::size_t ldc, const float* A, std::size_t lda, const float* B, std::size_t ldb,    \
+                      std::size_t m, std::size_t n, std::size_t depth);                                               \
+  void minplus_vector(float* y, const float* x, const float* M, std::size_t ldm, std::size_t rows, std::size_t cols); \
+  /* Floyd–Warshall in place on one n x n block (phase 1 of the blocked driver):        */                          \
+  /* for k, for i: a = D[i][k]; D[i][j] = min(D[i][j], a + D[k][j]) for all j.          */                            \
+  void block_closure(float* D, std::size_t ld, std::size_t n);                                                        \
   }
 
 TAWS_MINPLUS_DECLARE(scalar)

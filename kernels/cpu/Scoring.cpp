@@ -313,8 +313,7 @@ bool score_rings_cuda(const double* x, const double* y, std::size_t n, const Rin
     return false;
   }
   const ScoreProgramData data = ring_program(rings, rings.line_of_sight);
-  return score_primitives_cuda(data.view(), x, y, n, out, stride, rings.line_of_sight ? sight : nullptr, error,
-                               timing);
+  return score_primitives_cuda(data.view(), x, y, n, out, stride, rings.line_of_sight ? sight : nullptr, error, timing);
 }
 
 bool score_zones_cuda(const double* x, const double* y, std::size_t n, const ZoneSet& zones, float* out,

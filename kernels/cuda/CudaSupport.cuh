@@ -22,7 +22,9 @@ inline bool ok(cudaError_t status, const char* what, std::string* error) {
 }
 
 // The launch that just happened, and everything before it on the stream.
-inline bool launched(const char* kernel, std::string* error) { return ok(cudaGetLastError(), kernel, error); }
+inline bool launched(const char* kernel, std::string* error) {
+  return ok(cudaGetLastError(), kernel, error);
+}
 
 // Every entry point starts here: a device must be present.
 inline bool device_ready(std::string* error) {
@@ -99,8 +101,7 @@ class CallTimer {
       timing_->kernel_ms = ms;
     }
     cudaGetLastError();
-    timing_->total_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+    timing_->total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
   }
 
  private:

@@ -94,8 +94,8 @@ __global__ void panel_kernel(typename Cost::T* D, std::size_t ld, int kb) {
       for (int c = tx; c < kTile; c += kThreadsX) {
         // Row panel: paths i -> k inside the diagonal block, then k -> j as known.
         // Column panel: i -> k as known, then k -> j inside the diagonal block.
-        own[r][c] = row_panel ? Cost::relax(own[r][c], diag[r][k], own[k][c])
-                              : Cost::relax(own[r][c], own[r][k], diag[k][c]);
+        own[r][c] =
+            row_panel ? Cost::relax(own[r][c], diag[r][k], own[k][c]) : Cost::relax(own[r][c], own[r][k], diag[k][c]);
       }
     __syncthreads();
   }
@@ -165,8 +165,8 @@ __global__ void __launch_bounds__(kThreadsX* kThreadsY) outer_kernel(typename Co
 constexpr std::size_t kStopCheckRounds = 16;
 
 template <class Cost>
-bool floyd_warshall_device(typename Cost::T* D, std::size_t n, std::size_t ld, std::string* error,
-                           CudaTiming* timing, StopCheck stop) {
+bool floyd_warshall_device(typename Cost::T* D, std::size_t n, std::size_t ld, std::string* error, CudaTiming* timing,
+                           StopCheck stop) {
   using T = typename Cost::T;
   if (n == 0) return true;
   if (!cuda::device_ready(error)) return false;
@@ -178,8 +178,7 @@ bool floyd_warshall_device(typename Cost::T* D, std::size_t n, std::size_t ld, s
   constexpr unsigned kFillThreads = 256;
   fill_kernel<Cost><<<cuda::blocks_for(padded * padded, kFillThreads), kFillThreads>>>(d.get(), padded);
   if (!cuda::launched("fill_kernel", error)) return false;
-  if (!cuda::ok(cudaMemcpy2D(d.get(), padded * sizeof(T), D, ld * sizeof(T), n * sizeof(T), n,
-                             cudaMemcpyHostToDevice),
+  if (!cuda::ok(cudaMemcpy2D(d.get(), padded * sizeof(T), D, ld * sizeof(T), n * sizeof(T), n, cudaMemcpyHostToDevice),
                 "cudaMemcpy2D to device", error)) {
     return false;
   }
@@ -203,8 +202,7 @@ bool floyd_warshall_device(typename Cost::T* D, std::size_t n, std::size_t ld, s
   }
   timer.kernels_end();
   if (!cuda::launched("floyd_warshall kernels", error)) return false;
-  if (!cuda::ok(cudaMemcpy2D(D, ld * sizeof(T), d.get(), padded * sizeof(T), n * sizeof(T), n,
-                             cudaMemcpyDeviceToHost),
+  if (!cuda::ok(cudaMemcpy2D(D, ld * sizeof(T), d.get(), padded * sizeof(T), n * sizeof(T), n, cudaMemcpyDeviceToHost),
                 "floyd_warshall", error)) {
     return false;
   }
@@ -219,8 +217,8 @@ bool floyd_warshall_cuda(float* D, std::size_t n, std::size_t ld, std::string* e
   return floyd_warshall_device<FloatCost>(D, n, ld, error, timing, stop);
 }
 
-bool floyd_warshall_fixed_cuda(std::int32_t* D, std::size_t n, std::size_t ld, std::string* error,
-                               CudaTiming* timing, StopCheck stop) {
+bool floyd_warshall_fixed_cuda(std::int32_t* D, std::size_t n, std::size_t ld, std::string* error, CudaTiming* timing,
+                               StopCheck stop) {
   static_assert(sizeof(int) == sizeof(std::int32_t));
   return floyd_warshall_device<FixedCost>(reinterpret_cast<int*>(D), n, ld, error, timing, stop);
 }

@@ -9,7 +9,9 @@ namespace taws::kernels {
 
 using cuda::ok;
 
-bool cuda_compiled() { return true; }
+bool cuda_compiled() {
+  return true;
+}
 
 int cuda_device_count() {
   static const int count = [] {
@@ -39,8 +41,8 @@ std::string cuda_device_description() {
   constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
   // The name is bounded (cudaDeviceProp::name holds 256 bytes), so the text always fits.
   char text[512];
-  std::snprintf(text, sizeof text, "%.255s, sm_%d%d, %d SMs, %.1f GiB", p.name, p.major, p.minor,
-                p.multiProcessorCount, double(p.totalGlobalMem) / kGiB);
+  std::snprintf(text, sizeof text, "%.255s, sm_%d%d, %d SMs, %.1f GiB", p.name, p.major, p.minor, p.multiProcessorCount,
+                double(p.totalGlobalMem) / kGiB);
   return text;
 }
 

@@ -76,7 +76,7 @@ bool score_primitives_cuda(const ScoreProgram& program, const double* x, const d
       !upload_part(gates, program.gates, program.gate_count, error)) {
     return false;
   }
-  const ScoreProgram on_device{functions.get(), count, regions.get(), program.region_count, edges.get(),
+  const ScoreProgram on_device{functions.get(),    count,       regions.get(),     program.region_count, edges.get(),
                                program.edge_count, gates.get(), program.gate_count};
   SightArgs s;
   if (program.has_gates()) {

@@ -34,9 +34,8 @@ bool segments_clear_cuda(const CudaGrid& grid, const double* segments, std::size
   std::lock_guard lock(g.mutex);
   if (!g.segments.upload(segments, 4 * count, error) || !g.out.reserve(count, error)) return false;
   timer.kernels_begin();
-  segments_kernel<<<cuda::blocks_for(count, kThreads), kThreads>>>(g.mask.get(), grid.width(), grid.height(),
-                                                                  g.segments.get(), count, exempt_end_cell,
-                                                                  g.out.get());
+  segments_kernel<<<cuda::blocks_for(count, kThreads), kThreads>>>(
+      g.mask.get(), grid.width(), grid.height(), g.segments.get(), count, exempt_end_cell, g.out.get());
   timer.kernels_end();
   if (!cuda::launched("segments_kernel", error) || !g.out.download(out, count, error)) return false;
   timer.finish();

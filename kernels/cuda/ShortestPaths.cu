@@ -137,18 +137,18 @@ bool multi_source_shortest_paths_cuda(const CsrView& g, const std::uint32_t* sou
     cudaEventRecord(begin);
     if (in_shared) {
       frontier_kernel<true><<<unsigned(m), kThreads, shared_bytes>>>(offsets.get(), targets.get(), weights.get(),
-                                                                      std::uint32_t(n), batch_sources.get(),
-                                                                      batch_rows.get(), nullptr);
+                                                                     std::uint32_t(n), batch_sources.get(),
+                                                                     batch_rows.get(), nullptr);
     } else {
       frontier_kernel<false><<<unsigned(m), kThreads>>>(offsets.get(), targets.get(), weights.get(), std::uint32_t(n),
-                                                         batch_sources.get(), batch_rows.get(), flags.get());
+                                                        batch_sources.get(), batch_rows.get(), flags.get());
     }
     cudaEventRecord(end);
     const bool launched = cuda::launched("frontier_kernel", error);
-    const bool copied = launched && cuda::ok(cudaMemcpy2D(rows + first * ld, ld * sizeof(float), batch_rows.get(),
-                                                          n * sizeof(float), n * sizeof(float), m,
-                                                          cudaMemcpyDeviceToHost),
-                                             "multi_source_shortest_paths", error);
+    const bool copied =
+        launched && cuda::ok(cudaMemcpy2D(rows + first * ld, ld * sizeof(float), batch_rows.get(), n * sizeof(float),
+                                          n * sizeof(float), m, cudaMemcpyDeviceToHost),
+                             "multi_source_shortest_paths", error);
     float ms = 0.0f;
     if (copied) cudaEventElapsedTime(&ms, begin, end);
     kernel_ms += ms;

@@ -48,9 +48,7 @@ struct Ring {
     return std::exp(-0.5 * u * u);
   }
   // The normal density N(d; radius, σ).
-  double density(double d) const {
-    return gaussian(d) / (std_dev * std::sqrt(2.0 * std::numbers::pi));
-  }
+  double density(double d) const { return gaussian(d) / (std_dev * std::sqrt(2.0 * std::numbers::pi)); }
 };
 
 // The bearings within ±arclen/2 of `angle`, seen from a centre. The test is
@@ -78,8 +76,8 @@ enum class RingProfile { reference, gaussian };
 // any line-of-sight test: reference = 1 inside, gaussian = exp(-(d-r)²/(2σ²))
 // inside; 0 outside.
 template <bool kWithSector>
-inline void ring_values(const Ring& ring, const Sector& sector, RingProfile profile,
-                        const double* x, const double* y, std::uint64_t n, float* out) {
+inline void ring_values(const Ring& ring, const Sector& sector, RingProfile profile, const double* x, const double* y,
+                        std::uint64_t n, float* out) {
   const double cx = ring.cx, cy = ring.cy, lo = ring.inner_sq, hi = ring.outer_sq;
   if (profile == RingProfile::reference) {
     for (std::uint64_t i = 0; i < n; ++i) {

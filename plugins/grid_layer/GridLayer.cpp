@@ -8,20 +8,17 @@ namespace taws_builtin {
 
 namespace sdk = taws::sdk;
 
-GridLayer GridLayer::read(const taws_host_api* api, const taws_host* host, const std::string& path,
-                          taws_error* error, const std::string& who) {
+GridLayer GridLayer::read(const taws_host_api* api, const taws_host* host, const std::string& path, taws_error* error,
+                          const std::string& who) {
   auto grid = sdk::sized<taws_grid>();
   const taws_status s = api->read_grid(host, path.c_str(), &grid, error);
   sdk::check_host(s);  // the host has written the message
-  if (!TAWS_HAS_FIELD(&grid, taws_grid, values))
-    sdk::fail(who + ": the host returned a truncated grid for " + path);
-  if (grid.width == 0 || grid.height == 0 || !grid.values)
-    sdk::fail(who + ": " + path + " is an empty image");
+  if (!TAWS_HAS_FIELD(&grid, taws_grid, values)) sdk::fail(who + ": the host returned a truncated grid for " + path);
+  if (grid.width == 0 || grid.height == 0 || !grid.values) sdk::fail(who + ": " + path + " is an empty image");
   if (!(grid.resolution > 0.0) || !std::isfinite(grid.resolution)) {
     sdk::fail(who + ": " + path + " has a resolution that is not a positive number");
   }
-  if (!std::isfinite(grid.origin_x) || !std::isfinite(grid.origin_y) ||
-      !std::isfinite(grid.origin_yaw)) {
+  if (!std::isfinite(grid.origin_x) || !std::isfinite(grid.origin_y) || !std::isfinite(grid.origin_yaw)) {
     sdk::fail(who + ": " + path + " has a non-finite origin");
   }
   GridLayer layer;

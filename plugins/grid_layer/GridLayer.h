@@ -17,8 +17,8 @@ class GridLayer {
   // Reads a map_server YAML + PGM pair through the host (read_grid). Throws
   // taws::sdk::HostFailure (the host wrote the message) or taws::sdk::Failure
   // with a message starting with `who` (e.g. "option 'map'").
-  static GridLayer read(const taws_host_api* api, const taws_host* host, const std::string& path,
-                        taws_error* error, const std::string& who);
+  static GridLayer read(const taws_host_api* api, const taws_host* host, const std::string& path, taws_error* error,
+                        const std::string& who);
 
   // The cell holding world point (x, y): its occupancy value in [0, 1] (0 =
   // white), or unknown, or outside the image. Thread-safe.
@@ -28,8 +28,7 @@ class GridLayer {
     const double gx = (cos_yaw_ * dx + sin_yaw_ * dy) * inv_resolution_;
     const double gy = (-sin_yaw_ * dx + cos_yaw_ * dy) * inv_resolution_;
     // Negated comparisons send NaN outside too.
-    if (!(gx >= 0.0 && gy >= 0.0 && gx < double(width_) && gy < double(height_)))
-      return Cell::outside;
+    if (!(gx >= 0.0 && gy >= 0.0 && gx < double(width_) && gy < double(height_))) return Cell::outside;
     const float v = values_[std::size_t(std::uint32_t(gy)) * width_ + std::uint32_t(gx)];
     if (!(v >= 0.0f)) return Cell::unknown;  // -1 (or anything negative / NaN) = unknown
     value = v > 1.0f ? 1.0f : v;

@@ -23,20 +23,10 @@ constexpr double kMaxDuration = 1e6;  // seconds; anything longer is a typo
 
 // ------------------------------------------------------------ options --
 
-constexpr taws_option_decl option(const char* name, taws_option_type type,
-                                  const char* default_value, double lo, double hi,
-                                  const char* choices, const char* help) {
-  return taws_option_decl{sizeof(taws_option_decl),
-                          name,
-                          type,
-                          default_value,
-                          lo,
-                          hi,
-                          choices,
-                          help,
-                          nullptr,
-                          0,
-                          nullptr};
+constexpr taws_option_decl option(const char* name, taws_option_type type, const char* default_value, double lo,
+                                  double hi, const char* choices, const char* help) {
+  return taws_option_decl{
+      sizeof(taws_option_decl), name, type, default_value, lo, hi, choices, help, nullptr, 0, nullptr};
 }
 
 const taws_option_decl kPreferenceOptions[] = {
@@ -44,21 +34,16 @@ const taws_option_decl kPreferenceOptions[] = {
            "map_server YAML of the layer image; its own origin (x, y, yaw) and resolution register "
            "it to the "
            "world (use `mode: scale` there for grey values)"),
-    option("name", TAWS_OPTION_STRING, "''", 0, 0, nullptr,
-           "id and name of the preference (default: the instance)"),
+    option("name", TAWS_OPTION_STRING, "''", 0, 0, nullptr, "id and name of the preference (default: the instance)"),
     option("kind", TAWS_OPTION_STRING, "soft", 0, 0, "hard|soft",
            "hard: f is 0 or 1 (never stop where 0; needs mode threshold); soft: f in [0, 1]"),
-    option(
-        "mode", TAWS_OPTION_STRING, "cost", 0, 0, "cost|threshold",
-        "cost: f = 1 - value * (1 - floor); threshold: f = floor where value >= threshold, else 1"),
+    option("mode", TAWS_OPTION_STRING, "cost", 0, 0, "cost|threshold",
+           "cost: f = 1 - value * (1 - floor); threshold: f = floor where value >= threshold, else 1"),
     option("floor", TAWS_OPTION_REAL, "0", 0, 1, nullptr,
            "f at value 1 (cost) or above the threshold (threshold); must be 0 for kind hard"),
-    option("threshold", TAWS_OPTION_REAL, "0.5", 0, 1, nullptr,
-           "mode threshold: values at or above it are 'in'"),
-    option("unknown", TAWS_OPTION_REAL, "1", 0, 1, nullptr,
-           "f at unknown cells (1 = neutral; 0 or 1 for kind hard)"),
-    option("outside", TAWS_OPTION_REAL, "1", 0, 1, nullptr,
-           "f outside the image (1 = neutral; 0 or 1 for kind hard)"),
+    option("threshold", TAWS_OPTION_REAL, "0.5", 0, 1, nullptr, "mode threshold: values at or above it are 'in'"),
+    option("unknown", TAWS_OPTION_REAL, "1", 0, 1, nullptr, "f at unknown cells (1 = neutral; 0 or 1 for kind hard)"),
+    option("outside", TAWS_OPTION_REAL, "1", 0, 1, nullptr, "f outside the image (1 = neutral; 0 or 1 for kind hard)"),
 };
 
 const taws_option_decl kActivityOptions[] = {
@@ -66,12 +51,10 @@ const taws_option_decl kActivityOptions[] = {
            "map_server YAML of the layer image; its own origin (x, y, yaw) and resolution register "
            "it to the "
            "world (use `mode: scale` there for grey values)"),
-    option("name", TAWS_OPTION_STRING, "''", 0, 0, nullptr,
-           "id of the activity (default: the instance)"),
+    option("name", TAWS_OPTION_STRING, "''", 0, 0, nullptr, "id of the activity (default: the instance)"),
     option("activity_name", TAWS_OPTION_STRING, "''", 0, 0, nullptr,
            "what a plan calls the activity (default: the id)"),
-    option("duration", TAWS_OPTION_REAL, "0", 0, kMaxDuration, nullptr,
-           "seconds the activity takes"),
+    option("duration", TAWS_OPTION_REAL, "0", 0, kMaxDuration, nullptr, "seconds the activity takes"),
     option("invert", TAWS_OPTION_BOOL, "false", 0, 0, nullptr,
            "omega = 1 - value (white = success) instead of value (black = success)"),
     option("unknown", TAWS_OPTION_REAL, "0", 0, 1, nullptr, "omega at unknown cells"),
@@ -170,8 +153,7 @@ taws_status preference_create(const taws_create_args* args, void** instance) noe
     p->mode = o.string("mode") == "threshold" ? Mode::threshold : Mode::cost;
     const double floor = o.real("floor"), unknown = o.real("unknown"), outside = o.real("outside");
     if (p->hard) {
-      if (p->mode != Mode::threshold)
-        o.fail("mode", "kind hard needs mode threshold (a hard preference is 0 or 1)");
+      if (p->mode != Mode::threshold) o.fail("mode", "kind hard needs mode threshold (a hard preference is 0 or 1)");
       if (floor != 0.0) o.fail("floor", "must be 0 for kind hard (a hard preference is 0 or 1)");
       if (!zero_or_one(unknown)) o.fail("unknown", "must be 0 or 1 for kind hard");
       if (!zero_or_one(outside)) o.fail("outside", "must be 0 or 1 for kind hard");
@@ -200,8 +182,7 @@ taws_status preference_info(void* instance, std::uint64_t index, taws_preference
     if (index != 0) sdk::fail("no preference " + std::to_string(index) + " (it has one)");
     TAWS_SDK_SET_FIELD(out, id, self.id.c_str());
     TAWS_SDK_SET_FIELD(out, name, self.id.c_str());
-    TAWS_SDK_SET_FIELD(out, kind,
-                       std::uint32_t(self.hard ? TAWS_PREFERENCE_HARD : TAWS_PREFERENCE_SOFT));
+    TAWS_SDK_SET_FIELD(out, kind, std::uint32_t(self.hard ? TAWS_PREFERENCE_HARD : TAWS_PREFERENCE_SOFT));
   });
 }
 
@@ -231,8 +212,7 @@ taws_status activity_count(void* instance, std::uint64_t* count, taws_error*) no
   return TAWS_STATUS_OK;
 }
 
-taws_status activity_info(void* instance, std::uint64_t index, taws_activity_info* out,
-                          taws_error* error) noexcept {
+taws_status activity_info(void* instance, std::uint64_t index, taws_activity_info* out, taws_error* error) noexcept {
   if (!instance || !out) return TAWS_STATUS_INVALID_ARGUMENT;
   const auto& self = *static_cast<const LayerActivity*>(instance);
   return sdk::guarded(self.api, error, "activity_info", [&] {

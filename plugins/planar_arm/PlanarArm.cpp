@@ -25,17 +25,14 @@ double cross(double ax, double ay, double bx, double by, double cx, double cy) {
 // Squared distance between segments [a, b] and [c, d]: 0 when they cross,
 // otherwise the smallest endpoint-to-segment distance (exact in 2-D; touching
 // and collinear overlaps give 0 through an endpoint).
-double segment_segment_sq(double ax, double ay, double bx, double by, double cx, double cy,
-                          double dx, double dy) {
+double segment_segment_sq(double ax, double ay, double bx, double by, double cx, double cy, double dx, double dy) {
   const double o1 = cross(ax, ay, bx, by, cx, cy), o2 = cross(ax, ay, bx, by, dx, dy);
   const double o3 = cross(cx, cy, dx, dy, ax, ay), o4 = cross(cx, cy, dx, dy, bx, by);
-  if (((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0)) &&
-      ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0))) {
+  if (((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0)) && ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0))) {
     return 0.0;
   }
-  return std::min(
-      {point_segment_sq(ax, ay, cx, cy, dx, dy), point_segment_sq(bx, by, cx, cy, dx, dy),
-       point_segment_sq(cx, cy, ax, ay, bx, by), point_segment_sq(dx, dy, ax, ay, bx, by)});
+  return std::min({point_segment_sq(ax, ay, cx, cy, dx, dy), point_segment_sq(bx, by, cx, cy, dx, dy),
+                   point_segment_sq(cx, cy, ax, ay, bx, by), point_segment_sq(dx, dy, ax, ay, bx, by)});
 }
 
 }  // namespace
@@ -72,16 +69,13 @@ bool PlanarArm::collides(const double* px, const double* py) const {
   for (std::size_t o = 0; o < p_.obstacles.size(); ++o) {
     const Circle& c = p_.obstacles[o];
     for (std::size_t i = 0; i < k; ++i) {
-      if (point_segment_sq(c.x, c.y, px[i], py[i], px[i + 1], py[i + 1]) <
-          obstacle_clearance_sq_[o])
-        return true;
+      if (point_segment_sq(c.x, c.y, px[i], py[i], px[i + 1], py[i + 1]) < obstacle_clearance_sq_[o]) return true;
     }
   }
   if (p_.self_collision) {
     for (std::size_t i = 0; i + 2 < k; ++i) {
       for (std::size_t j = i + 2; j < k; ++j) {
-        const double d = segment_segment_sq(px[i], py[i], px[i + 1], py[i + 1], px[j], py[j],
-                                            px[j + 1], py[j + 1]);
+        const double d = segment_segment_sq(px[i], py[i], px[i + 1], py[i + 1], px[j], py[j], px[j + 1], py[j + 1]);
         if (d == 0.0 || d < self_clearance_sq_) return true;
       }
     }
@@ -102,8 +96,7 @@ bool PlanarArm::motion_valid(const double* from, const double* to) const {
   double largest = 0.0;
   for (std::size_t i = 0; i < k; ++i) largest = std::max(largest, std::abs(to[i] - from[i]));
   const double steps_real = std::ceil(largest / p_.resolution);
-  if (!(steps_real >= 1.0))
-    return steps_real == 0.0;  // no motion (NaN cannot get here: limits refuse it)
+  if (!(steps_real >= 1.0)) return steps_real == 0.0;  // no motion (NaN cannot get here: limits refuse it)
   const auto steps = static_cast<std::uint64_t>(steps_real);
   // Interior configurations k = 1 .. steps - 1, coarse to fine (k = stride *
   // odd), so that a collision in the middle is found early.

@@ -21,21 +21,19 @@ namespace sdk = taws::sdk;
 
 constexpr const char* kLibraryName = "taws-builtin-planar-arm";
 constexpr const char* kBackend = "planar_arm";
-constexpr double kTotalReach = 2.0;  // metres: link_length defaults to kTotalReach / links
+constexpr double kTotalReach = 2.0;                   // metres: link_length defaults to kTotalReach / links
 constexpr double kMaxJoint = 4.0 * std::numbers::pi;  // radians, widest joint limit accepted
 constexpr double kMaxLength = 1000.0;                 // metres
-constexpr double kMinResolution = 1e-4;  // radians; finer would make motion checks crawl
-constexpr double kMaxResolution = 3.2;   // radians
+constexpr double kMinResolution = 1e-4;               // radians; finer would make motion checks crawl
+constexpr double kMaxResolution = 3.2;                // radians
 // Declared bounds: the SDK gives no "unbounded", so coordinates get real ones.
 constexpr double kMaxCoordinate = 1e6;  // metres
 constexpr double kMaxObstacles = 1e6;
 
 // ------------------------------------------------------------ options --
 
-constexpr taws_field_decl field(const char* name, const char* default_value, double lo, double hi,
-                                const char* help) {
-  return taws_field_decl{
-      sizeof(taws_field_decl), name, TAWS_OPTION_REAL, default_value, lo, hi, help};
+constexpr taws_field_decl field(const char* name, const char* default_value, double lo, double hi, const char* help) {
+  return taws_field_decl{sizeof(taws_field_decl), name, TAWS_OPTION_REAL, default_value, lo, hi, help};
 }
 
 const taws_field_decl kObstacleFields[] = {
@@ -44,33 +42,20 @@ const taws_field_decl kObstacleFields[] = {
     field("radius", nullptr, 0, kMaxLength, "disc radius, metres"),
 };
 
-constexpr taws_option_decl option(const char* name, taws_option_type type,
-                                  const char* default_value, double lo, double hi,
-                                  const char* help) {
-  return taws_option_decl{sizeof(taws_option_decl),
-                          name,
-                          type,
-                          default_value,
-                          lo,
-                          hi,
-                          nullptr,
-                          help,
-                          nullptr,
-                          0,
-                          nullptr};
+constexpr taws_option_decl option(const char* name, taws_option_type type, const char* default_value, double lo,
+                                  double hi, const char* help) {
+  return taws_option_decl{
+      sizeof(taws_option_decl), name, type, default_value, lo, hi, nullptr, help, nullptr, 0, nullptr};
 }
 
 const taws_option_decl kOptions[] = {
-    option("links", TAWS_OPTION_INT, "7", 1, double(PlanarArm::kMaxLinks),
-           "number of revolute joints K (= links)"),
+    option("links", TAWS_OPTION_INT, "7", 1, double(PlanarArm::kMaxLinks), "number of revolute joints K (= links)"),
     option("link_length", TAWS_OPTION_REAL, "0", 0, kMaxLength,
            "length of every link, metres; 0 = 2 / links (a total reach of 2 m)"),
     option("link_lengths", TAWS_OPTION_REAL_LIST, "[]", 0, double(PlanarArm::kMaxLinks),
            "one length per link, metres (overrides link_length; exactly `links` values)"),
-    option("base_x", TAWS_OPTION_REAL, "0", -kMaxCoordinate, kMaxCoordinate,
-           "x of joint 0, metres"),
-    option("base_y", TAWS_OPTION_REAL, "0", -kMaxCoordinate, kMaxCoordinate,
-           "y of joint 0, metres"),
+    option("base_x", TAWS_OPTION_REAL, "0", -kMaxCoordinate, kMaxCoordinate, "x of joint 0, metres"),
+    option("base_y", TAWS_OPTION_REAL, "0", -kMaxCoordinate, kMaxCoordinate, "y of joint 0, metres"),
     option("joint_min", TAWS_OPTION_REAL, "-3.141592653589793", -kMaxJoint, kMaxJoint,
            "lower limit of every joint, radians"),
     option("joint_max", TAWS_OPTION_REAL, "3.141592653589793", -kMaxJoint, kMaxJoint,
@@ -78,13 +63,11 @@ const taws_option_decl kOptions[] = {
     option("joint_limits", TAWS_OPTION_REAL_LIST, "[]", 0, 2.0 * PlanarArm::kMaxLinks,
            "per-joint limits [[min, max], ...], radians (overrides joint_min / joint_max; `links` "
            "pairs)"),
-    taws_option_decl{
-        sizeof(taws_option_decl), "obstacles", TAWS_OPTION_RECORDS, "[]", 0, kMaxObstacles, nullptr,
-        "circular obstacles in the arm's plane, inline or {file: FILE.yaml, key: obstacles}",
-        kObstacleFields, sdk::count_of(kObstacleFields), "obstacles"},
+    taws_option_decl{sizeof(taws_option_decl), "obstacles", TAWS_OPTION_RECORDS, "[]", 0, kMaxObstacles, nullptr,
+                     "circular obstacles in the arm's plane, inline or {file: FILE.yaml, key: obstacles}",
+                     kObstacleFields, sdk::count_of(kObstacleFields), "obstacles"},
     option("self_collision", TAWS_OPTION_BOOL, "true", 0, 0, "non-adjacent links must not touch"),
-    option("link_radius", TAWS_OPTION_REAL, "0.02", 0, 10,
-           "half the thickness of a link (capsule radius), metres"),
+    option("link_radius", TAWS_OPTION_REAL, "0.02", 0, 10, "half the thickness of a link (capsule radius), metres"),
     option("resolution", TAWS_OPTION_REAL, "0.02", kMinResolution, kMaxResolution,
            "motion checks: largest joint change between checked configurations, radians "
            "(discretised check)"),
@@ -106,12 +89,11 @@ PlanarArmParams read_params(const sdk::OptionReader& o) {
   const std::span<const double> lengths = o.real_list("link_lengths");
   if (!lengths.empty()) {
     if (lengths.size() != k) {
-      o.fail("link_lengths", "has " + std::to_string(lengths.size()) +
-                                 " values, expected one per link (" + std::to_string(k) + ")");
+      o.fail("link_lengths",
+             "has " + std::to_string(lengths.size()) + " values, expected one per link (" + std::to_string(k) + ")");
     }
     for (std::size_t i = 0; i < k; ++i) {
-      if (!(lengths[i] > 0.0))
-        o.fail("link_lengths", "link " + std::to_string(i) + " has a length that is not > 0");
+      if (!(lengths[i] > 0.0)) o.fail("link_lengths", "link " + std::to_string(i) + " has a length that is not > 0");
     }
     p.lengths.assign(lengths.begin(), lengths.end());
   } else {
@@ -125,13 +107,12 @@ PlanarArmParams read_params(const sdk::OptionReader& o) {
   const std::span<const double> limits = o.real_list("joint_limits");
   if (!limits.empty()) {
     if (limits.size() != 2 * k) {
-      o.fail("joint_limits", "has " + std::to_string(limits.size()) + " values, expected " +
-                                 std::to_string(k) + " pairs [min, max]");
+      o.fail("joint_limits",
+             "has " + std::to_string(limits.size()) + " values, expected " + std::to_string(k) + " pairs [min, max]");
     }
     for (std::size_t i = 0; i < k; ++i) {
       const double lo = limits[2 * i], hi = limits[2 * i + 1];
-      if (!(lo < hi))
-        o.fail("joint_limits", "joint " + std::to_string(i) + ": min must be less than max");
+      if (!(lo < hi)) o.fail("joint_limits", "joint " + std::to_string(i) + ": min must be less than max");
       if (lo < -kMaxJoint || hi > kMaxJoint) {
         o.fail("joint_limits", "joint " + std::to_string(i) + ": limits must lie within +-4 pi");
       }

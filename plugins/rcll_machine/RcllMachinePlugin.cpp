@@ -32,67 +32,46 @@ constexpr double kMaxYaw = 4.0 * std::numbers::pi;  // radians
 
 // ------------------------------------------------------------ options --
 
-constexpr taws_field_decl field(const char* name, taws_option_type type, const char* default_value,
-                                double lo, double hi, const char* help) {
+constexpr taws_field_decl field(const char* name, taws_option_type type, const char* default_value, double lo,
+                                double hi, const char* help) {
   return taws_field_decl{sizeof(taws_field_decl), name, type, default_value, lo, hi, help};
 }
 
 const taws_field_decl kMachineFields[] = {
-    field("name", TAWS_OPTION_STRING, nullptr, 0, 0,
-          "machine name, e.g. C-CS1 (no spaces; unique)"),
-    field("x", TAWS_OPTION_REAL, nullptr, -kMaxCoordinate, kMaxCoordinate,
-          "centre x, metres (world frame)"),
-    field("y", TAWS_OPTION_REAL, nullptr, -kMaxCoordinate, kMaxCoordinate,
-          "centre y, metres (world frame)"),
-    field("yaw", TAWS_OPTION_REAL, "0", -kMaxYaw, kMaxYaw,
-          "heading of the machine's x axis (the long side), radians"),
-    field("width", TAWS_OPTION_REAL, "0.7", kMinSize, kMaxDistance,
-          "long side (machine x axis), metres"),
-    field("depth", TAWS_OPTION_REAL, "0.35", kMinSize, kMaxDistance,
-          "short side (machine y axis), metres"),
+    field("name", TAWS_OPTION_STRING, nullptr, 0, 0, "machine name, e.g. C-CS1 (no spaces; unique)"),
+    field("x", TAWS_OPTION_REAL, nullptr, -kMaxCoordinate, kMaxCoordinate, "centre x, metres (world frame)"),
+    field("y", TAWS_OPTION_REAL, nullptr, -kMaxCoordinate, kMaxCoordinate, "centre y, metres (world frame)"),
+    field("yaw", TAWS_OPTION_REAL, "0", -kMaxYaw, kMaxYaw, "heading of the machine's x axis (the long side), radians"),
+    field("width", TAWS_OPTION_REAL, "0.7", kMinSize, kMaxDistance, "long side (machine x axis), metres"),
+    field("depth", TAWS_OPTION_REAL, "0.35", kMinSize, kMaxDistance, "short side (machine y axis), metres"),
     field("input", TAWS_OPTION_STRING, "'+y'", 0, 0,
           "+y or -y: the long side (in the machine frame) where work-pieces are put; output is the "
           "other one"),
-    field("type", TAWS_OPTION_STRING, "''", 0, 0,
-          "machine type (BS, CS, RS, DS, SS); informational"),
+    field("type", TAWS_OPTION_STRING, "''", 0, 0, "machine type (BS, CS, RS, DS, SS); informational"),
 };
 
-constexpr taws_option_decl option(const char* name, taws_option_type type,
-                                  const char* default_value, double lo, double hi,
-                                  const char* help) {
-  return taws_option_decl{sizeof(taws_option_decl),
-                          name,
-                          type,
-                          default_value,
-                          lo,
-                          hi,
-                          nullptr,
-                          help,
-                          nullptr,
-                          0,
-                          nullptr};
+constexpr taws_option_decl option(const char* name, taws_option_type type, const char* default_value, double lo,
+                                  double hi, const char* help) {
+  return taws_option_decl{
+      sizeof(taws_option_decl), name, type, default_value, lo, hi, nullptr, help, nullptr, 0, nullptr};
 }
 
 const taws_option_decl kOptions[] = {
-    taws_option_decl{sizeof(taws_option_decl), "machines", TAWS_OPTION_RECORDS, nullptr, 1,
-                     kMaxMachines, nullptr,
-                     "the machines, inline or {file: FILE.yaml, key: machines} (flat records)",
-                     kMachineFields, sdk::count_of(kMachineFields), "machines"},
+    taws_option_decl{sizeof(taws_option_decl), "machines", TAWS_OPTION_RECORDS, nullptr, 1, kMaxMachines, nullptr,
+                     "the machines, inline or {file: FILE.yaml, key: machines} (flat records)", kMachineFields,
+                     sdk::count_of(kMachineFields), "machines"},
     option("reach", TAWS_OPTION_REAL, "0.5", kMinSize, kMaxDistance,
            "furthest the robot's centre may stand in front of a side's face, metres"),
     option("standoff_min", TAWS_OPTION_REAL, "0.15", 0, kMaxDistance,
            "nearest the robot's centre may stand in front of a side's face, metres (< reach)"),
     option("lateral_tolerance", TAWS_OPTION_REAL, "0.2", 0, kMaxDistance,
            "how far the robot's centre may be off the side's centre line, metres"),
-    option("put_duration", TAWS_OPTION_REAL, "8", 0, kMaxDuration,
-           "seconds to put a work-piece (input side)"),
-    option("pick_duration", TAWS_OPTION_REAL, "8", 0, kMaxDuration,
-           "seconds to pick a work-piece (output side)"),
-    taws_option_decl{
-        sizeof(taws_option_decl), "line_of_sight", TAWS_OPTION_BOOL, "true", 0, 0, nullptr,
-        "the robot must see the side's centre point (map's occupied cells block, the target cell "
-        "does not)",
-        nullptr, 0, nullptr},
+    option("put_duration", TAWS_OPTION_REAL, "8", 0, kMaxDuration, "seconds to put a work-piece (input side)"),
+    option("pick_duration", TAWS_OPTION_REAL, "8", 0, kMaxDuration, "seconds to pick a work-piece (output side)"),
+    taws_option_decl{sizeof(taws_option_decl), "line_of_sight", TAWS_OPTION_BOOL, "true", 0, 0, nullptr,
+                     "the robot must see the side's centre point (map's occupied cells block, the target cell "
+                     "does not)",
+                     nullptr, 0, nullptr},
 };
 
 // Host API entries used: options, records, map_info, segments_clear.
@@ -117,8 +96,8 @@ struct MachineSet {
 };
 
 // Segments from the robot to side centres through the host's sight layer.
-void sight_query(const MachineSet& self, const double* fx, const double* fy, const double* tx,
-                 const double* ty, std::uint64_t n, std::uint8_t* clear, taws_error* error) {
+void sight_query(const MachineSet& self, const double* fx, const double* fy, const double* tx, const double* ty,
+                 std::uint64_t n, std::uint8_t* clear, taws_error* error) {
   const double* from_axes[2] = {fx, fy};
   const double* to_axes[2] = {tx, ty};
   const taws_batch from{sizeof(taws_batch), 2, n, from_axes};
@@ -191,9 +170,8 @@ taws_status create(const taws_create_args* args, void** instance) noexcept {
 
     auto info = sdk::sized<taws_map_info>();
     if (a.api->map_info(a.host, &info) == TAWS_STATUS_OK && info.dimension < 2) {
-      sdk::fail(
-          "needs a configuration space whose first two coordinates are x and y (this one has " +
-          std::to_string(info.dimension) + ")");
+      sdk::fail("needs a configuration space whose first two coordinates are x and y (this one has " +
+                std::to_string(info.dimension) + ")");
     }
     // Probe the sight layer now, so that a scene without one fails here with
     // a clear message rather than at the first evaluation.
@@ -213,14 +191,12 @@ taws_status activity_count(void* instance, std::uint64_t* count, taws_error*) no
   return TAWS_STATUS_OK;
 }
 
-taws_status activity_info(void* instance, std::uint64_t index, taws_activity_info* out,
-                          taws_error* error) noexcept {
+taws_status activity_info(void* instance, std::uint64_t index, taws_activity_info* out, taws_error* error) noexcept {
   if (!instance || !out) return TAWS_STATUS_INVALID_ARGUMENT;
   const auto& self = *static_cast<const MachineSet*>(instance);
   return sdk::guarded(self.api, error, "activity_info", [&] {
     if (index >= self.activities.size()) {
-      sdk::fail("no activity " + std::to_string(index) + " (it has " +
-                std::to_string(self.activities.size()) + ")");
+      sdk::fail("no activity " + std::to_string(index) + " (it has " + std::to_string(self.activities.size()) + ")");
     }
     const Activity& act = self.activities[index];
     TAWS_SDK_SET_FIELD(out, id, act.id.c_str());

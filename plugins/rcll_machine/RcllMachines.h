@@ -50,8 +50,7 @@ struct MachineSide {
     const double dx = x - cx, dy = y - cy;
     const double ahead = nx * dx + ny * dy;
     const double lateral = tx * dx + ty * dy;
-    return ahead >= area.standoff_min && ahead <= area.reach &&
-           std::abs(lateral) <= area.lateral_tolerance;
+    return ahead >= area.standoff_min && ahead <= area.reach && std::abs(lateral) <= area.lateral_tolerance;
   }
 };
 

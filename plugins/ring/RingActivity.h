@@ -32,9 +32,9 @@ struct RingActivity {
   std::string name;
   double duration = 0.0;
   Ring ring;
-  Sector sector;                   // the full circle for the ring template
+  Sector sector;                     // the full circle for the ring template
   double angle = 0.0, arclen = 0.0;  // the sector template's record (for the declaration)
-  std::array<double, 2> anchor{};  // the item's centre, for drawing
+  std::array<double, 2> anchor{};    // the item's centre, for drawing
 };
 
 struct RingActivitySet {
@@ -65,9 +65,8 @@ inline std::string activity_name(const std::string& prefix, const std::string& i
 // The checks shared by one ring record (labelled with its name): a non-empty,
 // unique name, finite numbers, std_dev > 0. `seen` maps names to the record
 // index that used them.
-inline void check_ring_record(const sdk::Record& record, const std::string& name, double radius,
-                              double std_dev, double duration,
-                              std::map<std::string, std::uint64_t>& seen) {
+inline void check_ring_record(const sdk::Record& record, const std::string& name, double radius, double std_dev,
+                              double duration, std::map<std::string, std::uint64_t>& seen) {
   if (name.empty()) record.fail("name", "must not be empty");
   const auto [it, fresh] = seen.emplace(name, record.index());
   if (!fresh) {
@@ -95,16 +94,11 @@ inline void check_ring_scene(const taws_create_args& args, const RingActivitySet
   const double* axes[2] = {px, py};
   const taws_batch probe{sizeof(taws_batch), 2, 1, axes};
   std::uint8_t clear[1] = {0};
-  const taws_segment_query q{sizeof(taws_segment_query),
-                             TAWS_LAYER_SIGHT,
-                             TAWS_SEGMENT_EXEMPT_TARGET_CELL,
-                             &probe,
-                             &probe,
-                             clear};
+  const taws_segment_query q{
+      sizeof(taws_segment_query), TAWS_LAYER_SIGHT, TAWS_SEGMENT_EXEMPT_TARGET_CELL, &probe, &probe, clear};
   const taws_status s = args.api->segments_clear(args.host, &q, args.error);
   if (s == TAWS_STATUS_UNSUPPORTED) {
-    sdk::OptionReader::fail("line_of_sight",
-                            "the scene has no line-of-sight layer; set line_of_sight: false");
+    sdk::OptionReader::fail("line_of_sight", "the scene has no line-of-sight layer; set line_of_sight: false");
   }
   if (s != TAWS_STATUS_OK) sdk::fail(s, "option 'line_of_sight': the line-of-sight probe failed");
 }
@@ -124,16 +118,17 @@ inline void declare_ring_primitives(RingActivitySet& set) {
     } else {
       p.push_back(sdk::primitive::annulus(r.cx, r.cy, inner, outer, TAWS_PRIMITIVE_OPEN));
     }
-    if (set.profile == RingProfile::gaussian) p.push_back(sdk::primitive::gaussian(r.cx, r.cy, r.radius, r.std_dev, 0.0f));
-    if (set.line_of_sight) p.push_back(sdk::primitive::line_of_sight(r.cx, r.cy, TAWS_PRIMITIVE_EXEMPT_TARGET_CELL, 0.0f));
+    if (set.profile == RingProfile::gaussian)
+      p.push_back(sdk::primitive::gaussian(r.cx, r.cy, r.radius, r.std_dev, 0.0f));
+    if (set.line_of_sight)
+      p.push_back(sdk::primitive::line_of_sight(r.cx, r.cy, TAWS_PRIMITIVE_EXEMPT_TARGET_CELL, 0.0f));
     set.primitives.add(p);
   }
   set.primitives.seal();
 }
 
 // Warns (api->log, which names no plugin by itself) when an instance has no activity.
-inline void warn_if_empty(const taws_create_args& args, const char* template_name,
-                          const RingActivitySet& set) {
+inline void warn_if_empty(const taws_create_args& args, const char* template_name, const RingActivitySet& set) {
   if (!set.activities.empty()) return;
   sdk::log(args.api, args.host, TAWS_LOG_WARNING,
            (sdk::instance_label(template_name, args) + ": no instances given").c_str());
@@ -141,8 +136,7 @@ inline void warn_if_empty(const taws_create_args& args, const char* template_nam
 
 // ---------------------------------------------------------- callbacks -- //
 
-inline taws_status ring_activity_count(void* instance, std::uint64_t* count,
-                                       taws_error* error) noexcept {
+inline taws_status ring_activity_count(void* instance, std::uint64_t* count, taws_error* error) noexcept {
   const auto* set = static_cast<const RingActivitySet*>(instance);
   if (!set || !count) return TAWS_STATUS_INVALID_ARGUMENT;
   *count = set->activities.size();
@@ -203,12 +197,8 @@ inline taws_status filter_line_of_sight(const RingActivitySet& set, const taws_e
   const double* to_axes[2] = {tx, ty};
   const taws_batch from{sizeof(taws_batch), 2, pairs, from_axes};
   const taws_batch to{sizeof(taws_batch), 2, pairs, to_axes};
-  const taws_segment_query q{sizeof(taws_segment_query),
-                             TAWS_LAYER_SIGHT,
-                             TAWS_SEGMENT_EXEMPT_TARGET_CELL,
-                             &from,
-                             &to,
-                             clear.data()};
+  const taws_segment_query q{
+      sizeof(taws_segment_query), TAWS_LAYER_SIGHT, TAWS_SEGMENT_EXEMPT_TARGET_CELL, &from, &to, clear.data()};
   const taws_status s = set.api->segments_clear(set.host, &q, a.error);
   if (s != TAWS_STATUS_OK) return s;  // the host has described the problem
   for (std::uint64_t p = 0; p < pairs; ++p) {

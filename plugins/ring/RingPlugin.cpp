@@ -43,8 +43,7 @@ const taws_field_decl kRingFields[] = {
      "ring radius, metres: the best inspection distance"},
     {sizeof(taws_field_decl), "std_dev", TAWS_OPTION_REAL, "0.3", 0, kMaxLength,
      "ring spread, metres (> 0): the ring is radius - 2 std_dev < d < radius + 2 std_dev"},
-    {sizeof(taws_field_decl), "duration", TAWS_OPTION_REAL, "5", 0, kMaxDuration,
-     "seconds the activity takes"},
+    {sizeof(taws_field_decl), "duration", TAWS_OPTION_REAL, "5", 0, kMaxDuration, "seconds the activity takes"},
     {sizeof(taws_field_decl), "type", TAWS_OPTION_STRING, "''", 0, 0,
      "ignored (ROB-IS object files label records 'doughnut')"},
 };
@@ -55,11 +54,9 @@ const taws_option_decl kRingOptions[] = {
      "file)",
      kRingFields, sdk::count_of(kRingFields), "doughnuts"},
     {sizeof(taws_option_decl), "activity_prefix", TAWS_OPTION_STRING, "inspect", 0, 0, nullptr,
-     "an activity is called '<prefix> <record name>' (the bare name when empty)", nullptr, 0,
-     nullptr},
+     "an activity is called '<prefix> <record name>' (the bare name when empty)", nullptr, 0, nullptr},
     {sizeof(taws_option_decl), "profile", TAWS_OPTION_STRING, "reference", 0, 0, kProfileChoices,
-     "omega inside the ring: reference = 1; gaussian = exp(-(d - radius)^2 / (2 std_dev^2))",
-     nullptr, 0, nullptr},
+     "omega inside the ring: reference = 1; gaussian = exp(-(d - radius)^2 / (2 std_dev^2))", nullptr, 0, nullptr},
     {sizeof(taws_option_decl), "line_of_sight", TAWS_OPTION_BOOL, "true", 0, 0, nullptr,
      "require a clear straight line to the centre (occupied cells block, except the centre's own "
      "cell)",
@@ -68,8 +65,7 @@ const taws_option_decl kRingOptions[] = {
 
 // sector: the ROB-IS banana, a ring sector centred on a direction.
 const taws_field_decl kSectorFields[] = {
-    {sizeof(taws_field_decl), "name", TAWS_OPTION_STRING, nullptr, 0, 0,
-     "the item; the activity's id"},
+    {sizeof(taws_field_decl), "name", TAWS_OPTION_STRING, nullptr, 0, 0, "the item; the activity's id"},
     {sizeof(taws_field_decl), "x", TAWS_OPTION_REAL, nullptr, -kMaxCoordinate, kMaxCoordinate,
      "centre x, metres (world frame)"},
     {sizeof(taws_field_decl), "y", TAWS_OPTION_REAL, nullptr, -kMaxCoordinate, kMaxCoordinate,
@@ -82,8 +78,7 @@ const taws_field_decl kSectorFields[] = {
      "direction of the sector's middle, radians from +x (counter-clockwise)"},
     {sizeof(taws_field_decl), "arclen", TAWS_OPTION_REAL, "1.57", 0, kTwoPi,
      "angular width of the sector, radians (> 0): bearings within angle ± arclen/2"},
-    {sizeof(taws_field_decl), "duration", TAWS_OPTION_REAL, "5", 0, kMaxDuration,
-     "seconds the activity takes"},
+    {sizeof(taws_field_decl), "duration", TAWS_OPTION_REAL, "5", 0, kMaxDuration, "seconds the activity takes"},
     {sizeof(taws_field_decl), "type", TAWS_OPTION_STRING, "''", 0, 0,
      "ignored (ROB-IS object files label records 'banana')"},
 };
@@ -94,11 +89,9 @@ const taws_option_decl kSectorOptions[] = {
      "file)",
      kSectorFields, sdk::count_of(kSectorFields), "bananas"},
     {sizeof(taws_option_decl), "activity_prefix", TAWS_OPTION_STRING, "inspect", 0, 0, nullptr,
-     "an activity is called '<prefix> <record name>' (the bare name when empty)", nullptr, 0,
-     nullptr},
+     "an activity is called '<prefix> <record name>' (the bare name when empty)", nullptr, 0, nullptr},
     {sizeof(taws_option_decl), "profile", TAWS_OPTION_STRING, "reference", 0, 0, kProfileChoices,
-     "omega inside the sector: reference = 1; gaussian = exp(-(d - radius)^2 / (2 std_dev^2))",
-     nullptr, 0, nullptr},
+     "omega inside the sector: reference = 1; gaussian = exp(-(d - radius)^2 / (2 std_dev^2))", nullptr, 0, nullptr},
     {sizeof(taws_option_decl), "line_of_sight", TAWS_OPTION_BOOL, "true", 0, 0, nullptr,
      "require a clear straight line to the centre (occupied cells block, except the centre's own "
      "cell)",

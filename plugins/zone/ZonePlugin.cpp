@@ -45,23 +45,19 @@ constexpr std::uint64_t kBlock = 256;
 
 // hard_regions and soft_regions: the fields of ROB-IS preference records.
 const taws_field_decl kRobisFields[] = {
-    {sizeof(taws_field_decl), "name", TAWS_OPTION_STRING, nullptr, 0, 0,
-     "the region; the preference's id"},
+    {sizeof(taws_field_decl), "name", TAWS_OPTION_STRING, nullptr, 0, 0, "the region; the preference's id"},
     {sizeof(taws_field_decl), "x", TAWS_OPTION_REAL, nullptr, -kMaxCoordinate, kMaxCoordinate,
      "centre x, metres (world frame)"},
     {sizeof(taws_field_decl), "y", TAWS_OPTION_REAL, nullptr, -kMaxCoordinate, kMaxCoordinate,
      "centre y, metres (world frame)"},
-    {sizeof(taws_field_decl), "radius", TAWS_OPTION_REAL, nullptr, 0, kMaxLength,
-     "ring radius, metres"},
+    {sizeof(taws_field_decl), "radius", TAWS_OPTION_REAL, nullptr, 0, kMaxLength, "ring radius, metres"},
     {sizeof(taws_field_decl), "std_dev", TAWS_OPTION_REAL, nullptr, 0, kMaxLength,
      "spread, metres (> 0): the region is radius - 2 std_dev < d < radius + 2 std_dev"},
-    {sizeof(taws_field_decl), "type", TAWS_OPTION_STRING, "''", 0, 0,
-     "ignored (ROB-IS labels records)"},
+    {sizeof(taws_field_decl), "type", TAWS_OPTION_STRING, "''", 0, 0, "ignored (ROB-IS labels records)"},
 };
 
 const taws_field_decl kRegionFields[] = {
-    {sizeof(taws_field_decl), "name", TAWS_OPTION_STRING, nullptr, 0, 0,
-     "the region; the preference's id"},
+    {sizeof(taws_field_decl), "name", TAWS_OPTION_STRING, nullptr, 0, 0, "the region; the preference's id"},
     {sizeof(taws_field_decl), "kind", TAWS_OPTION_STRING, nullptr, 0, 0,
      "hard (never stop there) or soft (stopping there costs)"},
     {sizeof(taws_field_decl), "shape", TAWS_OPTION_STRING, "disc", 0, 0, "disc, ring or polygon"},
@@ -69,12 +65,9 @@ const taws_field_decl kRegionFields[] = {
      "centre x of a disc or ring, metres"},
     {sizeof(taws_field_decl), "y", TAWS_OPTION_REAL, "0", -kMaxCoordinate, kMaxCoordinate,
      "centre y of a disc or ring, metres"},
-    {sizeof(taws_field_decl), "radius", TAWS_OPTION_REAL, "0", 0, kMaxLength,
-     "disc radius, metres (> 0)"},
-    {sizeof(taws_field_decl), "inner", TAWS_OPTION_REAL, "0", 0, kMaxLength,
-     "ring inner radius, metres"},
-    {sizeof(taws_field_decl), "outer", TAWS_OPTION_REAL, "0", 0, kMaxLength,
-     "ring outer radius, metres (> inner)"},
+    {sizeof(taws_field_decl), "radius", TAWS_OPTION_REAL, "0", 0, kMaxLength, "disc radius, metres (> 0)"},
+    {sizeof(taws_field_decl), "inner", TAWS_OPTION_REAL, "0", 0, kMaxLength, "ring inner radius, metres"},
+    {sizeof(taws_field_decl), "outer", TAWS_OPTION_REAL, "0", 0, kMaxLength, "ring outer radius, metres (> inner)"},
     {sizeof(taws_field_decl), "points", TAWS_OPTION_REAL_LIST, "[]", 0, kMaxListLength,
      "polygon vertices x0, y0, x1, y1, ... (at least 3, either orientation, not "
      "self-intersecting)"},
@@ -90,15 +83,15 @@ const taws_field_decl kRegionFields[] = {
 
 const taws_option_decl kOptions[] = {
     {sizeof(taws_option_decl), kHardRegions, TAWS_OPTION_RECORDS, "[]", 0, kMaxListLength, nullptr,
-     "ROB-IS hard preferences: f = 0 where radius - 2 std_dev < d < radius + 2 std_dev, else 1",
-     kRobisFields, sdk::count_of(kRobisFields), "hard_prefs"},
+     "ROB-IS hard preferences: f = 0 where radius - 2 std_dev < d < radius + 2 std_dev, else 1", kRobisFields,
+     sdk::count_of(kRobisFields), "hard_prefs"},
     {sizeof(taws_option_decl), kSoftRegions, TAWS_OPTION_RECORDS, "[]", 0, kMaxListLength, nullptr,
      "ROB-IS soft preferences: f = 1 - N(d; radius, std_dev) clipped to [0, 1] in that ring, else "
      "1",
      kRobisFields, sdk::count_of(kRobisFields), "soft_prefs"},
     {sizeof(taws_option_decl), kRegions, TAWS_OPTION_RECORDS, "[]", 0, kMaxListLength, nullptr,
-     "general regions: discs, rings and polygons, hard or soft", kRegionFields,
-     sdk::count_of(kRegionFields), "regions"},
+     "general regions: discs, rings and polygons, hard or soft", kRegionFields, sdk::count_of(kRegionFields),
+     "regions"},
 };
 
 // ------------------------------------------------------------ regions -- //
@@ -125,8 +118,8 @@ struct Region {
   double radius = 0.0, inner = 0.0, outer = 0.0;
   double epsilon = 0.0;
   double std_dev = 0.0;
-  Ring reference;                 // Profile::reference
-  std::vector<Edge> edges;        // Shape::polygon
+  Ring reference;                  // Profile::reference
+  std::vector<Edge> edges;         // Shape::polygon
   std::span<const double> points;  // Shape::polygon: the option's numbers (they live as long as the instance)
 };
 
@@ -148,14 +141,12 @@ void apply_profile(const Region& r, const double* s, std::uint64_t n, float* out
     for (std::uint64_t i = 0; i < n; ++i) out[i] = s[i] > 0.0 ? 1.0f : inside;
   } else {
     const double k = -0.5 / (r.std_dev * r.std_dev), eps = r.epsilon;
-    for (std::uint64_t i = 0; i < n; ++i)
-      out[i] = static_cast<float>(1.0 - eps * std::exp(k * s[i] * s[i]));
+    for (std::uint64_t i = 0; i < n; ++i) out[i] = static_cast<float>(1.0 - eps * std::exp(k * s[i] * s[i]));
   }
 }
 
 // The ROB-IS rule: hard -> 0 in the ring, soft -> clip(1 - N(d)) in the ring; 1 outside.
-void evaluate_reference(const Region& r, const double* x, const double* y, std::uint64_t n,
-                        float* out) {
+void evaluate_reference(const Region& r, const double* x, const double* y, std::uint64_t n, float* out) {
   const Ring& ring = r.reference;
   const double cx = ring.cx, cy = ring.cy, lo = ring.inner_sq, hi = ring.outer_sq;
   if (r.kind == Kind::hard) {
@@ -178,8 +169,7 @@ void evaluate_reference(const Region& r, const double* x, const double* y, std::
 }
 
 // Distance to a disc or ring (0 inside), for one block.
-void circle_distance(const Region& r, const double* x, const double* y, std::uint64_t n,
-                     double* s) {
+void circle_distance(const Region& r, const double* x, const double* y, std::uint64_t n, double* s) {
   const double cx = r.cx, cy = r.cy;
   const double lo = r.shape == Shape::disc ? 0.0 : r.inner;
   const double hi = r.shape == Shape::disc ? r.radius : r.outer;
@@ -193,8 +183,7 @@ void circle_distance(const Region& r, const double* x, const double* y, std::uin
 // Distance to a polygon (0 inside, crossing-number rule), for one block.
 // Without kDistance, outside points get s = 1 (only inside / outside matters).
 template <bool kDistance>
-void polygon_distance(const Region& r, const double* x, const double* y, std::uint64_t n,
-                      double* s) {
+void polygon_distance(const Region& r, const double* x, const double* y, std::uint64_t n, double* s) {
   // The crossing parity as +1 / -1 and the squared distance, both in double
   // lanes, so that the edge loop vectorises.
   double parity[kBlock];
@@ -224,8 +213,7 @@ void polygon_distance(const Region& r, const double* x, const double* y, std::ui
   }
 }
 
-void evaluate_region(const Region& r, const double* x, const double* y, std::uint64_t n,
-                     float* out) {
+void evaluate_region(const Region& r, const double* x, const double* y, std::uint64_t n, float* out) {
   if (r.profile == Profile::reference) {
     evaluate_reference(r, x, y, n, out);
     return;
@@ -267,14 +255,12 @@ Profile parse_profile(const std::string& v, const sdk::Record& record) {
 
 // A non-empty name, unique across the three options; `seen` maps names to
 // "<option> record <index>".
-void check_name(const std::string& name, const sdk::Record& record,
-                std::map<std::string, std::string>& seen) {
+void check_name(const std::string& name, const sdk::Record& record, std::map<std::string, std::string>& seen) {
   if (name.empty()) record.fail("name", "must not be empty");
-  const auto [it, fresh] = seen.emplace(
-      name, std::string(record.option()) + " record " + std::to_string(record.index()));
+  const auto [it, fresh] =
+      seen.emplace(name, std::string(record.option()) + " record " + std::to_string(record.index()));
   if (!fresh) {
-    record.fail("name", "'" + name + "' is already used by " + it->second +
-                            " (preference ids must be unique)");
+    record.fail("name", "'" + name + "' is already used by " + it->second + " (preference ids must be unique)");
   }
 }
 
@@ -295,10 +281,8 @@ void read_robis(const sdk::OptionReader& options, const char* option, Kind kind,
     r.cy = record.real("y");
     r.radius = record.real("radius");
     r.std_dev = record.real("std_dev");
-    if (!(r.std_dev > 0.0))
-      record.fail("std_dev", "must be > 0, got " + sdk::format_number(r.std_dev));
-    if (!(r.radius >= 0.0))
-      record.fail("radius", "must be >= 0, got " + sdk::format_number(r.radius));
+    if (!(r.std_dev > 0.0)) record.fail("std_dev", "must be > 0, got " + sdk::format_number(r.std_dev));
+    if (!(r.radius >= 0.0)) record.fail("radius", "must be >= 0, got " + sdk::format_number(r.radius));
     r.reference = Ring::make(r.cx, r.cy, r.radius, r.std_dev);
     out.push_back(std::move(r));
   }
@@ -306,8 +290,7 @@ void read_robis(const sdk::OptionReader& options, const char* option, Kind kind,
 
 void build_polygon(Region& r, std::span<const double> points, const sdk::Record& record) {
   if (points.size() % 2 != 0) {
-    record.fail("points", "expected pairs x0, y0, x1, y1, ..., got " +
-                              std::to_string(points.size()) + " numbers");
+    record.fail("points", "expected pairs x0, y0, x1, y1, ..., got " + std::to_string(points.size()) + " numbers");
   }
   const std::size_t n = points.size() / 2;
   if (n < 3) {
@@ -367,8 +350,8 @@ void read_general(const sdk::OptionReader& options, std::map<std::string, std::s
     }
     if ((r.profile == Profile::smooth || r.profile == Profile::reference) && !(r.std_dev > 0.0)) {
       record.fail("std_dev", std::string("must be > 0 for profile '") +
-                                 (r.profile == Profile::smooth ? "smooth" : "reference") +
-                                 "', got " + sdk::format_number(r.std_dev));
+                                 (r.profile == Profile::smooth ? "smooth" : "reference") + "', got " +
+                                 sdk::format_number(r.std_dev));
     }
     if (r.shape != Shape::polygon && !points.empty()) {
       record.fail("points", std::string("only polygons take points (this region is a ") +
@@ -377,8 +360,7 @@ void read_general(const sdk::OptionReader& options, std::map<std::string, std::s
     switch (r.shape) {
       case Shape::disc:
         if (r.profile == Profile::reference) {
-          if (!(r.radius >= 0.0))
-            record.fail("radius", "must be >= 0, got " + sdk::format_number(r.radius));
+          if (!(r.radius >= 0.0)) record.fail("radius", "must be >= 0, got " + sdk::format_number(r.radius));
           r.reference = Ring::make(r.cx, r.cy, r.radius, r.std_dev);
         } else if (!(r.radius > 0.0)) {
           record.fail("radius", "a disc needs radius > 0, got " + sdk::format_number(r.radius));
@@ -415,9 +397,15 @@ void declare_primitives(ZoneSet& set) {
                                        : prim::normal_dip(r.cx, r.cy, r.radius, r.std_dev, 1.0f));
     } else {
       switch (r.shape) {
-        case Shape::disc: p.push_back(prim::disc(r.cx, r.cy, r.radius)); break;
-        case Shape::ring: p.push_back(prim::annulus(r.cx, r.cy, r.inner, r.outer)); break;
-        case Shape::polygon: p.push_back(prim::polygon(r.points)); break;
+        case Shape::disc:
+          p.push_back(prim::disc(r.cx, r.cy, r.radius));
+          break;
+        case Shape::ring:
+          p.push_back(prim::annulus(r.cx, r.cy, r.inner, r.outer));
+          break;
+        case Shape::polygon:
+          p.push_back(prim::polygon(r.points));
+          break;
       }
       if (r.kind == Kind::hard) {
         p.push_back(prim::values(0.0f, 1.0f));
@@ -451,8 +439,7 @@ taws_status create(const taws_create_args* args, void** instance) noexcept {
                     std::to_string(dim));
     }
     if (set->regions.empty()) {
-      sdk::log(a.api, a.host, TAWS_LOG_WARNING,
-               (sdk::instance_label(kTemplate, a) + ": no regions given").c_str());
+      sdk::log(a.api, a.host, TAWS_LOG_WARNING, (sdk::instance_label(kTemplate, a) + ": no regions given").c_str());
     }
     declare_primitives(*set);
     return set;
@@ -477,8 +464,7 @@ taws_status preference_info(void* instance, std::uint64_t index, taws_preference
   const Region& r = set->regions[index];
   TAWS_SDK_SET_FIELD(out, id, r.id.c_str());
   TAWS_SDK_SET_FIELD(out, name, r.id.c_str());
-  TAWS_SDK_SET_FIELD(
-      out, kind, std::uint32_t(r.kind == Kind::hard ? TAWS_PREFERENCE_HARD : TAWS_PREFERENCE_SOFT));
+  TAWS_SDK_SET_FIELD(out, kind, std::uint32_t(r.kind == Kind::hard ? TAWS_PREFERENCE_HARD : TAWS_PREFERENCE_SOFT));
   return TAWS_STATUS_OK;
 }
 

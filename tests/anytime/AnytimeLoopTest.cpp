@@ -5,16 +5,16 @@
 #include <cmath>
 #include <deque>
 
+#include "support/TestSupport.h"
 #include "taws/anytime/AnytimeLoop.h"
 #include "taws/anytime/Baselines.h"
 #include "taws/anytime/Refinement.h"
 #include "taws/map/MapIO.h"
+#include "taws/pipeline/Workspace.h"
 #include "taws/planners/EmbeddedPlanner.h"
 #include "taws/plugins/RoadmapScores.h"
 #include "taws/report/PlanReport.h"
-#include "taws/pipeline/Workspace.h"
 #include "taws/scenario/Scenario.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -23,8 +23,9 @@ namespace {
 class AnytimeFixture : public ::testing::Test {
  protected:
   void SetUp() override {
-    save_ros_map(test::make_grid(200, 120, 0.05, {{0, 0, 200, 2}, {0, 118, 200, 120}, {0, 0, 2, 120}, {198, 0, 200, 120}}),
-                 dir_ / "room.yaml");
+    save_ros_map(
+        test::make_grid(200, 120, 0.05, {{0, 0, 200, 2}, {0, 118, 200, 120}, {0, 0, 2, 120}, {198, 0, 200, 120}}),
+        dir_ / "room.yaml");
   }
   RunOptions scenario(const std::string& extra = "", bool preferences = false) const {
     std::string text =
@@ -35,9 +36,11 @@ class AnytimeFixture : public ::testing::Test {
         "task: {groups: [{name: all, activities: [a, b, c]}]}\n"
         "sampler: {separation_radius: 0.0}\n";
     if (preferences) {
-      text += "preferences:\n  - plugin: zone\n    options:\n      regions:\n"
-              "        - {name: keep_out, kind: hard, shape: disc, x: 3, y: 4.3, radius: 0.6}\n"
-              "        - {name: quiet, kind: soft, shape: disc, x: 7, y: 0.8, radius: 0.5, profile: epsilon, epsilon: 0.4}\n";
+      text +=
+          "preferences:\n  - plugin: zone\n    options:\n      regions:\n"
+          "        - {name: keep_out, kind: hard, shape: disc, x: 3, y: 4.3, radius: 0.6}\n"
+          "        - {name: quiet, kind: soft, shape: disc, x: 7, y: 0.8, radius: 0.5, profile: epsilon, epsilon: "
+          "0.4}\n";
     }
     return parse_scenario(text + extra, dir_ / "s.yaml").run;
   }
@@ -275,8 +278,10 @@ TEST(AnytimeMetrics, DurationAndPenaltyOfAHandMadePlan) {
   m.may_dwell = {1, 1, 1};
   m.penalty_rate = {0, 0.25, 0};
   m.goal = {{"g", {0, 1, 2}, 3}};
-  std::vector<PlanStep> steps = {{PlanStep::Kind::go, 0, 0, 0, 1, 0}, {PlanStep::Kind::act, 0, 0, 1, 1, 0},
-                                 {PlanStep::Kind::act, 0, 0, 1, 1, 1}, {PlanStep::Kind::go, 0, 0, 1, 2, 0},
+  std::vector<PlanStep> steps = {{PlanStep::Kind::go, 0, 0, 0, 1, 0},
+                                 {PlanStep::Kind::act, 0, 0, 1, 1, 0},
+                                 {PlanStep::Kind::act, 0, 0, 1, 1, 1},
+                                 {PlanStep::Kind::go, 0, 0, 1, 2, 0},
                                  {PlanStep::Kind::act, 0, 0, 2, 2, 2}};
   const Plan p = evaluate_plan(m, steps);
   EXPECT_DOUBLE_EQ(p.duration, 4 + 5 + 3 + 2 + 1);

@@ -2,13 +2,13 @@
 
 #include <cmath>
 
-#include "taws/anytime/Baselines.h"
 #include "bench/TinyDataset.h"
+#include "support/TestSupport.h"
+#include "taws/anytime/Baselines.h"
+#include "taws/pipeline/Workspace.h"
 #include "taws/planners/EmbeddedPlanner.h"
 #include "taws/scenario/RobisConverter.h"
-#include "taws/pipeline/Workspace.h"
 #include "taws/scenario/Scenario.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -59,7 +59,8 @@ class BaselinesTest : public ::testing::Test {
       if (step.kind == PlanStep::Kind::act) {
         EXPECT_GT(omega_at(ws, step.activity, q.data() + 2 * step.to), 0.0f);
       } else {
-        const double straight = std::hypot(q[2 * step.to] - q[2 * step.from], q[2 * step.to + 1] - q[2 * step.from + 1]);
+        const double straight =
+            std::hypot(q[2 * step.to] - q[2 * step.from], q[2 * step.to + 1] - q[2 * step.from + 1]);
         EXPECT_TRUE(std::isfinite(step.duration));
         EXPECT_GE(step.duration, straight / ws.options().robot.speed - 1e-4);
       }
@@ -131,7 +132,8 @@ TEST_F(BaselinesTest, BaselinesNeverDoAnActivityInsideAHardRegion) {
     Workspace ws(scenario(1, 0, "prefs_test.yaml", 0.6, seed), {}, WorkspaceOptions{false});
     EmbeddedPlanner planner;
     for (const bool fwpg : {true, false}) {
-      const AnytimeResult r = fwpg ? run_fwpg(ws.space(), planner, options(ws)) : run_pprm(ws.space(), planner, options(ws));
+      const AnytimeResult r =
+          fwpg ? run_fwpg(ws.space(), planner, options(ws)) : run_pprm(ws.space(), planner, options(ws));
       if (r.status != PlanStatus::solved) continue;
       ++solved;
       for (const Solution& s : r.solutions) EXPECT_EQ(hard_violations(ws.space(), s), 0u) << (fwpg ? "fwpg" : "pprm");
@@ -147,7 +149,8 @@ TEST_F(BaselinesTest, BaselinePenaltiesAreTheEq2PenaltiesOfTheirWaypoints) {
   const auto& prefs = ws.space().preference_plugins();
   ASSERT_EQ(prefs.size(), 1u);
   for (const bool fwpg : {true, false}) {
-    const AnytimeResult r = fwpg ? run_fwpg(ws.space(), planner, options(ws)) : run_pprm(ws.space(), planner, options(ws));
+    const AnytimeResult r =
+        fwpg ? run_fwpg(ws.space(), planner, options(ws)) : run_pprm(ws.space(), planner, options(ws));
     ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
     for (const Solution& s : r.solutions) {
       const std::vector<double> q = solution_configs(ws.space(), s);

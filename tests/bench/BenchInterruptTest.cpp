@@ -9,10 +9,10 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "taws/bench/ResultsDb.h"
 #include "bench/TinyDataset.h"
 #include "support/ChildProcess.h"
 #include "support/TestSupport.h"
+#include "taws/bench/ResultsDb.h"
 
 namespace taws {
 namespace {
@@ -37,10 +37,23 @@ TEST(BenchInterrupt, AnInterruptedSweepLosesNoFinishedRunAndResumes) {
     SCOPED_TRACE(signal);
     const auto db = dir / ("sweep-" + std::to_string(signal) + ".db");
     // Twelve runs of up to two seconds each: one is in flight when the signal comes.
-    const std::vector<std::string> args = {test::taws_program().string(), "bench", "--no-progress", "--dataset",
-                                           dir.path().string(), "--approaches", "fwpg,pprm,taws", "--problems",
-                                           "1,2", "--variants", "0-1", "--time-limit", "2", "--checkpoints", "2",
-                                           "--out", db.string()};
+    const std::vector<std::string> args = {test::taws_program().string(),
+                                           "bench",
+                                           "--no-progress",
+                                           "--dataset",
+                                           dir.path().string(),
+                                           "--approaches",
+                                           "fwpg,pprm,taws",
+                                           "--problems",
+                                           "1,2",
+                                           "--variants",
+                                           "0-1",
+                                           "--time-limit",
+                                           "2",
+                                           "--checkpoints",
+                                           "2",
+                                           "--out",
+                                           db.string()};
     std::map<std::pair<std::string, std::string>, RunRow> before;
     {
       test::ChildProcess p(args, dir / "out", dir / "err");

@@ -10,11 +10,11 @@
 #include <sstream>
 #include <thread>
 
+#include "bench/TinyDataset.h"
+#include "support/TestSupport.h"
 #include "taws/bench/BenchReport.h"
 #include "taws/bench/BenchRunner.h"
 #include "taws/bench/ResultsDb.h"
-#include "bench/TinyDataset.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -78,9 +78,10 @@ class BenchTest : public ::testing::Test {
 
 TEST_F(BenchTest, RecordsEveryRunAndEveryTimeStampedSolution) {
   const auto db = dir_ / "all.db";
-  const auto r = test::run_command(bench(std::string("--approaches taws,fwpg,pprm,reference --problems 1,4 --variants 0 "
-                                                     "--time-limit 1 --prefs prefs_test.yaml --out ") +
-                                         db.string()));
+  const auto r =
+      test::run_command(bench(std::string("--approaches taws,fwpg,pprm,reference --problems 1,4 --variants 0 "
+                                          "--time-limit 1 --prefs prefs_test.yaml --out ") +
+                              db.string()));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("\"done\":8"), std::string::npos) << r.out;
   const ResultsDb results(db, true);
@@ -209,7 +210,8 @@ TEST_F(BenchTest, CrashedAndOverrunningRunsAreRecordedAndTheSweepGoesOn) {
   const std::string faults =
       "TAWS_BENCH_FAULT=crash:fwpg:simple_house_01doughnuts_variant00,hang:taws:simple_house_02doughnuts_variant00 ";
   const auto r = test::run_command(faults + bench("--approaches taws,fwpg --problems 1,2 --variants 0 --time-limit 1 "
-                                                  "--overrun-margin 0.5 --out " + db.string()));
+                                                  "--overrun-margin 0.5 --out " +
+                                                  db.string()));
   ASSERT_EQ(r.status, 0) << r.err;
   std::map<std::pair<std::string, std::string>, RunRow> rows;
   for (const RunRow& row : ResultsDb(db, true).runs()) rows[{row.approach, row.problem}] = row;
@@ -223,18 +225,21 @@ TEST_F(BenchTest, CrashedAndOverrunningRunsAreRecordedAndTheSweepGoesOn) {
   EXPECT_EQ(rows.at({"taws", "simple_house_01doughnuts_variant00"}).status, kRunDone);
   EXPECT_EQ(rows.at({"fwpg", "simple_house_02doughnuts_variant00"}).status, kRunDone);
   // A rerun skips recorded failures; --retry-failed runs them again.
-  const auto again = test::run_command(bench("--approaches taws,fwpg --problems 1,2 --variants 0 --time-limit 1 "
-                                             "--overrun-margin 0.5 --retry-failed --out " + db.string()));
+  const auto again =
+      test::run_command(bench("--approaches taws,fwpg --problems 1,2 --variants 0 --time-limit 1 "
+                              "--overrun-margin 0.5 --retry-failed --out " +
+                              db.string()));
   ASSERT_EQ(again.status, 0) << again.err;
-  for (const RunRow& row : ResultsDb(db, true).runs()) EXPECT_EQ(row.status, kRunDone) << row.approach << " " << row.problem;
+  for (const RunRow& row : ResultsDb(db, true).runs())
+    EXPECT_EQ(row.status, kRunDone) << row.approach << " " << row.problem;
 }
 
 TEST_F(BenchTest, AnExternalPddlPlannerRunsEveryApproachOfTheSweep) {
   // A separate POPF-like process (the embedded planner behind POPF's output) plans every call.
   const auto external = dir_ / "external.db", embedded = dir_ / "embedded.db";
   const std::string args = "--approaches taws,fwpg,pprm --problems 1,4 --variants 0 --time-limit 2 --call-limit 1 ";
-  auto r = test::run_command(bench(args + "--planner popf --planner-command " + TAWS_TEST_PDDL_PLANNER + " --out " +
-                                   external.string()));
+  auto r = test::run_command(
+      bench(args + "--planner popf --planner-command " + TAWS_TEST_PDDL_PLANNER + " --out " + external.string()));
   ASSERT_EQ(r.status, 0) << r.err;
   ASSERT_EQ(test::run_command(bench(args + "--out " + embedded.string())).status, 0);
   std::map<std::pair<std::string, std::string>, RunRow> mine;
@@ -266,7 +271,9 @@ TEST_F(BenchTest, AnExternalPddlPlannerRunsEveryApproachOfTheSweep) {
 
 TEST_F(BenchTest, ResumingWithOtherSettingsOrBadArgumentsIsRefused) {
   const auto db = dir_ / "one.db";
-  ASSERT_EQ(test::run_command(bench("--approaches fwpg --problems 1 --variants 0 --time-limit 2 --out " + db.string())).status, 0);
+  ASSERT_EQ(test::run_command(bench("--approaches fwpg --problems 1 --variants 0 --time-limit 2 --out " + db.string()))
+                .status,
+            0);
   auto r = test::run_command(bench("--approaches fwpg --problems 1 --variants 0 --time-limit 3 --out " + db.string()));
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("meta.time_limit"), std::string::npos) << r.err;
@@ -287,7 +294,8 @@ TEST_F(BenchTest, MpirunSpreadsATinySweepOverTwoRanksIntoOneDatabase) {
     GTEST_SKIP() << "taws was built without MPI (install libopenmpi-dev and reconfigure)";
   }
   const auto full = dir_ / "full.db", db = dir_ / "mpi.db";
-  const std::string args = std::string("--approaches ") + kDeterministic + " --problems 1,2 --variants 0-1 --time-limit 5";
+  const std::string args =
+      std::string("--approaches ") + kDeterministic + " --problems 1,2 --variants 0-1 --time-limit 5";
   ASSERT_EQ(test::run_command(bench(args + " --out " + full.string())).status, 0);
   // CI runs as root; the environment keeps OpenMPI on this machine's shared memory.
   const std::string env =
@@ -333,8 +341,10 @@ void add_run(ResultsDb& db, const std::string& approach, int nn, const std::vect
 }
 
 void fill_fixture(ResultsDb& db, const std::string& prefs_kind) {
-  db.require_meta({{"prefs_kind", prefs_kind}, {"prefs", prefs_kind == "none" ? "none" : "prefs_doors.yaml"},
-                   {"time_limit", "600"}, {"checkpoints", "5,10,60"}});
+  db.require_meta({{"prefs_kind", prefs_kind},
+                   {"prefs", prefs_kind == "none" ? "none" : "prefs_doors.yaml"},
+                   {"time_limit", "600"},
+                   {"checkpoints", "5,10,60"}});
   // problem 1: everyone; 2: TAWS and FWPG; 4: TAWS only (after 20 s).
   add_run(db, "taws", 1, {{1.0, 10.0, 2.0}, {3.0, 12.0, 0.0}});
   add_run(db, "taws", 2, {{2.0, 12.0, 0.0}, {6.0, 11.0, 0.0}});

@@ -28,8 +28,9 @@ std::string objects_yaml(int nn, int variant) {
   std::string y = "bananas: []\ndoughnuts:\n";
   for (int i = 0; i < nn; ++i) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "- name: dougnut_%d\n  radius: 1.3\n  std_dev: 0.3\n  type: doughnut\n  x: %.2f\n  y: %.2f\n",
-                  i + 1, kDoughnuts[variant][i].x, kDoughnuts[variant][i].y);
+    std::snprintf(buf, sizeof buf,
+                  "- name: dougnut_%d\n  radius: 1.3\n  std_dev: 0.3\n  type: doughnut\n  x: %.2f\n  y: %.2f\n", i + 1,
+                  kDoughnuts[variant][i].x, kDoughnuts[variant][i].y);
     y += buf;
   }
   return y;
@@ -45,7 +46,8 @@ std::string problem_pddl(int nn) {
   int d = 1;
   for (int o = 0; o < orders; ++o) {
     p += "    (= (order_complete order_" + std::to_string(o) + ") 0)\n";
-    for (int i = 0; i < per; ++i, ++d) p += "    (part_of dougnut_" + std::to_string(d) + " order_" + std::to_string(o) + ")\n";
+    for (int i = 0; i < per; ++i, ++d)
+      p += "    (part_of dougnut_" + std::to_string(d) + " order_" + std::to_string(o) + ")\n";
   }
   for (int i = 1; i <= nn; ++i) p += "    (not_inspected dougnut_" + std::to_string(i) + ")\n";
   p += ")\n(:goal (and\n    (>= (order_complete order_0) " + std::to_string(per) + ")\n))\n)\n";
@@ -55,10 +57,13 @@ std::string problem_pddl(int nn) {
 }  // namespace
 
 void write_tiny_dataset(const std::filesystem::path& dir) {
-  for (const char* sub : {"maps", "object_config", "pddl_problems", "prefs"}) std::filesystem::create_directories(dir / sub);
+  for (const char* sub : {"maps", "object_config", "pddl_problems", "prefs"})
+    std::filesystem::create_directories(dir / sub);
   // Rows top first: row r holds cells with y = (kHeight - 1 - r) * resolution.
   std::vector<std::uint8_t> pixels(std::size_t(kWidth) * kHeight, kFree);
-  const auto set = [&](std::uint32_t x, std::uint32_t y) { pixels[std::size_t(kHeight - 1 - y) * kWidth + x] = kOccupied; };
+  const auto set = [&](std::uint32_t x, std::uint32_t y) {
+    pixels[std::size_t(kHeight - 1 - y) * kWidth + x] = kOccupied;
+  };
   for (std::uint32_t y = 0; y < kHeight; ++y)
     for (std::uint32_t x = 0; x < kWidth; ++x) {
       const bool border = x < 2 || y < 2 || x >= kWidth - 2 || y >= kHeight - 2;

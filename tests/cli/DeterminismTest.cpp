@@ -2,9 +2,8 @@
 // plan whether the run uses one worker thread or two (and on a rerun).
 #include <gtest/gtest.h>
 
-
-#include "taws/map/MapIO.h"
 #include "support/TestSupport.h"
+#include "taws/map/MapIO.h"
 
 namespace taws {
 namespace {
@@ -47,8 +46,9 @@ TEST(Determinism, PlansAndRoadmapCachesAreByteIdenticalWithOneOrTwoThreads) {
   // far within its limit) rather than by the clock.
   std::string text = test::read_text(test::factory_example_dir() / "factory-delivery.yaml");
   text = text.substr(0, text.find("anytime:\n"));
-  text += "anytime:\n  initial_size: 1\n  step: 3\n  call_limit: 120\n  time_limit: 600\n  max_calls: 4\n"
-          "  stop_when_optimal: false\n";
+  text +=
+      "anytime:\n  initial_size: 1\n  step: 3\n  call_limit: 120\n  time_limit: 600\n  max_calls: 4\n"
+      "  stop_when_optimal: false\n";
   const std::size_t seed_at = text.find("  seed: 1\nactivities:");
   ASSERT_NE(seed_at, std::string::npos);
   text.insert(seed_at, "  cache: roadmap.taws\n");

@@ -45,16 +45,17 @@ class InterruptTest : public ::testing::Test {
     const std::size_t rm = text.find("roadmap:\n"), act = text.find("activities:\n");
     text = text.substr(0, rm) + roadmap + text.substr(act);
     text = text.substr(0, text.find("anytime:\n"));
-    text += "anytime:\n  initial_size: 1\n  step: 4\n  call_limit: 2\n  time_limit: 600\n"
-            "  stop_when_optimal: false\n  stagnation_calls: 0\n";
+    text +=
+        "anytime:\n  initial_size: 1\n  step: 4\n  call_limit: 2\n  time_limit: 600\n"
+        "  stop_when_optimal: false\n  stagnation_calls: 0\n";
     const auto file = dir_ / "scenario.yaml";
     test::write_text(file, text);
     return file;
   }
 
   std::vector<std::string> plan_args(const std::filesystem::path& scenario) const {
-    return {test::taws_program().string(), "plan", scenario.string(), "--plan", (dir_ / "best.plan").string(),
-            "--json", (dir_ / "run.json").string()};
+    return {test::taws_program().string(), "plan",   scenario.string(),           "--plan",
+            (dir_ / "best.plan").string(), "--json", (dir_ / "run.json").string()};
   }
 
   // Sends `signal` and returns the seconds until the process ended (or a large value).
@@ -82,7 +83,8 @@ class InterruptTest : public ::testing::Test {
   TempDir dir_;
 };
 
-constexpr const char* kSmallRoadmap = "roadmap:\n  strategy: batch\n  nodes: 3000\n  k: 12\n  sampler: halton\n  seed: 1\n";
+constexpr const char* kSmallRoadmap =
+    "roadmap:\n  strategy: batch\n  nodes: 3000\n  k: 12\n  sampler: halton\n  seed: 1\n";
 
 void expect_interrupted_with_best_plan(int signal, const std::filesystem::path& dir, ChildProcess& p, double seconds) {
   EXPECT_LE(seconds, kStopWithin) << "took " << seconds << " s to stop after signal " << signal;

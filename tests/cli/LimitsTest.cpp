@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <chrono>
 
-#include "taws/map/MapIO.h"
 #include "support/TestSupport.h"
+#include "taws/map/MapIO.h"
 
 namespace taws {
 namespace {
@@ -46,8 +46,8 @@ TEST(Limits, OversizedInputsAreRefusedUpFrontWithOneLine) {
       {"roadmap memory", roadmap + (dir / "map.yaml").string() + " --nodes 4000000000" + out,
        "--nodes: a roadmap of 4000000000 nodes needs about "},
       {"all-pairs budget",
-       roadmap + (dir / "map.yaml").string() + " --strategy batch --nodes 2000 --apsp floyd-warshall --memory-budget 1" +
-           out,
+       roadmap + (dir / "map.yaml").string() +
+           " --strategy batch --nodes 2000 --apsp floyd-warshall --memory-budget 1" + out,
        "-byte matrix, above the memory budget of 1048576 bytes"},
       {"scenario roadmap", test::taws_program().string() + " plan " + (dir / "big-scenario.yaml").string(),
        "big-scenario.yaml: roadmap.nodes: a roadmap of 3000000"},

@@ -2,8 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "taws/core/AtomicFile.h"
 #include "support/TestSupport.h"
+#include "taws/core/AtomicFile.h"
 #include "taws/version.h"
 
 namespace taws {
@@ -12,14 +12,18 @@ namespace {
 using test::run_command;
 using test::TempDir;
 
-std::string taws() { return test::taws_program().string(); }
+std::string taws() {
+  return test::taws_program().string();
+}
 TEST(Examples, TheBundledFactoryIsWhatTheGeneratorMakes) {
   TempDir dir;
-  const auto r = run_command(taws() + " generate-map --style factory --size 24x16 --seed 7 -o " +
-                             (dir / "factory.yaml").string() + " --scenario " + (dir / "factory-delivery.yaml").string());
+  const auto r =
+      run_command(taws() + " generate-map --style factory --size 24x16 --seed 7 -o " + (dir / "factory.yaml").string() +
+                  " --scenario " + (dir / "factory-delivery.yaml").string());
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* f : {"factory.yaml", "factory.pgm", "factory.features.yaml", "factory-delivery.yaml"}) {
-    EXPECT_EQ(read_file(dir / f), read_file(test::factory_example_dir() / f)) << f << " differs from the generator's output";
+    EXPECT_EQ(read_file(dir / f), read_file(test::factory_example_dir() / f))
+        << f << " differs from the generator's output";
   }
 }
 
@@ -57,9 +61,9 @@ TEST(PlanCli, PrintScenarioShowsTheResolvedOptionsAndTheyPlanTheSame) {
 
 TEST(PlanCli, SolvesTheBundledExampleAndReportsEveryField) {
   TempDir dir;
-  const auto r = run_command(taws() + " plan " + (test::factory_example_dir() / "factory-delivery.yaml").string() + " --json " +
-                             (dir / "run.json").string() + " --svg " + (dir / "run.svg").string() + " --plan " +
-                             (dir / "run.plan").string());
+  const auto r = run_command(taws() + " plan " + (test::factory_example_dir() / "factory-delivery.yaml").string() +
+                             " --json " + (dir / "run.json").string() + " --svg " + (dir / "run.svg").string() +
+                             " --plan " + (dir / "run.plan").string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "solved");
@@ -67,7 +71,8 @@ TEST(PlanCli, SolvesTheBundledExampleAndReportsEveryField) {
                           "planner_calls", "solutions", "phases", "plan"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  for (const char* phase : {"roadmap", "apsp", "scoring", "sampling", "planning"}) EXPECT_TRUE(j["phases"].contains(phase));
+  for (const char* phase : {"roadmap", "apsp", "scoring", "sampling", "planning"})
+    EXPECT_TRUE(j["phases"].contains(phase));
   EXPECT_LE(j["first_solution_seconds"].get<double>(), j["best_solution_seconds"].get<double>());
   EXPECT_GT(j["duration"].get<double>(), 0.0);
   // The delivery: four machine activities in precedence order, with goto legs between.
@@ -96,13 +101,16 @@ TEST(PlanCli, SolvesTheBundledExampleAndReportsEveryField) {
 
 TEST(PlanCli, BadScenariosGiveAStatusErrorAndOneLineOnStderr) {
   TempDir dir;
-  test::write_text(dir / "bad.yaml", "map: nowhere.yaml\nrobot: {start: [1, 1]}\nactivities: [{plugin: ring}]\n"
-                                     "task: {groups: [{activities: [a]}]}\n");
-  test::write_text(dir / "badfield.yaml", "map: m.yaml\nrobot: {start: [1, 1], speed: -2}\nactivities: [{plugin: ring}]\n"
-                                          "task: {groups: [{activities: [a]}]}\n");
-  for (const auto& [file, needle] : {std::pair{std::string("bad.yaml"), std::string("nowhere.yaml: file not found")},
-                                     std::pair{std::string("badfield.yaml"), std::string("robot.speed: expected a positive number")},
-                                     std::pair{std::string("absent.yaml"), std::string("absent.yaml: file not found")}}) {
+  test::write_text(dir / "bad.yaml",
+                   "map: nowhere.yaml\nrobot: {start: [1, 1]}\nactivities: [{plugin: ring}]\n"
+                   "task: {groups: [{activities: [a]}]}\n");
+  test::write_text(dir / "badfield.yaml",
+                   "map: m.yaml\nrobot: {start: [1, 1], speed: -2}\nactivities: [{plugin: ring}]\n"
+                   "task: {groups: [{activities: [a]}]}\n");
+  for (const auto& [file, needle] :
+       {std::pair{std::string("bad.yaml"), std::string("nowhere.yaml: file not found")},
+        std::pair{std::string("badfield.yaml"), std::string("robot.speed: expected a positive number")},
+        std::pair{std::string("absent.yaml"), std::string("absent.yaml: file not found")}}) {
     const auto r = run_command(taws() + " plan " + (dir / file).string() + " --json " + (dir / "out.json").string());
     EXPECT_EQ(r.status, 2) << file;
     EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
@@ -118,9 +126,11 @@ TEST(PlanCli, ReportsAnUnsolvableTaskWithTheReason) {
   const auto g = run_command(taws() + " generate-map --style factory --size 12x10 --seed 3 --machines 0 -o " +
                              (dir / "m.yaml").string());
   ASSERT_EQ(g.status, 0) << g.err;
-  test::write_text(dir / "s.yaml", "map: m.yaml\nrobot: {start: [6, 5]}\nroadmap: {densify_draws: 4096}\n"
-                                   "activities:\n  - plugin: ring\n    options: {instances: [{name: hidden, x: 0.02, y: 0.02, radius: 0.1, std_dev: 0.02}]}\n"
-                                   "task: {groups: [{activities: [hidden]}]}\nanytime: {time_limit: 5}\n");
+  test::write_text(dir / "s.yaml",
+                   "map: m.yaml\nrobot: {start: [6, 5]}\nroadmap: {densify_draws: 4096}\n"
+                   "activities:\n  - plugin: ring\n    options: {instances: [{name: hidden, x: 0.02, y: 0.02, radius: "
+                   "0.1, std_dev: 0.02}]}\n"
+                   "task: {groups: [{activities: [hidden]}]}\nanytime: {time_limit: 5}\n");
   const auto r = run_command(taws() + " plan " + (dir / "s.yaml").string());
   EXPECT_EQ(r.status, 1) << r.err;
   const auto j = nlohmann::json::parse(r.out);

@@ -3,8 +3,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "taws/map/MapIO.h"
 #include "support/TestSupport.h"
+#include "taws/map/MapIO.h"
 
 namespace taws {
 namespace {
@@ -29,10 +29,11 @@ class RoadmapCli : public ::testing::Test {
 };
 
 TEST_F(RoadmapCli, PrintsOneJsonSummaryAndWritesTheRequestedFiles) {
-  const auto r = run_command(taws() + " roadmap --map " + map() + " --start 1,1 --min-separation 0.3 --casting-distance 0.6 " +
-                             "--connect-radius 0.8 --attempts 20000 --out " + (dir_ / "r.taws").string() + " --json " +
-                             (dir_ / "r.json").string() + " --graphml " + (dir_ / "r.graphml").string() + " --svg " +
-                             (dir_ / "r.svg").string());
+  const auto r =
+      run_command(taws() + " roadmap --map " + map() + " --start 1,1 --min-separation 0.3 --casting-distance 0.6 " +
+                  "--connect-radius 0.8 --attempts 20000 --out " + (dir_ / "r.taws").string() + " --json " +
+                  (dir_ / "r.json").string() + " --graphml " + (dir_ / "r.graphml").string() + " --svg " +
+                  (dir_ / "r.svg").string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"nodes", "edges", "connected", "build_seconds", "apsp_seconds", "apsp_method"}) {
@@ -70,17 +71,25 @@ struct BadCase {
 
 TEST_F(RoadmapCli, BadInputGivesOneLineErrorNonZeroExitAndWritesNothing) {
   test::write_text(dir_ / "trunc.pgm", std::string("P5\n10 10\n255\n") + std::string(20, '\xfe'));
-  test::write_text(dir_ / "trunc.yaml", "image: trunc.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
-  test::write_text(dir_ / "nokey.yaml", "image: map.pgm\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
-  test::write_text(dir_ / "negres.yaml", "image: map.pgm\nresolution: -1\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
-  test::write_text(dir_ / "nopgm.yaml", "image: gone.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  test::write_text(
+      dir_ / "trunc.yaml",
+      "image: trunc.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  test::write_text(dir_ / "nokey.yaml",
+                   "image: map.pgm\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  test::write_text(
+      dir_ / "negres.yaml",
+      "image: map.pgm\nresolution: -1\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  test::write_text(
+      dir_ / "nopgm.yaml",
+      "image: gone.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
   const std::size_t before = file_count();
   const std::string out = " --out " + (dir_ / "o.taws").string() + " --svg " + (dir_ / "o.svg").string();
   const std::vector<BadCase> cases = {
       {"missing pgm", "", "--map " + (dir_ / "nopgm.yaml").string(), "gone.pgm: file not found"},
       {"truncated pgm", "", "--map " + (dir_ / "trunc.yaml").string(), "trunc.pgm: truncated PGM"},
       {"missing key", "", "--map " + (dir_ / "nokey.yaml").string(), "nokey.yaml: resolution"},
-      {"bad resolution", "", "--map " + (dir_ / "negres.yaml").string(), "negres.yaml: resolution: expected a positive"},
+      {"bad resolution", "", "--map " + (dir_ / "negres.yaml").string(),
+       "negres.yaml: resolution: expected a positive"},
       {"missing yaml", "", "--map " + (dir_ / "none.yaml").string(), "none.yaml: file not found"},
       {"start outside", "", "--map " + map() + " --start 50,50", "start: (50, 50) is outside the map"},
       {"start in obstacle", "", "--map " + map() + " --start 3,1", "start: (3, 1) is in an obstacle"},
@@ -88,7 +97,8 @@ TEST_F(RoadmapCli, BadInputGivesOneLineErrorNonZeroExitAndWritesNothing) {
       {"zero nodes", "", "--map " + map() + " --start 1,1 --nodes 0", "nodes: expected at least 1"},
       {"unknown flag", "", "--map " + map() + " --frobnicate 3", "frobnicate"},
       {"bad strategy", "", "--map " + map() + " --strategy spiral", "--strategy"},
-      {"missing output dir", "", "--map " + map() + " --json " + (dir_ / "nodir" / "x.json").string(), "does not exist"},
+      {"missing output dir", "", "--map " + map() + " --json " + (dir_ / "nodir" / "x.json").string(),
+       "does not exist"},
   };
   for (const BadCase& c : cases) {
     const auto r = run_command(taws() + " roadmap " + c.args + out);

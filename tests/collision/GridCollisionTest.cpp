@@ -3,12 +3,12 @@
 
 #include <cmath>
 
+#include "support/TestSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/collision/GridTraversal.h"
 #include "taws/core/Random.h"
 #include "taws/map/Inflation.h"
 #include "taws/map/MapIO.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -96,11 +96,11 @@ TEST(GridCollision, SegmentAnswersEqualExactGridTraversalOnTheReferenceHouse) {
 TEST(GridCollision, PointValidityIsTheInflatedCellLookup) {
   const OccupancyGrid g = test::make_grid(20, 10, 0.1, {{5, 5, 6, 6}});
   GridCollisionChecker cc(g, {0.25, false});
-  EXPECT_FALSE(cc.point_free(0.55, 0.55));   // the obstacle itself
-  EXPECT_FALSE(cc.point_free(0.75, 0.55));   // two cells away, inflated (0.2 <= 0.25)
-  EXPECT_TRUE(cc.point_free(0.85, 0.55));    // three cells away
-  EXPECT_FALSE(cc.point_free(-0.01, 0.5));   // outside the map
-  EXPECT_FALSE(cc.point_free(2.0, 0.5));     // on the far edge, outside
+  EXPECT_FALSE(cc.point_free(0.55, 0.55));  // the obstacle itself
+  EXPECT_FALSE(cc.point_free(0.75, 0.55));  // two cells away, inflated (0.2 <= 0.25)
+  EXPECT_TRUE(cc.point_free(0.85, 0.55));   // three cells away
+  EXPECT_FALSE(cc.point_free(-0.01, 0.5));  // outside the map
+  EXPECT_FALSE(cc.point_free(2.0, 0.5));    // on the far edge, outside
 }
 
 TEST(GridCollision, UnknownCellsBlockUnlessTheOptionFreesThem) {
@@ -129,7 +129,8 @@ TEST(GridCollision, BatchAnswersEqualSingleAnswersWithOneOrTwoThreads) {
     to[2 * i + 1] = from[2 * i + 1] + rng.uniform(-1, 1);
   }
   std::vector<std::uint8_t> single(n), batch1(n), batch2(n), points(n);
-  for (std::size_t i = 0; i < n; ++i) single[i] = cc.segment_free(from[2 * i], from[2 * i + 1], to[2 * i], to[2 * i + 1]);
+  for (std::size_t i = 0; i < n; ++i)
+    single[i] = cc.segment_free(from[2 * i], from[2 * i + 1], to[2 * i], to[2 * i + 1]);
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     cc.check_motions(from, to, batch1);
@@ -167,7 +168,8 @@ TEST(GridTraversal, VisitsEveryCellTheSegmentPassesThrough) {
       ASSERT_NE(std::find(cells.begin(), cells.end(), cy * 30 + cx), cells.end());
     }
     // And it visits exactly the Manhattan cell distance plus one.
-    const auto manhattan = std::abs(std::int64_t(x1) - std::int64_t(x0)) + std::abs(std::int64_t(y1) - std::int64_t(y0));
+    const auto manhattan =
+        std::abs(std::int64_t(x1) - std::int64_t(x0)) + std::abs(std::int64_t(y1) - std::int64_t(y0));
     EXPECT_EQ(std::int64_t(cells.size()), manhattan + 1);
   }
 }

@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "support/TestSupport.h"
 #include "taws/collision/MeshCollisionChecker.h"
 #include "taws/collision/MeshIO.h"
 #include "taws/core/Error.h"
 #include "taws/core/Random.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -75,24 +75,19 @@ double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
 }
 
 double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const auto sub = [](const Vec3& u, const Vec3& v) {
-    return Vec3{u[0] - v[0], u[1] - v[1], u[2] - v[2]};
-  };
+  const auto sub = [](const Vec3& u, const Vec3& v) { return Vec3{u[0] - v[0], u[1] - v[1], u[2] - v[2]}; };
   const auto cross = [](const Vec3& u, const Vec3& v) {
     return Vec3{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
   };
-  const auto dot = [](const Vec3& u, const Vec3& v) {
-    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-  };
+  const auto dot = [](const Vec3& u, const Vec3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
   const Vec3 n = cross(sub(b, a), sub(c, a));
   const double n2 = dot(n, n);
-  double edge = std::min({point_segment_distance(p, a, b), point_segment_distance(p, b, c),
-                          point_segment_distance(p, c, a)});
+  double edge =
+      std::min({point_segment_distance(p, a, b), point_segment_distance(p, b, c), point_segment_distance(p, c, a)});
   if (n2 <= 1e-24) return edge;
   const double h = dot(sub(p, a), n) / n2;
   const Vec3 q{p[0] - h * n[0], p[1] - h * n[1], p[2] - h * n[2]};
-  const bool inside = dot(cross(sub(b, a), sub(q, a)), n) >= 0 &&
-                      dot(cross(sub(c, b), sub(q, b)), n) >= 0 &&
+  const bool inside = dot(cross(sub(b, a), sub(q, a)), n) >= 0 && dot(cross(sub(c, b), sub(q, b)), n) >= 0 &&
                       dot(cross(sub(a, c), sub(q, c)), n) >= 0;
   return inside ? std::abs(h) * std::sqrt(n2) : edge;
 }
@@ -131,11 +126,10 @@ double brute_point_distance(const std::vector<Triangle>& tris, const Vec3& p) {
 // Minimum over evenly spaced samples (spacing <= 2 * half_step) of the exact
 // point-triangle distance. The true minimum over the segment lies in
 // [result - half_step, result] because distance is 1-Lipschitz.
-double sampled_segment_distance(const std::vector<Triangle>& tris, const Vec3& a, const Vec3& b,
-                                double reach, double half_step) {
+double sampled_segment_distance(const std::vector<Triangle>& tris, const Vec3& a, const Vec3& b, double reach,
+                                double half_step) {
   Vec3 lo, hi;
-  for (int d = 0; d < 3; ++d)
-    lo[d] = std::min(a[d], b[d]) - reach, hi[d] = std::max(a[d], b[d]) + reach;
+  for (int d = 0; d < 3; ++d) lo[d] = std::min(a[d], b[d]) - reach, hi[d] = std::max(a[d], b[d]) + reach;
   std::vector<const Triangle*> near;
   for (const auto& t : tris) {
     bool overlap = true;
@@ -143,32 +137,25 @@ double sampled_segment_distance(const std::vector<Triangle>& tris, const Vec3& a
     if (overlap) near.push_back(&t);
   }
   if (near.empty()) return reach;  // nothing within reach: certainly clear
-  const double len =
-      std::sqrt(std::pow(b[0] - a[0], 2) + std::pow(b[1] - a[1], 2) + std::pow(b[2] - a[2], 2));
+  const double len = std::sqrt(std::pow(b[0] - a[0], 2) + std::pow(b[1] - a[1], 2) + std::pow(b[2] - a[2], 2));
   const int steps = std::max(1, int(std::ceil(len / (2 * half_step))));
   double best = std::numeric_limits<double>::infinity();
   for (int k = 0; k <= steps; ++k) {
     const double s = double(k) / steps;
     const Vec3 p{a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2])};
-    for (const Triangle* t : near)
-      best = std::min(best, point_triangle_distance(p, t->a, t->b, t->c));
+    for (const Triangle* t : near) best = std::min(best, point_triangle_distance(p, t->a, t->b, t->c));
   }
   return std::min(best, reach);
 }
 
 // Exact segment-triangle intersection (Moller-Trumbore in double); `margin`
 // reports hits too close to call (near an edge, an endpoint or parallel).
-bool segment_hits_triangle(const Vec3& a, const Vec3& b, const Triangle& t, double margin,
-                           bool& ambiguous) {
-  const auto sub = [](const Vec3& u, const Vec3& v) {
-    return Vec3{u[0] - v[0], u[1] - v[1], u[2] - v[2]};
-  };
+bool segment_hits_triangle(const Vec3& a, const Vec3& b, const Triangle& t, double margin, bool& ambiguous) {
+  const auto sub = [](const Vec3& u, const Vec3& v) { return Vec3{u[0] - v[0], u[1] - v[1], u[2] - v[2]}; };
   const auto cross = [](const Vec3& u, const Vec3& v) {
     return Vec3{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
   };
-  const auto dot = [](const Vec3& u, const Vec3& v) {
-    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-  };
+  const auto dot = [](const Vec3& u, const Vec3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
   const Vec3 dir = sub(b, a), e1 = sub(t.b, t.a), e2 = sub(t.c, t.a);
   const Vec3 pv = cross(dir, e2);
   const double det = dot(e1, pv);
@@ -212,12 +199,10 @@ std::vector<TriangleMesh> random_triangles(Rng& rng, int count, double world) {
       for (int d = 0; d < 3; ++d) v[k][d] = c0[d] + size * rng.uniform(-1.0, 1.0);
     }
     if (i % 5 == 0) {  // sliver: third corner almost on the first edge
-      for (int d = 0; d < 3; ++d)
-        v[2][d] = 0.5 * (v[0][d] + v[1][d]) + 1e-3 * rng.uniform(-1.0, 1.0);
+      for (int d = 0; d < 3; ++d) v[2][d] = 0.5 * (v[0][d] + v[1][d]) + 1e-3 * rng.uniform(-1.0, 1.0);
     }
     const auto base = static_cast<std::uint32_t>(mesh.vertex_count());
-    for (const auto& p : v)
-      mesh.vertices.insert(mesh.vertices.end(), {float(p[0]), float(p[1]), float(p[2])});
+    for (const auto& p : v) mesh.vertices.insert(mesh.vertices.end(), {float(p[0]), float(p[1]), float(p[2])});
     mesh.triangles.insert(mesh.triangles.end(), {base, base + 1, base + 2});
   }
   return {mesh};
@@ -242,9 +227,8 @@ struct Agreement {
 
 // Random segments inside [0, world]^3 of length up to max_len, compared with
 // the sampled brute-force distance. Cases within the tolerance band are skipped.
-Agreement expect_segments_agree(const MeshCollisionChecker& cc,
-                                const std::vector<TriangleMesh>& meshes, Rng& rng, int segments,
-                                double world, double max_len) {
+Agreement expect_segments_agree(const MeshCollisionChecker& cc, const std::vector<TriangleMesh>& meshes, Rng& rng,
+                                int segments, double world, double max_len) {
   constexpr double kHalfStep = 2.5e-3;  // sampling error bound
   constexpr double kBand = 1e-3;        // float error of the Embree answer
   const double r = cc.options().robot_radius;
@@ -269,9 +253,9 @@ Agreement expect_segments_agree(const MeshCollisionChecker& cc,
     }
     const bool got = cc.segment_free(a.data(), b.data());
     if (got != expected) {
-      ADD_FAILURE() << "segment (" << a[0] << ", " << a[1] << ", " << a[2] << ") -> (" << b[0]
-                    << ", " << b[1] << ", " << b[2] << "): checker says "
-                    << (got ? "free" : "blocked") << ", sampled distance " << m << ", radius " << r;
+      ADD_FAILURE() << "segment (" << a[0] << ", " << a[1] << ", " << a[2] << ") -> (" << b[0] << ", " << b[1] << ", "
+                    << b[2] << "): checker says " << (got ? "free" : "blocked") << ", sampled distance " << m
+                    << ", radius " << r;
       if (++result.mismatches >= 5) return result;  // enough to diagnose
     }
     ++result.compared;
@@ -340,8 +324,7 @@ TEST(MeshIO, BoxTrianglesFaceOutwards) {
     }
     const Vec3 e1{v[1][0] - v[0][0], v[1][1] - v[0][1], v[1][2] - v[0][2]};
     const Vec3 e2{v[2][0] - v[0][0], v[2][1] - v[0][1], v[2][2] - v[0][2]};
-    const Vec3 n{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                 e1[0] * e2[1] - e1[1] * e2[0]};
+    const Vec3 n{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
     double outward = 0;
     for (int d = 0; d < 3; ++d) outward += n[d] * (v[0][d] - centre[d]);
     EXPECT_GT(outward, 0.0) << "triangle " << t;
@@ -386,16 +369,14 @@ TEST(MeshIO, AsciiPlyReaderSkipsOtherPropertiesAndElementsAndFanTriangulates) {
 
 // The same geometry as kPlyAsciiQuadAndTriangle, in binary with the given
 // layout: double coordinates, `list <count> <index>` faces and extra fields.
-std::string binary_ply(bool big_endian, const std::string& count_type,
-                       const std::string& index_type) {
-  std::string header =
-      std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
-      " 1.0\n"
-      "element vertex 5\n"
-      "property double x\nproperty double y\nproperty short extra\nproperty double z\n"
-      "element face 2\n"
-      "property list " +
-      count_type + " " + index_type + " vertex_indices\nproperty float quality\nend_header\n";
+std::string binary_ply(bool big_endian, const std::string& count_type, const std::string& index_type) {
+  std::string header = std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
+                       " 1.0\n"
+                       "element vertex 5\n"
+                       "property double x\nproperty double y\nproperty short extra\nproperty double z\n"
+                       "element face 2\n"
+                       "property list " +
+                       count_type + " " + index_type + " vertex_indices\nproperty float quality\nend_header\n";
   Bytes b(big_endian);
   const double v[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, -1.25}};
   for (const auto& p : v) b.put(p[0]).put(p[1]).put(std::int16_t(-3)).put(p[2]);
@@ -453,12 +434,11 @@ TEST(MeshIO, BinaryPlyWithFloatCoordinatesAndCrlfHeaderReads) {
   Bytes b(false);
   for (float c : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) b.put(c);
   b.put(std::uint8_t(3)).put(std::int32_t(0)).put(std::int32_t(1)).put(std::int32_t(2));
-  test::write_text(
-      dir / "f.ply",
-      "ply\r\nformat binary_little_endian 1.0\r\nelement vertex 3\r\nproperty float x\r\n"
-      "property float y\r\nproperty float z\r\nelement face 1\r\n"
-      "property list uchar int vertex_indices\r\nend_header\r\n" +
-          b.str());
+  test::write_text(dir / "f.ply",
+                   "ply\r\nformat binary_little_endian 1.0\r\nelement vertex 3\r\nproperty float x\r\n"
+                   "property float y\r\nproperty float z\r\nelement face 1\r\n"
+                   "property list uchar int vertex_indices\r\nend_header\r\n" +
+                       b.str());
   const TriangleMesh mesh = load_mesh(dir / "f.ply");
   EXPECT_EQ(mesh.vertices, vertex_list({0, 0, 0, 1, 0, 0, 0, 1, 0}));
   EXPECT_EQ(mesh.triangles, index_list({0, 1, 2}));
@@ -487,11 +467,9 @@ TEST(MeshIO, EveryMalformedObjIsRejectedWithAMessageNamingTheFileAndTheProblem) 
   const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
   expect_rejected({
       {"zero.obj", tri + "f 0 1 2\n", "line 4: face: bad vertex index '0'"},
-      {"past_end.obj", tri + "f 1 2 4\n",
-       "vertex index 4 out of range (3 vertices defined so far)"},
+      {"past_end.obj", tri + "f 1 2 4\n", "vertex index 4 out of range (3 vertices defined so far)"},
       {"negative.obj", tri + "f -1 -2 -4\n", "vertex index -4 out of range"},
-      {"forward.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\nv 0 1 0\n",
-       "line 3: face: vertex index 3 out of range"},
+      {"forward.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\nv 0 1 0\n", "line 3: face: vertex index 3 out of range"},
       {"word.obj", tri + "f 1 two 3\n", "bad vertex index 'two'"},
       {"slash.obj", tri + "f 1 /2 3\n", "bad vertex index '/2'"},
       {"two_corners.obj", tri + "f 1 2\n", "expected at least 3 vertex indices"},
@@ -508,15 +486,14 @@ TEST(MeshIO, EveryMalformedObjIsRejectedWithAMessageNamingTheFileAndTheProblem) 
 
 TEST(MeshIO, EveryMalformedPlyIsRejectedWithAMessageNamingTheFileAndTheProblem) {
   const std::string head = "ply\nformat ascii 1.0\n";
-  const std::string vertex3 =
-      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string vertex3 = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
   const std::string face1 = "element face 1\nproperty list uchar int vertex_indices\n";
   const std::string good = head + vertex3 + face1 + "end_header\n";
   const std::string verts = "0 0 0\n1 0 0\n0 1 0\n";
   const auto le_header = [](int vertices, int faces) {
     return "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(vertices) +
-           "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
-           std::to_string(faces) + "\nproperty list uchar uint vertex_indices\nend_header\n";
+           "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(faces) +
+           "\nproperty list uchar uint vertex_indices\nend_header\n";
   };
   Bytes le(false);
   for (float c : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) le.put(c);
@@ -526,35 +503,24 @@ TEST(MeshIO, EveryMalformedPlyIsRejectedWithAMessageNamingTheFileAndTheProblem) 
   Bytes be(true);
   for (float c : {0.f, 0.f, 0.f, 1.f, 0.f}) be.put(c);  // stops inside vertex 1
   Bytes nan_vertex(false);
-  for (float c : {0.f, 0.f, std::numeric_limits<float>::quiet_NaN(), 1.f, 0.f, 0.f, 0.f, 1.f, 0.f})
-    nan_vertex.put(c);
+  for (float c : {0.f, 0.f, std::numeric_limits<float>::quiet_NaN(), 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) nan_vertex.put(c);
   Bytes big_index(false);
-  big_index.put(std::uint8_t(3))
-      .put(std::uint32_t(0))
-      .put(std::uint32_t(1))
-      .put(std::uint32_t(3000000000u));
+  big_index.put(std::uint8_t(3)).put(std::uint32_t(0)).put(std::uint32_t(1)).put(std::uint32_t(3000000000u));
   expect_rejected({
       {"magic.ply", "plyx\nformat ascii 1.0\n", "header line 1: expected the magic line 'ply'"},
       {"format.ply", "ply\nformat binary_middle_endian 1.0\n" + vertex3 + face1 + "end_header\n",
        "unknown PLY format 'binary_middle_endian'"},
-      {"no_format.ply", "ply\n" + vertex3 + face1 + "end_header\n" + verts + "3 0 1 2\n",
-       "missing 'format' line"},
+      {"no_format.ply", "ply\n" + vertex3 + face1 + "end_header\n" + verts + "3 0 1 2\n", "missing 'format' line"},
       {"no_end.ply", head + vertex3 + face1, "missing 'end_header'"},
-      {"no_vertex.ply", head + face1 + "end_header\n3 0 1 2\n",
-       "missing header element 'element vertex'"},
-      {"no_face.ply", head + vertex3 + "end_header\n" + verts,
-       "missing header element 'element face'"},
-      {"no_x.ply",
-       head + "element vertex 1\nproperty float y\nproperty float z\n" + face1 + "end_header\n",
+      {"no_vertex.ply", head + face1 + "end_header\n3 0 1 2\n", "missing header element 'element vertex'"},
+      {"no_face.ply", head + vertex3 + "end_header\n" + verts, "missing header element 'element face'"},
+      {"no_x.ply", head + "element vertex 1\nproperty float y\nproperty float z\n" + face1 + "end_header\n",
        "missing scalar property 'x'"},
-      {"no_indices.ply",
-       head + vertex3 + "element face 1\nproperty list uchar int corners\nend_header\n",
+      {"no_indices.ply", head + vertex3 + "element face 1\nproperty list uchar int corners\nend_header\n",
        "missing list property 'vertex_indices'"},
-      {"float_indices.ply",
-       head + vertex3 + "element face 1\nproperty list uchar float vertex_indices\nend_header\n",
+      {"float_indices.ply", head + vertex3 + "element face 1\nproperty list uchar float vertex_indices\nend_header\n",
        "vertex_indices: expected an integer item type"},
-      {"float_count.ply",
-       head + vertex3 + "element face 1\nproperty list float int vertex_indices\nend_header\n",
+      {"float_count.ply", head + vertex3 + "element face 1\nproperty list float int vertex_indices\nend_header\n",
        "list count type 'float': expected an integer type"},
       {"bad_type.ply", head + "element vertex 3\nproperty real x\n", "unknown type 'real'"},
       {"orphan_property.ply", head + "property float x\n", "property before any element"},
@@ -562,32 +528,23 @@ TEST(MeshIO, EveryMalformedPlyIsRejectedWithAMessageNamingTheFileAndTheProblem) 
       {"bad_line.ply", head + "elephant vertex 3\n", "unexpected header line 'elephant vertex 3'"},
       {"ascii_short.ply", good + "0 0 0\n1 0 0\n0 1\n", "element vertex 2: truncated data"},
       {"ascii_face_short.ply", good + verts + "3 0 1\n", "element face 0: truncated data"},
-      {"ascii_bad_number.ply", good + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n",
-       "element vertex 1: bad number 'zero'"},
+      {"ascii_bad_number.ply", good + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", "element vertex 1: bad number 'zero'"},
       {"ascii_bad_index.ply", good + verts + "3 0 1 1.5\n", "element face 0: bad integer '1.5'"},
-      {"ascii_index_range.ply", good + verts + "3 0 1 3\n",
-       "element face 0: vertex index 3 out of range (3 vertices)"},
+      {"ascii_index_range.ply", good + verts + "3 0 1 3\n", "element face 0: vertex index 3 out of range (3 vertices)"},
       {"ascii_negative_index.ply", good + verts + "3 0 -1 2\n", "vertex index -1 out of range"},
-      {"ascii_two_corners.ply", good + verts + "2 0 1\n",
-       "face has 2 vertices, expected at least 3"},
-      {"ascii_inf.ply", good + "0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n",
-       "element vertex 1: coordinates must be finite"},
-      {"no_faces.ply",
-       head + vertex3 + "element face 0\nproperty list uchar int vertex_indices\nend_header\n" +
-           verts,
+      {"ascii_two_corners.ply", good + verts + "2 0 1\n", "face has 2 vertices, expected at least 3"},
+      {"ascii_inf.ply", good + "0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n", "element vertex 1: coordinates must be finite"},
+      {"no_faces.ply", head + vertex3 + "element face 0\nproperty list uchar int vertex_indices\nend_header\n" + verts,
        "no faces"},
       {"le_truncated_vertices.ply", le_header(3, 1) + le_vertices.substr(0, 30),
        "element vertex 2: truncated binary data"},
       {"le_truncated_face.ply", le_header(3, 1) + le_vertices + le_face.str().substr(0, 11),
        "element face 0: truncated binary data"},
-      {"le_huge_count.ply", le_header(3, 2000000000) + le_vertices + le_face.str(),
-       "element face 1: truncated binary"},
-      {"le_index_range.ply", le_header(3, 1) + le_vertices + big_index.str(),
-       "vertex index 3000000000 out of range"},
+      {"le_huge_count.ply", le_header(3, 2000000000) + le_vertices + le_face.str(), "element face 1: truncated binary"},
+      {"le_index_range.ply", le_header(3, 1) + le_vertices + big_index.str(), "vertex index 3000000000 out of range"},
       {"le_nan.ply", le_header(3, 1) + nan_vertex.str() + le_face.str(),
        "element vertex 0: coordinates must be finite"},
-      {"be_truncated.ply",
-       "ply\nformat binary_big_endian 1.0\n" + vertex3 + face1 + "end_header\n" + be.str(),
+      {"be_truncated.ply", "ply\nformat binary_big_endian 1.0\n" + vertex3 + face1 + "end_header\n" + be.str(),
        "element vertex 1: truncated binary data"},
   });
 }
@@ -609,8 +566,7 @@ TEST(MeshCollision, PointsInsideABoxAreInvalidOnlyForSolids) {
   const std::vector<TriangleMesh> box{make_box({0, 0, 0}, {1, 1, 1})};
   const MeshCollisionChecker surfaces(box, options_with(0.0, false, -2, 3));
   const MeshCollisionChecker solid(box, options_with(0.0, true, -2, 3));
-  const double centre[3] = {0.5, 0.5, 0.5}, outside[3] = {1.5, 0.5, 0.5},
-               corner_side[3] = {1.2, 1.2, 1.2};
+  const double centre[3] = {0.5, 0.5, 0.5}, outside[3] = {1.5, 0.5, 0.5}, corner_side[3] = {1.2, 1.2, 1.2};
   EXPECT_TRUE(surfaces.point_valid(centre));
   EXPECT_FALSE(solid.point_valid(centre));
   EXPECT_TRUE(solid.inside_solid(centre));
@@ -628,9 +584,8 @@ TEST(MeshCollision, PointsWithinTheRadiusOfAFaceEdgeOrCornerAreInvalid) {
   const std::vector<TriangleMesh> box{make_box({0, 0, 0}, {1, 1, 1})};
   const MeshCollisionChecker cc(box, options_with(0.2, false, -2, 3));
   const double near_face[3] = {0.5, 0.5, 1.15}, far_face[3] = {0.5, 0.5, 1.25};
-  const double near_edge[3] = {1.1, 1.1, 0.5}, far_edge[3] = {1.15, 1.15, 0.5};  // 0.141 vs 0.212
-  const double near_corner[3] = {1.1, 1.1, 1.1},
-               far_corner[3] = {1.12, 1.12, 1.12};  // 0.173 vs 0.208
+  const double near_edge[3] = {1.1, 1.1, 0.5}, far_edge[3] = {1.15, 1.15, 0.5};       // 0.141 vs 0.212
+  const double near_corner[3] = {1.1, 1.1, 1.1}, far_corner[3] = {1.12, 1.12, 1.12};  // 0.173 vs 0.208
   EXPECT_FALSE(cc.point_valid(near_face));
   EXPECT_TRUE(cc.point_valid(far_face));
   EXPECT_FALSE(cc.point_valid(near_edge));
@@ -653,8 +608,7 @@ TEST(MeshCollision, PointsOutsideTheBoundsAreInvalid) {
 TEST(MeshCollision, BoundsDefaultToTheMeshesBoxGrownByTheMargin) {
   MeshCollisionOptions o;
   o.bounds_margin = 0.5;
-  const MeshCollisionChecker cc(
-      {make_box({0, 1, 2}, {1, 2, 3}), make_box({-1, 0, 0}, {0, 0.5, 0.5})}, o);
+  const MeshCollisionChecker cc({make_box({0, 1, 2}, {1, 2, 3}), make_box({-1, 0, 0}, {0, 0.5, 0.5})}, o);
   EXPECT_EQ(cc.dimension(), 3u);
   EXPECT_EQ(cc.bounds().lower, (std::vector<double>{-1.5, -0.5, -0.5}));
   EXPECT_EQ(cc.bounds().upper, (std::vector<double>{1.5, 2.5, 3.5}));
@@ -736,8 +690,7 @@ TEST(MeshCollision, SegmentsAlongAxesNearBoxEdgesAgreeWithBruteForce) {
     if (m >= 0.3 - 1e-3 && m - 2.5e-3 <= 0.3 + 1e-3) continue;
     const bool expected = m > 0.3;
     ASSERT_EQ(cc.segment_free(a.data(), b.data()), expected)
-        << a[0] << " " << a[1] << " " << a[2] << " axis " << axis << " to " << b[axis]
-        << " distance " << m;
+        << a[0] << " " << a[1] << " " << a[2] << " axis " << axis << " to " << b[axis] << " distance " << m;
     ++compared;
     blocked += !expected;
   }
@@ -754,8 +707,7 @@ TEST(MeshCollision, PointRobotSegmentAnswersAgreeWithExactSegmentTriangleInterse
   int compared = 0, blocked = 0;
   for (int s = 0; s < 5000; ++s) {
     Vec3 a, b;
-    for (int d = 0; d < 3; ++d)
-      a[d] = rng.uniform(0.0, 10.0), b[d] = std::clamp(a[d] + rng.uniform(-2, 2), 0.0, 10.0);
+    for (int d = 0; d < 3; ++d) a[d] = rng.uniform(0.0, 10.0), b[d] = std::clamp(a[d] + rng.uniform(-2, 2), 0.0, 10.0);
     bool ambiguous = false, hit = false;
     for (const auto& t : tris) hit = segment_hits_triangle(a, b, t, 1e-5, ambiguous) || hit;
     if (ambiguous) continue;
@@ -789,17 +741,13 @@ TEST(MeshCollision, InsideTestAgreesWithBoxMembershipIncludingOverlapsAndGridPoi
   // Overlapping boxes as separate meshes; points on a grid aligned with the
   // box faces and random ones.
   std::vector<TriangleMesh> meshes;
-  std::vector<std::pair<Vec3, Vec3>> boxes = {{{1, 1, 1}, {4, 4, 4}},
-                                              {{3, 3, 3}, {6, 5, 7}},
-                                              {{0, 6, 0}, {8, 8, 2}},
-                                              {{6.5, 0.5, 5}, {7.5, 1.5, 9}}};
+  std::vector<std::pair<Vec3, Vec3>> boxes = {
+      {{1, 1, 1}, {4, 4, 4}}, {{3, 3, 3}, {6, 5, 7}}, {{0, 6, 0}, {8, 8, 2}}, {{6.5, 0.5, 5}, {7.5, 1.5, 9}}};
   for (const auto& [lo, hi] : boxes) meshes.push_back(make_box(lo, hi));
   const MeshCollisionChecker cc(meshes, options_with(0.0, true, 0, 10));
   const auto inside_any = [&](const Vec3& p) {
     for (const auto& [lo, hi] : boxes) {
-      if (p[0] > lo[0] && p[0] < hi[0] && p[1] > lo[1] && p[1] < hi[1] && p[2] > lo[2] &&
-          p[2] < hi[2])
-        return true;
+      if (p[0] > lo[0] && p[0] < hi[0] && p[1] > lo[1] && p[1] < hi[1] && p[2] > lo[2] && p[2] < hi[2]) return true;
     }
     return false;
   };
@@ -839,8 +787,7 @@ TEST(MeshCollision, InsideTestStaysCorrectForPointsWhoseRaysRunThroughAnEdgeOrCo
                                         {1, 1, 1},
                                         {1, 0, 0},
                                         {0, 1, 1}};
-  const std::vector<Vec3> exits = {{1, 0.5, 1}, {1, 1, 1},   {0, 1, 0},
-                                   {0.5, 0, 0}, {0, 0.5, 1}, {0, 0, 0}};
+  const std::vector<Vec3> exits = {{1, 0.5, 1}, {1, 1, 1}, {0, 1, 0}, {0.5, 0, 0}, {0, 0.5, 1}, {0, 0, 0}};
   for (const Vec3& d : directions) {
     for (const Vec3& e : exits) {
       for (const double back : {0.05, 0.3}) {
@@ -848,8 +795,7 @@ TEST(MeshCollision, InsideTestStaysCorrectForPointsWhoseRaysRunThroughAnEdgeOrCo
         const bool inside = p[0] > 0 && p[0] < 1 && p[1] > 0 && p[1] < 1 && p[2] > 0 && p[2] < 1;
         if (!inside) continue;
         EXPECT_TRUE(cc.inside_solid(p.data())) << p[0] << " " << p[1] << " " << p[2];
-        const Vec3 q{e[0] - back * d[0] + 2 * d[0], e[1] - back * d[1] + 2 * d[1],
-                     e[2] - back * d[2] + 2 * d[2]};
+        const Vec3 q{e[0] - back * d[0] + 2 * d[0], e[1] - back * d[1] + 2 * d[1], e[2] - back * d[2] + 2 * d[2]};
         EXPECT_FALSE(cc.inside_solid(q.data())) << q[0] << " " << q[1] << " " << q[2];
       }
     }
@@ -928,12 +874,10 @@ TEST(MeshCollision, TranslatedSceneFarFromTheOriginGivesTheSameAnswers) {
   int compared = 0;
   for (int s = 0; s < 1000; ++s) {
     Vec3 a, b;
-    for (int d = 0; d < 3; ++d)
-      a[d] = rng.uniform(0, 10), b[d] = std::clamp(a[d] + rng.uniform(-2, 2), 0.0, 10.0);
+    for (int d = 0; d < 3; ++d) a[d] = rng.uniform(0, 10), b[d] = std::clamp(a[d] + rng.uniform(-2, 2), 0.0, 10.0);
     const double m = sampled_segment_distance(tris, a, b, 0.3, 2.5e-3);
     if (std::abs(m - 0.2) < 0.02) continue;  // vertices moved by up to 0.002 m
-    const Vec3 fa{a[0] + kShift, a[1] + kShift, a[2] + kShift},
-        fb{b[0] + kShift, b[1] + kShift, b[2] + kShift};
+    const Vec3 fa{a[0] + kShift, a[1] + kShift, a[2] + kShift}, fb{b[0] + kShift, b[1] + kShift, b[2] + kShift};
     ASSERT_EQ(far_cc.segment_free(fa.data(), fb.data()), near_cc.segment_free(a.data(), b.data()));
     ++compared;
   }
@@ -969,8 +913,7 @@ TEST(MeshCollision, CheckerBuiltFromLoadedFilesMatchesTheInMemoryMeshes) {
   const TriangleMesh box = make_box({0, 0, 0}, {1, 1, 1});
   save_obj(box, dir / "box.obj");
   const MeshCollisionChecker cc({load_mesh(dir / "box.obj")}, options_with(0.1, true, -1, 2));
-  const double a[3] = {-0.5, 0.5, 0.5}, b[3] = {1.5, 0.5, 0.5}, c[3] = {-0.5, 1.2, 0.5},
-               d[3] = {1.5, 1.2, 0.5};
+  const double a[3] = {-0.5, 0.5, 0.5}, b[3] = {1.5, 0.5, 0.5}, c[3] = {-0.5, 1.2, 0.5}, d[3] = {1.5, 1.2, 0.5};
   EXPECT_FALSE(cc.motion_valid(a, b));
   EXPECT_TRUE(cc.motion_valid(c, d));
   EXPECT_EQ(cc.triangle_count(), 12u);
@@ -991,9 +934,7 @@ TEST(MeshCollision, InvalidMeshesAndOptionsAreRejectedWithTheFieldNamed) {
             std::string::npos);
   TriangleMesh ragged = make_box({0, 0, 0}, {1, 1, 1});
   ragged.triangles.pop_back();
-  EXPECT_NE(error_of([&] {
-              MeshCollisionChecker cc({ragged});
-            }).find("expected 3 vertex indices per triangle"),
+  EXPECT_NE(error_of([&] { MeshCollisionChecker cc({ragged}); }).find("expected 3 vertex indices per triangle"),
             std::string::npos);
   MeshCollisionOptions negative;
   negative.robot_radius = -0.1;
@@ -1003,25 +944,19 @@ TEST(MeshCollision, InvalidMeshesAndOptionsAreRejectedWithTheFieldNamed) {
             std::string::npos);
   MeshCollisionOptions flat = options_with(0.0, false, 0, 1);
   flat.bounds.upper[2] = 0;
-  EXPECT_NE(error_of([&] {
-              MeshCollisionChecker cc({}, flat);
-            }).find("bounds: expected finite values with lower < upper"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { MeshCollisionChecker cc({}, flat); }).find("bounds: expected finite values with lower < upper"),
+      std::string::npos);
   MeshCollisionOptions two_d;
   two_d.bounds.lower = {0, 0};
   two_d.bounds.upper = {1, 1};
-  EXPECT_NE(error_of([&] {
-              MeshCollisionChecker cc({}, two_d);
-            }).find("bounds: expected 3 lower and 3 upper"),
+  EXPECT_NE(error_of([&] { MeshCollisionChecker cc({}, two_d); }).find("bounds: expected 3 lower and 3 upper"),
             std::string::npos);
-  EXPECT_NE(error_of([] { MeshCollisionChecker cc({}); }).find("expected explicit bounds"),
-            std::string::npos);
+  EXPECT_NE(error_of([] { MeshCollisionChecker cc({}); }).find("expected explicit bounds"), std::string::npos);
   TriangleMesh plane;
   plane.vertices = {0, 0, 0, 1, 0, 0, 0, 1, 0};
   plane.triangles = {0, 1, 2};
-  EXPECT_NE(error_of([&] {
-              MeshCollisionChecker cc({plane});
-            }).find("bounds: the meshes are flat along z"),
+  EXPECT_NE(error_of([&] { MeshCollisionChecker cc({plane}); }).find("bounds: the meshes are flat along z"),
             std::string::npos);
   const MeshCollisionChecker cc({make_box({0, 0, 0}, {1, 1, 1})}, options_with(0, false, -1, 2));
   std::vector<double> two(2);
@@ -1039,9 +974,8 @@ TEST(MeshCollision, DescribeNamesTheTriangleCountAndRadius) {
   EXPECT_NE(text.find("solid"), std::string::npos) << text;
   // 2 x 12 offset faces, 2 x 18 edge capsules.
   EXPECT_EQ(cc.motion_primitive_count(), 2u * 24 + 2u * 18);
-  const MeshCollisionChecker other(
-      {make_box({0, 0, 0}, {1, 1, 1}), make_box({2, 2, 2}, {3, 3, 3.5})},
-      options_with(0.25, true, -1, 4));
+  const MeshCollisionChecker other({make_box({0, 0, 0}, {1, 1, 1}), make_box({2, 2, 2}, {3, 3, 3.5})},
+                                   options_with(0.25, true, -1, 4));
   EXPECT_NE(cc.source_key(), other.source_key());
 }
 

@@ -67,18 +67,24 @@ std::size_t replay(const std::string& reader, FuzzTarget target) {
   return all.size();
 }
 
-TEST(FuzzReplay, TheMapReaderSurvivesItsSeedsAndPastFindings) { EXPECT_GT(replay("map", taws_fuzz_map), 0u); }
+TEST(FuzzReplay, TheMapReaderSurvivesItsSeedsAndPastFindings) {
+  EXPECT_GT(replay("map", taws_fuzz_map), 0u);
+}
 TEST(FuzzReplay, TheScenarioReaderSurvivesItsSeedsAndPastFindings) {
   EXPECT_GT(replay("scenario", taws_fuzz_scenario), 0u);
 }
-TEST(FuzzReplay, TheRobisReadersSurviveTheirSeedsAndPastFindings) { EXPECT_GT(replay("robis", taws_fuzz_robis), 0u); }
+TEST(FuzzReplay, TheRobisReadersSurviveTheirSeedsAndPastFindings) {
+  EXPECT_GT(replay("robis", taws_fuzz_robis), 0u);
+}
 TEST(FuzzReplay, ThePddlProblemReaderSurvivesItsSeedsAndPastFindings) {
   EXPECT_GT(replay("pddl_problem", taws_fuzz_pddl_problem), 0u);
 }
 TEST(FuzzReplay, ThePddlDomainReaderSurvivesItsSeedsAndPastFindings) {
   EXPECT_GT(replay("pddl_domain", taws_fuzz_pddl_domain), 0u);
 }
-TEST(FuzzReplay, ThePlanParserSurvivesItsSeedsAndPastFindings) { EXPECT_GT(replay("plan", taws_fuzz_plan), 0u); }
+TEST(FuzzReplay, ThePlanParserSurvivesItsSeedsAndPastFindings) {
+  EXPECT_GT(replay("plan", taws_fuzz_plan), 0u);
+}
 TEST(FuzzReplay, TheRoadmapLoaderSurvivesItsSeedsAndPastFindings) {
   EXPECT_GT(replay("roadmap", taws_fuzz_roadmap), 0u);
 }

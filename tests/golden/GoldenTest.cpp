@@ -13,17 +13,19 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "taws/bench/BenchReport.h"
-#include "taws/bench/ResultsDb.h"
 #include "bench/TinyDataset.h"
 #include "support/TestSupport.h"
+#include "taws/bench/BenchReport.h"
+#include "taws/bench/ResultsDb.h"
 
 namespace taws {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path golden_dir() { return fs::path(TAWS_SOURCE_DIR) / "tests" / "golden" / "data"; }
+fs::path golden_dir() {
+  return fs::path(TAWS_SOURCE_DIR) / "tests" / "golden" / "data";
+}
 
 bool updating() {
   const char* v = std::getenv("TAWS_GOLDEN_UPDATE");
@@ -46,8 +48,7 @@ void strip_timing(nlohmann::json& j) {
   if (j.is_object()) {
     for (auto it = j.begin(); it != j.end();) {
       const std::string& k = it.key();
-      const bool timing = k == "phases" || k == "isa" ||
-                          (k.size() >= 7 && k.compare(k.size() - 7, 7, "seconds") == 0);
+      const bool timing = k == "phases" || k == "isa" || (k.size() >= 7 && k.compare(k.size() - 7, 7, "seconds") == 0);
       if (timing) {
         it = j.erase(it);
       } else {
@@ -87,7 +88,9 @@ void expect_golden(const std::string& name, const std::string& actual) {
                                   << expected.size() << " bytes)";
 }
 
-std::string taws() { return test::taws_program().string(); }
+std::string taws() {
+  return test::taws_program().string();
+}
 
 test::CommandResult run_ok(const std::string& command) {
   test::CommandResult r = test::run_command(command);
@@ -112,8 +115,8 @@ TEST(Golden, RoadmapsAndTheirExportsAreAsRecorded) {
     SCOPED_TRACE(name);
     const std::string n = name;
     const auto r = run_ok(taws() + " roadmap --map " + (dir / "factory.yaml").string() + args + " --out " +
-                          (dir / (n + ".taws")).string() + " --json " + (dir / (n + ".json")).string() +
-                          " --graphml " + (dir / (n + ".graphml")).string() + " --svg " + (dir / (n + ".svg")).string());
+                          (dir / (n + ".taws")).string() + " --json " + (dir / (n + ".json")).string() + " --graphml " +
+                          (dir / (n + ".graphml")).string() + " --svg " + (dir / (n + ".svg")).string());
     ASSERT_EQ(r.status, 0);
     expect_golden("roadmap/" + n + ".stdout.json", relocated(timeless_json(r.out), dir.path()));
     expect_golden("roadmap/" + n + ".taws.digest", digest(test::read_text(dir / (n + ".taws"))));
@@ -155,17 +158,16 @@ TEST(Golden, ConvertedRobisPlansAndExportsAreAsRecorded) {
   test::TempDir dir;
   test::write_tiny_dataset(dir.path());
   const fs::path data = dir.path();
-  const auto conv = run_ok(taws() + " convert robis --map " + (data / "maps/simple_house.yaml").string() +
-                           " --objects " + (data / "object_config/simple_house_04doughnuts_variant01.yaml").string() +
-                           " --problem " +
-                           (data / "pddl_problems/problem_1goal_simple_house_04doughnuts_variant01.yaml.pddl").string() +
-                           " --prefs " + (data / "prefs/prefs_test.yaml").string() + " -o " +
-                           (dir / "tiny.yaml").string());
+  const auto conv =
+      run_ok(taws() + " convert robis --map " + (data / "maps/simple_house.yaml").string() + " --objects " +
+             (data / "object_config/simple_house_04doughnuts_variant01.yaml").string() + " --problem " +
+             (data / "pddl_problems/problem_1goal_simple_house_04doughnuts_variant01.yaml.pddl").string() +
+             " --prefs " + (data / "prefs/prefs_test.yaml").string() + " -o " + (dir / "tiny.yaml").string());
   ASSERT_EQ(conv.status, 0);
   // The scenario names its inputs by absolute path: compare it with the folder replaced.
   expect_golden("robis/tiny.scenario.yaml", relocated(test::read_text(dir / "tiny.yaml"), dir.path()));
-  const auto r = run_ok(taws() + " plan " + (dir / "tiny.yaml").string() + " --seed 5 --plan " +
-                        (dir / "tiny.plan").string());
+  const auto r =
+      run_ok(taws() + " plan " + (dir / "tiny.yaml").string() + " --seed 5 --plan " + (dir / "tiny.plan").string());
   ASSERT_EQ(r.status, 0);
   nlohmann::json out = nlohmann::json::parse(r.out);
   // A run stopped by the clock is not reproducible; this one must stop on its own.
@@ -191,7 +193,8 @@ TEST(Golden, BenchOutcomesAndTimelessTablesAreAsRecorded) {
   const fs::path db = dir / "sweep.db";
   const auto r = run_ok(taws() + " bench --no-progress --dataset " + dir.path().string() +
                         " --approaches taws,fwpg,reference --problems 1,2,4 --variants 0-1 --time-limit 5"
-                        " --checkpoints 5,10 --prefs prefs_test.yaml --out " + db.string());
+                        " --checkpoints 5,10 --prefs prefs_test.yaml --out " +
+                        db.string());
   ASSERT_EQ(r.status, 0);
   std::ostringstream outcomes;
   for (const RunRow& row : ResultsDb(db, true).runs()) {

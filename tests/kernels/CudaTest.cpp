@@ -16,10 +16,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "kernels/DeviceInputs.h"
+#include "support/TestSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/kernels/Device.h"
-#include "support/TestSupport.h"
-#include "kernels/DeviceInputs.h"
 #include "taws/kernels/MinPlus.h"
 #include "taws/map/MapGenerator.h"
 #include "taws/paths/TravelCosts.h"
@@ -34,9 +34,9 @@ namespace {
 
 using test::kInf;
 
-#define TAWS_REQUIRE_GPU()                                                                              \
-  do {                                                                                                  \
-    if (kernels::cuda_device_count() == 0)                                                              \
+#define TAWS_REQUIRE_GPU()                                                                               \
+  do {                                                                                                   \
+    if (kernels::cuda_device_count() == 0)                                                               \
       GTEST_SKIP() << "no CUDA device (" << kernels::cuda_device_description() << "); GPU path not run"; \
   } while (0)
 
@@ -114,8 +114,7 @@ TEST(Cuda, BatchedRowsEqualDijkstraBitForBitInSharedAndGlobalMemory) {
     std::vector<float> cpu(sources.size() * ld, -1.0f), gpu = cpu;
     kernels::multi_source_shortest_paths(view, sources.data(), sources.size(), cpu.data(), ld);
     std::string error;
-    ASSERT_TRUE(kernels::multi_source_shortest_paths_cuda(view, sources.data(), sources.size(), gpu.data(), ld,
-                                                          &error))
+    ASSERT_TRUE(kernels::multi_source_shortest_paths_cuda(view, sources.data(), sources.size(), gpu.data(), ld, &error))
         << error;
     for (std::size_t k = 0; k < sources.size(); ++k)
       ASSERT_EQ(std::memcmp(gpu.data() + k * ld, cpu.data() + k * ld, n * sizeof(float)), 0)
@@ -158,8 +157,8 @@ TEST(Cuda, RingScoresWithLineOfSightEqualTheCpuExactly) {
     std::vector<float> cpu(r.cx.size() * stride, -1.0f), gpu = cpu;
     kernels::score_rings(p.x.data(), p.y.data(), p.x.size(), r.rings(los), &sight, cpu.data(), stride);
     std::string error;
-    ASSERT_TRUE(kernels::score_rings_cuda(p.x.data(), p.y.data(), p.x.size(), r.rings(los), &sight, gpu.data(),
-                                          stride, &error))
+    ASSERT_TRUE(
+        kernels::score_rings_cuda(p.x.data(), p.y.data(), p.x.size(), r.rings(los), &sight, gpu.data(), stride, &error))
         << error;
     ASSERT_EQ(std::memcmp(gpu.data(), cpu.data(), cpu.size() * sizeof(float)), 0) << "line of sight " << los;
   }
@@ -281,8 +280,8 @@ void expect_gpu_values(const std::vector<float>& got, const std::vector<float>& 
   ASSERT_EQ(got.size(), want.size());
   for (std::size_t k = 0; k < want.size(); ++k) {
     if (got[k] != want[k]) {
-      ASSERT_EQ(std::nextafter(want[k], got[k]), got[k]) << what << " value " << k << ": gpu " << got[k] << ", cpu "
-                                                         << want[k];
+      ASSERT_EQ(std::nextafter(want[k], got[k]), got[k])
+          << what << " value " << k << ": gpu " << got[k] << ", cpu " << want[k];
     }
   }
 }
@@ -316,7 +315,8 @@ TEST(Cuda, DeclaredPrimitivesOnTheGpuEqualTheCpu) {
   const ActivityPlugin ring(registry.find(PluginKind::activity, "ring"), "rings", test::yaml_value(rings + "]"), host,
                             "test.yaml: activities[0]");
   const ActivityPlugin gaussian(registry.find(PluginKind::activity, "ring"), "gaussian",
-                                test::yaml_value("{profile: gaussian, " + rings + "]}"), host, "test.yaml: activities[1]");
+                                test::yaml_value("{profile: gaussian, " + rings + "]}"), host,
+                                "test.yaml: activities[1]");
   const ActivityPlugin sector(registry.find(PluginKind::activity, "sector"), "sectors", test::yaml_value(sectors + "]"),
                               host, "test.yaml: activities[2]");
   const PreferencePlugin zone(registry.find(PluginKind::preference, "zone"), "zones",

@@ -96,10 +96,17 @@ inline std::vector<double> random_segments(Rng& rng, std::uint32_t w, std::uint3
     const double a = rng.uniform(0, 2 * std::numbers::pi), l = rng.uniform(0, max_len);
     double x1 = x0 + l * std::cos(a), y1 = y0 + l * std::sin(a);
     switch (i % 6) {
-      case 0: x0 = std::floor(x0), y0 = std::floor(y0), x1 = std::round(x1), y1 = std::round(y1); break;
-      case 1: x0 = std::floor(x0) + 0.5, y0 = std::floor(y0) + 0.5, x1 = std::floor(x1) + 0.5; break;
-      case 2: y1 = y0; break;
-      default: break;
+      case 0:
+        x0 = std::floor(x0), y0 = std::floor(y0), x1 = std::round(x1), y1 = std::round(y1);
+        break;
+      case 1:
+        x0 = std::floor(x0) + 0.5, y0 = std::floor(y0) + 0.5, x1 = std::floor(x1) + 0.5;
+        break;
+      case 2:
+        y1 = y0;
+        break;
+      default:
+        break;
     }
     s.insert(s.end(), {x0, y0, x1, y1});
   }
@@ -143,7 +150,9 @@ struct RingArrays {
   kernels::RingSet rings(bool line_of_sight) const {
     return {cx.data(), cy.data(), radius.data(), std_dev.data(), cx.size(), line_of_sight};
   }
-  kernels::ZoneSet zones() const { return {cx.data(), cy.data(), radius.data(), std_dev.data(), hard.data(), cx.size()}; }
+  kernels::ZoneSet zones() const {
+    return {cx.data(), cy.data(), radius.data(), std_dev.data(), hard.data(), cx.size()};
+  }
 };
 // Radii and spreads like the dataset's (1.3 / 0.3) and its small door regions; a radius below 2σ
 // makes the ring a disc.

@@ -13,23 +13,23 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <numbers>
 #include <sstream>
-#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "kernels/DeviceInputs.h"
+#include "support/TestSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/collision/GridTraversal.h"
 #include "taws/core/Device.h"
 #include "taws/core/Error.h"
-#include "kernels/DeviceInputs.h"
 #include "taws/kernels/MinPlus.h"
 #include "taws/map/MapIO.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/plugins/PluginLoader.h"
 #include "taws/plugins/ScorePrimitives.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -73,8 +73,8 @@ TEST(DeviceSelection, TheCommandLineResolvesTheDeviceOnceWithAOneLineNote) {
   if (!std::filesystem::exists(taws)) GTEST_SKIP() << taws << " not built (a moved test program)";
   test::TempDir dir;
   save_ros_map(test::make_grid(80, 60, 0.05, {{0, 30, 50, 32}}), dir / "map.yaml");
-  const std::string roadmap = taws.string() + " -v roadmap --map " + (dir / "map.yaml").string() +
-                              " --strategy batch --nodes 300 --device ";
+  const std::string roadmap =
+      taws.string() + " -v roadmap --map " + (dir / "map.yaml").string() + " --strategy batch --nodes 300 --device ";
   const bool gpu = kernels::cuda_device_count() > 0;
   // Lines of stderr that report the device choice.
   const auto device_notes = [](const std::string& err) {
@@ -268,9 +268,9 @@ void expect_same_values(const PluginHost& host, const ScoringPlugin& plugin, con
 
 TEST(DeviceTwins, RingAndZoneTwinsEqualThePluginsOnASyntheticMap) {
   // 12 m x 9 m at 0.05 m, walls and pillars, rotated origin: every step of the world-to-grid map matters.
-  const OccupancyGrid grid = test::make_grid(240, 180, 0.05, {{0, 90, 200, 93}, {120, 0, 123, 70}, {60, 30, 66, 36},
-                                                              {150, 120, 170, 124}, {30, 140, 34, 175}},
-                                             {-2.0, 1.0, 0.3});
+  const OccupancyGrid grid = test::make_grid(
+      240, 180, 0.05, {{0, 90, 200, 93}, {120, 0, 123, 70}, {60, 30, 66, 36}, {150, 120, 170, 124}, {30, 140, 34, 175}},
+      {-2.0, 1.0, 0.3});
   const GridCollisionChecker checker(grid);
   const PluginHost host(&checker, ".");
   double lo[2], hi[2];
@@ -288,9 +288,9 @@ TEST(DeviceTwins, RingAndZoneTwinsEqualThePluginsOnASyntheticMap) {
     (k % 2 ? hard : soft) += std::string(k > 1 ? ", " : "") + rec + ", radius: " + std::to_string(0.1 + 0.1 * k) +
                              ", std_dev: " + std::to_string(0.05 + 0.03 * k) + "}";
   }
-  const auto ring = std::make_unique<ActivityPlugin>(
-      registry().find(PluginKind::activity, "ring", plugin_file("ring")), "rings", test::yaml_value(rings + "]"), host,
-      "test.yaml: activities[0]");
+  const auto ring =
+      std::make_unique<ActivityPlugin>(registry().find(PluginKind::activity, "ring", plugin_file("ring")), "rings",
+                                       test::yaml_value(rings + "]"), host, "test.yaml: activities[0]");
   const auto zone = std::make_unique<PreferencePlugin>(
       registry().find(PluginKind::preference, "zone", plugin_file("zone")), "zones",
       test::yaml_value("{" + hard + "], " + soft + "]}"), host, "test.yaml: preferences[0]");
@@ -306,8 +306,9 @@ TEST(DeviceTwins, RingAndZoneTwinsEqualThePluginsOnASyntheticMap) {
   std::vector<double> cx, cy, radius(centres.size(), 1.3), std_dev(centres.size(), 0.3);
   for (const auto& c : centres) cx.push_back(c[0]), cy.push_back(c[1]);
   std::vector<float> in_ring(with_sight.size());
-  kernels::score_rings(x.data(), y.data(), x.size(), {cx.data(), cy.data(), radius.data(), std_dev.data(), cx.size(), false},
-                       nullptr, in_ring.data(), x.size());
+  kernels::score_rings(x.data(), y.data(), x.size(),
+                       {cx.data(), cy.data(), radius.data(), std_dev.data(), cx.size(), false}, nullptr, in_ring.data(),
+                       x.size());
   std::size_t inside = 0, blocked = 0;
   for (std::size_t k = 0; k < in_ring.size(); ++k) {
     inside += in_ring[k] > 0.0f;
@@ -356,16 +357,17 @@ TEST(DeviceTwins, EveryBuiltInFamilyIsScoredByThePrimitives) {
   const auto sector = std::make_unique<ActivityPlugin>(
       registry().find(PluginKind::activity, "sector", plugin_file("ring")), "s",
       test::yaml_value("{instances: [{name: a, x: 5, y: 4, radius: 1.5, std_dev: 0.3, angle: 2.5, arclen: 2.5},"
-                 " {name: b, x: 2, y: 6, angle: -3, arclen: 6.283185307179586}]}"),
+                       " {name: b, x: 2, y: 6, angle: -3, arclen: 6.283185307179586}]}"),
       host, "test.yaml: activities[1]");
   const auto regions = std::make_unique<PreferencePlugin>(
       registry().find(PluginKind::preference, "zone", plugin_file("zone")), "p",
-      test::yaml_value("regions: [{name: r, kind: hard, shape: polygon, points: [1, 1, 4, 1.5, 3, 4]},"
-                 " {name: s, kind: soft, shape: polygon, points: [5, 5, 9, 5, 9, 7, 5, 7], profile: smooth,"
-                 "  std_dev: 0.5, epsilon: 0.3},"
-                 " {name: t, kind: soft, shape: ring, x: 7, y: 3, inner: 0.5, outer: 1.5},"
-                 " {name: u, kind: soft, shape: disc, x: 2, y: 6, radius: 1, profile: smooth, std_dev: 0.2},"
-                 " {name: v, kind: soft, shape: disc, x: 8, y: 1, radius: 0.4, profile: reference, std_dev: 0.3}]"),
+      test::yaml_value(
+          "regions: [{name: r, kind: hard, shape: polygon, points: [1, 1, 4, 1.5, 3, 4]},"
+          " {name: s, kind: soft, shape: polygon, points: [5, 5, 9, 5, 9, 7, 5, 7], profile: smooth,"
+          "  std_dev: 0.5, epsilon: 0.3},"
+          " {name: t, kind: soft, shape: ring, x: 7, y: 3, inner: 0.5, outer: 1.5},"
+          " {name: u, kind: soft, shape: disc, x: 2, y: 6, radius: 1, profile: smooth, std_dev: 0.2},"
+          " {name: v, kind: soft, shape: disc, x: 8, y: 1, radius: 0.4, profile: reference, std_dev: 0.3}]"),
       host, "test.yaml: preferences[0]");
   Rng rng(17);
   std::vector<double> coords;

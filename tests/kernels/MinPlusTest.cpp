@@ -5,9 +5,9 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
-#include <array>
 #include <cstring>
 #include <limits>
 #include <ostream>
@@ -21,7 +21,9 @@
 namespace taws::kernels {
 
 // Test names and failure messages show the ISA by name.
-void PrintTo(Isa isa, std::ostream* os) { *os << to_string(isa); }
+void PrintTo(Isa isa, std::ostream* os) {
+  *os << to_string(isa);
+}
 
 namespace {
 
@@ -58,15 +60,21 @@ std::vector<float> random_matrix(std::mt19937& rng, std::size_t rows, std::size_
   for (std::size_t i = 0; i < rows; ++i)
     for (std::size_t j = 0; j < cols; ++j) {
       const double r = u(rng);
-      if (r < inf_share) m[i * ld + j] = kInf;
-      else if (r < inf_share + kZeroShare) m[i * ld + j] = 0.0f;
-      else if (r < inf_share + 2 * kZeroShare) m[i * ld + j] = -0.0f;
-      else m[i * ld + j] = value(rng);
+      if (r < inf_share)
+        m[i * ld + j] = kInf;
+      else if (r < inf_share + kZeroShare)
+        m[i * ld + j] = 0.0f;
+      else if (r < inf_share + 2 * kZeroShare)
+        m[i * ld + j] = -0.0f;
+      else
+        m[i * ld + j] = value(rng);
     }
   return m;
 }
 
-std::vector<Isa> simd_isas() { return {Isa::avx2, Isa::avx512}; }
+std::vector<Isa> simd_isas() {
+  return {Isa::avx2, Isa::avx512};
+}
 
 class SimdIsa : public ::testing::TestWithParam<Isa> {
  protected:
@@ -140,8 +148,8 @@ TEST_P(SimdIsa, MinPlusUpdateEqualsScalarOnALargeSquareProduct) {
 TEST_P(SimdIsa, MinPlusVectorEqualsScalarBitForBitOnAwkwardShapes) {
   std::mt19937 rng(99);
   for (std::size_t rows : kSizes)
-    for (std::size_t cols : {std::size_t(1), std::size_t(7), std::size_t(33), std::size_t(129), std::size_t(257),
-                             std::size_t(1000)}) {
+    for (std::size_t cols :
+         {std::size_t(1), std::size_t(7), std::size_t(33), std::size_t(129), std::size_t(257), std::size_t(1000)}) {
       SCOPED_TRACE(testing::Message() << to_string(GetParam()) << " rows=" << rows << " cols=" << cols);
       const std::size_t ldm = cols + kLdPad;
       const auto M = random_matrix(rng, rows, cols, ldm, 0.2);

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
+#include "support/TestSupport.h"
 #include "taws/core/Error.h"
 #include "taws/map/MapIO.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -52,7 +52,8 @@ TEST(MapIO, ThresholdsAreStrictAsInMapServer) {
 TEST(MapIO, NegateSwapsBlackAndWhite) {
   TempDir dir;
   write_pgm(dir / "n.pgm", 2, 1, {0, 255});
-  write_text(dir / "n.yaml", "image: n.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 1\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  write_text(dir / "n.yaml",
+             "image: n.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 1\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
   const RosMap m = load_ros_map(dir / "n.yaml");
   EXPECT_TRUE(m.negate);
   EXPECT_EQ(m.grid.state(0, 0), CellState::free);
@@ -141,11 +142,14 @@ TEST(MapIO, BadInputGivesOneLineErrorsNamingFileAndField) {
   expect_error(dir / "noimage.yaml", "image");
   write_text(dir / "nores.yaml", "image: ok.pgm\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
   expect_error(dir / "nores.yaml", "resolution");
-  write_text(dir / "negres.yaml", "image: ok.pgm\nresolution: -0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  write_text(dir / "negres.yaml",
+             "image: ok.pgm\nresolution: -0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
   expect_error(dir / "negres.yaml", "resolution: expected a positive");
-  write_text(dir / "zerores.yaml", "image: ok.pgm\nresolution: 0\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  write_text(dir / "zerores.yaml",
+             "image: ok.pgm\nresolution: 0\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
   expect_error(dir / "zerores.yaml", "resolution");
-  write_text(dir / "origin.yaml", "image: ok.pgm\nresolution: 0.05\norigin: [0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  write_text(dir / "origin.yaml",
+             "image: ok.pgm\nresolution: 0.05\norigin: [0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
   expect_error(dir / "origin.yaml", "origin");
   write_text(dir / "mode.yaml", yaml_for("ok.pgm", "mode: binary\n"));
   expect_error(dir / "mode.yaml", "mode");

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "support/TestSupport.h"
 #include "taws/core/Error.h"
 #include "taws/map/OccupancyGrid.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {

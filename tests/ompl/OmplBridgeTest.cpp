@@ -39,7 +39,9 @@ struct Circle {
   double x, y, r;
 };
 
-double point_circle_gap(double px, double py, const Circle& c) { return std::hypot(px - c.x, py - c.y) - c.r; }
+double point_circle_gap(double px, double py, const Circle& c) {
+  return std::hypot(px - c.x, py - c.y) - c.r;
+}
 
 double segment_circle_gap(double ax, double ay, double bx, double by, const Circle& c) {
   const double dx = bx - ax, dy = by - ay;
@@ -82,7 +84,9 @@ bool se2_free(const ob::State* s, double shrink = 0.0) {
 // kSe2Segment metres and 2 * kSe2Segment radians apart) no robot point moves
 // more than (1 + 2 * kNoseOffset) * kSe2Segment; each lies within half of that
 // of a checked sample.
-constexpr double se2_margin() { return 0.5 * std::max(1.0, 2.0 * kNoseOffset) * kSe2Segment * (1.0 + 1e-9); }
+constexpr double se2_margin() {
+  return 0.5 * std::max(1.0, 2.0 * kNoseOffset) * kSe2Segment * (1.0 + 1e-9);
+}
 
 ob::SpaceInformationPtr make_se2(std::function<bool(const ob::State*)> valid = [](const ob::State* s) {
   return se2_free(s);
@@ -146,7 +150,8 @@ ob::SpaceInformationPtr make_arm() {
 // ---- independent checks
 
 struct StatePair {
-  explicit StatePair(const ob::SpaceInformationPtr& si) : si_(si), a(si->allocState()), b(si->allocState()), s(si->allocState()) {}
+  explicit StatePair(const ob::SpaceInformationPtr& si)
+      : si_(si), a(si->allocState()), b(si->allocState()), s(si->allocState()) {}
   ~StatePair() {
     si_->freeState(a);
     si_->freeState(b);
@@ -307,8 +312,7 @@ TEST_F(OmplBridge, Se2BatchRoadmapIsValidUnderDenseInterpolation) {
     EXPECT_GE(r.coord(i, 2), -kPi);
     EXPECT_LE(r.coord(i, 2), kPi);
   }
-  expect_roadmap_valid(r, si, kSe2Segment / kRefine,
-                       [](const ob::State* s) { return se2_free(s, se2_margin()); });
+  expect_roadmap_valid(r, si, kSe2Segment / kRefine, [](const ob::State* s) { return se2_free(s, se2_margin()); });
 
   // Declaring the checker thread-safe changes nothing but the speed.
   const OmplCollisionChecker parallel(make_se2(), {{}, true});
@@ -329,8 +333,7 @@ TEST_F(OmplBridge, Se2ExpansionRoadmapIsValidUnderDenseInterpolation) {
   ASSERT_GT(r.size(), 150u);
   EXPECT_EQ(r.start(), 0u);
   for (std::size_t d = 0; d < 3; ++d) EXPECT_DOUBLE_EQ(r.coord(0, d), kSe2Start[d]);
-  expect_roadmap_valid(r, si, kSe2Segment / kRefine,
-                       [](const ob::State* s) { return se2_free(s, se2_margin()); });
+  expect_roadmap_valid(r, si, kSe2Segment / kRefine, [](const ob::State* s) { return se2_free(s, se2_margin()); });
 }
 
 TEST_F(OmplBridge, ArmBatchRoadmapIsValidAtFinerResolution) {

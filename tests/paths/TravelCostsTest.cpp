@@ -8,11 +8,11 @@
 #include <limits>
 #include <thread>
 
-#include "taws/core/Error.h"
-#include "taws/core/StopToken.h"
-#include "taws/core/Random.h"
-#include "taws/paths/TravelCosts.h"
 #include "support/TestSupport.h"
+#include "taws/core/Error.h"
+#include "taws/core/Random.h"
+#include "taws/core/StopToken.h"
+#include "taws/paths/TravelCosts.h"
 
 namespace taws {
 namespace {

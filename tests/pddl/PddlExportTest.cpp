@@ -4,13 +4,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pddl/TestModels.h"
 #include "taws/core/Error.h"
 #include "taws/pddl/PddlDomain.h"
 #include "taws/pddl/PddlExport.h"
 #include "taws/pddl/PddlModel.h"
 #include "taws/pddl/PddlProblem.h"
 #include "taws/pddl/PlanParser.h"
-#include "pddl/TestModels.h"
 #include "taws/planners/EmbeddedPlanner.h"
 
 namespace taws {
@@ -31,8 +31,8 @@ std::vector<std::vector<ActivityId>> doable(const TaskModel& m) {
   return out;
 }
 
-void expect_same_task(const TaskModel& want, const PddlNames& names, const PddlTask& got,
-                      double time_tolerance, const std::string& what) {
+void expect_same_task(const TaskModel& want, const PddlNames& names, const PddlTask& got, double time_tolerance,
+                      const std::string& what) {
   SCOPED_TRACE(what);
   const TaskModel& m = got.model;
   ASSERT_EQ(m.waypoint_count(), want.waypoint_count());
@@ -51,8 +51,7 @@ void expect_same_task(const TaskModel& want, const PddlNames& names, const PddlT
   for (std::size_t a = 0; a < want.activities.size(); ++a) {
     EXPECT_EQ(m.activities[a].id, names.objects[a]);
     EXPECT_NEAR(m.activities[a].duration, want.activities[a].duration, time_tolerance + 1e-12);
-    EXPECT_EQ(got.names.actions[got.names.action_of[a]].action,
-              names.actions[names.action_of[a]].action);
+    EXPECT_EQ(got.names.actions[got.names.action_of[a]].action, names.actions[names.action_of[a]].action);
   }
   EXPECT_EQ(m.enabled, doable(want));
   ASSERT_EQ(m.goal.size(), want.goal.size());
@@ -75,25 +74,23 @@ TEST(PddlExport, TheReferenceTaskClassWritesTheReferenceNames) {
   const TaskModel m = test::doughnut_model();
   const PddlNames names = make_pddl_names(m, test::doughnut_vocabulary());
   const PddlText t = write_pddl(m, names, PddlFlavour::temporal);
-  for (const char* needle :
-       {"(define (domain turtlebot_demo)", "(:durative-action goto_waypoint",
-        ":duration (= ?duration (distance ?from ?to))", "(:durative-action inspect_doughnut",
-        "(doughnut_visible_from ?from - waypoint ?e - doughnut)", "(not_inspected ?p)",
-        "(increase (order_complete ?o) 1)", ":duration (= ?duration 5)"})
+  for (const char* needle : {"(define (domain turtlebot_demo)", "(:durative-action goto_waypoint",
+                             ":duration (= ?duration (distance ?from ?to))", "(:durative-action inspect_doughnut",
+                             "(doughnut_visible_from ?from - waypoint ?e - doughnut)", "(not_inspected ?p)",
+                             "(increase (order_complete ?o) 1)", ":duration (= ?duration 5)"})
     EXPECT_NE(t.domain.find(needle), std::string::npos) << needle << "\n" << t.domain;
   // No precedence and every pair reachable: nothing beyond the reference vocabulary.
   EXPECT_EQ(t.domain.find("forall"), std::string::npos);
   EXPECT_EQ(t.domain.find("reachable"), std::string::npos);
-  for (const char* needle : {"wp0 wp1 wp2 wp3 wp4 - waypoint", "kenny - robot",
-                             "dougnut_1 dougnut_2 dougnut_3 - doughnut", "(robot_at kenny wp0)",
-                             "(doughnut_visible_from wp3 dougnut_1)", "(part_of dougnut_2 order_0)",
-                             "(= (order_complete order_0) 0)", "(= (distance wp0 wp1) 1.5811388)",
-                             "(:goal (and (>= (order_complete order_0) 2)))"})
+  for (const char* needle :
+       {"wp0 wp1 wp2 wp3 wp4 - waypoint", "kenny - robot", "dougnut_1 dougnut_2 dougnut_3 - doughnut",
+        "(robot_at kenny wp0)", "(doughnut_visible_from wp3 dougnut_1)", "(part_of dougnut_2 order_0)",
+        "(= (order_complete order_0) 0)", "(= (distance wp0 wp1) 1.5811388)",
+        "(:goal (and (>= (order_complete order_0) 2)))"})
     EXPECT_NE(t.problem.find(needle), std::string::npos) << needle << "\n" << t.problem;
   // Every ordered pair once, the diagonal never.
   std::size_t distances = 0;
-  for (std::size_t pos = 0; (pos = t.problem.find("(distance ", pos)) != std::string::npos; ++pos)
-    ++distances;
+  for (std::size_t pos = 0; (pos = t.problem.find("(distance ", pos)) != std::string::npos; ++pos) ++distances;
   EXPECT_EQ(distances, 5u * 4u);
   EXPECT_EQ(t.problem.find("(distance wp2 wp2)"), std::string::npos);
 }
@@ -117,21 +114,19 @@ TEST(PddlExport, MixedTemplatesGetASupertypeDurationsPrecedenceAndReachability) 
   const TaskModel m = test::mixed_model();
   const PddlNames names = make_pddl_names(m, test::mixed_vocabulary());
   EXPECT_EQ(names.robot, "robbie");
-  EXPECT_EQ(names.objects, (std::vector<std::string>{"c-bs_output", "c-cs1_input", "dougnut_1",
-                                                     "dougnut_2", "activity_3rd"}));
+  EXPECT_EQ(names.objects,
+            (std::vector<std::string>{"c-bs_output", "c-cs1_input", "dougnut_1", "dougnut_2", "activity_3rd"}));
   EXPECT_EQ(names.ungrouped, "ungrouped");
   ASSERT_EQ(names.actions.size(), 2u);
   EXPECT_EQ(names.actions[0].type, "machine");
   EXPECT_FALSE(names.actions[0].constant_duration);
   const PddlText t = write_pddl(m, names, PddlFlavour::temporal);
-  for (const char* needle :
-       {"machine - activity", "doughnut - activity", "(before ?b ?a - activity)",
-        "(forall (?b - activity) (imply (before ?b ?p) (done ?b)))",
-        "(at start (reachable ?from ?to))", ":duration (= ?duration (use_machine_duration ?p))"})
+  for (const char* needle : {"machine - activity", "doughnut - activity", "(before ?b ?a - activity)",
+                             "(forall (?b - activity) (imply (before ?b ?p) (done ?b)))",
+                             "(at start (reachable ?from ?to))", ":duration (= ?duration (use_machine_duration ?p))"})
     EXPECT_NE(t.domain.find(needle), std::string::npos) << needle << "\n" << t.domain;
-  for (const char* needle :
-       {"(before activity_3rd c-bs_output)", "(= (use_machine_duration c-cs1_input) 12.5)",
-        "(part_of activity_3rd ungrouped)", "(reachable wp0 wp1)"})
+  for (const char* needle : {"(before activity_3rd c-bs_output)", "(= (use_machine_duration c-cs1_input) 12.5)",
+                             "(part_of activity_3rd ungrouped)", "(reachable wp0 wp1)"})
     EXPECT_NE(t.problem.find(needle), std::string::npos) << needle << "\n" << t.problem;
   EXPECT_EQ(t.problem.find("(distance wp4 wp5)"),
             std::string::npos);  // unreachable: no fluent, no reachable fact
@@ -140,12 +135,11 @@ TEST(PddlExport, MixedTemplatesGetASupertypeDurationsPrecedenceAndReachability) 
   EXPECT_EQ(t.problem.find("_visible_from wp5 "), std::string::npos) << t.problem;
   // Classical: "1 of 2" becomes counter objects, "2 of 2" plain goals.
   const PddlText c = write_pddl(m, names, PddlFlavour::classical);
-  for (const char* needle : {"(order_count inspection n1)", "(done c-bs_output)",
-                             "(count_step inspection n0 n1)", "(count_step inspection n1 n1)",
-                             "(:metric minimize (total-cost))", "(= (distance wp0 wp1) 200)"})
+  for (const char* needle :
+       {"(order_count inspection n1)", "(done c-bs_output)", "(count_step inspection n0 n1)",
+        "(count_step inspection n1 n1)", "(:metric minimize (total-cost))", "(= (distance wp0 wp1) 200)"})
     EXPECT_NE(c.problem.find(needle), std::string::npos) << needle << "\n" << c.problem;
-  EXPECT_NE(c.domain.find("(increase (total-cost) (use_machine_duration ?p))"), std::string::npos)
-      << c.domain;
+  EXPECT_NE(c.domain.find("(increase (total-cost) (use_machine_duration ?p))"), std::string::npos) << c.domain;
 }
 
 TEST(PddlExport, BadVocabulariesAreRefusedWithTheirName) {
@@ -169,8 +163,7 @@ TEST(PddlExport, BadVocabulariesAreRefusedWithTheirName) {
 
 TEST(PddlDomain, ReadsTheReferenceDomainAndItsClassicalForm) {
   TAWS_REQUIRE_DATASET();
-  const PddlDomain d =
-      load_pddl_domain((test::robis_dir() / "domain_turtlebot_demo.pddl").string());
+  const PddlDomain d = load_pddl_domain((test::robis_dir() / "domain_turtlebot_demo.pddl").string());
   EXPECT_EQ(d.name, "turtlebot_demo");
   EXPECT_TRUE(d.has_requirement(":durative-actions"));
   ASSERT_EQ(d.actions.size(), 2u);
@@ -183,8 +176,8 @@ TEST(PddlDomain, ReadsTheReferenceDomainAndItsClassicalForm) {
   EXPECT_NE(d.predicate("doughnut_visible_from"), nullptr);
   EXPECT_NE(d.function("order_complete"), nullptr);
   if (std::filesystem::exists(test::planner_outputs_dir())) {
-    const PddlDomain c = load_pddl_domain(
-        (test::planner_outputs_dir() / "domain_turtlebot_demo_classical.pddl").string());
+    const PddlDomain c =
+        load_pddl_domain((test::planner_outputs_dir() / "domain_turtlebot_demo_classical.pddl").string());
     EXPECT_FALSE(c.action("goto_waypoint")->durative);
     EXPECT_NE(c.function("total-cost"), nullptr);
   }
@@ -194,8 +187,7 @@ TEST(PddlDomain, RefusesWhatItCannotRead) {
   for (const auto& [text, needle] :
        {std::pair{std::string("(define (problem p))"), std::string("not a PDDL domain")},
         std::pair{std::string("(define (domain d) (:process p))"), std::string("not supported")},
-        std::pair{std::string("(define (domain d) (:durative-action a :parameters ()))"),
-                  std::string("no :duration")},
+        std::pair{std::string("(define (domain d) (:durative-action a :parameters ()))"), std::string("no :duration")},
         std::pair{std::string("(define (domain d) (:action a :parameters (x)))"),
                   std::string("expected a variable")}}) {
     try {
@@ -213,9 +205,8 @@ TEST(PddlExport, OurProblemsAlsoReadWithTheReferenceDomain) {
   const TaskModel m = test::doughnut_model();
   const PddlNames names = make_pddl_names(m, test::doughnut_vocabulary());
   const PddlText t = write_pddl(m, names, PddlFlavour::temporal);
-  const PddlTask got =
-      model_from_pddl(load_pddl_domain((test::robis_dir() / "domain_turtlebot_demo.pddl").string()),
-                      parse_pddl_problem(t.problem, "problem"), "reference + ours");
+  const PddlTask got = model_from_pddl(load_pddl_domain((test::robis_dir() / "domain_turtlebot_demo.pddl").string()),
+                                       parse_pddl_problem(t.problem, "problem"), "reference + ours");
   expect_same_task(m, names, got, 0.0, "reference domain");
 }
 
@@ -233,9 +224,8 @@ TEST(PddlExport, AFolderHoldsEveryFlavourAndTheExactModel) {
     EXPECT_EQ(std::filesystem::file_size(dir / n), bytes) << n;
   }
   EXPECT_EQ(names,
-            (std::vector<std::string>{"domain.pddl", "problem.pddl", "domain_classical.pddl",
-                                      "problem_classical.pddl", "domain_numeric.pddl",
-                                      "problem_numeric.pddl", "waypoints.yaml", "model.json"}));
+            (std::vector<std::string>{"domain.pddl", "problem.pddl", "domain_classical.pddl", "problem_classical.pddl",
+                                      "domain_numeric.pddl", "problem_numeric.pddl", "waypoints.yaml", "model.json"}));
   // model.json: the same numbers exactly, penalties and forbidden waypoints included.
   const LoadedTask exact = load_task_export(dir.path());
   EXPECT_EQ(exact.model.travel.size(), task.model.travel.size());
@@ -252,9 +242,8 @@ TEST(PddlExport, AFolderHoldsEveryFlavourAndTheExactModel) {
 }
 
 TEST(PddlExport, EmbeddedPlansPassTheValidatorAsPrintedPlans) {
-  for (const auto& [model, vocabulary] :
-       {std::pair{test::doughnut_model(), test::doughnut_vocabulary()},
-        std::pair{test::mixed_model(), test::mixed_vocabulary()}}) {
+  for (const auto& [model, vocabulary] : {std::pair{test::doughnut_model(), test::doughnut_vocabulary()},
+                                          std::pair{test::mixed_model(), test::mixed_vocabulary()}}) {
     PlannerResult r = EmbeddedPlanner().solve(model, StopToken::after(10));
     ASSERT_EQ(r.status, PlanStatus::solved) << r.message;
     EXPECT_TRUE(validate_plan(model, r.plan).valid) << validate_plan(model, r.plan).reason;

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
+#include "support/TestSupport.h"
 #include "taws/core/Error.h"
 #include "taws/pddl/PddlProblem.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {

@@ -3,13 +3,13 @@
 // broken plan.
 #include <gtest/gtest.h>
 
+#include "pddl/TestModels.h"
 #include "taws/core/AtomicFile.h"
 #include "taws/core/Error.h"
 #include "taws/pddl/PddlDomain.h"
 #include "taws/pddl/PddlModel.h"
 #include "taws/pddl/PddlProblem.h"
 #include "taws/pddl/PlanParser.h"
-#include "pddl/TestModels.h"
 #include "taws/planners/EmbeddedPlanner.h"
 
 namespace taws {
@@ -44,10 +44,8 @@ TEST(PlanParser, ReadsPopfLpgAndEnhspLinesAndKeepsEveryPlan) {
   EXPECT_TRUE(out.unsolvable.empty());
   // Progress lines are not plans; the unsolvable messages are recognised.
   EXPECT_TRUE(
-      parse_planner_output("b (2.000 | 11.625)b (1.000 | 16.625)g\n(goto_waypoint kenny wp0 wp1)\n")
-          .plans.empty());
-  EXPECT_EQ(parse_planner_output("x\n;; Problem unsolvable!\n; Time 0.01\n").unsolvable,
-            ";; Problem unsolvable!");
+      parse_planner_output("b (2.000 | 11.625)b (1.000 | 16.625)g\n(goto_waypoint kenny wp0 wp1)\n").plans.empty());
+  EXPECT_EQ(parse_planner_output("x\n;; Problem unsolvable!\n; Time 0.01\n").unsolvable, ";; Problem unsolvable!");
   EXPECT_EQ(parse_planner_output("Search stopped without finding a solution.\n").unsolvable,
             "Search stopped without finding a solution.");
 }
@@ -71,8 +69,7 @@ TEST(PlanParser, ReadsSasPlansAndRefusesJunkInPlanFiles) {
 // ---- the recorded runs ----------------------------------------------------
 
 PddlTask recorded_task(const std::filesystem::path& problem, const std::filesystem::path& domain) {
-  return model_from_pddl(load_pddl_domain(domain.string()), load_pddl_problem(problem.string()),
-                         problem.string());
+  return model_from_pddl(load_pddl_domain(domain.string()), load_pddl_problem(problem.string()), problem.string());
 }
 
 TEST(RecordedOutputs, EveryPopfRunParsesAndItsPlansPassTheValidator) {
@@ -91,8 +88,7 @@ TEST(RecordedOutputs, EveryPopfRunParsesAndItsPlansPassTheValidator) {
       EXPECT_EQ(out.unsolvable, ";; Problem unsolvable!");
       EXPECT_TRUE(out.plans.empty());
       // The engine agrees: one doughnut of the order is visible from no waypoint.
-      EXPECT_EQ(EmbeddedPlanner().solve(task.model, StopToken::after(5)).status,
-                PlanStatus::unsolvable);
+      EXPECT_EQ(EmbeddedPlanner().solve(task.model, StopToken::after(5)).status, PlanStatus::unsolvable);
       ++unsolvable;
       continue;
     }
@@ -101,8 +97,7 @@ TEST(RecordedOutputs, EveryPopfRunParsesAndItsPlansPassTheValidator) {
       continue;
     }
     ++plans;
-    const ExternalPlanCheck check =
-        check_external_plan(out.plans.back().actions, task.model, task.names, true);
+    const ExternalPlanCheck check = check_external_plan(out.plans.back().actions, task.model, task.names, true);
     ASSERT_TRUE(check.valid) << check.reason;
     // POPF's plan, re-timed by the model, is never shorter than the embedded planner's optimum.
     const PlannerResult best = EmbeddedPlanner().solve(task.model, StopToken::after(10));
@@ -118,15 +113,13 @@ TEST(RecordedOutputs, EveryPopfRunParsesAndItsPlansPassTheValidator) {
 TEST(RecordedOutputs, TheFastDownwardPlanPassesTheValidatorOnTheClassicalTask) {
   TAWS_REQUIRE_PLANNER_OUTPUTS();
   const auto dir = test::planner_outputs_dir() / "fast-downward";
-  const PddlTask task =
-      recorded_task(dir / "house08v02_classical.problem.pddl",
-                    test::planner_outputs_dir() / "domain_turtlebot_demo_classical.pddl");
+  const PddlTask task = recorded_task(dir / "house08v02_classical.problem.pddl",
+                                      test::planner_outputs_dir() / "domain_turtlebot_demo_classical.pddl");
   EXPECT_EQ(task.model.waypoint_count(), 15u);
   EXPECT_NEAR(task.model.travel_time(0, 1), 2.96, 1e-6);  // centimetres -> seconds at 1 m/s
   ASSERT_EQ(task.model.goal.size(), 1u);
   EXPECT_EQ(task.model.goal[0].at_least, 2u);
-  const auto actions =
-      parse_plan_file(read_file(dir / "house08v02_classical.sas_plan"), "sas_plan");
+  const auto actions = parse_plan_file(read_file(dir / "house08v02_classical.sas_plan"), "sas_plan");
   ASSERT_EQ(actions.size(), 4u);
   const ExternalPlanCheck check = check_external_plan(actions, task.model, task.names, false);
   ASSERT_TRUE(check.valid) << check.reason;
@@ -166,12 +159,10 @@ TEST(PlanCheck, TheValidatorRejectsEachKindOfBrokenPlan) {
   std::snprintf(at, sizeof at, "%.3f", after);
   std::snprintf(at2, sizeof at2, "%.3f", after + 5.001);
   std::snprintf(at3, sizeof at3, "%.3f", after + 5.002 + m.travel_time(1, 3));
-  const std::string inspect1 =
-      std::string(at) + ": (inspect_doughnut kenny wp1 dougnut_1 order_0)  [5.000]\n";
+  const std::string inspect1 = std::string(at) + ": (inspect_doughnut kenny wp1 dougnut_1 order_0)  [5.000]\n";
   // A valid plan first: wp1 (dougnut_1), then wp3 (dougnut_3).
-  const std::string good = go01 + inspect1 + std::string(at2) +
-                           ": (goto_waypoint kenny wp1 wp3)  [" + t13 + "]\n" + std::string(at3) +
-                           ": (inspect_doughnut kenny wp3 dougnut_3 order_0)  [5.000]\n";
+  const std::string good = go01 + inspect1 + std::string(at2) + ": (goto_waypoint kenny wp1 wp3)  [" + t13 + "]\n" +
+                           std::string(at3) + ": (inspect_doughnut kenny wp3 dougnut_3 order_0)  [5.000]\n";
   const PlannerOutput ok = parse_planner_output(good);
   ASSERT_TRUE(check_external_plan(ok.plans[0].actions, m, names, true).valid)
       << check_external_plan(ok.plans[0].actions, m, names, true).reason << "\n"
@@ -180,11 +171,9 @@ TEST(PlanCheck, TheValidatorRejectsEachKindOfBrokenPlan) {
   expect_rejected(
       m, names,
       {
-          {"the robot is elsewhere", "0.000: (goto_waypoint kenny wp1 wp3)  [1.000]\n",
-           "the robot is at wp0, not wp1"},
+          {"the robot is elsewhere", "0.000: (goto_waypoint kenny wp1 wp3)  [1.000]\n", "the robot is at wp0, not wp1"},
           {"the robot is elsewhere for the activity",
-           "0.000: (inspect_doughnut kenny wp1 dougnut_1 order_0)  [5.000]\n",
-           "the robot is at wp0, not wp1"},
+           "0.000: (inspect_doughnut kenny wp1 dougnut_1 order_0)  [5.000]\n", "the robot is at wp0, not wp1"},
           {"not doable from that waypoint",
            go01 + std::string(at) + ": (inspect_doughnut kenny wp1 dougnut_2 order_0)  [5.000]\n",
            "not enabled at wp1"},
@@ -193,19 +182,16 @@ TEST(PlanCheck, TheValidatorRejectsEachKindOfBrokenPlan) {
           {"activity shorter than the model",
            go01 + std::string(at) + ": (inspect_doughnut kenny wp1 dougnut_1 order_0)  [4.000]\n",
            "differs from the activity's 5"},
-          {"overlapping actions",
-           go01 + "0.100: (inspect_doughnut kenny wp1 dougnut_1 order_0)  [5.000]\n", "(overlap)"},
+          {"overlapping actions", go01 + "0.100: (inspect_doughnut kenny wp1 dougnut_1 order_0)  [5.000]\n",
+           "(overlap)"},
           {"done twice",
-           go01 + inspect1 + std::string(at2) +
-               ": (inspect_doughnut kenny wp1 dougnut_1 order_0)  [5.000]\n",
+           go01 + inspect1 + std::string(at2) + ": (inspect_doughnut kenny wp1 dougnut_1 order_0)  [5.000]\n",
            "already done"},
           {"goal not reached", go01 + inspect1, "goal not reached: group 'order_0' has 1 of the 2"},
           {"unknown action", "0.000: (fly kenny wp0 wp1)  [1.000]\n", "unknown action"},
-          {"unknown waypoint", "0.000: (goto_waypoint kenny wp0 wp9)  [1.000]\n",
-           "'wp9' is not a waypoint"},
+          {"unknown waypoint", "0.000: (goto_waypoint kenny wp0 wp9)  [1.000]\n", "'wp9' is not a waypoint"},
           {"unknown robot", "0.000: (goto_waypoint bob wp0 wp1)  [1.000]\n", "robot 'bob'"},
-          {"unknown activity",
-           go01 + std::string(at) + ": (inspect_doughnut kenny wp1 dougnut_9 order_0)  [5.000]\n",
+          {"unknown activity", go01 + std::string(at) + ": (inspect_doughnut kenny wp1 dougnut_9 order_0)  [5.000]\n",
            "'dougnut_9' is not an activity"},
           {"another order than its part_of",
            go01 + std::string(at) + ": (inspect_doughnut kenny wp1 dougnut_1 order_7)  [5.000]\n",
@@ -218,20 +204,19 @@ TEST(PlanCheck, TheValidatorRejectsEachKindOfBrokenPlan) {
   char x01[32], x05[32];
   std::snprintf(x01, sizeof x01, "%.3f", x.travel_time(0, 1));
   std::snprintf(x05, sizeof x05, "%.3f", x.travel_time(0, 5));
-  expect_rejected(
-      x, xn,
-      {
-          {"predecessor not done",
-           "0.000: (goto_waypoint robbie wp0 wp1)  [" + std::string(x01) +
-               "]\n3.000: (use_machine robbie wp1 c-bs_output delivery)  [8.000]\n",
-           "its predecessor 'use 3rd' is not done yet"},
-          {"forbidden waypoint",
-           "0.000: (goto_waypoint robbie wp0 wp5)  [" + std::string(x05) +
-               "]\n3.000: (use_machine robbie wp5 activity_3rd ungrouped)  [8.000]\n",
-           "may not stop at wp5"},
-          {"wrong template", "0.000: (inspect_doughnut robbie wp0 c-bs_output delivery)  [8.000]\n",
-           "done by action use_machine"},
-      });
+  expect_rejected(x, xn,
+                  {
+                      {"predecessor not done",
+                       "0.000: (goto_waypoint robbie wp0 wp1)  [" + std::string(x01) +
+                           "]\n3.000: (use_machine robbie wp1 c-bs_output delivery)  [8.000]\n",
+                       "its predecessor 'use 3rd' is not done yet"},
+                      {"forbidden waypoint",
+                       "0.000: (goto_waypoint robbie wp0 wp5)  [" + std::string(x05) +
+                           "]\n3.000: (use_machine robbie wp5 activity_3rd ungrouped)  [8.000]\n",
+                       "may not stop at wp5"},
+                      {"wrong template", "0.000: (inspect_doughnut robbie wp0 c-bs_output delivery)  [8.000]\n",
+                       "done by action use_machine"},
+                  });
 }
 
 }  // namespace

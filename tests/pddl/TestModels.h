@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "support/TestSupport.h"
 #include "taws/core/AtomicFile.h"
 #include "taws/pddl/PddlWriter.h"
-#include "support/TestSupport.h"
 #include "taws/task/TaskModel.h"
 
 namespace taws::test {
@@ -19,8 +19,8 @@ inline std::vector<float> travel_between(const std::vector<std::pair<double, dou
   std::vector<float> t(k * k, 0.0f);
   for (std::size_t i = 0; i < k; ++i)
     for (std::size_t j = 0; j < k; ++j)
-      t[i * k + j] = static_cast<float>(
-          std::hypot(points[i].first - points[j].first, points[i].second - points[j].second));
+      t[i * k + j] =
+          static_cast<float>(std::hypot(points[i].first - points[j].first, points[i].second - points[j].second));
   return t;
 }
 
@@ -73,8 +73,7 @@ inline PddlVocabulary mixed_vocabulary() {
 }
 
 // A planner stand-in: a shell script (the runner runs it without a shell; the program may be one).
-inline std::filesystem::path write_script(const std::filesystem::path& path,
-                                          const std::string& body) {
+inline std::filesystem::path write_script(const std::filesystem::path& path, const std::string& body) {
   write_text(path, "#!/bin/sh\n" + body);
   std::filesystem::permissions(path, std::filesystem::perms::owner_all);
   return path;
@@ -85,12 +84,11 @@ inline std::filesystem::path planner_outputs_dir() {
   return robis.empty() ? std::filesystem::path() : robis.parent_path() / "planner-outputs";
 }
 
-#define TAWS_REQUIRE_PLANNER_OUTPUTS()                                                       \
-  do {                                                                                       \
-    TAWS_REQUIRE_DATASET();                                                                  \
-    if (!std::filesystem::exists(::taws::test::planner_outputs_dir() / "README.md"))         \
-      GTEST_SKIP()                                                                           \
-          << "recorded planner outputs not found (expected planner-outputs/ beside robis/)"; \
+#define TAWS_REQUIRE_PLANNER_OUTPUTS()                                                                \
+  do {                                                                                                \
+    TAWS_REQUIRE_DATASET();                                                                           \
+    if (!std::filesystem::exists(::taws::test::planner_outputs_dir() / "README.md"))                  \
+      GTEST_SKIP() << "recorded planner outputs not found (expected planner-outputs/ beside robis/)"; \
   } while (0)
 
 }  // namespace taws::test

@@ -174,9 +174,10 @@ TEST_F(PipelineTest, AStopRequestedDuringTheBuildInterruptsTheWorkspace) {
 }
 
 TEST_F(PipelineTest, APrintedScenarioReadsBackToTheSameOptionsAndPlan) {
-  test::write_text(dir_ / "s.yaml", scenario_text() +
-                                        "preferences:\n  - plugin: zone\n    options:\n      regions:\n"
-                                        "        - {name: '007', kind: hard, shape: disc, x: 3, y: 4.3, radius: 0.6}\n");
+  test::write_text(dir_ / "s.yaml",
+                   scenario_text() +
+                       "preferences:\n  - plugin: zone\n    options:\n      regions:\n"
+                       "        - {name: '007', kind: hard, shape: disc, x: 3, y: 4.3, radius: 0.6}\n");
   const Scenario sc = load_scenario(dir_ / "s.yaml");
   const std::string printed = scenario_yaml(sc);
   test::write_text(dir_ / "printed.yaml", printed);

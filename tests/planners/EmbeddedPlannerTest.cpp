@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "support/TestSupport.h"
 #include "taws/core/Random.h"
 #include "taws/core/Stopwatch.h"
 #include "taws/planners/EmbeddedPlanner.h"
-#include "support/TestSupport.h"
 #include "taws/task/PlanValidator.h"
 #include "taws/task/TaskModel.h"
 
@@ -547,8 +547,9 @@ TEST(EmbeddedPlanner, HeuristicIsWithinTwoPercentOfTheExactOptimumOnMidSizeModel
     worst_gap = std::max(worst_gap, same_penalty ? gap : 1.0);
     mean_gap += gap / kInstances;
   }
-  std::printf("[ info     ] R=10 K=40: exact %.2f ms mean; heuristic within 2%% on %d/%d, mean gap %.3f%%, worst %.3f%%\n",
-              1e3 * exact_seconds / kInstances, within, kInstances, 100 * mean_gap, 100 * worst_gap);
+  std::printf(
+      "[ info     ] R=10 K=40: exact %.2f ms mean; heuristic within 2%% on %d/%d, mean gap %.3f%%, worst %.3f%%\n",
+      1e3 * exact_seconds / kInstances, within, kInstances, 100 * mean_gap, 100 * worst_gap);
   EXPECT_GE(within, kInstances * 9 / 10);
 }
 

@@ -32,11 +32,10 @@ int main(int argc, char** argv) {
   }
   try {
     const double seconds = argc > 3 ? std::strtod(argv[3], nullptr) : kDefaultSeconds;
-    const taws::PddlTask task = taws::model_from_pddl(taws::load_pddl_domain(argv[1]),
-                                                      taws::load_pddl_problem(argv[2]), argv[2]);
+    const taws::PddlTask task =
+        taws::model_from_pddl(taws::load_pddl_domain(argv[1]), taws::load_pddl_problem(argv[2]), argv[2]);
     std::printf("Resorting to best-first search\n");
-    const taws::PlannerResult r =
-        taws::EmbeddedPlanner().solve(task.model, taws::StopToken::after(seconds));
+    const taws::PlannerResult r = taws::EmbeddedPlanner().solve(task.model, taws::StopToken::after(seconds));
     if (r.status == taws::PlanStatus::unsolvable) {
       std::printf(";; Problem unsolvable!\n");
       return kExitUnsolvable;
@@ -45,8 +44,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "no plan: %s\n", r.message.c_str());
       return kExitError;
     }
-    std::printf(";;;; Solution Found\n; Time %.2f\n%s", r.seconds,
-                taws::write_timed_plan(r.plan, task.names).c_str());
+    std::printf(";;;; Solution Found\n; Time %.2f\n%s", r.seconds, taws::write_timed_plan(r.plan, task.names).c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "support/TestSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/collision/GridTraversal.h"
 #include "taws/core/Error.h"
@@ -23,7 +24,6 @@
 #include "taws/map/MapIO.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/plugins/PluginLoader.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -48,22 +48,19 @@ PluginTemplateRef preference_template(const std::string& name) {
   return registry().find(PluginKind::preference, name, plugin_file(name));
 }
 
-std::unique_ptr<ActivityPlugin> make_activity(const std::string& templ,
-                                              const std::string& options_yaml,
+std::unique_ptr<ActivityPlugin> make_activity(const std::string& templ, const std::string& options_yaml,
                                               const PluginHost& host) {
-  return std::make_unique<ActivityPlugin>(
-      activity_template(templ), "test", test::yaml_value(options_yaml), host, "test.yaml: activities[0]");
+  return std::make_unique<ActivityPlugin>(activity_template(templ), "test", test::yaml_value(options_yaml), host,
+                                          "test.yaml: activities[0]");
 }
-std::unique_ptr<PreferencePlugin> make_preference(const std::string& options_yaml,
-                                                  const PluginHost& host) {
-  return std::make_unique<PreferencePlugin>(preference_template("zone"), "test",
-                                            test::yaml_value(options_yaml), host,
+std::unique_ptr<PreferencePlugin> make_preference(const std::string& options_yaml, const PluginHost& host) {
+  return std::make_unique<PreferencePlugin>(preference_template("zone"), "test", test::yaml_value(options_yaml), host,
                                             "test.yaml: preferences[0]");
 }
 
 // Values of functions [first, first + count) at `points`: out[j][i].
-std::vector<std::vector<float>> evaluate(const ScoringPlugin& p, const std::vector<Point>& points,
-                                         std::size_t first, std::size_t count) {
+std::vector<std::vector<float>> evaluate(const ScoringPlugin& p, const std::vector<Point>& points, std::size_t first,
+                                         std::size_t count) {
   std::vector<double> configs;
   for (const Point& q : points) configs.insert(configs.end(), q.begin(), q.end());
   const std::size_t n = points.size();
@@ -74,8 +71,7 @@ std::vector<std::vector<float>> evaluate(const ScoringPlugin& p, const std::vect
     rows[j].assign(out.begin() + std::ptrdiff_t(j * n), out.begin() + std::ptrdiff_t((j + 1) * n));
   return rows;
 }
-std::vector<float> evaluate_one(const ScoringPlugin& p, std::size_t function,
-                                const std::vector<Point>& points) {
+std::vector<float> evaluate_one(const ScoringPlugin& p, std::size_t function, const std::vector<Point>& points) {
   return evaluate(p, points, function, 1)[0];
 }
 float value_at(const ScoringPlugin& p, std::size_t function, Point q) {
@@ -109,8 +105,7 @@ void expect_error(Make&& make, std::initializer_list<const char*> fragments) {
     ADD_FAILURE() << "no error; expected one containing '" << *fragments.begin() << "'";
   } catch (const Error& e) {
     const std::string msg = e.what();
-    for (const char* f : fragments)
-      EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
+    for (const char* f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
     expect_plugin_named_once(msg);
   }
 }
@@ -127,8 +122,7 @@ class BoxSpace final : public CollisionChecker {
   void check_points(std::span<const double>, std::span<std::uint8_t> valid) const override {
     std::fill(valid.begin(), valid.end(), std::uint8_t(1));
   }
-  void check_motions(std::span<const double>, std::span<const double>,
-                     std::span<std::uint8_t> valid) const override {
+  void check_motions(std::span<const double>, std::span<const double>, std::span<std::uint8_t> valid) const override {
     std::fill(valid.begin(), valid.end(), std::uint8_t(1));
   }
   std::string describe() const override { return "box"; }
@@ -140,8 +134,7 @@ class BoxSpace final : public CollisionChecker {
 // A free 10 m x 10 m map (200 x 200 cells of 5 cm), optionally with walls.
 struct OpenScene {
   explicit OpenScene(const std::vector<test::CellRect>& walls = {})
-      : checker(test::make_grid(200, 200, 0.05, walls)),
-        host(&checker, std::filesystem::temp_directory_path()) {}
+      : checker(test::make_grid(200, 200, 0.05, walls)), host(&checker, std::filesystem::temp_directory_path()) {}
   GridCollisionChecker checker;
   PluginHost host;
 };
@@ -169,8 +162,7 @@ class BuiltinOnHouseMap : public ::testing::Test {
     return grid().world_to_cell(q[0], q[1], cx, cy) && grid().state(cx, cy) == CellState::occupied;
   }
   static std::string object_file() {
-    return (test::robis_dir() / "object_config" / "simple_house_05doughnuts_variant05.yaml")
-        .string();
+    return (test::robis_dir() / "object_config" / "simple_house_05doughnuts_variant05.yaml").string();
   }
 
   static std::unique_ptr<RosMap> map_;
@@ -198,12 +190,9 @@ TEST_F(BuiltinOnHouseMap, RingReadsTheActivitiesOfARobisObjectFile) {
     EXPECT_DOUBLE_EQ(ring->activities()[i].duration, 5.0);
   }
   const auto named = make_activity(
-      "ring",
-      "{instances: {file: " + object_file() + ", key: doughnuts}, activity_prefix: look at}",
-      host());
+      "ring", "{instances: {file: " + object_file() + ", key: doughnuts}, activity_prefix: look at}", host());
   EXPECT_EQ(named->activities()[2].name, "look at dougnut_3");
-  const auto bare = make_activity(
-      "ring", "{instances: {file: " + object_file() + "}, activity_prefix: ''}", host());
+  const auto bare = make_activity("ring", "{instances: {file: " + object_file() + "}, activity_prefix: ''}", host());
   EXPECT_EQ(bare->activities()[2].name, "dougnut_3");
 }
 
@@ -226,8 +215,7 @@ TEST_F(BuiltinOnHouseMap, RingIsOneStrictlyInsideTheAnnulusWithAClearLineAndZero
 }
 
 TEST_F(BuiltinOnHouseMap, RingWithoutLineOfSightIgnoresWalls) {
-  const auto ring = make_activity(
-      "ring", "{instances: {file: " + object_file() + "}, line_of_sight: false}", host());
+  const auto ring = make_activity("ring", "{instances: {file: " + object_file() + "}, line_of_sight: false}", host());
   EXPECT_EQ(value_at(*ring, 2, {7.05, 7.0}), 1.0f);  // blocked by the wall with line_of_sight
   EXPECT_EQ(value_at(*ring, 2, {6.2, 5.2}), 1.0f);
   EXPECT_EQ(value_at(*ring, 2, {7.05, 5.5}), 0.0f);  // the distance rule still holds
@@ -239,9 +227,8 @@ TEST_F(BuiltinOnHouseMap, RingCentreCellDoesNotBlockButOtherOccupiedCellsDo) {
   constexpr Point lower{7.075, 5.975}, upper{7.075, 6.025};
   ASSERT_TRUE(occupied(lower));
   ASSERT_TRUE(occupied(upper));
-  const auto ring = make_activity(
-      "ring", "instances: [{name: low, x: 7.075, y: 5.975}, {name: high, x: 7.075, y: 6.025}]",
-      host());
+  const auto ring =
+      make_activity("ring", "instances: [{name: low, x: 7.075, y: 5.975}, {name: high, x: 7.075, y: 6.025}]", host());
   // From the room below, the line reaches the lower cell through free cells only.
   EXPECT_EQ(value_at(*ring, 0, {7.3, 4.7}), 1.0f);
   EXPECT_EQ(value_at(*ring, 0, {7.075, 4.975}), 1.0f);
@@ -276,8 +263,7 @@ TEST_F(BuiltinOnHouseMap, RingAgreesWithTheRuleOnRandomConfigurations) {
     double x, y;
   };
   std::vector<Centre> centres;
-  for (const auto& d : file["doughnuts"])
-    centres.push_back({d["x"].as<double>(), d["y"].as<double>()});
+  for (const auto& d : file["doughnuts"]) centres.push_back({d["x"].as<double>(), d["y"].as<double>()});
   ASSERT_EQ(centres.size(), 5u);
 
   const std::vector<std::uint8_t> mask = grid().occupied_mask();
@@ -309,8 +295,7 @@ TEST_F(BuiltinOnHouseMap, RingAgreesWithTheRuleOnRandomConfigurations) {
         blocked += !expected;
       }
       positives += expected;
-      ASSERT_EQ(out[j * stride + i], expected ? 1.0f : 0.0f)
-          << "dougnut " << j + 1 << " at (" << x << ", " << y << ")";
+      ASSERT_EQ(out[j * stride + i], expected ? 1.0f : 0.0f) << "dougnut " << j + 1 << " at (" << x << ", " << y << ")";
     }
   }
   EXPECT_GT(positives, n / 4);
@@ -333,14 +318,12 @@ TEST_F(BuiltinOnHouseMap, RingEvaluationIsThreadSafe) {
       b.push_back(rng.uniform(0.0, 10.7));
     }
   std::vector<std::vector<float>> serial(kThreads, std::vector<float>(5 * kBatch));
-  for (std::size_t t = 0; t < kThreads; ++t)
-    ring->evaluate(batches[t], 2, 0, 5, serial[t].data(), kBatch);
+  for (std::size_t t = 0; t < kThreads; ++t) ring->evaluate(batches[t], 2, 0, 5, serial[t].data(), kBatch);
   std::vector<std::vector<float>> parallel(kThreads, std::vector<float>(5 * kBatch));
   std::vector<std::thread> threads;
   for (std::size_t t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
-      for (int rep = 0; rep < 20; ++rep)
-        ring->evaluate(batches[t], 2, 0, 5, parallel[t].data(), kBatch);
+      for (int rep = 0; rep < 20; ++rep) ring->evaluate(batches[t], 2, 0, 5, parallel[t].data(), kBatch);
     });
   }
   for (auto& th : threads) th.join();
@@ -353,8 +336,8 @@ TEST(BuiltinSector, IsCentredOnItsAngle) {
   OpenScene scene;
   const Point c{5.0, 5.0};
   // The defaults angle 0.75, arclen 1.57: bearings in 0.75 ± 0.785.
-  const auto sector = make_activity(
-      "sector", "instances: [{name: b, x: 5, y: 5, radius: 1.0, std_dev: 0.2}]", scene.host);
+  const auto sector =
+      make_activity("sector", "instances: [{name: b, x: 5, y: 5, radius: 1.0, std_dev: 0.2}]", scene.host);
   EXPECT_EQ(sector->activities()[0].name, "inspect b");
   EXPECT_EQ(value_at(*sector, 0, polar(c, 1.0, 0.75)), 1.0f);
   EXPECT_EQ(value_at(*sector, 0, polar(c, 1.0, 0.75 + 0.7)), 1.0f);
@@ -374,15 +357,14 @@ TEST(BuiltinSector, IsCentredOnItsAngle) {
 TEST(BuiltinSector, WrapsAroundAtPlusMinusPi) {
   OpenScene scene;
   const Point c{5.0, 5.0};
-  const auto sector =
-      make_activity("sector",
-                    "instances: ["
-                    "{name: west, x: 5, y: 5, radius: 1, std_dev: 0.2, angle: 3.0, arclen: 1.0},"
-                    "{name: west2, x: 5, y: 5, radius: 1, std_dev: 0.2, angle: -3.0, arclen: 1.0},"
-                    "{name: pi, x: 5, y: 5, radius: 1, std_dev: 0.2, angle: 3.141592653589793, "
-                    "arclen: 0.5},"
-                    "{name: big, x: 5, y: 5, radius: 1, std_dev: 0.2, angle: 4.0, arclen: 1.0}]",
-                    scene.host);
+  const auto sector = make_activity("sector",
+                                    "instances: ["
+                                    "{name: west, x: 5, y: 5, radius: 1, std_dev: 0.2, angle: 3.0, arclen: 1.0},"
+                                    "{name: west2, x: 5, y: 5, radius: 1, std_dev: 0.2, angle: -3.0, arclen: 1.0},"
+                                    "{name: pi, x: 5, y: 5, radius: 1, std_dev: 0.2, angle: 3.141592653589793, "
+                                    "arclen: 0.5},"
+                                    "{name: big, x: 5, y: 5, radius: 1, std_dev: 0.2, angle: 4.0, arclen: 1.0}]",
+                                    scene.host);
   const double pi = std::numbers::pi;
   struct Case {
     std::size_t function;
@@ -427,15 +409,12 @@ TEST(BuiltinSector, WrapsAroundAtPlusMinusPi) {
 TEST(BuiltinSector, FullArcEqualsTheRingAndProfilesAgree) {
   OpenScene scene;
   const std::string rec = "{name: a, x: 4, y: 6, radius: 1.2, std_dev: 0.25";
-  const auto sector = make_activity(
-      "sector", "{instances: [" + rec + ", arclen: 6.283185307179586}], profile: gaussian}",
-      scene.host);
-  const auto ring =
-      make_activity("ring", "{instances: [" + rec + "}], profile: gaussian}", scene.host);
+  const auto sector =
+      make_activity("sector", "{instances: [" + rec + ", arclen: 6.283185307179586}], profile: gaussian}", scene.host);
+  const auto ring = make_activity("ring", "{instances: [" + rec + "}], profile: gaussian}", scene.host);
   Rng rng(3);
   std::vector<Point> points;
-  for (int i = 0; i < 3000; ++i)
-    points.push_back(polar({4, 6}, rng.uniform(0, 2.0), rng.uniform(-4, 4)));
+  for (int i = 0; i < 3000; ++i) points.push_back(polar({4, 6}, rng.uniform(0, 2.0), rng.uniform(-4, 4)));
   const auto a = evaluate_one(*sector, 0, points);
   const auto b = evaluate_one(*ring, 0, points);
   std::size_t positive = 0;
@@ -452,9 +431,7 @@ TEST(BuiltinSector, NeedsALineOfSightToTheCentre) {
   // A wall of cells x in [100, 102), y in [60, 140): world x in [5.0, 5.1).
   OpenScene scene({{100, 60, 102, 140}});
   const auto sector = make_activity(
-      "sector",
-      "instances: [{name: s, x: 6, y: 5, radius: 1, std_dev: 0.2, angle: 3.14159, arclen: 1}]",
-      scene.host);
+      "sector", "instances: [{name: s, x: 6, y: 5, radius: 1, std_dev: 0.2, angle: 3.14159, arclen: 1}]", scene.host);
   EXPECT_EQ(value_at(*sector, 0, {5.5, 8.5}), 0.0f);  // outside the ring
   EXPECT_EQ(value_at(*sector, 0, {4.9, 5.0}), 0.0f);  // behind the wall
   EXPECT_EQ(value_at(*sector, 0, {5.3, 5.0}), 1.0f);  // in front of it
@@ -472,9 +449,9 @@ TEST_F(BuiltinOnHouseMap, ZoneReadsTheRobisDoorsFile) {
       "{hard_regions: {file: prefs/prefs_doors.yaml}, "
       "soft_regions: {file: prefs/prefs_doors.yaml}}",
       host());
-  const std::vector<std::string> ids = {
-      "door_upright", "door_downright", "door_middle",    "door_down", "door left", "door_upleft",
-      "aid_kit3",     "corridor",       "emergency_exit", "aid_kit",   "aid_kit2",  "fire_alarm"};
+  const std::vector<std::string> ids = {"door_upright",   "door_downright", "door_middle", "door_down",
+                                        "door left",      "door_upleft",    "aid_kit3",    "corridor",
+                                        "emergency_exit", "aid_kit",        "aid_kit2",    "fire_alarm"};
   ASSERT_EQ(zone->preferences().size(), ids.size());
   for (std::size_t i = 0; i < ids.size(); ++i) {
     EXPECT_EQ(zone->preferences()[i].id, ids[i]);
@@ -561,25 +538,23 @@ TEST(BuiltinZone, DiscsAndRingsAreHardInsideAndSoftWithEpsilon) {
 
 // A "U" open to the top: the notch x in (1, 2), y > 1 is outside.
 constexpr const char* kUShape = "[0, 0, 3, 0, 3, 3, 2, 3, 2, 1, 1, 1, 1, 3, 0, 3]";
-constexpr const char* kUShapeClockwise =
-    "[[0, 3], [1, 3], [1, 1], [2, 1], [2, 3], [3, 3], [3, 0], [0, 0]]";
+constexpr const char* kUShapeClockwise = "[[0, 3], [1, 3], [1, 1], [2, 1], [2, 3], [3, 3], [3, 0], [0, 0]]";
 
 TEST(BuiltinZone, PolygonsIncludingConcaveOnesInEitherOrientation) {
   OpenScene scene;
-  const auto zone = make_preference(
-      std::string("regions: [") + "{name: u, kind: hard, shape: polygon, points: " + kUShape +
-          "}," + "{name: u_cw, kind: hard, shape: polygon, points: " + kUShapeClockwise + "}," +
-          "{name: tri, kind: soft, shape: polygon, points: [5, 5, 8, 5, 5, 8], "
-          "epsilon: 0.25}]",
-      scene.host);
+  const auto zone =
+      make_preference(std::string("regions: [") + "{name: u, kind: hard, shape: polygon, points: " + kUShape + "}," +
+                          "{name: u_cw, kind: hard, shape: polygon, points: " + kUShapeClockwise + "}," +
+                          "{name: tri, kind: soft, shape: polygon, points: [5, 5, 8, 5, 5, 8], "
+                          "epsilon: 0.25}]",
+                      scene.host);
   const std::vector<Point> points = {{0.5, 2.0}, {2.5, 2.5},  {1.5, 0.5}, {1.5, 2.0}, {1.5, 2.9},
                                      {3.5, 1.0}, {-0.5, 1.0}, {1.5, 3.5}, {2.9, 0.1}};
   const std::vector<float> expected = {0, 0, 0, 1, 1, 1, 1, 1, 0};
   const auto rows = evaluate(*zone, points, 0, 2);
   for (std::size_t i = 0; i < points.size(); ++i) {
     EXPECT_EQ(rows[0][i], expected[i]) << "u at (" << points[i][0] << ", " << points[i][1] << ")";
-    EXPECT_EQ(rows[1][i], expected[i])
-        << "u_cw at (" << points[i][0] << ", " << points[i][1] << ")";
+    EXPECT_EQ(rows[1][i], expected[i]) << "u_cw at (" << points[i][0] << ", " << points[i][1] << ")";
   }
   EXPECT_NEAR(value_at(*zone, 2, {5.5, 5.5}), 0.75, kTol);
   EXPECT_EQ(value_at(*zone, 2, {7, 7}), 1.0f);  // beyond the hypotenuse
@@ -588,23 +563,22 @@ TEST(BuiltinZone, PolygonsIncludingConcaveOnesInEitherOrientation) {
 
 TEST(BuiltinZone, SmoothProfileDipsWithTheDistanceToTheShape) {
   OpenScene scene;
-  const auto zone = make_preference(
-      std::string("regions: [") +
-          "{name: disc, kind: soft, profile: smooth, x: 2, y: 2, radius: 0.5, "
-          "epsilon: 0.4, std_dev: 0.5}," +
-          "{name: ring, kind: soft, profile: smooth, shape: ring, x: 7, y: 7, "
-          "inner: 1, outer: 2, epsilon: 0.4, std_dev: 0.5}," +
-          "{name: u, kind: soft, profile: smooth, shape: polygon, points: " + kUShape +
-          ", epsilon: 0.4, std_dev: 0.5}]",
-      scene.host);
+  const auto zone = make_preference(std::string("regions: [") +
+                                        "{name: disc, kind: soft, profile: smooth, x: 2, y: 2, radius: 0.5, "
+                                        "epsilon: 0.4, std_dev: 0.5}," +
+                                        "{name: ring, kind: soft, profile: smooth, shape: ring, x: 7, y: 7, "
+                                        "inner: 1, outer: 2, epsilon: 0.4, std_dev: 0.5}," +
+                                        "{name: u, kind: soft, profile: smooth, shape: polygon, points: " + kUShape +
+                                        ", epsilon: 0.4, std_dev: 0.5}]",
+                                    scene.host);
   const auto f = [](double s) { return 1.0 - 0.4 * std::exp(-s * s / (2 * 0.25)); };
   EXPECT_NEAR(value_at(*zone, 0, {2, 2}), 0.6, kTol);
   EXPECT_NEAR(value_at(*zone, 0, {2.3, 2}), 0.6, kTol);
   EXPECT_NEAR(value_at(*zone, 0, {3.0, 2}), f(0.5), kTol);
   EXPECT_NEAR(value_at(*zone, 0, {2, 0.5}), f(1.0), kTol);
   EXPECT_NEAR(value_at(*zone, 1, {7, 7}), f(1.0),
-              kTol);                                     // the hole's centre, 1 from the inner edge
-  EXPECT_NEAR(value_at(*zone, 1, {7, 8.5}), 0.6, kTol);  // inside the ring
+              kTol);                                          // the hole's centre, 1 from the inner edge
+  EXPECT_NEAR(value_at(*zone, 1, {7, 8.5}), 0.6, kTol);       // inside the ring
   EXPECT_NEAR(value_at(*zone, 1, {7, 9.7}), f(0.7), 1e-5);    // 0.7 beyond the outer edge
   EXPECT_NEAR(value_at(*zone, 2, {0.5, 2}), 0.6, kTol);       // inside the U
   EXPECT_NEAR(value_at(*zone, 2, {1.5, 2}), f(0.5), kTol);    // in the notch, 0.5 from both arms
@@ -627,8 +601,7 @@ TEST(BuiltinZone, ReferenceProfileOfAGeneralDiscEqualsTheRobisRecord) {
   EXPECT_EQ(zone->preferences()[0].id, "robis_hard");  // hard_regions come first
   Rng rng(5);
   std::vector<Point> points;
-  for (int i = 0; i < 2000; ++i)
-    points.push_back(polar({5, 5}, rng.uniform(0, 1.5), rng.uniform(-4, 4)));
+  for (int i = 0; i < 2000; ++i) points.push_back(polar({5, 5}, rng.uniform(0, 1.5), rng.uniform(-4, 4)));
   const auto rows = evaluate(*zone, points, 0, 4);
   for (std::size_t i = 0; i < points.size(); ++i) {
     ASSERT_EQ(rows[0][i], rows[3][i]);
@@ -639,14 +612,14 @@ TEST(BuiltinZone, ReferenceProfileOfAGeneralDiscEqualsTheRobisRecord) {
 
 TEST(BuiltinZone, SoftValuesStayWithinOneMinusEpsilonAndOne) {
   OpenScene scene;
-  const auto zone = make_preference(
-      std::string("regions: [") + "{name: e, kind: soft, x: 5, y: 5, radius: 2, epsilon: 0.35}," +
-          "{name: s, kind: soft, profile: smooth, shape: polygon, points: " + kUShape +
-          ", epsilon: 0.35, std_dev: 1.5}," +
-          "{name: z, kind: soft, shape: ring, x: 5, y: 5, inner: 1, outer: 3, "
-          "epsilon: 0}," +
-          "{name: h, kind: hard, shape: polygon, points: " + kUShape + "}]",
-      scene.host);
+  const auto zone =
+      make_preference(std::string("regions: [") + "{name: e, kind: soft, x: 5, y: 5, radius: 2, epsilon: 0.35}," +
+                          "{name: s, kind: soft, profile: smooth, shape: polygon, points: " + kUShape +
+                          ", epsilon: 0.35, std_dev: 1.5}," +
+                          "{name: z, kind: soft, shape: ring, x: 5, y: 5, inner: 1, outer: 3, "
+                          "epsilon: 0}," +
+                          "{name: h, kind: hard, shape: polygon, points: " + kUShape + "}]",
+                      scene.host);
   Rng rng(9);
   std::vector<Point> points;
   for (int i = 0; i < 4000; ++i) points.push_back({rng.uniform(-1, 10), rng.uniform(-1, 10)});
@@ -668,8 +641,7 @@ TEST(BuiltinZone, SoftValuesStayWithinOneMinusEpsilonAndOne) {
 TEST(BuiltinZone, UsesTheFirstTwoCoordinatesOfHigherDimensionalSpaces) {
   BoxSpace space(3);
   PluginHost host(&space, std::filesystem::temp_directory_path());
-  const auto zone =
-      make_preference("regions: [{name: d, kind: hard, x: 2, y: 2, radius: 1}]", host);
+  const auto zone = make_preference("regions: [{name: d, kind: hard, x: 2, y: 2, radius: 1}]", host);
   const std::vector<double> configs = {2.0, 2.5, 9.0, 5.0, 5.0, 2.0};
   float out[2];
   zone->evaluate(configs, 3, 0, 1, out, 2);
@@ -681,25 +653,19 @@ TEST(BuiltinZone, UsesTheFirstTwoCoordinatesOfHigherDimensionalSpaces) {
 
 TEST(BuiltinPluginOptions, RingRefusesBadOptionsNamingPluginOptionAndRecord) {
   OpenScene scene;
-  const auto ring = [&](const std::string& yaml) {
-    return [&, yaml] { make_activity("ring", yaml, scene.host); };
-  };
+  const auto ring = [&](const std::string& yaml) { return [&, yaml] { make_activity("ring", yaml, scene.host); }; };
   // Refused by the host from the declarations.
   expect_error(ring("{}"), {"plugin 'ring'", "option 'instances'", "missing"});
-  expect_error(ring("instances: [{name: a, y: 1}]"),
-               {"plugin 'ring'", "record 0 (a)", "field 'x'", "missing"});
+  expect_error(ring("instances: [{name: a, y: 1}]"), {"plugin 'ring'", "record 0 (a)", "field 'x'", "missing"});
   expect_error(ring("instances: [{name: a, x: 1, y: 1, radius: -1}]"),
                {"plugin 'ring'", "record 0 (a)", "field 'radius'", "outside"});
   expect_error(ring("instances: [{name: a, x: 1, y: 1, colour: red}]"),
                {"plugin 'ring'", "record 0 (a)", "unknown field 'colour'"});
-  expect_error(ring("{instances: [], profile: flat}"),
-               {"plugin 'ring'", "option 'profile'", "reference|gaussian"});
-  expect_error(ring("{instances: [], line_of_sight: maybe}"),
-               {"plugin 'ring'", "option 'line_of_sight'"});
+  expect_error(ring("{instances: [], profile: flat}"), {"plugin 'ring'", "option 'profile'", "reference|gaussian"});
+  expect_error(ring("{instances: [], line_of_sight: maybe}"), {"plugin 'ring'", "option 'line_of_sight'"});
   // Refused by the plugin's own checks in create().
   expect_error(ring("instances: [{name: a, x: 1, y: 1}, {name: b, x: 1, y: 1, std_dev: 0}]"),
-               {"plugin 'ring'", "instance 'test'", "option 'instances'", "record 1 (b)",
-                "field 'std_dev'", "> 0"});
+               {"plugin 'ring'", "instance 'test'", "option 'instances'", "record 1 (b)", "field 'std_dev'", "> 0"});
   expect_error(ring("instances: [{name: '', x: 1, y: 1}]"),
                {"plugin 'ring'", "option 'instances'", "record 0", "field 'name'", "empty"});
   expect_error(ring("instances: [{name: a, x: 1, y: 1}, {name: a, x: 2, y: 2}]"),
@@ -708,12 +674,9 @@ TEST(BuiltinPluginOptions, RingRefusesBadOptionsNamingPluginOptionAndRecord) {
 
 TEST(BuiltinPluginOptions, SectorRefusesBadOptionsNamingPluginOptionAndRecord) {
   OpenScene scene;
-  const auto sector = [&](const std::string& yaml) {
-    return [&, yaml] { make_activity("sector", yaml, scene.host); };
-  };
-  expect_error(
-      sector("instances: [{name: a, x: 1, y: 1, arclen: 0}]"),
-      {"plugin 'sector'", "option 'instances'", "record 0 (a)", "field 'arclen'", "(0, 2 pi]"});
+  const auto sector = [&](const std::string& yaml) { return [&, yaml] { make_activity("sector", yaml, scene.host); }; };
+  expect_error(sector("instances: [{name: a, x: 1, y: 1, arclen: 0}]"),
+               {"plugin 'sector'", "option 'instances'", "record 0 (a)", "field 'arclen'", "(0, 2 pi]"});
   expect_error(sector("instances: [{name: a, x: 1, y: 1, arclen: 7}]"),
                {"plugin 'sector'", "record 0 (a)", "field 'arclen'", "outside"});
   expect_error(sector("instances: [{name: a, x: 1, y: 1, angle: 45}]"),
@@ -727,8 +690,7 @@ TEST(BuiltinPluginOptions, ZoneRefusesBadRegionsNamingPluginOptionAndRegion) {
   const auto zone = [&](const std::string& regions) {
     return [&, regions] { make_preference("regions: [" + regions + "]", scene.host); };
   };
-  const auto expect_region_error = [&](const std::string& region,
-                                       std::initializer_list<const char*> more) {
+  const auto expect_region_error = [&](const std::string& region, std::initializer_list<const char*> more) {
     SCOPED_TRACE(region);
     std::vector<const char*> all = {"plugin 'zone'", "option 'regions'", "record 0 (r)"};
     all.insert(all.end(), more.begin(), more.end());
@@ -737,20 +699,16 @@ TEST(BuiltinPluginOptions, ZoneRefusesBadRegionsNamingPluginOptionAndRegion) {
       ADD_FAILURE() << "no error";
     } catch (const Error& e) {
       const std::string msg = e.what();
-      for (const char* f : all)
-        EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
+      for (const char* f : all) EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
       expect_plugin_named_once(msg);
     }
   };
-  expect_region_error("{name: r, kind: medium, radius: 1}",
-                      {"field 'kind'", "hard or soft", "'medium'"});
+  expect_region_error("{name: r, kind: medium, radius: 1}", {"field 'kind'", "hard or soft", "'medium'"});
   expect_region_error("{name: r, kind: hard, shape: star, radius: 1}", {"field 'shape'", "'star'"});
-  expect_region_error("{name: r, kind: soft, profile: steep, radius: 1}",
-                      {"field 'profile'", "'steep'"});
+  expect_region_error("{name: r, kind: soft, profile: steep, radius: 1}", {"field 'profile'", "'steep'"});
   expect_region_error("{name: r, kind: hard, shape: polygon, points: [0, 0, 1, 0]}",
                       {"field 'points'", "at least 3 vertices", "got 2"});
-  expect_region_error("{name: r, kind: hard, shape: polygon, points: [0, 0, 1, 0, 1]}",
-                      {"field 'points'", "pairs"});
+  expect_region_error("{name: r, kind: hard, shape: polygon, points: [0, 0, 1, 0, 1]}", {"field 'points'", "pairs"});
   expect_region_error("{name: r, kind: hard, shape: polygon, points: [0, 0, 1, 1, 2, 2]}",
                       {"field 'points'", "zero area"});
   expect_region_error("{name: r, kind: hard, shape: ring, inner: 2, outer: 2}", {"inner < outer"});
@@ -758,30 +716,20 @@ TEST(BuiltinPluginOptions, ZoneRefusesBadRegionsNamingPluginOptionAndRegion) {
   expect_region_error("{name: r, kind: hard, shape: disc}", {"field 'radius'", "radius > 0"});
   expect_region_error("{name: r, kind: hard, profile: smooth, radius: 1, std_dev: 1}",
                       {"field 'profile'", "'smooth'", "soft"});
-  expect_region_error(
-      "{name: r, kind: soft, profile: reference, shape: ring, inner: 1, outer: 2, std_dev: 1}",
-      {"field 'profile'", "discs only"});
-  expect_region_error("{name: r, kind: soft, profile: smooth, radius: 1}",
-                      {"field 'std_dev'", "> 0", "'smooth'"});
-  expect_region_error("{name: r, kind: soft, profile: reference, radius: 1}",
-                      {"field 'std_dev'", "'reference'"});
+  expect_region_error("{name: r, kind: soft, profile: reference, shape: ring, inner: 1, outer: 2, std_dev: 1}",
+                      {"field 'profile'", "discs only"});
+  expect_region_error("{name: r, kind: soft, profile: smooth, radius: 1}", {"field 'std_dev'", "> 0", "'smooth'"});
+  expect_region_error("{name: r, kind: soft, profile: reference, radius: 1}", {"field 'std_dev'", "'reference'"});
   expect_region_error("{name: r, kind: hard, radius: 1, points: [0, 0, 1, 0, 1, 1]}",
                       {"field 'points'", "only polygons"});
-  expect_region_error("{name: r, kind: soft, radius: 1, epsilon: 1.5}",
-                      {"field 'epsilon'", "outside"});
+  expect_region_error("{name: r, kind: soft, radius: 1, epsilon: 1.5}", {"field 'epsilon'", "outside"});
   expect_region_error("{name: r, radius: 1}", {"field 'kind'", "missing"});
-  expect_error(zone("{name: '', kind: hard, radius: 1}"),
-               {"plugin 'zone'", "record 0", "field 'name'", "empty"});
+  expect_error(zone("{name: '', kind: hard, radius: 1}"), {"plugin 'zone'", "record 0", "field 'name'", "empty"});
   // ROB-IS records and names across options.
-  expect_error(
-      [&] {
-        make_preference("hard_regions: [{name: a, x: 1, y: 1, radius: 0.2, std_dev: 0}]",
-                        scene.host);
-      },
-      {"plugin 'zone'", "option 'hard_regions'", "record 0 (a)", "field 'std_dev'", "> 0"});
-  expect_error(
-      [&] { make_preference("soft_regions: [{name: a, x: 1, y: 1, radius: 0.2}]", scene.host); },
-      {"plugin 'zone'", "option 'soft_regions'", "record 0 (a)", "field 'std_dev'", "missing"});
+  expect_error([&] { make_preference("hard_regions: [{name: a, x: 1, y: 1, radius: 0.2, std_dev: 0}]", scene.host); },
+               {"plugin 'zone'", "option 'hard_regions'", "record 0 (a)", "field 'std_dev'", "> 0"});
+  expect_error([&] { make_preference("soft_regions: [{name: a, x: 1, y: 1, radius: 0.2}]", scene.host); },
+               {"plugin 'zone'", "option 'soft_regions'", "record 0 (a)", "field 'std_dev'", "missing"});
   expect_error(
       [&] {
         make_preference(
@@ -789,8 +737,7 @@ TEST(BuiltinPluginOptions, ZoneRefusesBadRegionsNamingPluginOptionAndRegion) {
             " regions: [{name: a, kind: soft, radius: 1}]}",
             scene.host);
       },
-      {"plugin 'zone'", "option 'regions'", "record 0 (a)",
-       "already used by hard_regions record 0"});
+      {"plugin 'zone'", "option 'regions'", "record 0 (a)", "already used by hard_regions record 0"});
 }
 
 TEST(BuiltinPluginOptions, RingAndZoneCheckTheConfigurationSpace) {
@@ -798,11 +745,9 @@ TEST(BuiltinPluginOptions, RingAndZoneCheckTheConfigurationSpace) {
   PluginHost host3(&space3, "."), host2(&space2, "."), host1(&space1, ".");
   const std::string one = "instances: [{name: a, x: 1, y: 1}]";
   expect_error([&] { make_activity("ring", one, host3); }, {"plugin 'ring'", "2-D", "dimension 3"});
-  expect_error([&] { make_activity("sector", one, host3); },
-               {"plugin 'sector'", "2-D", "dimension 3"});
+  expect_error([&] { make_activity("sector", one, host3); }, {"plugin 'sector'", "2-D", "dimension 3"});
   // A 2-D space without a map has no line-of-sight layer.
-  expect_error([&] { make_activity("ring", one, host2); },
-               {"plugin 'ring'", "option 'line_of_sight'", "false"});
+  expect_error([&] { make_activity("ring", one, host2); }, {"plugin 'ring'", "option 'line_of_sight'", "false"});
   const auto blind = make_activity("ring", "{" + one + ", line_of_sight: false}", host2);
   EXPECT_EQ(value_at(*blind, 0, {2.0, 1.0}), 1.0f);
   expect_error([&] { make_preference("regions: [{name: d, kind: hard, radius: 1}]", host1); },
@@ -825,8 +770,7 @@ TEST(BuiltinPluginOptions, EveryOptionIsDeclaredWithTypeDefaultAndHelp) {
       for (std::uint32_t f = 0; f < d.field_count; ++f) {
         EXPECT_NE(d.fields[f].help, nullptr) << d.name << "." << d.fields[f].name;
         if (d.fields[f].type == TAWS_OPTION_REAL) {
-          EXPECT_LT(d.fields[f].min_value, d.fields[f].max_value)
-              << d.name << "." << d.fields[f].name;
+          EXPECT_LT(d.fields[f].min_value, d.fields[f].max_value) << d.name << "." << d.fields[f].name;
         }
       }
     }
@@ -840,12 +784,10 @@ TEST(BuiltinPluginBoundary, EntryPointsRefuseAnotherAbiVersionWithAMessage) {
     SCOPED_TRACE(module);
     void* handle = ::dlopen(plugin_file(module).c_str(), RTLD_NOW | RTLD_LOCAL);
     ASSERT_NE(handle, nullptr) << ::dlerror();
-    const auto entry =
-        reinterpret_cast<taws_plugin_entry_fn>(::dlsym(handle, TAWS_PLUGIN_ENTRY_SYMBOL));
+    const auto entry = reinterpret_cast<taws_plugin_entry_fn>(::dlsym(handle, TAWS_PLUGIN_ENTRY_SYMBOL));
     ASSERT_NE(entry, nullptr);
     PluginError error;
-    taws_plugin_query query{sizeof(taws_plugin_query), TAWS_ABI_VERSION + 1, PluginHost::api(),
-                            error.handle()};
+    taws_plugin_query query{sizeof(taws_plugin_query), TAWS_ABI_VERSION + 1, PluginHost::api(), error.handle()};
     const taws_plugin_library* library = nullptr;
     EXPECT_EQ(entry(&query, &library), TAWS_STATUS_ABI_MISMATCH);
     EXPECT_EQ(library, nullptr);
@@ -864,9 +806,8 @@ TEST(BuiltinPluginBoundary, MalformedCallsReturnAStatusAndAMessage) {
   OpenScene scene;
   const PluginTemplateRef ref = activity_template("ring");
   const auto* t = static_cast<const taws_activity_template*>(ref.table);
-  const PluginOptions options =
-      PluginOptions::parse(ref.options(), ref.option_count(),
-                           test::yaml_value("instances: [{name: a, x: 1, y: 1}]"), "ring", "test", ".");
+  const PluginOptions options = PluginOptions::parse(
+      ref.options(), ref.option_count(), test::yaml_value("instances: [{name: a, x: 1, y: 1}]"), "ring", "test", ".");
   PluginError error;
   const taws_create_args args{sizeof(taws_create_args), PluginHost::api(), scene.host.handle(),
                               options.handle(),         "direct",          error.handle()};

@@ -21,13 +21,13 @@
 #include <thread>
 #include <vector>
 
+#include "support/TestSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/core/Error.h"
 #include "taws/core/Random.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/plugins/PluginLoader.h"
 #include "taws/plugins/PluginOptions.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -130,18 +130,15 @@ constexpr std::uint8_t kUnknownPixel = 255;
 
 struct ConformanceScene {
   ConformanceScene()
-      : checker(test::make_grid(kMapCells, kMapCells, kMapResolution, kWalls)),
-        host(&checker, dir.path()) {
+      : checker(test::make_grid(kMapCells, kMapCells, kMapResolution, kWalls)), host(&checker, dir.path()) {
     std::vector<std::uint8_t> pixels;
     for (std::uint32_t y = 0; y < kLayerPixels; ++y)
       for (std::uint32_t x = 0; x < kLayerPixels; ++x)
-        pixels.push_back((x * 7 + y * 3) % 17 == 0 ? kUnknownPixel
-                                                   : std::uint8_t((x * 5 + y * 3) % 101));
+        pixels.push_back((x * 7 + y * 3) % 17 == 0 ? kUnknownPixel : std::uint8_t((x * 5 + y * 3) % 101));
     test::write_pgm(dir / "layer.pgm", kLayerPixels, kLayerPixels, pixels);
-    test::write_text(
-        dir / "layer.yaml",
-        "image: layer.pgm\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\nmode: raw\nnegate: 0\n"
-        "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+    test::write_text(dir / "layer.yaml",
+                     "image: layer.pgm\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\nmode: raw\nnegate: 0\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   }
   test::TempDir dir;
   GridCollisionChecker checker;
@@ -165,8 +162,7 @@ PluginTemplateRef template_of(const PluginCase& c) {
 // Bit patterns, so that -0.0 != 0.0 and NaN == NaN of the same payload.
 std::vector<std::uint32_t> bits(const std::vector<float>& v) {
   std::vector<std::uint32_t> out(v.size());
-  std::transform(v.begin(), v.end(), out.begin(),
-                 [](float f) { return std::bit_cast<std::uint32_t>(f); });
+  std::transform(v.begin(), v.end(), out.begin(), [](float f) { return std::bit_cast<std::uint32_t>(f); });
   return out;
 }
 
@@ -186,8 +182,7 @@ std::vector<double> test_points() {
     for (double y = -kMargin; y <= kMapSize + kMargin; y += kLattice) p.insert(p.end(), {x, y});
   Rng rng(7);
   for (std::size_t i = 0; i < kRandomPoints; ++i)
-    p.insert(p.end(), {rng.uniform(-kMargin, kMapSize + kMargin),
-                       rng.uniform(-kMargin, kMapSize + kMargin)});
+    p.insert(p.end(), {rng.uniform(-kMargin, kMapSize + kMargin), rng.uniform(-kMargin, kMapSize + kMargin)});
   return p;
 }
 
@@ -201,15 +196,12 @@ class ScoringConformance : public ::testing::TestWithParam<PluginCase> {
     const PluginCase& c = GetParam();
     const Value options = test::yaml_value(c.options);
     if (c.kind == PluginKind::activity)
-      return std::make_unique<ActivityPlugin>(template_of(c), c.label, options, scene().host,
-                                              "conformance");
-    return std::make_unique<PreferencePlugin>(template_of(c), c.label, options, scene().host,
-                                              "conformance");
+      return std::make_unique<ActivityPlugin>(template_of(c), c.label, options, scene().host, "conformance");
+    return std::make_unique<PreferencePlugin>(template_of(c), c.label, options, scene().host, "conformance");
   }
 
   // All functions at `configs`: out[j * n + i].
-  static std::vector<float> evaluate_all(const ScoringPlugin& p,
-                                         const std::vector<double>& configs) {
+  static std::vector<float> evaluate_all(const ScoringPlugin& p, const std::vector<double>& configs) {
     const std::size_t n = configs.size() / kDim, f = p.function_count();
     std::vector<float> out(f * n);
     p.evaluate(configs, kDim, 0, f, out.data(), n);
@@ -231,8 +223,7 @@ TEST_P(ScoringConformance, HasFunctionsWithIdsAndNames) {
       ids.insert(i.id);
     }
   } else {
-    for (const PreferenceInstance& i :
-         static_cast<const PreferencePlugin&>(*plugin_).preferences()) {
+    for (const PreferenceInstance& i : static_cast<const PreferencePlugin&>(*plugin_).preferences()) {
       EXPECT_FALSE(i.name.empty());
       ids.insert(i.id);
     }
@@ -259,8 +250,7 @@ TEST_P(ScoringConformance, BatchEqualsOneAtATimeBitForBit) {
     for (std::size_t j = 1; j < f; ++j) {
       const std::vector<float> row(rows.begin() + std::ptrdiff_t((j - 1) * stride),
                                    rows.begin() + std::ptrdiff_t((j - 1) * stride + n));
-      const std::vector<float> want(batch.begin() + std::ptrdiff_t(j * n),
-                                    batch.begin() + std::ptrdiff_t((j + 1) * n));
+      const std::vector<float> want(batch.begin() + std::ptrdiff_t(j * n), batch.begin() + std::ptrdiff_t((j + 1) * n));
       EXPECT_EQ(bits(row), bits(want)) << "function " << j;
       for (std::size_t pad = n; pad < stride; ++pad)
         EXPECT_EQ(rows[(j - 1) * stride + pad], -7.0f) << "wrote past its row";
@@ -288,8 +278,7 @@ TEST_P(ScoringConformance, ValuesAreInRangeAndInformative) {
     }
   }
   // The representative options must exercise the plugin, not only its default value.
-  EXPECT_GT(distinct.size(), 1u)
-      << "every value is the same: pick options whose functions vary over the map";
+  EXPECT_GT(distinct.size(), 1u) << "every value is the same: pick options whose functions vary over the map";
 }
 
 TEST_P(ScoringConformance, ConcurrentEvaluationEqualsSerial) {
@@ -337,9 +326,8 @@ TEST_P(ScoringConformance, DeclaredPrimitivesEqualEvaluateBitForBit) {
   EXPECT_EQ(bits(host), bits(own));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Plugins, ScoringConformance,
-    ::testing::ValuesIn(cases_of({PluginKind::activity, PluginKind::preference})), case_name);
+INSTANTIATE_TEST_SUITE_P(Plugins, ScoringConformance,
+                         ::testing::ValuesIn(cases_of({PluginKind::activity, PluginKind::preference})), case_name);
 
 // ------------------------------------------------------------- collision --
 
@@ -350,8 +338,8 @@ class CollisionConformance : public ::testing::TestWithParam<PluginCase> {
  protected:
   void SetUp() override {
     const PluginCase& c = GetParam();
-    checker_ = std::make_unique<PluginCollisionChecker>(
-        template_of(c), c.label, test::yaml_value(c.options), scene().dir.path(), "conformance");
+    checker_ = std::make_unique<PluginCollisionChecker>(template_of(c), c.label, test::yaml_value(c.options),
+                                                        scene().dir.path(), "conformance");
     dim_ = checker_->dimension();
     Rng rng(11);
     from_ = draw(rng);
@@ -372,8 +360,8 @@ class CollisionConformance : public ::testing::TestWithParam<PluginCase> {
       const bool outside = rng.uniform() < kOutside;
       for (std::size_t d = 0; d < dim_; ++d) {
         const double span = b.upper[d] - b.lower[d];
-        q[i * dim_ + d] = outside ? rng.uniform(b.lower[d] - span, b.upper[d] + span)
-                                  : rng.uniform(b.lower[d], b.upper[d]);
+        q[i * dim_ + d] =
+            outside ? rng.uniform(b.lower[d] - span, b.upper[d] + span) : rng.uniform(b.lower[d], b.upper[d]);
       }
     }
     return q;
@@ -384,8 +372,7 @@ class CollisionConformance : public ::testing::TestWithParam<PluginCase> {
     checker_->check_points(q, v);
     return v;
   }
-  std::vector<std::uint8_t> motions(const std::vector<double>& a,
-                                    const std::vector<double>& b) const {
+  std::vector<std::uint8_t> motions(const std::vector<double>& a, const std::vector<double>& b) const {
     std::vector<std::uint8_t> v(a.size() / dim_);
     checker_->check_motions(a, b, v);
     return v;
@@ -479,8 +466,8 @@ TEST_P(CollisionConformance, BatchedMotionCostsEqualSingleDistances) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Plugins, CollisionConformance,
-                         ::testing::ValuesIn(cases_of({PluginKind::collision})), case_name);
+INSTANTIATE_TEST_SUITE_P(Plugins, CollisionConformance, ::testing::ValuesIn(cases_of({PluginKind::collision})),
+                         case_name);
 
 // ---------------------------------------------------------- declarations --
 
@@ -500,14 +487,13 @@ taws_option_decl as_option(const taws_field_decl& f) {
 }
 
 bool numeric(taws_option_type t) {
-  return t == TAWS_OPTION_INT || t == TAWS_OPTION_REAL || t == TAWS_OPTION_REAL_LIST ||
-         t == TAWS_OPTION_RECORDS;
+  return t == TAWS_OPTION_INT || t == TAWS_OPTION_REAL || t == TAWS_OPTION_REAL_LIST || t == TAWS_OPTION_RECORDS;
 }
 
 // Help text, a default that the host accepts, and real bounds (never the
 // host's (0, 0) = unbounded) for numbers, lists and record sets.
-void expect_sensible(const char* name, taws_option_type type, const char* default_value, double lo,
-                     double hi, const char* help, const taws_option_decl& as_decl) {
+void expect_sensible(const char* name, taws_option_type type, const char* default_value, double lo, double hi,
+                     const char* help, const taws_option_decl& as_decl) {
   SCOPED_TRACE(std::string("option or field '") + (name ? name : "(null)") + "'");
   ASSERT_NE(name, nullptr);
   EXPECT_NE(*name, '\0');
@@ -518,8 +504,7 @@ void expect_sensible(const char* name, taws_option_type type, const char* defaul
     EXPECT_LT(lo, hi) << "unbounded or empty range";
   }
   if (default_value) {
-    EXPECT_NO_THROW(PluginOptions::parse(&as_decl, 1, Value(), "conformance", "default",
-                                         scene().dir.path()))
+    EXPECT_NO_THROW(PluginOptions::parse(&as_decl, 1, Value(), "conformance", "default", scene().dir.path()))
         << "the default '" << default_value << "' does not validate";
   }
   EXPECT_FALSE(describe_option(as_decl).empty());
@@ -543,8 +528,7 @@ TEST_P(DeclarationConformance, EveryOptionHasHelpADefaultThatValidatesAndBounds)
     }
     if (d.choices && d.default_value) {
       // The default is one of the choices (the host accepts it, above).
-      EXPECT_NE(std::string(d.choices).find(YAML::Load(d.default_value).as<std::string>()),
-                std::string::npos);
+      EXPECT_NE(std::string(d.choices).find(YAML::Load(d.default_value).as<std::string>()), std::string::npos);
     }
     if (d.type != TAWS_OPTION_RECORDS) {
       EXPECT_EQ(d.field_count, 0u) << d.name;
@@ -558,8 +542,7 @@ TEST_P(DeclarationConformance, EveryOptionHasHelpADefaultThatValidatesAndBounds)
       EXPECT_EQ(fd.struct_size, sizeof(taws_field_decl));
       EXPECT_NE(fd.type, TAWS_OPTION_RECORDS);
       EXPECT_NE(fd.type, TAWS_OPTION_PATH);
-      expect_sensible(fd.name, fd.type, fd.default_value, fd.min_value, fd.max_value, fd.help,
-                      as_option(fd));
+      expect_sensible(fd.name, fd.type, fd.default_value, fd.min_value, fd.max_value, fd.help, as_option(fd));
       if (fd.name) {
         EXPECT_TRUE(fields.insert(fd.name).second) << "two fields named " << fd.name;
       }

@@ -15,13 +15,13 @@
 #include <thread>
 #include <vector>
 
+#include "support/TestSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/core/Error.h"
 #include "taws/core/Random.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/plugins/PluginLoader.h"
 #include "taws/roadmap/RoadmapBuilder.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -61,8 +61,7 @@ std::size_t occurrences(const std::string& text, const std::string& what) {
 }
 
 // Evaluates function `fn` of a scoring plugin at 2-D points.
-std::vector<float> evaluate(const ScoringPlugin& p,
-                            const std::vector<std::array<double, 2>>& points, std::size_t fn) {
+std::vector<float> evaluate(const ScoringPlugin& p, const std::vector<std::array<double, 2>>& points, std::size_t fn) {
   std::vector<double> configs;
   for (const auto& q : points) configs.insert(configs.end(), q.begin(), q.end());
   std::vector<float> out(points.size());
@@ -86,14 +85,12 @@ void expect_thread_safe(const ScoringPlugin& p, double x0, double x1, double y0,
       b.push_back(rng.uniform(y0, y1));
     }
   std::vector<std::vector<float>> serial(kThreads, std::vector<float>(fns * kBatch));
-  for (std::size_t t = 0; t < kThreads; ++t)
-    p.evaluate(batches[t], 2, 0, fns, serial[t].data(), kBatch);
+  for (std::size_t t = 0; t < kThreads; ++t) p.evaluate(batches[t], 2, 0, fns, serial[t].data(), kBatch);
   std::vector<std::vector<float>> parallel(kThreads, std::vector<float>(fns * kBatch));
   std::vector<std::thread> threads;
   for (std::size_t t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
-      for (int rep = 0; rep < 20; ++rep)
-        p.evaluate(batches[t], 2, 0, fns, parallel[t].data(), kBatch);
+      for (int rep = 0; rep < 20; ++rep) p.evaluate(batches[t], 2, 0, fns, parallel[t].data(), kBatch);
     });
   }
   for (auto& th : threads) th.join();
@@ -112,44 +109,36 @@ void expect_thread_safe(const ScoringPlugin& p, double x0, double x1, double y0,
 constexpr double kLayerRes = 0.5, kLayerX = 1.0, kLayerY = 2.0, kLayerYaw = kPi / 2;
 
 // World point at (u, v) cells in the layer's frame (u along its x axis).
-std::array<double, 2> layer_point(double u, double v, double yaw = kLayerYaw, double ox = kLayerX,
-                                  double oy = kLayerY, double res = kLayerRes) {
+std::array<double, 2> layer_point(double u, double v, double yaw = kLayerYaw, double ox = kLayerX, double oy = kLayerY,
+                                  double res = kLayerRes) {
   const double lx = u * res, ly = v * res;
-  return {ox + std::cos(yaw) * lx - std::sin(yaw) * ly,
-          oy + std::sin(yaw) * lx + std::cos(yaw) * ly};
+  return {ox + std::cos(yaw) * lx - std::sin(yaw) * ly, oy + std::sin(yaw) * lx + std::cos(yaw) * ly};
 }
 
 class GridLayerTest : public ::testing::Test {
  protected:
   void SetUp() override {
     test::write_pgm(dir_ / "layer.pgm", 4, 3, {0, 10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 255});
-    test::write_text(
-        dir_ / "layer.yaml",
-        "image: layer.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 1.5707963267948966]\nmode: raw\n"
-        "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+    test::write_text(dir_ / "layer.yaml",
+                     "image: layer.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 1.5707963267948966]\nmode: raw\n"
+                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
     // A trinary layer (map_saver colours): free, occupied, unknown (205), free.
     test::write_pgm(dir_ / "tri.pgm", 2, 2, {254, 0, 205, 254});
-    test::write_text(
-        dir_ / "tri.yaml",
-        "image: tri.pgm\nresolution: 1.0\norigin: [-1.0, -1.0, 0.0]\nmode: trinary\nnegate: 0\n"
-        "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+    test::write_text(dir_ / "tri.yaml",
+                     "image: tri.pgm\nresolution: 1.0\norigin: [-1.0, -1.0, 0.0]\nmode: trinary\nnegate: 0\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
     // The robot's map: 5 m x 5 m at 0.05 m, its own origin; unrelated to the layer's cells.
-    scene_ = std::make_unique<GridCollisionChecker>(
-        test::make_grid(100, 100, 0.05, {}, Pose2{-2.5, -0.5, 0.0}));
+    scene_ = std::make_unique<GridCollisionChecker>(test::make_grid(100, 100, 0.05, {}, Pose2{-2.5, -0.5, 0.0}));
     host_ = std::make_unique<PluginHost>(scene_.get(), dir_.path());
   }
 
-  std::unique_ptr<PreferencePlugin> preference(const std::string& yaml,
-                                               const std::string& instance = "layer") {
-    return std::make_unique<PreferencePlugin>(
-        find(PluginKind::preference, "grid_preference", "taws_grid_layer"), instance,
-        test::yaml_value(yaml), *host_, "test");
+  std::unique_ptr<PreferencePlugin> preference(const std::string& yaml, const std::string& instance = "layer") {
+    return std::make_unique<PreferencePlugin>(find(PluginKind::preference, "grid_preference", "taws_grid_layer"),
+                                              instance, test::yaml_value(yaml), *host_, "test");
   }
-  std::unique_ptr<ActivityPlugin> activity(const std::string& yaml,
-                                           const std::string& instance = "layer") {
-    return std::make_unique<ActivityPlugin>(
-        find(PluginKind::activity, "grid_activity", "taws_grid_layer"), instance, test::yaml_value(yaml),
-        *host_, "test");
+  std::unique_ptr<ActivityPlugin> activity(const std::string& yaml, const std::string& instance = "layer") {
+    return std::make_unique<ActivityPlugin>(find(PluginKind::activity, "grid_activity", "taws_grid_layer"), instance,
+                                            test::yaml_value(yaml), *host_, "test");
   }
 
   test::TempDir dir_;
@@ -158,8 +147,7 @@ class GridLayerTest : public ::testing::Test {
 };
 
 TEST_F(GridLayerTest, ActivityReadsTheCellHoldingThePointInTheLayersOwnFrame) {
-  const auto a =
-      activity("{map: layer.yaml, name: dock, activity_name: charge at dock, duration: 12}");
+  const auto a = activity("{map: layer.yaml, name: dock, activity_name: charge at dock, duration: 12}");
   ASSERT_EQ(a->activities().size(), 1u);
   EXPECT_EQ(a->activities()[0].id, "dock");
   EXPECT_EQ(a->activities()[0].name, "charge at dock");
@@ -171,15 +159,12 @@ TEST_F(GridLayerTest, ActivityReadsTheCellHoldingThePointInTheLayersOwnFrame) {
   // Cell (2, 2): layer (1.25, 1.25) -> world (-0.25, 3.25).
   EXPECT_NEAR(evaluate_at(*a, -0.25, 3.25), 0.2f, 1e-6);
   // Every cell, sampled near its corners (nearest cell, not interpolation).
-  const float expected[3][4] = {
-      {0.8f, 0.9f, 1.0f, -1.0f}, {0.4f, 0.5f, 0.6f, 0.7f}, {0.0f, 0.1f, 0.2f, 0.3f}};
+  const float expected[3][4] = {{0.8f, 0.9f, 1.0f, -1.0f}, {0.4f, 0.5f, 0.6f, 0.7f}, {0.0f, 0.1f, 0.2f, 0.3f}};
   for (int j = 0; j < 3; ++j) {
     for (int i = 0; i < 4; ++i) {
-      for (const auto& [du, dv] :
-           {std::pair{0.02, 0.02}, {0.98, 0.02}, {0.02, 0.98}, {0.98, 0.98}, {0.5, 0.5}}) {
+      for (const auto& [du, dv] : {std::pair{0.02, 0.02}, {0.98, 0.02}, {0.02, 0.98}, {0.98, 0.98}, {0.5, 0.5}}) {
         const auto p = layer_point(i + du, j + dv);
-        const float want =
-            expected[j][i] < 0 ? 0.0f : expected[j][i];  // unknown -> option unknown (0)
+        const float want = expected[j][i] < 0 ? 0.0f : expected[j][i];  // unknown -> option unknown (0)
         EXPECT_NEAR(evaluate_at(*a, p[0], p[1]), want, 1e-6) << "cell " << i << "," << j;
       }
     }
@@ -230,8 +215,7 @@ TEST_F(GridLayerTest, ThresholdModeForbidsCellsAtOrAboveTheThreshold) {
       EXPECT_EQ(evaluate_at(*p, c[0], c[1]), expected[j][i]) << "cell " << i << "," << j;
     }
   }
-  const auto strict =
-      preference("{map: layer.yaml, kind: hard, mode: threshold, threshold: 0.5, unknown: 0}");
+  const auto strict = preference("{map: layer.yaml, kind: hard, mode: threshold, threshold: 0.5, unknown: 0}");
   const auto unknown = layer_point(3.5, 0.5);
   EXPECT_EQ(evaluate_at(*strict, unknown[0], unknown[1]), 0.0f);
 }
@@ -256,13 +240,11 @@ TEST_F(GridLayerTest, UnknownAndOutsideCellsTakeTheirOptions) {
 TEST_F(GridLayerTest, LookUpUsesTheLayersYawAndResolutionNotTheRobotMaps) {
   // The same image with another origin, a non-right yaw and 0.3 m cells.
   const double yaw = 0.6, ox = 0.2, oy = 0.1, res = 0.3;
-  test::write_text(
-      dir_ / "turned.yaml",
-      "image: layer.pgm\nresolution: 0.3\norigin: [0.2, 0.1, 0.6]\nmode: raw\nnegate: 0\n"
-      "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  test::write_text(dir_ / "turned.yaml",
+                   "image: layer.pgm\nresolution: 0.3\norigin: [0.2, 0.1, 0.6]\nmode: raw\nnegate: 0\n"
+                   "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   const auto a = activity("{map: turned.yaml}");
-  const float expected[3][4] = {
-      {0.8f, 0.9f, 1.0f, 0.0f}, {0.4f, 0.5f, 0.6f, 0.7f}, {0.0f, 0.1f, 0.2f, 0.3f}};
+  const float expected[3][4] = {{0.8f, 0.9f, 1.0f, 0.0f}, {0.4f, 0.5f, 0.6f, 0.7f}, {0.0f, 0.1f, 0.2f, 0.3f}};
   Rng rng(7);
   std::vector<std::array<double, 2>> points;
   std::vector<float> want;
@@ -291,8 +273,7 @@ TEST_F(GridLayerTest, EvaluationIsThreadSafe) {
 
 TEST_F(GridLayerTest, RefusesContradictoryOrMissingOptionsNamingTheField) {
   EXPECT_NE(error_of([&] { preference("{kind: soft}"); }).find("'map'"), std::string::npos);
-  EXPECT_NE(error_of([&] { preference("{map: nowhere.yaml}"); }).find("not found"),
-            std::string::npos);
+  EXPECT_NE(error_of([&] { preference("{map: nowhere.yaml}"); }).find("not found"), std::string::npos);
   const std::string mode = error_of([&] { preference("{map: layer.yaml, kind: hard}"); });
   EXPECT_NE(mode.find("'mode'"), std::string::npos) << mode;
   EXPECT_NE(mode.find("'layer'"), std::string::npos) << mode;  // the instance
@@ -300,19 +281,14 @@ TEST_F(GridLayerTest, RefusesContradictoryOrMissingOptionsNamingTheField) {
   const std::string unknown =
       error_of([&] { preference("{map: layer.yaml, kind: hard, mode: threshold, unknown: 0.5}"); });
   EXPECT_NE(unknown.find("'unknown'"), std::string::npos) << unknown;
-  const std::string floor =
-      error_of([&] { preference("{map: layer.yaml, kind: hard, mode: threshold, floor: 0.2}"); });
+  const std::string floor = error_of([&] { preference("{map: layer.yaml, kind: hard, mode: threshold, floor: 0.2}"); });
   EXPECT_NE(floor.find("'floor'"), std::string::npos) << floor;
-  EXPECT_NE(
-      error_of([&] { preference("{map: layer.yaml, mode: gradient}"); }).find("cost|threshold"),
-      std::string::npos);
-  EXPECT_NE(error_of([&] { preference("{map: layer.yaml, floor: 1.5}"); }).find("'floor'"),
+  EXPECT_NE(error_of([&] { preference("{map: layer.yaml, mode: gradient}"); }).find("cost|threshold"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { activity("{map: layer.yaml, duration: -1}"); }).find("'duration'"),
-            std::string::npos);
+  EXPECT_NE(error_of([&] { preference("{map: layer.yaml, floor: 1.5}"); }).find("'floor'"), std::string::npos);
+  EXPECT_NE(error_of([&] { activity("{map: layer.yaml, duration: -1}"); }).find("'duration'"), std::string::npos);
   // A file that is not a map.
-  test::write_text(dir_ / "broken.yaml",
-                   "image: missing.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n");
+  test::write_text(dir_ / "broken.yaml", "image: missing.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n");
   EXPECT_FALSE(error_of([&] { activity("{map: broken.yaml}"); }).empty());
 }
 
@@ -332,17 +308,13 @@ class RcllMachineTest : public ::testing::Test {
     host_ = std::make_unique<PluginHost>(scene_.get(), dir_.path());
   }
 
-  std::unique_ptr<ActivityPlugin> machines(const std::string& yaml,
-                                           const PluginHost* host = nullptr) {
-    return std::make_unique<ActivityPlugin>(
-        find(PluginKind::activity, "rcll_machine", "taws_rcll_machine"), "field", test::yaml_value(yaml),
-        host ? *host : *host_, "test");
+  std::unique_ptr<ActivityPlugin> machines(const std::string& yaml, const PluginHost* host = nullptr) {
+    return std::make_unique<ActivityPlugin>(find(PluginKind::activity, "rcll_machine", "taws_rcll_machine"), "field",
+                                            test::yaml_value(yaml), host ? *host : *host_, "test");
   }
 
   // omega of activity `fn` at (x, y).
-  static float at(const ActivityPlugin& a, std::size_t fn, double x, double y) {
-    return evaluate_at(a, x, y, fn);
-  }
+  static float at(const ActivityPlugin& a, std::size_t fn, double x, double y) { return evaluate_at(a, x, y, fn); }
 
   test::TempDir dir_;
   std::unique_ptr<GridCollisionChecker> scene_;
@@ -354,8 +326,7 @@ constexpr const char* kThreeMachines =
     " {name: M3, x: 15, y: 5, input: -y, type: CS}]}";
 
 TEST_F(RcllMachineTest, EachMachineGivesPutAtInputAndPickAtOutput) {
-  const auto a =
-      machines(std::string(kThreeMachines).insert(1, "put_duration: 5, pick_duration: 7, "));
+  const auto a = machines(std::string(kThreeMachines).insert(1, "put_duration: 5, pick_duration: 7, "));
   ASSERT_EQ(a->activities().size(), 6u);
   const char* ids[] = {"M1.input", "M1.output", "M2.input", "M2.output", "M3.input", "M3.output"};
   const char* names[] = {"put M1 input",   "pick M1 output", "put M2 input",
@@ -472,10 +443,9 @@ TEST_F(RcllMachineTest, EvaluationIsThreadSafe) {
 }
 
 TEST_F(RcllMachineTest, ReadsFlatMachineRecordsFromAFile) {
-  test::write_text(
-      dir_ / "field.yaml",
-      "machines:\n  - {name: C-BS, x: 5, y: 5, yaw: 0, width: 0.7, depth: 0.35, input: +y}\n"
-      "  - {name: C-DS, x: 10, y: 5, yaw: 1.5707963267948966, input: -y}\n");
+  test::write_text(dir_ / "field.yaml",
+                   "machines:\n  - {name: C-BS, x: 5, y: 5, yaw: 0, width: 0.7, depth: 0.35, input: +y}\n"
+                   "  - {name: C-DS, x: 10, y: 5, yaw: 1.5707963267948966, input: -y}\n");
   const auto a = machines("{machines: {file: field.yaml}}");  // default key: machines
   ASSERT_EQ(a->activities().size(), 4u);
   EXPECT_EQ(a->activities()[2].id, "C-DS.input");
@@ -485,25 +455,21 @@ TEST_F(RcllMachineTest, ReadsFlatMachineRecordsFromAFile) {
 }
 
 TEST_F(RcllMachineTest, RefusesBadMachinesAndOptionsNamingTheField) {
-  const std::string side =
-      error_of([&] { machines("{machines: [{name: M1, x: 5, y: 5, input: +x}]}"); });
+  const std::string side = error_of([&] { machines("{machines: [{name: M1, x: 5, y: 5, input: +x}]}"); });
   EXPECT_NE(side.find("'input'"), std::string::npos) << side;
   EXPECT_NE(side.find("M1"), std::string::npos) << side;
   EXPECT_NE(side.find("'field'"), std::string::npos) << side;  // the instance
   EXPECT_EQ(occurrences(side, "'field'"), 1u) << side;
-  const std::string twice =
-      error_of([&] { machines("{machines: [{name: M1, x: 5, y: 5}, {name: M1, x: 8, y: 5}]}"); });
+  const std::string twice = error_of([&] { machines("{machines: [{name: M1, x: 5, y: 5}, {name: M1, x: 8, y: 5}]}"); });
   EXPECT_NE(twice.find("two machines named 'M1'"), std::string::npos) << twice;
   const std::string spaces = error_of([&] { machines("{machines: [{name: 'M 1', x: 5, y: 5}]}"); });
   EXPECT_NE(spaces.find("white space"), std::string::npos) << spaces;
-  const std::string reach = error_of(
-      [&] { machines("{reach: 0.2, standoff_min: 0.3, machines: [{name: M1, x: 5, y: 5}]}"); });
+  const std::string reach =
+      error_of([&] { machines("{reach: 0.2, standoff_min: 0.3, machines: [{name: M1, x: 5, y: 5}]}"); });
   EXPECT_NE(reach.find("'standoff_min'"), std::string::npos) << reach;
-  EXPECT_NE(error_of([&] { machines("{machines: [{name: M1, y: 5}]}"); }).find("'x'"),
+  EXPECT_NE(error_of([&] { machines("{machines: [{name: M1, y: 5}]}"); }).find("'x'"), std::string::npos);
+  EXPECT_NE(error_of([&] { machines("{machines: [{name: M1, x: 5, y: 5, depth: 0}]}"); }).find("'depth'"),
             std::string::npos);
-  EXPECT_NE(
-      error_of([&] { machines("{machines: [{name: M1, x: 5, y: 5, depth: 0}]}"); }).find("'depth'"),
-      std::string::npos);
   EXPECT_NE(error_of([&] { machines("{}"); }).find("'machines'"), std::string::npos);
 }
 
@@ -515,8 +481,7 @@ class FreeSquare final : public CollisionChecker {
   void check_points(std::span<const double>, std::span<std::uint8_t> valid) const override {
     std::fill(valid.begin(), valid.end(), std::uint8_t(1));
   }
-  void check_motions(std::span<const double>, std::span<const double>,
-                     std::span<std::uint8_t> valid) const override {
+  void check_motions(std::span<const double>, std::span<const double>, std::span<std::uint8_t> valid) const override {
     std::fill(valid.begin(), valid.end(), std::uint8_t(1));
   }
   std::string describe() const override { return "free square"; }
@@ -558,8 +523,7 @@ struct ArmModel {
     std::vector<double> absolute(k());
     for (std::size_t i = 0; i < k(); ++i) absolute[i] = (i ? absolute[i - 1] : 0.0) + q[i];
     for (std::size_t i = 0; i < k(); ++i) {
-      p.push_back({p.back()[0] + lengths[i] * std::cos(absolute[i]),
-                   p.back()[1] + lengths[i] * std::sin(absolute[i])});
+      p.push_back({p.back()[0] + lengths[i] * std::cos(absolute[i]), p.back()[1] + lengths[i] * std::sin(absolute[i])});
     }
     return p;
   }
@@ -568,8 +532,7 @@ struct ArmModel {
   static double point_segment(const std::array<double, 2>& c, const std::array<double, 2>& a,
                               const std::array<double, 2>& b) {
     const double vx = b[0] - a[0], vy = b[1] - a[1];
-    const double t =
-        std::clamp(((c[0] - a[0]) * vx + (c[1] - a[1]) * vy) / (vx * vx + vy * vy), 0.0, 1.0);
+    const double t = std::clamp(((c[0] - a[0]) * vx + (c[1] - a[1]) * vy) / (vx * vx + vy * vy), 0.0, 1.0);
     return std::hypot(a[0] + t * vx - c[0], a[1] + t * vy - c[1]);
   }
   // Distance between segments ab and cd: 0 when they cross (solved
@@ -583,8 +546,7 @@ struct ArmModel {
       const double u = ((c[0] - a[0]) * ry - (c[1] - a[1]) * rx) / den;
       if (t >= 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0) return 0.0;
     }
-    return std::min({point_segment(a, c, d), point_segment(b, c, d), point_segment(c, a, b),
-                     point_segment(d, a, b)});
+    return std::min({point_segment(a, c, d), point_segment(b, c, d), point_segment(c, a, b), point_segment(d, a, b)});
   }
 
   // The least clearance (distance minus allowed distance) over every pair
@@ -619,8 +581,7 @@ struct ArmModel {
     return m;
   }
   // The number of intervals of the plugin's documented discretisation.
-  static std::uint64_t plugin_steps(const double* a, const double* b, std::size_t k,
-                                    double resolution) {
+  static std::uint64_t plugin_steps(const double* a, const double* b, std::size_t k, double resolution) {
     double largest = 0.0;
     for (std::size_t i = 0; i < k; ++i) largest = std::max(largest, std::abs(b[i] - a[i]));
     return static_cast<std::uint64_t>(std::ceil(largest / resolution));
@@ -629,14 +590,12 @@ struct ArmModel {
   std::string yaml(double resolution = 0.02) const {
     std::string s = "{links: " + std::to_string(k()) + ", link_lengths: [";
     for (std::size_t i = 0; i < k(); ++i) s += (i ? ", " : "") + format(lengths[i]);
-    s += "], base_x: " + format(base_x) + ", base_y: " + format(base_y) +
-         ", link_radius: " + format(link_radius) +
-         ", self_collision: " + (self_collision ? "true" : "false") +
-         ", resolution: " + format(resolution) + ", joint_min: " + format(lo) +
-         ", joint_max: " + format(hi) + ", obstacles: [";
+    s += "], base_x: " + format(base_x) + ", base_y: " + format(base_y) + ", link_radius: " + format(link_radius) +
+         ", self_collision: " + (self_collision ? "true" : "false") + ", resolution: " + format(resolution) +
+         ", joint_min: " + format(lo) + ", joint_max: " + format(hi) + ", obstacles: [";
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
-      s += (i ? ", " : "") + std::string("{x: ") + format(obstacles[i].x) +
-           ", y: " + format(obstacles[i].y) + ", radius: " + format(obstacles[i].r) + "}";
+      s += (i ? ", " : "") + std::string("{x: ") + format(obstacles[i].x) + ", y: " + format(obstacles[i].y) +
+           ", radius: " + format(obstacles[i].r) + "}";
     }
     return s + "]}";
   }
@@ -647,11 +606,9 @@ struct ArmModel {
   }
 };
 
-std::unique_ptr<PluginCollisionChecker> arm_checker(const std::string& yaml,
-                                                    const std::filesystem::path& base = {}) {
-  return std::make_unique<PluginCollisionChecker>(
-      find(PluginKind::collision, "planar_arm", "taws_planar_arm"), "arm", test::yaml_value(yaml), base,
-      "test");
+std::unique_ptr<PluginCollisionChecker> arm_checker(const std::string& yaml, const std::filesystem::path& base = {}) {
+  return std::make_unique<PluginCollisionChecker>(find(PluginKind::collision, "planar_arm", "taws_planar_arm"), "arm",
+                                                  test::yaml_value(yaml), base, "test");
 }
 
 // Seven links of 2/7 m among four discs; the stretched-out arm (q = 0) is free.
@@ -848,8 +805,7 @@ TEST(PlanarArm, MotionsMatchAnIndependentDenseRecheck) {
     // Short and long motions both.
     std::vector<double> b(7);
     const double span = rng.uniform() < 0.5 ? 0.3 : 2.0;
-    for (std::size_t i = 0; i < 7; ++i)
-      b[i] = std::clamp(a[i] + rng.uniform(-span, span), m.lo, m.hi);
+    for (std::size_t i = 0; i < 7; ++i) b[i] = std::clamp(a[i] + rng.uniform(-span, span), m.lo, m.hi);
     from.insert(from.end(), a.begin(), a.end());
     to.insert(to.end(), b.begin(), b.end());
   }
@@ -881,8 +837,7 @@ TEST(PlanarArm, MotionsMatchAnIndependentDenseRecheck) {
   }
   EXPECT_GT(valid, n / 10);
   EXPECT_LT(valid, n - n / 10);
-  EXPECT_LE(thin_misses, valid / 100)
-      << thin_misses << " of " << valid << " valid motions hide a thin collision";
+  EXPECT_LE(thin_misses, valid / 100) << thin_misses << " of " << valid << " valid motions hide a thin collision";
   RecordProperty("valid_motions", int(valid));
   RecordProperty("thin_misses", int(thin_misses));
 }
@@ -912,8 +867,7 @@ TEST(PlanarArm, BatchRoadmapEdgesSurviveAFinerIndependentRecheck) {
     EXPECT_GT(fine, -0.05) << "edge " << e.a << "-" << e.b << " hides a deep collision";
     EXPECT_NEAR(e.weight, euclidean_distance(a, b, 7), 1e-5);
   }
-  EXPECT_LE(thin, r.edge_count() / 100)
-      << thin << " of " << r.edge_count() << " edges fail the finer check";
+  EXPECT_LE(thin, r.edge_count() / 100) << thin << " of " << r.edge_count() << " edges fail the finer check";
   RecordProperty("nodes", int(r.size()));
   RecordProperty("edges", int(r.edge_count()));
   RecordProperty("thin_edges", int(thin));
@@ -922,8 +876,7 @@ TEST(PlanarArm, BatchRoadmapEdgesSurviveAFinerIndependentRecheck) {
 TEST(PlanarArm, ObstaclesFromAFile) {
   test::TempDir dir;
   test::write_text(dir / "discs.yaml", "discs:\n  - {x: 0.5, y: 0.0, radius: 0.1}\n");
-  const auto cc = arm_checker(
-      "{links: 1, link_length: 1, obstacles: {file: discs.yaml, key: discs}}", dir.path());
+  const auto cc = arm_checker("{links: 1, link_length: 1, obstacles: {file: discs.yaml, key: discs}}", dir.path());
   const double q0[1] = {0.0}, q1[1] = {1.0};
   EXPECT_FALSE(cc->point_valid(q0));
   EXPECT_TRUE(cc->point_valid(q1));
@@ -936,15 +889,12 @@ TEST(PlanarArm, DefaultLinkLengthGivesAReachOfTwo) {
   const std::vector<double> q(7, 0.0);
   EXPECT_FALSE(hit->point_valid(q.data()));
   EXPECT_TRUE(miss->point_valid(q.data()));
-  const auto three =
-      arm_checker("{links: 3, link_radius: 0, obstacles: [{x: 2.04, y: 0, radius: 0.05}]}");
+  const auto three = arm_checker("{links: 3, link_radius: 0, obstacles: [{x: 2.04, y: 0, radius: 0.05}]}");
   EXPECT_FALSE(three->point_valid(q.data()));
 }
 
 TEST(PlanarArm, RefusesBadOptionsNamingTheField) {
-  const auto has = [](const std::string& e, const std::string& what) {
-    return e.find(what) != std::string::npos;
-  };
+  const auto has = [](const std::string& e, const std::string& what) { return e.find(what) != std::string::npos; };
   std::string e = error_of([] { arm_checker("{links: 0}"); });
   EXPECT_TRUE(has(e, "'links'")) << e;
   e = error_of([] { arm_checker("{links: 33}"); });
@@ -996,11 +946,10 @@ TEST(PlanarArm, ConcurrentChecksAgreeWithSerialOnes) {
 // --------------------------------------------------------- declarations --
 
 TEST(ExtraPluginOptions, EveryOptionIsDeclaredWithTypeBoundsAndHelp) {
-  for (const PluginTemplateRef& ref :
-       {find(PluginKind::activity, "grid_activity", "taws_grid_layer"),
-        find(PluginKind::preference, "grid_preference", "taws_grid_layer"),
-        find(PluginKind::activity, "rcll_machine", "taws_rcll_machine"),
-        find(PluginKind::collision, "planar_arm", "taws_planar_arm")}) {
+  for (const PluginTemplateRef& ref : {find(PluginKind::activity, "grid_activity", "taws_grid_layer"),
+                                       find(PluginKind::preference, "grid_preference", "taws_grid_layer"),
+                                       find(PluginKind::activity, "rcll_machine", "taws_rcll_machine"),
+                                       find(PluginKind::collision, "planar_arm", "taws_planar_arm")}) {
     SCOPED_TRACE(ref.name());
     EXPECT_FALSE(ref.description().empty());
     EXPECT_EQ(ref.flags() & TAWS_FLAG_SERIAL, 0u);  // evaluation is thread-safe
@@ -1012,8 +961,8 @@ TEST(ExtraPluginOptions, EveryOptionIsDeclaredWithTypeBoundsAndHelp) {
       ASSERT_NE(d.help, nullptr);
       EXPECT_GT(std::string(d.help).size(), 10u);
       EXPECT_FALSE(describe_option(d).empty());
-      if (d.type == TAWS_OPTION_INT || d.type == TAWS_OPTION_REAL ||
-          d.type == TAWS_OPTION_REAL_LIST || d.type == TAWS_OPTION_RECORDS) {
+      if (d.type == TAWS_OPTION_INT || d.type == TAWS_OPTION_REAL || d.type == TAWS_OPTION_REAL_LIST ||
+          d.type == TAWS_OPTION_RECORDS) {
         EXPECT_LT(d.min_value, d.max_value);  // real bounds, never the host's (0, 0) = unbounded
       }
       if (d.default_value) {

@@ -13,11 +13,11 @@
 #include <typeinfo>
 #include <vector>
 
+#include "support/TestSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/core/Error.h"
 #include "taws/plugins/PluginHost.h"
 #include "taws/plugins/PluginLoader.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -74,19 +74,14 @@ const BrokenLibrary kBrokenLibraries[] = {
     {"AFailingInitWithAMessage", "bad_init_fails",
      "plugin initialisation failed: licence file /etc/bad-entry.lic not found"},
     {"AFailingInitWithoutAMessage", "bad_init_fails_silently", "plugin initialisation failed"},
-    {"AnEntryPointThatThrows", "bad_throwing_entry",
-     "plugin entry point threw an exception across the C boundary"},
+    {"AnEntryPointThatThrows", "bad_throwing_entry", "plugin entry point threw an exception across the C boundary"},
     // the library table
     {"NoLibraryTable", "bad_no_table", "plugin returned no library table or a truncated one"},
-    {"ATruncatedLibraryTable", "bad_truncated_table",
-     "plugin returned no library table or a truncated one"},
+    {"ATruncatedLibraryTable", "bad_truncated_table", "plugin returned no library table or a truncated one"},
     {"ALibraryWithoutAName", "bad_no_name", "plugin library table has no name"},
-    {"ATemplateMissingACallback", "bad_missing_callback",
-     "malformed plugin table: activity template 0 is incomplete"},
-    {"ANullTemplate", "bad_null_template",
-     "malformed plugin table: activity template 0 is incomplete"},
-    {"ATruncatedTemplate", "bad_truncated_template",
-     "malformed plugin table: collision back end 0 is incomplete"},
+    {"ATemplateMissingACallback", "bad_missing_callback", "malformed plugin table: activity template 0 is incomplete"},
+    {"ANullTemplate", "bad_null_template", "malformed plugin table: activity template 0 is incomplete"},
+    {"ATruncatedTemplate", "bad_truncated_template", "malformed plugin table: collision back end 0 is incomplete"},
     {"ATemplateCountWithoutAList", "bad_count_without_list",
      "malformed plugin table: preference template list missing"},
     {"TwoTemplatesOfOneName", "bad_duplicate_names",
@@ -102,8 +97,7 @@ TEST_P(BrokenLibraryTest, IsRefusedWithItsReason) {
   EXPECT_EQ(open_error(file), expected(file, GetParam().message));
 }
 
-INSTANTIATE_TEST_SUITE_P(PluginLoaderFailure, BrokenLibraryTest,
-                         testing::ValuesIn(kBrokenLibraries),
+INSTANTIATE_TEST_SUITE_P(PluginLoaderFailure, BrokenLibraryTest, testing::ValuesIn(kBrokenLibraries),
                          [](const testing::TestParamInfo<BrokenLibrary>& test) {
                            return std::string(test.param.name);
                          });
@@ -123,8 +117,7 @@ TEST(PluginLoaderFailure, ATextFileNamedSo) {
                    "This is a text file, not a shared object, whatever its name says.\n"
                    "A loader must refuse it with a message, not crash.\n");
   const std::string msg = open_error(file);
-  const std::string prefix =
-      expected(file, "cannot load plugin library (not a shared object for this system?): ");
+  const std::string prefix = expected(file, "cannot load plugin library (not a shared object for this system?): ");
   EXPECT_EQ(msg.substr(0, prefix.size()), prefix) << msg;
   EXPECT_NE(msg.find("invalid ELF header"), std::string::npos) << msg;  // what dlopen said
 }
@@ -160,14 +153,11 @@ TEST(PluginLoaderFailure, DiscoveryListsEveryFailureAndKeepsTheGoodLibraries) {
 TEST(PluginLoaderFailure, FindReportsWhatWasSearchedAndWhatFailed) {
   PluginRegistry registry(PluginSearchOptions{{TAWS_BAD_PLUGIN_DIR}, false, false});
   const std::string msg = error_of([&] { registry.find(PluginKind::activity, "nowhere", {}); });
-  EXPECT_EQ(
-      msg.rfind("no activity plugin named 'nowhere' in " + std::string(TAWS_BAD_PLUGIN_DIR), 0), 0u)
-      << msg;
+  EXPECT_EQ(msg.rfind("no activity plugin named 'nowhere' in " + std::string(TAWS_BAD_PLUGIN_DIR), 0), 0u) << msg;
   EXPECT_NE(msg.find("libraries that failed to load: "), std::string::npos) << msg;
-  const std::string wrong_kind = error_of(
-      [&] { registry.find(PluginKind::collision, "faulty_activity", bad_plugin("faulty")); });
-  EXPECT_EQ(wrong_kind,
-            expected(bad_plugin("faulty"), "provides no collision plugin named 'faulty_activity'"));
+  const std::string wrong_kind =
+      error_of([&] { registry.find(PluginKind::collision, "faulty_activity", bad_plugin("faulty")); });
+  EXPECT_EQ(wrong_kind, expected(bad_plugin("faulty"), "provides no collision plugin named 'faulty_activity'"));
 }
 
 // ------------------------------------------------- misbehaving instances --
@@ -176,25 +166,22 @@ TEST(PluginLoaderFailure, FindReportsWhatWasSearchedAndWhatFailed) {
 class FaultyInstance : public ::testing::Test {
  protected:
   FaultyInstance()
-      : checker_(test::make_grid(kCells, kCells, kResolution, {})),
-        host_(&checker_, fs::temp_directory_path()) {}
+      : checker_(test::make_grid(kCells, kCells, kResolution, {})), host_(&checker_, fs::temp_directory_path()) {}
 
   PluginTemplateRef faulty(PluginKind kind, const std::string& name) {
     return registry_.find(kind, name, bad_plugin("faulty"));
   }
   std::unique_ptr<ActivityPlugin> activity(const std::string& fault) {
     return std::make_unique<ActivityPlugin>(faulty(PluginKind::activity, "faulty_activity"), "bad",
-                                            test::yaml_value("{fault: " + fault + "}"), host_,
-                                            "test.yaml");
+                                            test::yaml_value("{fault: " + fault + "}"), host_, "test.yaml");
   }
   std::unique_ptr<PreferencePlugin> preference(const std::string& fault) {
-    return std::make_unique<PreferencePlugin>(faulty(PluginKind::preference, "faulty_preference"),
-                                              "bad", test::yaml_value("{fault: " + fault + "}"), host_,
-                                              "test.yaml");
+    return std::make_unique<PreferencePlugin>(faulty(PluginKind::preference, "faulty_preference"), "bad",
+                                              test::yaml_value("{fault: " + fault + "}"), host_, "test.yaml");
   }
   std::unique_ptr<PluginCollisionChecker> backend(const std::string& fault) {
-    return std::make_unique<PluginCollisionChecker>(faulty(PluginKind::collision, "faulty_backend"),
-                                                    "bad", test::yaml_value("{fault: " + fault + "}"),
+    return std::make_unique<PluginCollisionChecker>(faulty(PluginKind::collision, "faulty_backend"), "bad",
+                                                    test::yaml_value("{fault: " + fault + "}"),
                                                     fs::temp_directory_path(), "test.yaml");
   }
 
@@ -206,8 +193,7 @@ class FaultyInstance : public ::testing::Test {
   }
 
   std::string context(const char* kind, const char* name) const {
-    return std::string(kind) + " plugin '" + name + "' (instance 'bad', " +
-           bad_plugin("faulty").string() + "): ";
+    return std::string(kind) + " plugin '" + name + "' (instance 'bad', " + bad_plugin("faulty").string() + "): ";
   }
   std::string activity_context() const { return context("activity", "faulty_activity"); }
   std::string preference_context() const { return context("preference", "faulty_preference"); }
@@ -239,8 +225,7 @@ TEST_F(FaultyInstance, WellBehavedInstancesWork) {
 TEST_F(FaultyInstance, AnOptionValueTheHostRefuses) {
   // The host checks the declared choices before the plugin sees anything.
   const std::string msg = error_of([&] { activity("sometimes"); });
-  const std::string prefix =
-      "test.yaml: plugin 'faulty_activity': option 'fault': expected one of none|create_fails|";
+  const std::string prefix = "test.yaml: plugin 'faulty_activity': option 'fault': expected one of none|create_fails|";
   const std::string suffix = ", got 'sometimes'";
   EXPECT_EQ(msg.rfind(prefix, 0), 0u) << msg;
   ASSERT_GE(msg.size(), suffix.size());
@@ -257,10 +242,8 @@ TEST_F(FaultyInstance, CreateFailsWithAMessage) {
 }
 
 TEST_F(FaultyInstance, CreateFailsSilentlyOrMakesNoInstance) {
-  EXPECT_EQ(error_of([&] { activity("create_fails_silently"); }),
-            activity_context() + "create failed");
-  EXPECT_EQ(error_of([&] { activity("create_no_instance"); }),
-            activity_context() + "create failed");
+  EXPECT_EQ(error_of([&] { activity("create_fails_silently"); }), activity_context() + "create failed");
+  EXPECT_EQ(error_of([&] { activity("create_no_instance"); }), activity_context() + "create failed");
 }
 
 TEST_F(FaultyInstance, CreateThrows) {
@@ -276,8 +259,7 @@ TEST_F(FaultyInstance, CountingOrDescribingTheFunctionsFails) {
   EXPECT_EQ(error_of([&] { activity("info_fails"); }),
             activity_context() + "activity_info(0) failed: no such activity");
   EXPECT_EQ(error_of([&] { activity("null_id"); }), activity_context() + "activity 0 id is empty");
-  EXPECT_EQ(error_of([&] { activity("duplicate_ids"); }),
-            activity_context() + "two activities with id 'f0'");
+  EXPECT_EQ(error_of([&] { activity("duplicate_ids"); }), activity_context() + "two activities with id 'f0'");
   EXPECT_EQ(error_of([&] { activity("bad_duration"); }),
             activity_context() + "activity 'f0' has duration -1, expected a finite number >= 0");
   EXPECT_EQ(error_of([&] { preference("neither_kind"); }),
@@ -320,60 +302,49 @@ TEST_F(FaultyInstance, DestroyThrows) {
 
 TEST_F(FaultyInstance, EvaluateFails) {
   const auto a = activity("evaluate_fails");
-  EXPECT_EQ(error_of([&] { evaluate(*a); }),
-            activity_context() + "evaluate failed: lookup table missing");
+  EXPECT_EQ(error_of([&] { evaluate(*a); }), activity_context() + "evaluate failed: lookup table missing");
 }
 
 TEST_F(FaultyInstance, EvaluateThrows) {
   const auto a = activity("evaluate_throws");
-  EXPECT_EQ(error_of([&] { evaluate(*a); }),
-            activity_context() + "evaluate threw an exception across the C boundary");
+  EXPECT_EQ(error_of([&] { evaluate(*a); }), activity_context() + "evaluate threw an exception across the C boundary");
   const auto u = activity("evaluate_throws_unknown");  // not even a std::exception
-  EXPECT_EQ(error_of([&] { evaluate(*u); }),
-            activity_context() + "evaluate threw an exception across the C boundary");
+  EXPECT_EQ(error_of([&] { evaluate(*u); }), activity_context() + "evaluate threw an exception across the C boundary");
   const auto p = preference("evaluate_throws");
   EXPECT_EQ(error_of([&] { evaluate(*p); }),
             preference_context() + "evaluate threw an exception across the C boundary");
   // The instance is still usable after a failed call (nothing was left half-done in the host).
-  EXPECT_EQ(error_of([&] { evaluate(*a); }),
-            activity_context() + "evaluate threw an exception across the C boundary");
+  EXPECT_EQ(error_of([&] { evaluate(*a); }), activity_context() + "evaluate threw an exception across the C boundary");
 }
 
 TEST_F(FaultyInstance, ActivityValueNaN) {
   const auto a = activity("nan");
-  EXPECT_EQ(
-      error_of([&] { evaluate(*a); }),
-      activity_context() +
-          "returned NaN (or no value) for activity 'f1' at (3, 4), expected a value in [0, 1]");
+  EXPECT_EQ(error_of([&] { evaluate(*a); }),
+            activity_context() + "returned NaN (or no value) for activity 'f1' at (3, 4), expected a value in [0, 1]");
 }
 
 TEST_F(FaultyInstance, ActivityValueAboveOne) {
   const auto a = activity("above_one");
-  EXPECT_EQ(
-      error_of([&] { evaluate(*a); }),
-      activity_context() + "returned 1.5 for activity 'f1' at (3, 4), expected a value in [0, 1]");
+  EXPECT_EQ(error_of([&] { evaluate(*a); }),
+            activity_context() + "returned 1.5 for activity 'f1' at (3, 4), expected a value in [0, 1]");
 }
 
 TEST_F(FaultyInstance, ActivityValueNegative) {
   const auto a = activity("negative");
-  EXPECT_EQ(
-      error_of([&] { evaluate(*a); }),
-      activity_context() + "returned -0.5 for activity 'f1' at (3, 4), expected a value in [0, 1]");
+  EXPECT_EQ(error_of([&] { evaluate(*a); }),
+            activity_context() + "returned -0.5 for activity 'f1' at (3, 4), expected a value in [0, 1]");
 }
 
 TEST_F(FaultyInstance, ActivityValueUnwritten) {
   const auto a = activity("unwritten");
-  EXPECT_EQ(
-      error_of([&] { evaluate(*a); }),
-      activity_context() +
-          "returned NaN (or no value) for activity 'f1' at (3, 4), expected a value in [0, 1]");
+  EXPECT_EQ(error_of([&] { evaluate(*a); }),
+            activity_context() + "returned NaN (or no value) for activity 'f1' at (3, 4), expected a value in [0, 1]");
 }
 
 TEST_F(FaultyInstance, PreferenceValueNegative) {
   const auto p = preference("negative");
   EXPECT_EQ(error_of([&] { evaluate(*p); }),
-            preference_context() +
-                "returned -0.5 for preference 'f1' at (3, 4), expected a finite value >= 0");
+            preference_context() + "returned -0.5 for preference 'f1' at (3, 4), expected a finite value >= 0");
 }
 
 TEST_F(FaultyInstance, PreferenceValueNaNInfiniteOrUnwritten) {
@@ -386,8 +357,7 @@ TEST_F(FaultyInstance, PreferenceValueNaNInfiniteOrUnwritten) {
   }
   const auto p = preference("infinite");
   EXPECT_EQ(error_of([&] { evaluate(*p); }),
-            preference_context() +
-                "returned inf for preference 'f1' at (3, 4), expected a finite value >= 0");
+            preference_context() + "returned inf for preference 'f1' at (3, 4), expected a finite value >= 0");
 }
 
 TEST_F(FaultyInstance, CollisionSpaceInfoFails) {
@@ -400,8 +370,7 @@ TEST_F(FaultyInstance, CollisionSpaceInfoFails) {
 TEST_F(FaultyInstance, CollisionBadBounds) {
   EXPECT_EQ(error_of([&] { backend("inverted_bounds"); }),
             backend_context() + "space_info gave invalid bounds on axis 1");
-  EXPECT_EQ(error_of([&] { backend("nan_bounds"); }),
-            backend_context() + "space_info gave invalid bounds on axis 0");
+  EXPECT_EQ(error_of([&] { backend("nan_bounds"); }), backend_context() + "space_info gave invalid bounds on axis 0");
 }
 
 // Batches small enough for one call and large enough for the host's parallel split.

@@ -18,11 +18,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // The program with TAWS_PLUGIN_PATH unset (or set to `plugin_path`), run in `cwd`.
-std::string taws(const std::string& args, const std::string& plugin_path = "",
-                 const fs::path& cwd = {}) {
+std::string taws(const std::string& args, const std::string& plugin_path = "", const fs::path& cwd = {}) {
   std::string line = cwd.empty() ? "" : "cd '" + cwd.string() + "' && ";
-  line += plugin_path.empty() ? "env -u TAWS_PLUGIN_PATH "
-                              : "env TAWS_PLUGIN_PATH='" + plugin_path + "' ";
+  line += plugin_path.empty() ? "env -u TAWS_PLUGIN_PATH " : "env TAWS_PLUGIN_PATH='" + plugin_path + "' ";
   return line + test::taws_program().string() + " plugins " + args;
 }
 
@@ -48,9 +46,8 @@ TEST(PluginsCommand, ListsTheBuiltinPluginsWithTemplatesKindsAndOptions) {
   EXPECT_EQ(j["search_path"][0]["source"], "built-in");
   EXPECT_TRUE(j["failures"].empty()) << j["failures"].dump();
   // ring and sector are one library, taws-builtin-ring.
-  const std::set<std::string> want = {"taws-builtin-grid-layer", "taws-builtin-planar-arm",
-                                      "taws-builtin-rcll-machine", "taws-builtin-ring",
-                                      "taws-builtin-zone"};
+  const std::set<std::string> want = {"taws-builtin-grid-layer", "taws-builtin-planar-arm", "taws-builtin-rcll-machine",
+                                      "taws-builtin-ring", "taws-builtin-zone"};
   EXPECT_EQ(library_names(j), want);
 
   std::set<std::string> kinds;
@@ -65,9 +62,8 @@ TEST(PluginsCommand, ListsTheBuiltinPluginsWithTemplatesKindsAndOptions) {
       }
     }
   }
-  for (const char* k :
-       {"activity ring", "activity sector", "preference zone", "activity grid_activity",
-        "preference grid_preference", "activity rcll_machine", "collision planar_arm"}) {
+  for (const char* k : {"activity ring", "activity sector", "preference zone", "activity grid_activity",
+                        "preference grid_preference", "activity rcll_machine", "collision planar_arm"}) {
     EXPECT_TRUE(kinds.count(k)) << k;
   }
 }
@@ -96,8 +92,7 @@ TEST(PluginsCommand, ListsLibrariesThatFailToLoadWithTheirError) {
     EXPECT_EQ(error.rfind(path + ": ", 0), 0u) << error;  // the error names its file
     if (fs::path(path).filename() == "bad_init_fails.so") {
       found = true;
-      EXPECT_EQ(error,
-                path + ": plugin initialisation failed: licence file /etc/bad-entry.lic not found");
+      EXPECT_EQ(error, path + ": plugin initialisation failed: licence file /etc/bad-entry.lic not found");
     }
   }
   EXPECT_TRUE(found) << r.out;
@@ -114,8 +109,8 @@ TEST(PluginsCommand, SearchesTawsPluginPathAfterExplicitPathsAndNeverTheCurrentD
   fs::copy_file(example(), env / "from_env.so");
   // Empty TAWS_PLUGIN_PATH entries do not mean ".".
   const std::string plugin_path = std::string(":") + env.path().string() + std::string(":");
-  const auto r = test::run_command(taws(
-      "--path " + std::string(TAWS_BAD_PLUGIN_DIR) + "/faulty.so --json", plugin_path, cwd.path()));
+  const auto r = test::run_command(
+      taws("--path " + std::string(TAWS_BAD_PLUGIN_DIR) + "/faulty.so --json", plugin_path, cwd.path()));
   ASSERT_EQ(r.status, 0) << r.err;
   const json j = json::parse(r.out);
   ASSERT_EQ(j["search_path"].size(), 3u) << j["search_path"].dump();
@@ -124,8 +119,7 @@ TEST(PluginsCommand, SearchesTawsPluginPathAfterExplicitPathsAndNeverTheCurrentD
   EXPECT_EQ(j["search_path"][1]["source"], "TAWS_PLUGIN_PATH");
   EXPECT_EQ(j["search_path"][2]["source"], "built-in");
   std::set<std::string> files;
-  for (const auto& lib : j["libraries"])
-    files.insert(fs::path(lib["path"].get<std::string>()).filename().string());
+  for (const auto& lib : j["libraries"]) files.insert(fs::path(lib["path"].get<std::string>()).filename().string());
   EXPECT_TRUE(files.count("faulty.so"));
   EXPECT_TRUE(files.count("from_env.so"));
   EXPECT_FALSE(files.count("in_cwd.so")) << "the current directory was searched";
@@ -161,18 +155,14 @@ TEST(PluginsCommand, DescribeOfABadFileFailsWithItsError) {
   test::write_text(dir / "text.so", "not a library\n");
   const auto missing = test::run_command(taws("describe " + (dir / "missing.so").string()));
   EXPECT_EQ(missing.status, 2);
-  EXPECT_EQ(missing.err,
-            "taws: error: " + (dir / "missing.so").string() + ": plugin library not found\n");
+  EXPECT_EQ(missing.err, "taws: error: " + (dir / "missing.so").string() + ": plugin library not found\n");
   const auto text = test::run_command(taws("describe " + (dir / "text.so").string()));
   EXPECT_EQ(text.status, 2);
-  EXPECT_NE(text.err.find((dir / "text.so").string() + ": cannot load plugin library"),
-            std::string::npos)
-      << text.err;
-  const auto throwing = test::run_command(
-      taws("describe " + std::string(TAWS_BAD_PLUGIN_DIR) + "/bad_throwing_entry.so"));
+  EXPECT_NE(text.err.find((dir / "text.so").string() + ": cannot load plugin library"), std::string::npos) << text.err;
+  const auto throwing =
+      test::run_command(taws("describe " + std::string(TAWS_BAD_PLUGIN_DIR) + "/bad_throwing_entry.so"));
   EXPECT_EQ(throwing.status, 2);
-  EXPECT_NE(throwing.err.find("plugin entry point threw an exception across the C boundary"),
-            std::string::npos)
+  EXPECT_NE(throwing.err.find("plugin entry point threw an exception across the C boundary"), std::string::npos)
       << throwing.err;
   EXPECT_TRUE(missing.out.empty() && text.out.empty() && throwing.out.empty());
 }

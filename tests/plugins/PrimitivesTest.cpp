@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "plugins/PluginWatchdog.h"
+#include "support/TestSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/collision/GridTraversal.h"
 #include "taws/core/Error.h"
@@ -30,15 +32,15 @@
 #include "taws/plugins/ScorePrimitives.h"
 #include "taws/roadmap/Roadmap.h"
 #include "taws/roadmap/RoadmapBuilder.h"
-#include "plugins/PluginWatchdog.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path builtin(const std::string& module) { return fs::path(TAWS_BINARY_DIR) / "plugins" / ("taws_" + module + ".so"); }
+fs::path builtin(const std::string& module) {
+  return fs::path(TAWS_BINARY_DIR) / "plugins" / ("taws_" + module + ".so");
+}
 const fs::path kShapes = TAWS_SHAPES_PLUGIN;
 
 std::string error_of(const std::function<void()>& f) {
@@ -158,7 +160,9 @@ struct Shape {
   }
 };
 
-double max2(double a, double b) { return a < b ? b : a; }
+double max2(double a, double b) {
+  return a < b ? b : a;
+}
 
 struct Place {
   bool in;
@@ -311,8 +315,10 @@ TEST(ScorePrimitives, AThirdPartyDeclarationEqualsBruteForceThroughTheHostsBatch
     const Roadmap points(2, configs, {}, 0);
     std::vector<const ActivityPlugin*> a;
     std::vector<const PreferencePlugin*> p;
-    if (activity) a.push_back(static_cast<const ActivityPlugin*>(plugin.get()));
-    else p.push_back(static_cast<const PreferencePlugin*>(plugin.get()));
+    if (activity)
+      a.push_back(static_cast<const ActivityPlugin*>(plugin.get()));
+    else
+      p.push_back(static_cast<const PreferencePlugin*>(plugin.get()));
     const RoadmapScores scores = RoadmapScores::compute(points, a, p);
     const std::vector<float> whole = host_values(*plugin, configs);
     std::size_t distinct_inside = 0, blocked = 0;
@@ -388,8 +394,8 @@ INSTANTIATE_TEST_SUITE_P(ScorePrimitives, MalformedDeclaration, ::testing::Value
 
 TEST(ScorePrimitives, AFailingDeclarationCallIsRefusedWithThePluginsMessage) {
   EXPECT_EQ(error_of([&] {
-              make(PluginKind::preference, kShapes, "shape_preferences",
-                   "{fault: declare_fails, shapes: [{name: a}]}", "bad");
+              make(PluginKind::preference, kShapes, "shape_preferences", "{fault: declare_fails, shapes: [{name: a}]}",
+                   "bad");
             }),
             "preference plugin 'shape_preferences' (instance 'bad', " + kShapes.string() +
                 "): score_primitives failed: the declaration is not ready (as asked)");
@@ -479,15 +485,19 @@ std::string random_zone(Rng& rng, std::size_t count, std::vector<std::array<doub
     const double y = j % 3 == 0 ? 0.05 * double(20 + rng.below(160)) : rng.uniform(0.5, 9.5);
     centres.push_back({x, y});
     const std::string c = "name: z" + std::to_string(j) + ", x: " + num(x) + ", y: " + num(y);
-    const std::string robis = "{" + c + ", radius: " + num(rng.uniform(0.0, 1.5)) + ", std_dev: " +
-                              num(rng.uniform(0.05, 0.6)) + "}";
+    const std::string robis =
+        "{" + c + ", radius: " + num(rng.uniform(0.0, 1.5)) + ", std_dev: " + num(rng.uniform(0.05, 0.6)) + "}";
     const std::string kind = rng.below(2) ? "hard" : "soft";
     const std::string profile = kind == "hard" ? "epsilon" : (rng.below(2) ? "epsilon" : "smooth");
     const std::string soft_fields = ", profile: " + profile + ", epsilon: " + num(rng.uniform(0.0, 1.0)) +
                                     ", std_dev: " + num(rng.uniform(0.05, 1.0));
     switch (j % 6) {
-      case 0: hard += (hard.size() > 1 ? ", " : "") + robis; break;
-      case 1: soft += (soft.size() > 1 ? ", " : "") + robis; break;
+      case 0:
+        hard += (hard.size() > 1 ? ", " : "") + robis;
+        break;
+      case 1:
+        soft += (soft.size() > 1 ? ", " : "") + robis;
+        break;
       case 2:
         regions += (regions.size() > 1 ? ", " : "") + std::string("{") + c + ", kind: " + kind +
                    ", shape: disc, radius: " + num(rng.uniform(0.1, 1.5)) + soft_fields + "}";
@@ -527,11 +537,11 @@ TEST(ScorePrimitives, TheBuiltInDeclarationsEqualThePluginsEvaluateBitForBitOnRa
     SCOPED_TRACE("seed " + std::to_string(seed));
     Rng rng(seed);
     for (const char* templ : {"ring", "sector"}) {
-      for (const char* options : {"", "profile: gaussian, ", "line_of_sight: false, ",
-                                  "profile: gaussian, line_of_sight: false, "}) {
+      for (const char* options :
+           {"", "profile: gaussian, ", "line_of_sight: false, ", "profile: gaussian, line_of_sight: false, "}) {
         std::vector<std::array<double, 2>> centres;
-        const std::string yaml =
-            "{" + std::string(options) + "instances: " + random_rings(rng, 12, templ == std::string("sector"), centres) + "}";
+        const std::string yaml = "{" + std::string(options) +
+                                 "instances: " + random_rings(rng, 12, templ == std::string("sector"), centres) + "}";
         const auto plugin = make(PluginKind::activity, builtin("ring"), templ, yaml);
         ASSERT_NE(plugin->primitives(), nullptr) << templ << " " << options;
         const std::vector<double> configs = random_configs(rng, 4000, centres);
@@ -556,8 +566,8 @@ TEST(ScorePrimitives, TheBuiltInDeclarationsEqualThePluginsEvaluateBitForBitOnRa
 TEST(ScorePrimitives, ABlockOfConfigurationsAndASubRangeOfFunctionsAgreeWithTheWhole) {
   Rng rng(8);
   std::vector<std::array<double, 2>> centres;
-  const auto sector = make(PluginKind::activity, builtin("ring"), "sector",
-                           "{instances: " + random_rings(rng, 9, true, centres) + "}");
+  const auto sector =
+      make(PluginKind::activity, builtin("ring"), "sector", "{instances: " + random_rings(rng, 9, true, centres) + "}");
   const std::vector<double> configs = random_configs(rng, 700, centres);
   const std::size_t n = configs.size() / 2, stride = n + 5;
   const std::vector<float> whole = host_values(*sector, configs);
@@ -692,9 +702,9 @@ TEST(PluginDistances, ABatchOfDistancesPastItsLimitIsReportedAndRefusedNamingThe
     std::lock_guard lock(m);
     messages.push_back(message);
   };
-  const auto box = std::make_unique<PluginCollisionChecker>(registry().find(PluginKind::collision, "metric_box", kShapes),
-                                                            "slow", test::yaml_value("{sleep_seconds: 1.5}"),
-                                                            scene().dir.path(), "test.yaml", policy);
+  const auto box = std::make_unique<PluginCollisionChecker>(
+      registry().find(PluginKind::collision, "metric_box", kShapes), "slow", test::yaml_value("{sleep_seconds: 1.5}"),
+      scene().dir.path(), "test.yaml", policy);
   const std::vector<double> q = {1, 1, 2, 2};
   const std::vector<std::uint8_t> valid(2, 1);
   std::vector<float> cost(2);

@@ -10,12 +10,12 @@
 #include <thread>
 #include <vector>
 
-#include "taws/map/MapIO.h"
 #include "plugins/PluginWatchdog.h"
+#include "support/TestSupport.h"
 #include "taws/core/Error.h"
+#include "taws/map/MapIO.h"
 #include "taws/pipeline/Workspace.h"
 #include "taws/plugins/PluginHost.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -111,8 +111,8 @@ TEST(PluginWatchdog, AnOverrunInALibraryRunIsThePluginsFailureAndTheProcessGoesO
   run.roadmap.batch = {.nodes = 200, .k = 8};
   run.plugins.paths = {TAWS_SLEEPY_PLUGIN_DIR};
   run.plugins.calls.call_limit = 0.3;  // no handler: the library's default, a warning
-  run.activities.push_back({.plugin = "sleepy_activity", .name = "sleeper",
-                            .options = Value::map({{"sleep_seconds", 2.0}})});
+  run.activities.push_back(
+      {.plugin = "sleepy_activity", .name = "sleeper", .options = Value::map({{"sleep_seconds", 2.0}})});
   run.task.groups = {{.name = "g", .activities = {"nap"}}};
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -123,7 +123,8 @@ TEST(PluginWatchdog, AnOverrunInALibraryRunIsThePluginsFailureAndTheProcessGoesO
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("activity plugin 'sleepy_activity' (instance 'sleeper', "), std::string::npos)
         << e.what();
-    EXPECT_NE(std::string(e.what()).find("over its limit of 0.3 s (plugins.call_limit)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("over its limit of 0.3 s (plugins.call_limit)"), std::string::npos)
+        << e.what();
   }
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 15.0 * test::kTimeScale);
 }

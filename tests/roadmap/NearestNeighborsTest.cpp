@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "taws/core/StopToken.h"
 #include "taws/core/Random.h"
+#include "taws/core/StopToken.h"
 #include "taws/roadmap/NearestNeighbors.h"
 
 namespace taws {
@@ -79,7 +79,8 @@ TEST(StaticNeighbors, AllNearestFindsTheKNearestOfEveryPoint) {
           std::vector<NodeId> got(all.begin() + std::ptrdiff_t(i * k), all.begin() + std::ptrdiff_t(i * k + count[i]));
           const auto dist = [&](NodeId j) {
             double s = 0;
-            for (std::size_t d = 0; d < dim; ++d) s += (c[i * dim + d] - c[j * dim + d]) * (c[i * dim + d] - c[j * dim + d]);
+            for (std::size_t d = 0; d < dim; ++d)
+              s += (c[i * dim + d] - c[j * dim + d]) * (c[i * dim + d] - c[j * dim + d]);
             return s;
           };
           std::sort(got.begin(), got.end(), [&](NodeId a, NodeId b) { return dist(a) < dist(b); });
@@ -87,7 +88,8 @@ TEST(StaticNeighbors, AllNearestFindsTheKNearestOfEveryPoint) {
                        " point " + std::to_string(i));
           expect_same_distances(c, dim, i, got, brute_nearest(c, dim, i, k));
           // Nearest first.
-          for (std::size_t t = 1; t < count[i]; ++t) ASSERT_LE(dist(all[i * k + t - 1]), dist(all[i * k + t]) + 1e-6 * (1 + dist(all[i * k + t])));
+          for (std::size_t t = 1; t < count[i]; ++t)
+            ASSERT_LE(dist(all[i * k + t - 1]), dist(all[i * k + t]) + 1e-6 * (1 + dist(all[i * k + t])));
         }
       }
     }
@@ -107,7 +109,8 @@ TEST(StaticNeighbors, RadiusQueriesEqualBruteForce) {
       std::vector<NodeId> want;
       for (NodeId j = 0; j < n; ++j) {
         double s = 0;
-        for (std::size_t d = 0; d < dim; ++d) s += (c[i * dim + d] - c[j * dim + d]) * (c[i * dim + d] - c[j * dim + d]);
+        for (std::size_t d = 0; d < dim; ++d)
+          s += (c[i * dim + d] - c[j * dim + d]) * (c[i * dim + d] - c[j * dim + d]);
         if (j != i && s <= 1.3 * 1.3) want.push_back(j);
       }
       EXPECT_EQ(got, want);

@@ -3,13 +3,13 @@
 
 #include <cmath>
 
+#include "support/TestSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/collision/GridTraversal.h"
 #include "taws/core/Error.h"
 #include "taws/core/Random.h"
 #include "taws/map/MapIO.h"
 #include "taws/roadmap/RoadmapBuilder.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -17,8 +17,13 @@ namespace {
 // Two rooms joined by a doorway, 0.05 m cells, 10 m x 6 m.
 OccupancyGrid two_rooms() {
   return test::make_grid(200, 120, 0.05,
-                         {{0, 0, 200, 2}, {0, 118, 200, 120}, {0, 0, 2, 120}, {198, 0, 200, 120},
-                          {99, 0, 101, 50}, {99, 70, 101, 120}, {40, 30, 60, 40}});
+                         {{0, 0, 200, 2},
+                          {0, 118, 200, 120},
+                          {0, 0, 2, 120},
+                          {198, 0, 200, 120},
+                          {99, 0, 101, 50},
+                          {99, 70, 101, 120},
+                          {40, 30, 60, 40}});
 }
 
 // Every edge re-checked by the exact grid traversal, independent of Embree.
@@ -244,7 +249,8 @@ TEST(RoadmapBuilders, RefuseBadStartsAndParameters) {
   const double three[3] = {1, 2, 3};
   expect_error([&] { build_expansion_roadmap(cc, wall, {}); }, "start: (5, 0.5) is in an obstacle");
   expect_error([&] { build_batch_roadmap(cc, outside, {}); }, "start: (-1, 3) is outside the map");
-  expect_error([&] { build_batch_roadmap(cc, std::span<const double>(three, 3), {}); }, "start: expected 2 coordinates");
+  expect_error([&] { build_batch_roadmap(cc, std::span<const double>(three, 3), {}); },
+               "start: expected 2 coordinates");
   ExpansionParams e;
   e.nodes = 0;
   expect_error([&] { build_expansion_roadmap(cc, ok, e); }, "nodes");

@@ -4,13 +4,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "support/TestSupport.h"
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/core/AtomicFile.h"
 #include "taws/core/Checksum.h"
 #include "taws/core/Error.h"
 #include "taws/roadmap/RoadmapBuilder.h"
 #include "taws/roadmap/RoadmapIO.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {

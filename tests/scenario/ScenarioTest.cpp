@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
+#include "support/TestSupport.h"
 #include "taws/core/Error.h"
 #include "taws/scenario/RobisConverter.h"
 #include "taws/scenario/Scenario.h"
-#include "support/TestSupport.h"
 
 namespace taws {
 namespace {
@@ -68,7 +68,8 @@ TEST(Scenario, ReadsEveryField) {
 
 TEST(Scenario, DefaultsAreThePapersSettings) {
   const Scenario s = parse_scenario(
-      "map: m.yaml\nrobot: {start: [0, 0]}\nactivities: [{plugin: ring}]\ntask: {groups: [{activities: [a]}]}\n", "s.yaml");
+      "map: m.yaml\nrobot: {start: [0, 0]}\nactivities: [{plugin: ring}]\ntask: {groups: [{activities: [a]}]}\n",
+      "s.yaml");
   EXPECT_EQ(s.run.roadmap.strategy, RoadmapStrategy::expansion);
   EXPECT_EQ(s.run.roadmap.expansion.nodes, 1000u);
   EXPECT_DOUBLE_EQ(s.run.roadmap.expansion.min_separation, 0.8);
@@ -105,7 +106,8 @@ TEST(Scenario, EveryFieldIsValidatedWithItsName) {
   expect_error(head + "roadmap: {nodes: 0}\n" + ok_tail, "roadmap.nodes: expected at least 1");
   expect_error(head + "roadmap: {nodes: -5}\n" + ok_tail, "roadmap.nodes");
   expect_error(head + "task: {groups: [{activities: [a]}]}\n", "activities: missing");
-  expect_error(head + "activities: [{name: x}]\ntask: {groups: [{activities: [a]}]}\n", "activities[0].plugin: missing");
+  expect_error(head + "activities: [{name: x}]\ntask: {groups: [{activities: [a]}]}\n",
+               "activities[0].plugin: missing");
   expect_error(head + "activities: [{plugin: ring}]\n", "task: missing");
   expect_error(head + "activities: [{plugin: ring}]\ntask: {groups: []}\n", "task.groups: expected a non-empty list");
   expect_error(head + "activities: [{plugin: ring}]\ntask: {groups: [{activities: [a], at_least: 2}]}\n",
@@ -132,10 +134,14 @@ TEST(ConvertRobis, TurnsReferenceProblemsIntoScenarios) {
     std::string objects, problem;
     std::size_t members, at_least;
   };
-  for (const Case& c : std::vector<Case>{{"simple_house_01doughnuts_variant00.yaml", "problem_1goal_simple_house_01doughnuts_variant00.yaml.pddl", 1, 1},
-                                          {"simple_house_03doughnuts_variant04.yaml", "problem_1goal_simple_house_03doughnuts_variant04.yaml.pddl", 3, 3},
-                                          {"simple_house_05doughnuts_variant00.yaml", "problem_1goal_simple_house_05doughnuts_variant00.yaml.pddl", 1, 1},
-                                          {"simple_house_40doughnuts_variant09.yaml", "problem_1goal_simple_house_40doughnuts_variant09.yaml.pddl", 10, 10}}) {
+  for (const Case& c : std::vector<Case>{{"simple_house_01doughnuts_variant00.yaml",
+                                          "problem_1goal_simple_house_01doughnuts_variant00.yaml.pddl", 1, 1},
+                                         {"simple_house_03doughnuts_variant04.yaml",
+                                          "problem_1goal_simple_house_03doughnuts_variant04.yaml.pddl", 3, 3},
+                                         {"simple_house_05doughnuts_variant00.yaml",
+                                          "problem_1goal_simple_house_05doughnuts_variant00.yaml.pddl", 1, 1},
+                                         {"simple_house_40doughnuts_variant09.yaml",
+                                          "problem_1goal_simple_house_40doughnuts_variant09.yaml.pddl", 10, 10}}) {
     RobisInputs in;
     in.map = dir / "maps" / "simple_house.yaml";
     in.objects = dir / "object_config" / c.objects;
@@ -171,7 +177,8 @@ TEST(ConvertRobis, RefusesInconsistentInputs) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("is not in"), std::string::npos) << e.what();
   }
-  test::write_text(tmp / "goal.pddl", "(define (problem t) (:domain d) (:init (part_of dougnut_1 order_0)) (:goal (visited wp1)))");
+  test::write_text(tmp / "goal.pddl",
+                   "(define (problem t) (:domain d) (:init (part_of dougnut_1 order_0)) (:goal (visited wp1)))");
   in.objects = dir / "object_config" / "simple_house_01doughnuts_variant00.yaml";
   in.problem = tmp / "goal.pddl";
   try {

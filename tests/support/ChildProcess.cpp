@@ -80,8 +80,12 @@ bool ChildProcess::wait(double seconds) {
   return true;
 }
 
-int ChildProcess::exit_code() const { return reaped_ && WIFEXITED(status_) ? WEXITSTATUS(status_) : -1; }
+int ChildProcess::exit_code() const {
+  return reaped_ && WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
+}
 
-int ChildProcess::term_signal() const { return reaped_ && WIFSIGNALED(status_) ? WTERMSIG(status_) : 0; }
+int ChildProcess::term_signal() const {
+  return reaped_ && WIFSIGNALED(status_) ? WTERMSIG(status_) : 0;
+}
 
 }  // namespace taws::test

@@ -42,9 +42,13 @@ std::string read_text(const std::filesystem::path& path) {
   return s.str();
 }
 
-Value yaml_value(const std::string& text) { return value_from_yaml(YAML::Load(text)); }
+Value yaml_value(const std::string& text) {
+  return value_from_yaml(YAML::Load(text));
+}
 
-std::filesystem::path factory_example_dir() { return std::filesystem::path(TAWS_SOURCE_DIR) / "examples" / "factory"; }
+std::filesystem::path factory_example_dir() {
+  return std::filesystem::path(TAWS_SOURCE_DIR) / "examples" / "factory";
+}
 
 void write_pgm(const std::filesystem::path& path, std::uint32_t width, std::uint32_t height,
                const std::vector<std::uint8_t>& pixels) {
@@ -75,7 +79,9 @@ OccupancyGrid make_grid(std::uint32_t w, std::uint32_t h, double resolution, con
   return g;
 }
 
-std::filesystem::path taws_program() { return std::filesystem::path(TAWS_BINARY_DIR) / "engine" / "taws"; }
+std::filesystem::path taws_program() {
+  return std::filesystem::path(TAWS_BINARY_DIR) / "engine" / "taws";
+}
 
 CommandResult run_command(const std::string& command_line) {
   TempDir dir;

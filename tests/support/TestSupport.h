@@ -49,9 +49,9 @@ void write_pgm(const std::filesystem::path& path, std::uint32_t width, std::uint
 // The reference dataset directory (`.../robis`), or empty when it is absent.
 std::filesystem::path robis_dir();
 // Calls GTEST_SKIP-style logic: returns true (and records a skip message) when absent.
-#define TAWS_REQUIRE_DATASET()                                                                     \
-  do {                                                                                             \
-    if (::taws::test::robis_dir().empty())                                                         \
+#define TAWS_REQUIRE_DATASET()                                                                      \
+  do {                                                                                              \
+    if (::taws::test::robis_dir().empty())                                                          \
       GTEST_SKIP() << "reference dataset not found (set TAWS_DATASET_DIR or place ../shared/data)"; \
   } while (0)
 

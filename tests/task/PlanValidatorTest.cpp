@@ -24,7 +24,8 @@ TaskModel line_model() {
   for (std::size_t i = 0; i < 5; ++i)
     for (std::size_t j = 0; j < 5; ++j) m.travel[i * k + j] = float(std::abs(int(i) - int(j)));
   m.travel[5 * k + 5] = 0.0f;
-  for (int i = 0; i < 3; ++i) m.activities.push_back({"dougnut_" + std::to_string(i), "inspect dougnut_" + std::to_string(i), 5.0});
+  for (int i = 0; i < 3; ++i)
+    m.activities.push_back({"dougnut_" + std::to_string(i), "inspect dougnut_" + std::to_string(i), 5.0});
   m.enabled = {{}, {0}, {1}, {2}, {0, 1}, {2}};
   m.may_dwell = {1, 1, 0, 1, 1, 1};
   m.penalty_rate = {0.0, 0.0, 0.0, 0.5, 0.0, 0.0};
@@ -140,13 +141,13 @@ TEST(PlanValidator, RejectsAnActWhereTheRobotMayNotStop) {
 TEST(PlanValidator, RejectsAnActivityBeforeItsPredecessor) {
   const TaskModel m = line_model();
   const Plan plan = evaluate_plan(m, {go(0, 3), act(2, 3), go(3, 4), act(0, 4), act(1, 4)});
-  expect_rejected(m, plan, "step 1 (act 'inspect dougnut_2' at wp3): its predecessor 'inspect dougnut_0' is not done yet");
+  expect_rejected(m, plan,
+                  "step 1 (act 'inspect dougnut_2' at wp3): its predecessor 'inspect dougnut_0' is not done yet");
 }
 
 TEST(PlanValidator, RejectsAnActivityDoneTwice) {
   const TaskModel m = line_model();
-  const Plan plan =
-      evaluate_plan(m, {go(0, 1), act(0, 1), go(1, 3), act(2, 3), go(3, 4), act(0, 4), act(1, 4)});
+  const Plan plan = evaluate_plan(m, {go(0, 1), act(0, 1), go(1, 3), act(2, 3), go(3, 4), act(0, 4), act(1, 4)});
   expect_rejected(m, plan, "step 5 (act 'inspect dougnut_0' at wp4): already done earlier in the plan");
 }
 
@@ -230,7 +231,9 @@ TEST(TaskModel, EvaluatePlanRejectsOutOfRangeIds) {
   EXPECT_THROW(evaluate_plan(m, {act(7, 1)}), Error);
 }
 
-TEST(TaskModel, ValidateModelAcceptsAConsistentModel) { EXPECT_NO_THROW(validate_model(line_model())); }
+TEST(TaskModel, ValidateModelAcceptsAConsistentModel) {
+  EXPECT_NO_THROW(validate_model(line_model()));
+}
 
 void expect_invalid(const TaskModel& m, const std::string& fragment) {
   try {

@@ -66,11 +66,11 @@ struct PhaseTimes {
 };
 
 struct Solution {
-  double seconds = 0.0;         // since the task space's clock started
+  double seconds = 0.0;  // since the task space's clock started
   Plan plan;
-  std::vector<NodeId> nodes;    // the model's waypoints (index 0 = start)
-  std::size_t call = 0;         // which planner call found it
-  bool optimal = false;         // optimal for its sample
+  std::vector<NodeId> nodes;  // the model's waypoints (index 0 = start)
+  std::size_t call = 0;       // which planner call found it
+  bool optimal = false;       // optimal for its sample
   // Baselines (Baselines.h) plan over waypoints that are not DPRM nodes: their
   // `nodes` stay empty and this holds each waypoint's configuration
   // (configuration-major, index 0 = start). Empty for TAWS.
@@ -94,11 +94,11 @@ struct AnytimeResult {
   std::string message;
   std::vector<Solution> solutions;  // in the order found
   std::vector<PlannerCall> calls;
-  std::ptrdiff_t best = -1;         // index into solutions
-  bool proven_optimal = false;      // the loop's best was optimal for the whole roadmap
-  bool refined = false;             // the best is that plan refined off the roadmap (Refinement.h)
+  std::ptrdiff_t best = -1;     // index into solutions
+  bool proven_optimal = false;  // the loop's best was optimal for the whole roadmap
+  bool refined = false;         // the best is that plan refined off the roadmap (Refinement.h)
   StopReason stop_reason = StopReason::time_limit;
-  PhaseTimes phases;                // sampling and planning of this run
+  PhaseTimes phases;  // sampling and planning of this run
   const Solution* best_solution() const { return best >= 0 ? &solutions[std::size_t(best)] : nullptr; }
 };
 

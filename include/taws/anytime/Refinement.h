@@ -29,10 +29,10 @@ namespace taws {
 
 struct RefineOptions {
   std::uint64_t seed = 1;
-  std::size_t candidates = 24;  // drawn per stop and radius
+  std::size_t candidates = 24;         // drawn per stop and radius
   std::size_t region_candidates = 96;  // drawn once per stop anywhere in its first activity's region
-  std::size_t anchors = 8;      // nearest roadmap nodes tried as entry and exit of a leg
-  std::size_t halvings = 6;     // radii from the mean edge length down to 1/64 of it
+  std::size_t anchors = 8;             // nearest roadmap nodes tried as entry and exit of a leg
+  std::size_t halvings = 6;            // radii from the mean edge length down to 1/64 of it
 };
 
 // The refined plan of `best` (configurations in Solution::configs, one route

@@ -34,13 +34,13 @@ class TaskSpace {
     const ResolvedTask* task = nullptr;     // over scores->activities()
     // Fixed waypoints as roadmap nodes, in file order, never the start.
     std::vector<NodeId> fixed_nodes;
-    bool fixed_only = false;                // they are the whole sample (WaypointMode::only)
-    double speed = 1.0;                     // m/s: travel time = roadmap cost / speed
-    double enable_threshold = 0.0;          // omega above this enables an activity
+    bool fixed_only = false;        // they are the whole sample (WaypointMode::only)
+    double speed = 1.0;             // m/s: travel time = roadmap cost / speed
+    double enable_threshold = 0.0;  // omega above this enables an activity
     ScoredActivities score_activities = ScoredActivities::task;
-    double memory_budget_mib = 4096;        // for the K x K travel matrix of a model
-    std::string origin = "options";         // names the options in messages (a scenario file)
-    Stopwatch clock;                        // when the run started: solution time stamps count from here
+    double memory_budget_mib = 4096;  // for the K x K travel matrix of a model
+    std::string origin = "options";   // names the options in messages (a scenario file)
+    Stopwatch clock;                  // when the run started: solution time stamps count from here
   };
   // Throws Error when a part is missing or the parts do not fit together.
   explicit TaskSpace(Parts parts);

@@ -28,7 +28,7 @@ struct RunResults {
 struct SweepResults {
   std::filesystem::path file;
   std::map<std::string, std::string> meta;
-  std::string prefs_kind = "none";  // none | hard | soft | hard+soft
+  std::string prefs_kind = "none";                                // none | hard | soft | hard+soft
   std::map<std::string, std::map<std::string, RunResults>> runs;  // approach -> problem -> run
 
   bool preferences() const { return prefs_kind != "none"; }
@@ -52,7 +52,7 @@ struct Stat {
 Stat stat_of(const std::vector<double>& values);
 
 struct ReportOptions {
-  std::vector<double> checkpoints;  // empty: the sweep's own (meta), else the paper's
+  std::vector<double> checkpoints;                 // empty: the sweep's own (meta), else the paper's
   std::optional<std::filesystem::path> reference;  // a database holding `reference` runs for the gap
 };
 

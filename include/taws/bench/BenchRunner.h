@@ -19,8 +19,8 @@
 namespace taws {
 
 struct ProblemId {
-  int doughnuts = 0;  // NN
-  int variant = 0;    // VV
+  int doughnuts = 0;         // NN
+  int variant = 0;           // VV
   std::string name() const;  // simple_house_NNdoughnuts_variantVV
 };
 
@@ -37,7 +37,7 @@ struct BenchConfig {
   double time_limit = 600.0;  // seconds per run
   double call_limit = 10.0;   // seconds per planner call (TAWS, PPRM)
   std::vector<double> checkpoints{5, 10, 60, 120, 240, 480, 600};
-  std::filesystem::path prefs;  // empty: no preferences
+  std::filesystem::path prefs;       // empty: no preferences
   std::string planner = "embedded";  // or an external preset: popf, optic, lpg, fast-downward, enhsp, custom
   std::string planner_command;       // external: the binary or a command template (as `taws plan --planner-command`)
   std::vector<double> start{6.61, 5.41};
@@ -48,7 +48,7 @@ struct BenchConfig {
   std::filesystem::path out;  // the results database
   std::size_t shard_index = 0;
   std::size_t shard_count = 1;
-  std::string worker;  // recorded with each run: "shard I/N", "rank R/P"
+  std::string worker;         // recorded with each run: "shard I/N", "rank R/P"
   bool retry_failed = false;  // rerun crashed / overrun / error runs too
   bool verbose = false;       // a line per finished run on stderr; the children's stderr kept
   bool progress = true;       // the progress bar (drawn when stderr is a terminal)
@@ -88,8 +88,8 @@ std::vector<BenchJob> shard_jobs(const std::vector<BenchJob>& jobs, std::size_t 
 std::map<std::string, std::string> sweep_meta(const BenchConfig& config);
 
 struct SweepSummary {
-  std::size_t jobs = 0;      // in this shard
-  std::size_t skipped = 0;   // finished before this sweep started
+  std::size_t jobs = 0;     // in this shard
+  std::size_t skipped = 0;  // finished before this sweep started
   std::size_t done = 0;
   std::size_t crashed = 0;
   std::size_t overrun = 0;
@@ -100,8 +100,7 @@ struct SweepSummary {
 // Runs `jobs` into config.out, skipping those already finished there (and in
 // `also_finished`, e.g. the merged database of an MPI sweep). Stops early,
 // killing the running child, once `stop` says so.
-SweepSummary run_sweep(const BenchConfig& config, const std::vector<BenchJob>& jobs,
-                       const StopToken& stop = {},
+SweepSummary run_sweep(const BenchConfig& config, const std::vector<BenchJob>& jobs, const StopToken& stop = {},
                        const std::vector<std::filesystem::path>& also_finished = {});
 
 // One job in this process (what each child does): builds the problem's

@@ -29,11 +29,11 @@ struct RunRow {
   int doughnuts = 0;
   int variant = 0;
   std::string status = kRunRunning;
-  std::string result;       // solved | unsolvable | timeout | error (empty until done)
+  std::string result;  // solved | unsolvable | timeout | error (empty until done)
   std::string message;
   std::string stop_reason;
   int attempt = 0;
-  std::string started_at;   // UTC, ISO 8601
+  std::string started_at;  // UTC, ISO 8601
   double wall_seconds = 0.0;
   std::optional<double> roadmap_seconds;
   std::optional<long long> roadmap_nodes;
@@ -52,8 +52,8 @@ struct RunRow {
 struct SolutionRow {
   std::string approach;
   std::string problem;
-  int index = 0;          // order found
-  double seconds = 0.0;   // since the run started (DPRM build included for TAWS, FWPG, reference)
+  int index = 0;         // order found
+  double seconds = 0.0;  // since the run started (DPRM build included for TAWS, FWPG, reference)
   double duration = 0.0;
   double penalty = 0.0;
   double distance = 0.0;

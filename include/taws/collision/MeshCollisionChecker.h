@@ -33,8 +33,7 @@ class MeshCollisionChecker final : public CollisionChecker {
 
   // With `solid`, each mesh must be closed; overlapping solids belong in
   // separate meshes (inside = odd crossing count for some mesh).
-  explicit MeshCollisionChecker(std::vector<TriangleMesh> meshes,
-                                MeshCollisionOptions options = {});
+  explicit MeshCollisionChecker(std::vector<TriangleMesh> meshes, MeshCollisionOptions options = {});
   ~MeshCollisionChecker() override;
 
   std::size_t dimension() const override { return 3; }
@@ -72,8 +71,8 @@ class MeshCollisionChecker final : public CollisionChecker {
 
   MeshCollisionOptions options_;
   Bounds bounds_;
-  std::array<double, 3> origin_{};  // scene coordinates are world minus origin_ (float precision)
-  std::vector<float> vertices_;     // all meshes, scene coordinates
+  std::array<double, 3> origin_{};            // scene coordinates are world minus origin_ (float precision)
+  std::vector<float> vertices_;               // all meshes, scene coordinates
   std::vector<std::uint32_t> triangles_;      // indices into vertices_
   std::vector<std::uint32_t> triangle_mesh_;  // owning mesh of each triangle
   std::size_t mesh_count_ = 0;

@@ -31,8 +31,7 @@ void save_obj(const TriangleMesh& mesh, const std::filesystem::path& path);
 
 // Appends the closed surface of the axis-aligned box [lo, hi] (8 vertices,
 // 12 triangles wound counter-clockwise seen from outside).
-void append_box(TriangleMesh& mesh, const std::array<double, 3>& lo,
-                const std::array<double, 3>& hi);
+void append_box(TriangleMesh& mesh, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
 TriangleMesh make_box(const std::array<double, 3>& lo, const std::array<double, 3>& hi);
 
 // Appends `other`, renumbering its vertex indices.

@@ -14,7 +14,7 @@ using kernels::DeviceKind;
 
 // What a run asks for: the CPU, a GPU, or a GPU when one is there.
 enum class DeviceRequest { cpu, cuda, automatic };
-const char* to_string(DeviceRequest request);                          // "cpu" | "cuda" | "auto"
+const char* to_string(DeviceRequest request);  // "cpu" | "cuda" | "auto"
 std::optional<DeviceRequest> parse_device_request(std::string_view text);
 
 // As below, for a typed request.

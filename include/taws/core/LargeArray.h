@@ -37,7 +37,9 @@ class LargeArray {
     mapped_ = mapped;
   }
   LargeArray(LargeArray&& o) noexcept
-      : data_(std::exchange(o.data_, nullptr)), size_(std::exchange(o.size_, 0)), mapped_(std::exchange(o.mapped_, 0)) {}
+      : data_(std::exchange(o.data_, nullptr)),
+        size_(std::exchange(o.size_, 0)),
+        mapped_(std::exchange(o.mapped_, 0)) {}
   LargeArray& operator=(LargeArray&& o) noexcept {
     if (this != &o) {
       detail::unmap_large(data_, mapped_);

@@ -154,6 +154,8 @@ class StopToken {
   std::shared_ptr<CallBudget> calls_;
 };
 
-inline StopToken StopSource::token() const { return StopToken().with_source(*this); }
+inline StopToken StopSource::token() const {
+  return StopToken().with_source(*this);
+}
 
 }  // namespace taws

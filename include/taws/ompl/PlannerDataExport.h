@@ -18,8 +18,8 @@ namespace taws {
 // `out` must be empty and built on a SpaceInformation with the same state space
 // as `si`, whose reals count is the roadmap's dimension. The states are owned
 // by `out` (decoupled). Throws Error otherwise.
-void to_planner_data(const Roadmap& roadmap, const ompl::base::SpaceInformationPtr& si,
-                     ompl::base::PlannerData& out, bool both_directions = true);
+void to_planner_data(const Roadmap& roadmap, const ompl::base::SpaceInformationPtr& si, ompl::base::PlannerData& out,
+                     bool both_directions = true);
 
 struct FromPlannerDataOptions {
   // Keep only the start's component (the builders' invariant; the first start

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "taws/pddl/PddlWriter.h"
-#include "taws/roadmap/Roadmap.h"
 #include "taws/pddl/WaypointFile.h"
+#include "taws/roadmap/Roadmap.h"
 #include "taws/task/TaskModel.h"
 
 namespace taws {
@@ -39,8 +39,8 @@ struct TaskExport {
 inline constexpr const char* kModelFile = "model.json";
 
 // Writes every file into `dir` (created when missing); returns (file name, bytes) in writing order.
-std::vector<std::pair<std::string, std::uintmax_t>> write_task_export(
-    const std::filesystem::path& dir, const TaskExport& task);
+std::vector<std::pair<std::string, std::uintmax_t>> write_task_export(const std::filesystem::path& dir,
+                                                                      const TaskExport& task);
 
 struct LoadedTask {
   TaskModel model;
@@ -51,8 +51,7 @@ struct LoadedTask {
 // From dir/model.json when present (and no explicit PDDL files are given),
 // else from the PDDL domain + problem (default dir/domain.pddl, dir/problem.pddl)
 // through model_from_pddl. Throws Error naming the file.
-LoadedTask load_task_export(const std::filesystem::path& dir,
-                            const std::filesystem::path& domain = {},
+LoadedTask load_task_export(const std::filesystem::path& dir, const std::filesystem::path& domain = {},
                             const std::filesystem::path& problem = {});
 
 }  // namespace taws

@@ -30,7 +30,7 @@ struct PddlTask {
 };
 
 // Throws Error naming `where` and what does not fit the conventions.
-PddlTask model_from_pddl(const PddlDomain& domain, const PddlProblem& problem,
-                         const std::string& where, double cost_scale = kClassicalCostScale);
+PddlTask model_from_pddl(const PddlDomain& domain, const PddlProblem& problem, const std::string& where,
+                         double cost_scale = kClassicalCostScale);
 
 }  // namespace taws

@@ -26,9 +26,9 @@ struct PddlProblem {
   std::string name;
   std::string domain;
   std::vector<std::pair<std::string, std::string>> objects;  // (name, type)
-  std::vector<PddlAtom> facts;      // positive initial facts
-  std::vector<PddlFluent> fluents;  // (= (f args) value) initial values
-  Sexpr goal;                       // the :goal formula as written
+  std::vector<PddlAtom> facts;                               // positive initial facts
+  std::vector<PddlFluent> fluents;                           // (= (f args) value) initial values
+  Sexpr goal;                                                // the :goal formula as written
   std::optional<Sexpr> metric;
 
   std::vector<std::string> objects_of_type(const std::string& type) const;

@@ -42,10 +42,9 @@ std::optional<PddlFlavour> parse_pddl_flavour(std::string_view text);
 
 // One activity template (a PDDL action) and the names derived from it.
 struct PddlActionNames {
-  std::string action;  // inspect_doughnut
-  std::string type;    // doughnut: the type of its activity objects
-  std::string
-      available;  // doughnut_visible_from (?wp ?x): the activity is doable from the waypoint
+  std::string action;             // inspect_doughnut
+  std::string type;               // doughnut: the type of its activity objects
+  std::string available;          // doughnut_visible_from (?wp ?x): the activity is doable from the waypoint
   bool constant_duration = true;  // every activity of the template takes `duration` seconds
   double duration = 0.0;
   std::string duration_function;  // otherwise (NAME ?x), set per object in the problem
@@ -61,14 +60,13 @@ struct PddlNames {
   bool activity_supertype = false;  // activity_type is declared as the parent of the action types
   std::string pending = "not_inspected", done = "inspected";  // (?x): not yet done / done
   std::vector<std::string> waypoints;                         // "wp0".. by model waypoint
-  std::vector<std::string> objects;    // per activity: its PDDL object (sanitised id, unique)
-  std::vector<std::size_t> action_of;  // per activity: index into actions
+  std::vector<std::string> objects;                           // per activity: its PDDL object (sanitised id, unique)
+  std::vector<std::size_t> action_of;                         // per activity: index into actions
   std::vector<PddlActionNames> actions;
-  std::vector<std::string> groups;  // per goal group: its order object
-  std::vector<int> group_of;        // per activity: goal group index, -1 for none
-  std::string ungrouped;            // order object of activities outside every group ("" when none)
-  std::vector<std::string>
-      counters;  // classical flavour: count objects n0..nK (K = the largest at_least)
+  std::vector<std::string> groups;    // per goal group: its order object
+  std::vector<int> group_of;          // per activity: goal group index, -1 for none
+  std::string ungrouped;              // order object of activities outside every group ("" when none)
+  std::vector<std::string> counters;  // classical flavour: count objects n0..nK (K = the largest at_least)
 
   std::optional<WaypointId> waypoint(std::string_view name) const;
   std::optional<ActivityId> activity(std::string_view object) const;

@@ -66,8 +66,8 @@ struct MappedPlan {
 // `use_times` (temporal plans) the printed start times and durations are kept
 // (missing durations come from the model) and the steps are ordered by start;
 // otherwise the steps run back to back as the model times them.
-MappedPlan map_plan(const std::vector<PlanAction>& actions, const TaskModel& model,
-                    const PddlNames& names, bool use_times);
+MappedPlan map_plan(const std::vector<PlanAction>& actions, const TaskModel& model, const PddlNames& names,
+                    bool use_times);
 
 // A plan in POPF's timed form over the export's names (times and durations
 // with three decimals): "0.000: (goto_waypoint kenny wp0 wp3)  [2.310]".
@@ -82,8 +82,7 @@ struct ExternalPlanCheck {
 // map_plan, then validate_plan on the planner's own timing; the accepted plan
 // is the same steps re-timed by the model (removing the planners' epsilon
 // gaps and 3-decimal rounding) so durations compare across planners.
-ExternalPlanCheck check_external_plan(const std::vector<PlanAction>& actions,
-                                      const TaskModel& model, const PddlNames& names,
-                                      bool use_times, double tolerance = kPlanTimeTolerance);
+ExternalPlanCheck check_external_plan(const std::vector<PlanAction>& actions, const TaskModel& model,
+                                      const PddlNames& names, bool use_times, double tolerance = kPlanTimeTolerance);
 
 }  // namespace taws

@@ -10,8 +10,8 @@ namespace taws {
 
 struct Sexpr {
   bool is_list = false;
-  std::string atom;            // when !is_list
-  std::vector<Sexpr> items;    // when is_list
+  std::string atom;          // when !is_list
+  std::vector<Sexpr> items;  // when is_list
   std::size_t line = 0;
 
   bool is_atom(std::string_view a) const { return !is_list && atom == a; }

@@ -28,7 +28,6 @@ WaypointFile parse_waypoint_file(const std::string& text, const std::string& nam
 WaypointFile load_waypoint_file(const std::filesystem::path& path);
 
 // The text of a waypoint file; shortest numbers that read back the same.
-std::string write_waypoint_file(const WaypointFile& file,
-                                WaypointFormat format = WaypointFormat::yaml);
+std::string write_waypoint_file(const WaypointFile& file, WaypointFormat format = WaypointFormat::yaml);
 
 }  // namespace taws

@@ -54,7 +54,7 @@ struct PluginSetOptions {
 };
 
 struct RunOptions {
-  std::string origin = "options";  // names these options in messages (the scenario file)
+  std::string origin = "options";        // names these options in messages (the scenario file)
   std::filesystem::path base_dir = ".";  // relative paths inside plugin options resolve against this
   std::filesystem::path map;             // ROS map YAML (empty when a collision plugin defines the space)
   std::optional<PluginSpec> collision;   // an n-D collision back end plugin instead of the map

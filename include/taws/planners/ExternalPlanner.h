@@ -49,8 +49,7 @@ struct ExternalPlannerOptions {
   PlannerPreset preset = PlannerPreset::popf;
   // Presets: the binary's path (or a full template when it holds '{'); custom: the template.
   std::string command;
-  std::optional<PddlFlavour>
-      flavour;  // overrides the preset's PDDL flavour (custom: default temporal)
+  std::optional<PddlFlavour> flavour;  // overrides the preset's PDDL flavour (custom: default temporal)
   PddlVocabulary vocabulary;
   double grace_seconds = 0.5;  // SIGTERM -> SIGKILL at the deadline
   std::uint64_t output_limit_bytes = std::uint64_t(64) << 20;

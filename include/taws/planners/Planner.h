@@ -16,10 +16,10 @@ const char* to_string(PlanStatus status);
 
 struct PlannerResult {
   PlanStatus status = PlanStatus::error;
-  Plan plan;               // when solved
-  bool optimal = false;    // solved and proven optimal for the model's objective
-  std::string message;     // why, for unsolvable / timeout / error
-  double seconds = 0.0;    // wall time spent
+  Plan plan;                   // when solved
+  bool optimal = false;        // solved and proven optimal for the model's objective
+  std::string message;         // why, for unsolvable / timeout / error
+  double seconds = 0.0;        // wall time spent
   std::uint64_t expanded = 0;  // search effort (states, iterations), for reports
 
   // Sets the outcome and returns a copy: `return result.finish(status, message, clock.seconds());`.

@@ -14,9 +14,9 @@
 #include "taws/collision/CollisionChecker.h"
 #include "taws/core/StopToken.h"
 #include "taws/core/Value.h"
+#include "taws/plugin.h"
 #include "taws/plugins/PluginLoader.h"
 #include "taws/plugins/PluginOptions.h"
-#include "taws/plugin.h"
 
 namespace taws {
 
@@ -135,8 +135,8 @@ class ScoringPlugin {
                 float* out, std::size_t stride) const;
   // The same through the plugin's own evaluate callback, whether or not it
   // declared primitives (Error when the template has none).
-  void evaluate_callback(std::span<const double> configs, std::size_t dimension, std::size_t first,
-                         std::size_t count, float* out, std::size_t stride) const;
+  void evaluate_callback(std::span<const double> configs, std::size_t dimension, std::size_t first, std::size_t count,
+                         float* out, std::size_t stride) const;
   bool has_evaluate_callback() const;
   // The host-evaluated primitives the instance declared (plugin.h,
   // taws_score_primitives), checked at creation; null when it declared none.
@@ -172,8 +172,8 @@ class ActivityPlugin final : public ScoringPlugin {
  public:
   // Validates `options` against the template and creates the instance.
   // `host` must outlive the instance.
-  ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const Value& options,
-                 const PluginHost& host, const std::string& where);
+  ActivityPlugin(PluginTemplateRef ref, const std::string& instance_name, const Value& options, const PluginHost& host,
+                 const std::string& where);
   ~ActivityPlugin() override;
   const std::vector<ActivityInstance>& activities() const { return activities_; }
 
@@ -196,8 +196,7 @@ class PreferencePlugin final : public ScoringPlugin {
 class PluginCollisionChecker final : public CollisionChecker {
  public:
   PluginCollisionChecker(PluginTemplateRef ref, const std::string& instance_name, const Value& options,
-                         const std::filesystem::path& base_dir, const std::string& where,
-                         PluginCallPolicy policy = {});
+                         const std::filesystem::path& base_dir, const std::string& where, PluginCallPolicy policy = {});
   // Stops once one of its calls overran the limit.
   StopToken stop_token() const { return host_->stop_token(); }
   ~PluginCollisionChecker() override;

@@ -19,13 +19,13 @@ struct Edge {
 
 // How a roadmap was made; saved with it and printed by `taws roadmap`.
 struct RoadmapProvenance {
-  std::string strategy;      // "expansion" | "batch" | "loaded" | ...
-  std::string parameters;    // canonical "key=value;..." text of the builder's parameters
-  std::uint64_t attempts = 0;        // candidates drawn
-  std::uint64_t motion_checks = 0;   // straight motions tested
-  std::uint64_t point_checks = 0;    // configurations tested
-  std::string stop_reason;   // "nodes" | "attempts" | "samples"
-  std::string source;        // what it was built on (map file checksum, robot radius, ...)
+  std::string strategy;             // "expansion" | "batch" | "loaded" | ...
+  std::string parameters;           // canonical "key=value;..." text of the builder's parameters
+  std::uint64_t attempts = 0;       // candidates drawn
+  std::uint64_t motion_checks = 0;  // straight motions tested
+  std::uint64_t point_checks = 0;   // configurations tested
+  std::string stop_reason;          // "nodes" | "attempts" | "samples"
+  std::string source;               // what it was built on (map file checksum, robot radius, ...)
   double build_seconds = 0.0;
 };
 

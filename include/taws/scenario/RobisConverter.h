@@ -16,7 +16,7 @@ struct RobisInputs {
   std::filesystem::path map;
   std::filesystem::path objects;
   std::filesystem::path problem;
-  std::filesystem::path prefs;  // optional
+  std::filesystem::path prefs;            // optional
   std::vector<double> start{6.61, 5.41};  // the start used in the paper's experiments
 };
 

@@ -12,8 +12,8 @@ using WaypointId = std::uint32_t;
 using ActivityId = std::uint32_t;
 
 struct TaskActivity {
-  std::string id;    // e.g. "dougnut_3"
-  std::string name;  // e.g. "inspect dougnut_3"
+  std::string id;         // e.g. "dougnut_3"
+  std::string name;       // e.g. "inspect dougnut_3"
   double duration = 0.0;  // seconds
 };
 

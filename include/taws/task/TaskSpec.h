@@ -28,8 +28,8 @@ struct TaskSpec {
 struct ActivityName {
   std::string id;
   std::string qualified_id;
-  std::string name;        // for messages ("inspect dougnut_3")
-  double duration = 0.0;   // the plugin's
+  std::string name;       // for messages ("inspect dougnut_3")
+  double duration = 0.0;  // the plugin's
 };
 
 // The task over a list of activities (indices into that list).
@@ -49,7 +49,6 @@ struct ResolvedTask {
 // Throws Error("ORIGIN: task.FIELD: ...") for an unknown or ambiguous id, an
 // activity listed twice or in two groups, at_least above a group's size, a
 // negative or non-finite duration.
-ResolvedTask resolve_task(const TaskSpec& spec, const std::vector<ActivityName>& activities,
-                          const std::string& origin);
+ResolvedTask resolve_task(const TaskSpec& spec, const std::vector<ActivityName>& activities, const std::string& origin);
 
 }  // namespace taws

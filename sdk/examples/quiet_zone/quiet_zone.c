@@ -42,20 +42,18 @@
 #define QZ_API_NEEDED (offsetof(taws_host_api, map_info) + sizeof(void*))
 
 static const taws_field_decl zone_fields[] = {
-    {sizeof(taws_field_decl), "name", TAWS_OPTION_STRING, NULL, 0, 0,
-     "the zone; the preference's id"},
+    {sizeof(taws_field_decl), "name", TAWS_OPTION_STRING, NULL, 0, 0, "the zone; the preference's id"},
     {sizeof(taws_field_decl), "x", TAWS_OPTION_REAL, NULL, -QZ_MAX_COORDINATE, QZ_MAX_COORDINATE,
      "centre x, metres (world frame)"},
     {sizeof(taws_field_decl), "y", TAWS_OPTION_REAL, NULL, -QZ_MAX_COORDINATE, QZ_MAX_COORDINATE,
      "centre y, metres (world frame)"},
-    {sizeof(taws_field_decl), "radius", TAWS_OPTION_REAL, NULL, 0, QZ_MAX_RADIUS,
-     "radius, metres (> 0)"},
+    {sizeof(taws_field_decl), "radius", TAWS_OPTION_REAL, NULL, 0, QZ_MAX_RADIUS, "radius, metres (> 0)"},
 };
 
 static const taws_option_decl options[] = {
     {sizeof(taws_option_decl), QZ_ZONES, TAWS_OPTION_RECORDS, NULL, 1, QZ_MAX_ZONES, NULL,
-     "the quiet circles, one soft preference each: a list of records or {file: PATH, key: KEY}",
-     zone_fields, sizeof zone_fields / sizeof zone_fields[0], "quiet_zones"},
+     "the quiet circles, one soft preference each: a list of records or {file: PATH, key: KEY}", zone_fields,
+     sizeof zone_fields / sizeof zone_fields[0], "quiet_zones"},
     {sizeof(taws_option_decl), QZ_EPSILON, TAWS_OPTION_REAL, "0.2", 0, 1, NULL,
      "cost per second of stopping inside a zone: f = 1 - epsilon there", NULL, 0, NULL},
 };
@@ -99,8 +97,8 @@ static taws_status read_zone(const taws_create_args* a, QuietZones* self, uint64
       api->record_real(a->options, QZ_ZONES, i, "x", &z->x) != TAWS_STATUS_OK ||
       api->record_real(a->options, QZ_ZONES, i, "y", &z->y) != TAWS_STATUS_OK ||
       api->record_real(a->options, QZ_ZONES, i, "radius", &radius) != TAWS_STATUS_OK) {
-    api->set_error(a->error, "option '%s': record %llu: the host could not read its fields",
-                   QZ_ZONES, (unsigned long long)i);
+    api->set_error(a->error, "option '%s': record %llu: the host could not read its fields", QZ_ZONES,
+                   (unsigned long long)i);
     return TAWS_STATUS_ERROR;
   }
   if (!z->id || !*z->id) {
@@ -109,15 +107,14 @@ static taws_status read_zone(const taws_create_args* a, QuietZones* self, uint64
     return TAWS_STATUS_INVALID_ARGUMENT;
   }
   if (!(radius > 0.0)) {
-    api->set_error(a->error, "option '%s': record %llu (%s): field 'radius': must be > 0, got %g",
-                   QZ_ZONES, (unsigned long long)i, z->id, radius);
+    api->set_error(a->error, "option '%s': record %llu (%s): field 'radius': must be > 0, got %g", QZ_ZONES,
+                   (unsigned long long)i, z->id, radius);
     return TAWS_STATUS_INVALID_ARGUMENT;
   }
   for (uint64_t k = 0; k < i; ++k) {
     if (strcmp(self->zones[k].id, z->id) == 0) {
-      api->set_error(a->error,
-                     "option '%s': record %llu (%s): field 'name': already used by record %llu",
-                     QZ_ZONES, (unsigned long long)i, z->id, (unsigned long long)k);
+      api->set_error(a->error, "option '%s': record %llu (%s): field 'name': already used by record %llu", QZ_ZONES,
+                     (unsigned long long)i, z->id, (unsigned long long)k);
       return TAWS_STATUS_INVALID_ARGUMENT;
     }
   }
@@ -165,8 +162,7 @@ static taws_status score_primitives(void* instance, const taws_score_primitives*
 #endif
 
 static taws_status create(const taws_create_args* a, void** instance) {
-  if (!a || !instance || a->struct_size < sizeof *a || !a->api ||
-      a->api->struct_size < QZ_API_NEEDED)
+  if (!a || !instance || a->struct_size < sizeof *a || !a->api || a->api->struct_size < QZ_API_NEEDED)
     return TAWS_STATUS_INVALID_ARGUMENT;
   *instance = NULL;
   const taws_host_api* api = a->api;
@@ -222,13 +218,11 @@ static taws_status preference_count(void* instance, uint64_t* count, taws_error*
   return TAWS_STATUS_OK;
 }
 
-static taws_status preference_info(void* instance, uint64_t index, taws_preference_info* out,
-                                   taws_error* error) {
+static taws_status preference_info(void* instance, uint64_t index, taws_preference_info* out, taws_error* error) {
   const QuietZones* self = (const QuietZones*)instance;
   if (!self || !out) return TAWS_STATUS_INVALID_ARGUMENT;
   if (index >= self->count) {
-    self->api->set_error(error, "preference_info: index %llu out of range",
-                         (unsigned long long)index);
+    self->api->set_error(error, "preference_info: index %llu out of range", (unsigned long long)index);
     return TAWS_STATUS_INVALID_ARGUMENT;
   }
   /* Write only the fields the host's (possibly older) struct has. */
@@ -248,8 +242,7 @@ static taws_status evaluate(const taws_evaluate_args* a) {
     return TAWS_STATUS_INVALID_ARGUMENT;
   }
   if (a->count == 0 || b->count == 0) return TAWS_STATUS_OK;
-  if (!b->axes || !b->axes[0] || !b->axes[1] || !a->out ||
-      (a->count > 1 && a->out_stride < b->count)) {
+  if (!b->axes || !b->axes[0] || !b->axes[1] || !a->out || (a->count > 1 && a->out_stride < b->count)) {
     self->api->set_error(a->error, "evaluate called without coordinates or output");
     return TAWS_STATUS_INVALID_ARGUMENT;
   }
@@ -299,16 +292,14 @@ static const taws_plugin_library library = {
     0,
 };
 
-TAWS_PLUGIN_EXPORT taws_status taws_plugin_entry(const taws_plugin_query* query,
-                                                 const taws_plugin_library** out) {
+TAWS_PLUGIN_EXPORT taws_status taws_plugin_entry(const taws_plugin_query* query, const taws_plugin_library** out) {
   if (!out) return TAWS_STATUS_INVALID_ARGUMENT;
   *out = NULL;
   if (!query || query->struct_size < sizeof *query) return TAWS_STATUS_INVALID_ARGUMENT;
   const taws_host_api* api = query->api;
   if (query->host_abi_version != TAWS_ABI_VERSION) {
     if (api && api->set_error)
-      api->set_error(query->error,
-                     "%s was built for taws plugin ABI version %u, the host speaks version %u",
+      api->set_error(query->error, "%s was built for taws plugin ABI version %u, the host speaks version %u",
                      library.name, (unsigned)TAWS_ABI_VERSION, (unsigned)query->host_abi_version);
     return TAWS_STATUS_ABI_MISMATCH;
   }

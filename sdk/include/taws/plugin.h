@@ -63,8 +63,7 @@ extern "C" {
 #endif
 
 /* True when a struct written with `struct_size` bytes contains `field`. */
-#define TAWS_HAS_FIELD(ptr, type, field) \
-  ((ptr)->struct_size >= offsetof(type, field) + sizeof(((type*)0)->field))
+#define TAWS_HAS_FIELD(ptr, type, field) ((ptr)->struct_size >= offsetof(type, field) + sizeof(((type*)0)->field))
 
 /* ---------------------------------------------------------------- status -- */
 
@@ -77,11 +76,7 @@ typedef enum taws_status {
   TAWS_STATUS_OUT_OF_MEMORY = 5
 } taws_status;
 
-typedef enum taws_log_level {
-  TAWS_LOG_DEBUG = 0,
-  TAWS_LOG_INFO = 1,
-  TAWS_LOG_WARNING = 2
-} taws_log_level;
+typedef enum taws_log_level { TAWS_LOG_DEBUG = 0, TAWS_LOG_INFO = 1, TAWS_LOG_WARNING = 2 } taws_log_level;
 
 /* ------------------------------------------------------- opaque handles -- */
 
@@ -117,7 +112,7 @@ typedef enum taws_option_type {
 typedef struct taws_field_decl {
   uint32_t struct_size;
   const char* name;
-  taws_option_type type; /* BOOL, INT, REAL, STRING or REAL_LIST */
+  taws_option_type type;     /* BOOL, INT, REAL, STRING or REAL_LIST */
   const char* default_value; /* text as in YAML; NULL = required */
   double min_value;          /* inclusive bounds for INT and REAL, and for the length of */
   double max_value;          /* REAL_LIST; min_value == max_value == 0 means unbounded */
@@ -152,16 +147,16 @@ typedef struct taws_option_decl {
 
 typedef struct taws_map_info {
   uint32_t struct_size;
-  uint32_t dimension;   /* of the configuration space */
-  const double* lower;  /* bounds, `dimension` entries */
+  uint32_t dimension;  /* of the configuration space */
+  const double* lower; /* bounds, `dimension` entries */
   const double* upper;
   /* 2-D occupancy maps only (has_grid != 0): */
   uint32_t has_grid;
-  uint32_t width;       /* cells */
+  uint32_t width; /* cells */
   uint32_t height;
-  double resolution;    /* metres per cell */
+  double resolution; /* metres per cell */
   double origin_x, origin_y, origin_yaw;
-  double robot_radius;  /* obstacles are inflated by this for motion validity */
+  double robot_radius; /* obstacles are inflated by this for motion validity */
 } taws_map_info;
 
 /* A grey image registered to the world, read by the host (taws_host_api.read_grid). */
@@ -197,7 +192,7 @@ typedef struct taws_segment_query {
   uint32_t flags;
   const taws_batch* from; /* same dimension and count as `to` */
   const taws_batch* to;
-  uint8_t* clear;         /* out: count entries, 1 = nothing blocks the segment */
+  uint8_t* clear; /* out: count entries, 1 = nothing blocks the segment */
 } taws_segment_query;
 
 /* ------------------------------------------------------------ host API -- */
@@ -229,8 +224,8 @@ typedef struct taws_host_api {
                              double* out);
   taws_status (*record_string)(const taws_options* options, const char* name, uint64_t index, const char* field,
                                const char** out);
-  taws_status (*record_real_list)(const taws_options* options, const char* name, uint64_t index,
-                                  const char* field, const double** values, uint64_t* count);
+  taws_status (*record_real_list)(const taws_options* options, const char* name, uint64_t index, const char* field,
+                                  const double** values, uint64_t* count);
 
   /* The scene. map_info fills `out` (its struct_size set by the caller). */
   taws_status (*map_info)(const taws_host* host, taws_map_info* out);
@@ -446,8 +441,7 @@ typedef struct taws_score_primitives {
 } taws_score_primitives;
 
 /* The entry of the templates: see above. */
-typedef taws_status (*taws_score_primitives_fn)(void* instance, const taws_score_primitives** out,
-                                                taws_error* error);
+typedef taws_status (*taws_score_primitives_fn)(void* instance, const taws_score_primitives** out, taws_error* error);
 
 /* ----------------------------------------------------- plugin instances -- */
 
@@ -479,7 +473,7 @@ typedef struct taws_evaluate_args {
   uint32_t struct_size;
   void* instance;
   const taws_batch* batch;
-  uint64_t first;  /* evaluate functions first .. first + count - 1 */
+  uint64_t first; /* evaluate functions first .. first + count - 1 */
   uint64_t count;
   /* out[j * out_stride + i]: function first + j at configuration i. Values:
    * activities in [0, 1], preferences >= 0; anything else (NaN included) is

@@ -85,8 +85,7 @@
  * old-style cast): true when the struct `*ptr`, written with ptr->struct_size
  * bytes, contains `field`. */
 #define TAWS_SDK_HAS_FIELD(ptr, field) \
-  ((ptr)->struct_size >=               \
-   offsetof(std::remove_cvref_t<decltype(*(ptr))>, field) + sizeof((ptr)->field))
+  ((ptr)->struct_size >= offsetof(std::remove_cvref_t<decltype(*(ptr))>, field) + sizeof((ptr)->field))
 
 /* Writes `value` to ptr->field only when the caller's struct has that field
  * (an older, shorter struct gets only the fields it has). */
@@ -97,8 +96,7 @@
 
 /* True when the host API table `api` is non-null, covers the entry `entry`
  * (its struct_size) and that entry is set. */
-#define TAWS_SDK_API_HAS(api, entry) \
-  ((api) != nullptr && TAWS_SDK_HAS_FIELD(api, entry) && (api)->entry != nullptr)
+#define TAWS_SDK_API_HAS(api, entry) ((api) != nullptr && TAWS_SDK_HAS_FIELD(api, entry) && (api)->entry != nullptr)
 
 /* The size of a struct `type` up to and including `field`: what struct_size
  * must at least be for the field to be there. For negotiate()'s api_needed,
@@ -131,8 +129,7 @@ constexpr std::uint32_t count_of(const T (&)[N]) noexcept {
  * boundary. */
 class Failure : public std::runtime_error {
  public:
-  Failure(taws_status status, const std::string& message)
-      : std::runtime_error(message), status_(status) {}
+  Failure(taws_status status, const std::string& message) : std::runtime_error(message), status_(status) {}
   taws_status status() const noexcept { return status_; }
 
  private:
@@ -176,8 +173,7 @@ inline std::string format_number(double v) {
 /* Writes "<where>: <message>" (just the message when `where` is null or
  * empty) to `error` through api->set_error. Does nothing without an error
  * handle or a set_error entry; never throws and never allocates. */
-inline void report(const taws_host_api* api, taws_error* error, const char* where,
-                   const char* message) noexcept {
+inline void report(const taws_host_api* api, taws_error* error, const char* where, const char* message) noexcept {
   if (!error || !message || !TAWS_SDK_API_HAS(api, set_error)) return;
   if (where && *where) {
     api->set_error(error, "%s: %s", where, message);
@@ -201,8 +197,7 @@ inline void report(const taws_host_api* api, taws_error* error, const char* mess
  * `where` (may be null) names the callback for the unexpected exceptions, e.g.
  * "create" or "check_motions"; Failure messages are written unprefixed. */
 template <class Body>
-taws_status guarded(const taws_host_api* api, taws_error* error, const char* where,
-                    Body&& body) noexcept {
+taws_status guarded(const taws_host_api* api, taws_error* error, const char* where, Body&& body) noexcept {
   try {
     if constexpr (std::is_void_v<std::invoke_result_t<Body&>>) {
       body();
@@ -237,15 +232,12 @@ inline bool api_provides(const taws_host_api* api, std::size_t needed) noexcept 
   static_assert(TAWS_SDK_SIZE_THROUGH(taws_host_api, read_grid) == sizeof(taws_host_api),
                 "taws_host_api grew: list its new entries in taws::sdk::api_provides()");
   if (!api || api->struct_size < needed) return false;
-#define TAWS_SDK_ENTRY_SET_(entry) \
-  (offsetof(taws_host_api, entry) >= needed || api->entry != nullptr)
-  return TAWS_SDK_ENTRY_SET_(set_error) && TAWS_SDK_ENTRY_SET_(log) &&
-         TAWS_SDK_ENTRY_SET_(option_bool) && TAWS_SDK_ENTRY_SET_(option_int) &&
-         TAWS_SDK_ENTRY_SET_(option_real) && TAWS_SDK_ENTRY_SET_(option_string) &&
+#define TAWS_SDK_ENTRY_SET_(entry) (offsetof(taws_host_api, entry) >= needed || api->entry != nullptr)
+  return TAWS_SDK_ENTRY_SET_(set_error) && TAWS_SDK_ENTRY_SET_(log) && TAWS_SDK_ENTRY_SET_(option_bool) &&
+         TAWS_SDK_ENTRY_SET_(option_int) && TAWS_SDK_ENTRY_SET_(option_real) && TAWS_SDK_ENTRY_SET_(option_string) &&
          TAWS_SDK_ENTRY_SET_(option_real_list) && TAWS_SDK_ENTRY_SET_(record_count) &&
-         TAWS_SDK_ENTRY_SET_(record_bool) && TAWS_SDK_ENTRY_SET_(record_int) &&
-         TAWS_SDK_ENTRY_SET_(record_real) && TAWS_SDK_ENTRY_SET_(record_string) &&
-         TAWS_SDK_ENTRY_SET_(record_real_list) && TAWS_SDK_ENTRY_SET_(map_info) &&
+         TAWS_SDK_ENTRY_SET_(record_bool) && TAWS_SDK_ENTRY_SET_(record_int) && TAWS_SDK_ENTRY_SET_(record_real) &&
+         TAWS_SDK_ENTRY_SET_(record_string) && TAWS_SDK_ENTRY_SET_(record_real_list) && TAWS_SDK_ENTRY_SET_(map_info) &&
          TAWS_SDK_ENTRY_SET_(segments_clear) && TAWS_SDK_ENTRY_SET_(read_grid);
 #undef TAWS_SDK_ENTRY_SET_
 }
@@ -265,9 +257,8 @@ inline taws_status negotiate(const taws_plugin_query* query, const taws_plugin_l
   const char* name = provided.name ? provided.name : "this plugin library";
   if (query->host_abi_version != TAWS_ABI_VERSION) {
     if (query->error && TAWS_SDK_API_HAS(query->api, set_error)) {
-      query->api->set_error(
-          query->error, "%s was built for taws plugin ABI version %u, the host speaks version %u",
-          name, unsigned(TAWS_ABI_VERSION), unsigned(query->host_abi_version));
+      query->api->set_error(query->error, "%s was built for taws plugin ABI version %u, the host speaks version %u",
+                            name, unsigned(TAWS_ABI_VERSION), unsigned(query->host_abi_version));
     }
     return TAWS_STATUS_ABI_MISMATCH;
   }
@@ -284,10 +275,8 @@ inline taws_status negotiate(const taws_plugin_query* query, const taws_plugin_l
 /* True when the create() arguments can be used at all: both pointers, a
  * struct that reaches `error`, options, and a host API table that provides its
  * first `api_needed` bytes (see api_provides()). */
-inline bool create_args_ok(const taws_create_args* args, void** instance,
-                           std::size_t api_needed) noexcept {
-  return args && instance && TAWS_SDK_HAS_FIELD(args, error) && args->options &&
-         api_provides(args->api, api_needed);
+inline bool create_args_ok(const taws_create_args* args, void** instance, std::size_t api_needed) noexcept {
+  return args && instance && TAWS_SDK_HAS_FIELD(args, error) && args->options && api_provides(args->api, api_needed);
 }
 
 /* The body of a create() callback: checks the arguments (create_args_ok;
@@ -325,12 +314,11 @@ bool call_args_ok(const Args* args) noexcept {
  * 0 .. dimension - 1 present when it has configurations. Throws Failure
  * (INVALID_ARGUMENT) with "<what>: ..." otherwise, `what` naming the batch,
  * e.g. "check_motions: from". */
-inline void check_batch(const taws_batch* b, std::uint32_t dimension, bool exact,
-                        const std::string& what) {
+inline void check_batch(const taws_batch* b, std::uint32_t dimension, bool exact, const std::string& what) {
   if (!b || !TAWS_SDK_HAS_FIELD(b, axes)) fail(what + ": missing or truncated batch");
   if (exact ? b->dimension != dimension : b->dimension < dimension) {
-    fail(what + ": configurations have " + std::to_string(b->dimension) +
-         " coordinates, expected " + (exact ? "" : "at least ") + std::to_string(dimension));
+    fail(what + ": configurations have " + std::to_string(b->dimension) + " coordinates, expected " +
+         (exact ? "" : "at least ") + std::to_string(dimension));
   }
   if (b->count == 0) return;
   if (!b->axes) fail(what + ": batch without coordinates");
@@ -346,17 +334,16 @@ inline void check_batch(const taws_batch* b, std::uint32_t dimension, bool exact
  * stride. Throws Failure (INVALID_ARGUMENT) with "evaluate called ..."
  * otherwise. Returns false when there is nothing to compute (no function or no
  * configuration), true otherwise. */
-inline bool check_evaluate(const taws_evaluate_args& a, std::uint64_t function_count,
-                           std::uint32_t min_dimension) {
+inline bool check_evaluate(const taws_evaluate_args& a, std::uint64_t function_count, std::uint32_t min_dimension) {
   const taws_batch* b = a.batch;
   if (!b || !TAWS_SDK_HAS_FIELD(b, axes)) fail("evaluate called without a batch");
   if (b->dimension < min_dimension) {
-    fail("evaluate called with a batch of dimension " + std::to_string(b->dimension) +
-         ", expected at least " + std::to_string(min_dimension));
+    fail("evaluate called with a batch of dimension " + std::to_string(b->dimension) + ", expected at least " +
+         std::to_string(min_dimension));
   }
   if (a.first > function_count || a.count > function_count - a.first) {
-    fail("evaluate called for functions " + std::to_string(a.first) + " .. " +
-         std::to_string(a.first + a.count) + " of " + std::to_string(function_count));
+    fail("evaluate called for functions " + std::to_string(a.first) + " .. " + std::to_string(a.first + a.count) +
+         " of " + std::to_string(function_count));
   }
   if (a.count == 0 || b->count == 0) return false;
   if (!b->axes) fail("evaluate called with a batch without axes");
@@ -391,14 +378,12 @@ inline std::uint32_t space_dimension(const taws_create_args& args) {
  * not say which plugin logs, unlike the host's prefix of error messages. */
 inline std::string instance_label(const char* template_name, const taws_create_args& args) {
   std::string s = std::string("plugin '") + (template_name ? template_name : "") + "'";
-  if (args.instance_name && *args.instance_name)
-    s += std::string(" (instance '") + args.instance_name + "')";
+  if (args.instance_name && *args.instance_name) s += std::string(" (instance '") + args.instance_name + "')";
   return s;
 }
 
 /* api->log(host, level, message) when the host has a log entry; never throws. */
-inline void log(const taws_host_api* api, const taws_host* host, taws_log_level level,
-                const char* message) noexcept {
+inline void log(const taws_host_api* api, const taws_host* host, taws_log_level level, const char* message) noexcept {
   if (message && TAWS_SDK_API_HAS(api, log)) api->log(host, level, message);
 }
 
@@ -412,8 +397,7 @@ class OptionReader;
  * called (records are numbered from 0). Valid while its OptionReader is. */
 class Record {
  public:
-  Record(const taws_host_api* api, const taws_options* options, const char* option,
-         std::uint64_t index)
+  Record(const taws_host_api* api, const taws_options* options, const char* option, std::uint64_t index)
       : api_(api), options_(options), option_(option ? option : ""), index_(index) {}
 
   const char* option() const noexcept { return option_; }
@@ -472,8 +456,7 @@ class Record {
  private:
   void check(taws_status s, const char* field) const {
     if (s != TAWS_STATUS_OK) {
-      sdk::fail(TAWS_STATUS_ERROR,
-                where(field) + ": the host could not read it (status " + std::to_string(s) + ")");
+      sdk::fail(TAWS_STATUS_ERROR, where(field) + ": the host could not read it (status " + std::to_string(s) + ")");
     }
   }
 
@@ -536,16 +519,13 @@ class OptionReader {
     return n;
   }
   /* Record `index` of the RECORDS option `name` (0 <= index < record_count). */
-  Record record(const char* name, std::uint64_t index) const {
-    return Record(api_, options_, name, index);
-  }
+  Record record(const char* name, std::uint64_t index) const { return Record(api_, options_, name, index); }
 
  private:
   static void check(taws_status s, const char* name) {
     if (s != TAWS_STATUS_OK) {
-      sdk::fail(TAWS_STATUS_ERROR, where(name ? name : "") +
-                                       ": the host could not read it (status " + std::to_string(s) +
-                                       ")");
+      sdk::fail(TAWS_STATUS_ERROR,
+                where(name ? name : "") + ": the host could not read it (status " + std::to_string(s) + ")");
     }
   }
 

@@ -42,16 +42,14 @@ static taws_status never_count(void* instance, uint64_t* count, taws_error* erro
   *count = 0;
   return TAWS_STATUS_OK;
 }
-static taws_status never_activity_info(void* instance, uint64_t index, taws_activity_info* out,
-                                       taws_error* error) {
+static taws_status never_activity_info(void* instance, uint64_t index, taws_activity_info* out, taws_error* error) {
   (void)instance;
   (void)index;
   (void)out;
   (void)error;
   return TAWS_STATUS_ERROR;
 }
-static taws_status never_preference_info(void* instance, uint64_t index, taws_preference_info* out,
-                                         taws_error* error) {
+static taws_status never_preference_info(void* instance, uint64_t index, taws_preference_info* out, taws_error* error) {
   (void)instance;
   (void)index;
   (void)out;
@@ -145,14 +143,12 @@ static taws_plugin_library library = {sizeof(taws_plugin_library),
 /* Built "for ABI version 2" in the BAD_REFUSES_HOST variant. */
 #define BAD_BUILT_FOR_ABI 2u
 
-TAWS_PLUGIN_EXPORT taws_status taws_plugin_entry(const taws_plugin_query* query,
-                                                 const taws_plugin_library** out) {
+TAWS_PLUGIN_EXPORT taws_status taws_plugin_entry(const taws_plugin_query* query, const taws_plugin_library** out) {
   *out = NULL;
   switch (BAD_VARIANT) {
     case BAD_REFUSES_HOST:
       if (query->host_abi_version != BAD_BUILT_FOR_ABI) {
-        query->api->set_error(query->error,
-                              "bad-entry was built for ABI version %u, the host speaks %u",
+        query->api->set_error(query->error, "bad-entry was built for ABI version %u, the host speaks %u",
                               BAD_BUILT_FOR_ABI, query->host_abi_version);
         return TAWS_STATUS_ABI_MISMATCH;
       }

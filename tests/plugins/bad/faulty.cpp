@@ -37,15 +37,15 @@ constexpr const char* kBackendFaults =
     "space_throws|nan_bounds|points_non_binary|motions_non_binary|points_fail|points_throw|"
     "motions_throw|bad_distance|distance_throws";
 
-const taws_option_decl kActivityOptions[] = {
-    {sizeof(taws_option_decl), kFault, TAWS_OPTION_STRING, "none", 0, 0, kActivityFaults,
-     "the way this instance breaks the plugin contract", nullptr, 0, nullptr}};
-const taws_option_decl kPreferenceOptions[] = {
-    {sizeof(taws_option_decl), kFault, TAWS_OPTION_STRING, "none", 0, 0, kPreferenceFaults,
-     "the way this instance breaks the plugin contract", nullptr, 0, nullptr}};
-const taws_option_decl kBackendOptions[] = {
-    {sizeof(taws_option_decl), kFault, TAWS_OPTION_STRING, "none", 0, 0, kBackendFaults,
-     "the way this instance breaks the plugin contract", nullptr, 0, nullptr}};
+const taws_option_decl kActivityOptions[] = {{sizeof(taws_option_decl), kFault, TAWS_OPTION_STRING, "none", 0, 0,
+                                              kActivityFaults, "the way this instance breaks the plugin contract",
+                                              nullptr, 0, nullptr}};
+const taws_option_decl kPreferenceOptions[] = {{sizeof(taws_option_decl), kFault, TAWS_OPTION_STRING, "none", 0, 0,
+                                                kPreferenceFaults, "the way this instance breaks the plugin contract",
+                                                nullptr, 0, nullptr}};
+const taws_option_decl kBackendOptions[] = {{sizeof(taws_option_decl), kFault, TAWS_OPTION_STRING, "none", 0, 0,
+                                             kBackendFaults, "the way this instance breaks the plugin contract",
+                                             nullptr, 0, nullptr}};
 
 struct Faulty {
   const taws_host_api* api = nullptr;
@@ -61,8 +61,7 @@ Faulty& self(void* instance) {
 taws_status create(const taws_create_args* args, void** instance) {
   *instance = nullptr;
   const char* fault = nullptr;
-  if (args->api->option_string(args->options, kFault, &fault) != TAWS_STATUS_OK)
-    return TAWS_STATUS_ERROR;
+  if (args->api->option_string(args->options, kFault, &fault) != TAWS_STATUS_OK) return TAWS_STATUS_ERROR;
   auto made = std::make_unique<Faulty>();
   made->api = args->api;
   made->fault = fault;
@@ -98,8 +97,7 @@ taws_status function_count(void* instance, std::uint64_t* count, taws_error* err
 // "f0", "f1": ids and names that live as long as the library.
 const char* const kIds[kFunctions] = {"f0", "f1"};
 
-taws_status activity_info(void* instance, std::uint64_t index, taws_activity_info* out,
-                          taws_error* error) {
+taws_status activity_info(void* instance, std::uint64_t index, taws_activity_info* out, taws_error* error) {
   const Faulty& f = self(instance);
   if (f.is("info_fails")) {
     f.api->set_error(error, "no such activity");
@@ -113,8 +111,7 @@ taws_status activity_info(void* instance, std::uint64_t index, taws_activity_inf
   return TAWS_STATUS_OK;
 }
 
-taws_status preference_info(void* instance, std::uint64_t index, taws_preference_info* out,
-                            taws_error*) {
+taws_status preference_info(void* instance, std::uint64_t index, taws_preference_info* out, taws_error*) {
   const Faulty& f = self(instance);
   if (f.is("info_throws")) throw std::runtime_error("thrown from preference_info");
   out->id = kIds[index];
@@ -196,8 +193,7 @@ taws_status check_motions(const taws_motion_args* args) {
   return TAWS_STATUS_OK;
 }
 
-taws_status distances(void* instance, const taws_batch* from, const taws_batch* to, double* out,
-                      taws_error*) {
+taws_status distances(void* instance, const taws_batch* from, const taws_batch* to, double* out, taws_error*) {
   const Faulty& f = self(instance);
   if (f.is("distance_throws")) throw std::runtime_error("thrown from distances");
   for (std::uint64_t i = 0; i < from->count; ++i) {

@@ -11,9 +11,8 @@
 #include <stdlib.h>
 #include <time.h>
 
-static const taws_option_decl kOptions[] = {
-    {sizeof(taws_option_decl), "sleep_seconds", TAWS_OPTION_REAL, "0", 0, 3600, NULL,
-     "how long each evaluate call sleeps", NULL, 0, NULL}};
+static const taws_option_decl kOptions[] = {{sizeof(taws_option_decl), "sleep_seconds", TAWS_OPTION_REAL, "0", 0, 3600,
+                                             NULL, "how long each evaluate call sleeps", NULL, 0, NULL}};
 
 typedef struct Sleepy {
   double seconds;
@@ -31,7 +30,9 @@ static taws_status create(const taws_create_args* args, void** instance) {
   return TAWS_STATUS_OK;
 }
 
-static void destroy(void* instance) { free(instance); }
+static void destroy(void* instance) {
+  free(instance);
+}
 
 static taws_status function_count(void* instance, uint64_t* count, taws_error* error) {
   (void)instance;

@@ -35,12 +35,9 @@
 static const taws_field_decl shape_fields[] = {
     {sizeof(taws_field_decl), "name", TAWS_OPTION_STRING, NULL, 0, 0, "the function's id"},
     {sizeof(taws_field_decl), "kind", TAWS_OPTION_STRING, "soft", 0, 0, "preferences: hard or soft"},
-    {sizeof(taws_field_decl), "shape", TAWS_OPTION_STRING, "disc", 0, 0,
-     "disc, annulus, sector, polygon or none"},
-    {sizeof(taws_field_decl), "x", TAWS_OPTION_REAL, "0", -SH_MAX_COORDINATE, SH_MAX_COORDINATE,
-     "centre x, metres"},
-    {sizeof(taws_field_decl), "y", TAWS_OPTION_REAL, "0", -SH_MAX_COORDINATE, SH_MAX_COORDINATE,
-     "centre y, metres"},
+    {sizeof(taws_field_decl), "shape", TAWS_OPTION_STRING, "disc", 0, 0, "disc, annulus, sector, polygon or none"},
+    {sizeof(taws_field_decl), "x", TAWS_OPTION_REAL, "0", -SH_MAX_COORDINATE, SH_MAX_COORDINATE, "centre x, metres"},
+    {sizeof(taws_field_decl), "y", TAWS_OPTION_REAL, "0", -SH_MAX_COORDINATE, SH_MAX_COORDINATE, "centre y, metres"},
     {sizeof(taws_field_decl), "radius", TAWS_OPTION_REAL, "1", 0, SH_MAX_LENGTH, "disc radius, metres"},
     {sizeof(taws_field_decl), "inner", TAWS_OPTION_REAL, "0", -SH_MAX_LENGTH, SH_MAX_LENGTH,
      "annulus / sector inner radius, metres"},
@@ -71,12 +68,11 @@ static const taws_field_decl shape_fields[] = {
      "require a clear line of sight to (x, y), its cell exempt"},
 };
 
-#define SH_FAULTS \
-  "none|nan_radius|empty_polygon|unknown_kind|wrong_version|function_count|two_profiles|declare_fails"
+#define SH_FAULTS "none|nan_radius|empty_polygon|unknown_kind|wrong_version|function_count|two_profiles|declare_fails"
 
 static const taws_option_decl options[] = {
-    {sizeof(taws_option_decl), SH_SHAPES, TAWS_OPTION_RECORDS, NULL, 0, SH_MAX_RECORDS, NULL,
-     "one function per record", shape_fields, sizeof shape_fields / sizeof shape_fields[0], "shapes"},
+    {sizeof(taws_option_decl), SH_SHAPES, TAWS_OPTION_RECORDS, NULL, 0, SH_MAX_RECORDS, NULL, "one function per record",
+     shape_fields, sizeof shape_fields / sizeof shape_fields[0], "shapes"},
     {sizeof(taws_option_decl), "fault", TAWS_OPTION_STRING, "none", 0, 0, SH_FAULTS,
      "a way to make the declaration malformed (tests)", NULL, 0, NULL},
 };
@@ -89,7 +85,7 @@ typedef struct Shapes {
   int activities;
   uint64_t count;
   const char** ids;
-  uint32_t* kinds; /* taws_preference_kind */
+  uint32_t* kinds;            /* taws_preference_kind */
   taws_primitive* primitives; /* SH_PRIMITIVES per function */
   taws_score_function* functions;
   taws_score_primitives table;
@@ -106,7 +102,9 @@ static void destroy(void* instance) {
   free(s);
 }
 
-static int is(const char* a, const char* b) { return a && strcmp(a, b) == 0; }
+static int is(const char* a, const char* b) {
+  return a && strcmp(a, b) == 0;
+}
 
 /* Reads record i into its primitives; 0 on a host failure. */
 static int read_shape(const taws_create_args* a, Shapes* s, uint64_t i) {
@@ -273,8 +271,12 @@ static taws_status create(const taws_create_args* a, void** instance, int activi
   return TAWS_STATUS_OK;
 }
 
-static taws_status create_preferences(const taws_create_args* a, void** instance) { return create(a, instance, 0); }
-static taws_status create_activities(const taws_create_args* a, void** instance) { return create(a, instance, 1); }
+static taws_status create_preferences(const taws_create_args* a, void** instance) {
+  return create(a, instance, 0);
+}
+static taws_status create_activities(const taws_create_args* a, void** instance) {
+  return create(a, instance, 1);
+}
 
 static taws_status function_count(void* instance, uint64_t* count, taws_error* error) {
   (void)error;
@@ -370,7 +372,9 @@ static taws_status box_create(const taws_create_args* a, void** instance) {
   return TAWS_STATUS_OK;
 }
 
-static void box_destroy(void* instance) { free(instance); }
+static void box_destroy(void* instance) {
+  free(instance);
+}
 
 static taws_status box_space(void* instance, taws_space_info* out, taws_error* error) {
   const Box* b = (const Box*)instance;
@@ -412,14 +416,30 @@ static taws_status box_distances(void* instance, const taws_batch* from, const t
   return TAWS_STATUS_OK;
 }
 
-static const taws_collision_backend metric_box = {
-    sizeof(taws_collision_backend), "metric_box", "[0, 10]^2, all valid, distance |dx| + 2 |dy|", box_options,
-    sizeof box_options / sizeof box_options[0], 0, box_create, box_destroy, box_space, box_points, box_motions,
-    box_distances};
-static const taws_collision_backend metric_box_serial = {
-    sizeof(taws_collision_backend), "metric_box_serial", "metric_box, evaluated one call at a time",
-    box_options, sizeof box_options / sizeof box_options[0], TAWS_FLAG_SERIAL, box_create, box_destroy, box_space,
-    box_points, box_motions, box_distances};
+static const taws_collision_backend metric_box = {sizeof(taws_collision_backend),
+                                                  "metric_box",
+                                                  "[0, 10]^2, all valid, distance |dx| + 2 |dy|",
+                                                  box_options,
+                                                  sizeof box_options / sizeof box_options[0],
+                                                  0,
+                                                  box_create,
+                                                  box_destroy,
+                                                  box_space,
+                                                  box_points,
+                                                  box_motions,
+                                                  box_distances};
+static const taws_collision_backend metric_box_serial = {sizeof(taws_collision_backend),
+                                                         "metric_box_serial",
+                                                         "metric_box, evaluated one call at a time",
+                                                         box_options,
+                                                         sizeof box_options / sizeof box_options[0],
+                                                         TAWS_FLAG_SERIAL,
+                                                         box_create,
+                                                         box_destroy,
+                                                         box_space,
+                                                         box_points,
+                                                         box_motions,
+                                                         box_distances};
 
 static const taws_activity_template* const activities[] = {&shape_activities};
 static const taws_preference_template* const preferences[] = {&shape_preferences};

@@ -181,8 +181,7 @@ struct ZoneSet {
 // in parallel blocks. `sight` is required when rings.line_of_sight is set.
 void score_rings(const double* x, const double* y, std::size_t n, const RingSet& rings, const SightGrid* sight,
                  float* out, std::size_t stride);
-void score_zones(const double* x, const double* y, std::size_t n, const ZoneSet& zones, float* out,
-                 std::size_t stride);
+void score_zones(const double* x, const double* y, std::size_t n, const ZoneSet& zones, float* out, std::size_t stride);
 // GPU twins (score_primitives_cuda).
 bool score_rings_cuda(const double* x, const double* y, std::size_t n, const RingSet& rings, const SightGrid* sight,
                       float* out, std::size_t stride, std::string* error = nullptr, CudaTiming* timing = nullptr);

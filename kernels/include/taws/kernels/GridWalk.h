@@ -31,8 +31,12 @@ namespace walk {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-TAWS_HD double absolute(double v) { return v < 0.0 ? -v : v; }
-TAWS_HD std::int64_t absolute(std::int64_t v) { return v < 0 ? -v : v; }
+TAWS_HD double absolute(double v) {
+  return v < 0.0 ? -v : v;
+}
+TAWS_HD std::int64_t absolute(std::int64_t v) {
+  return v < 0 ? -v : v;
+}
 
 // Visits the cells of the segment from (x0, y0) to (x1, y1) (continuous grid
 // coordinates, cell (i, j) spans [i, i+1) x [j, j+1)) in order, from the one

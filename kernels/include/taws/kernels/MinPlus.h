@@ -24,8 +24,8 @@ bool isa_supported(Isa isa);
 // Row-major with leading dimensions lda, ldb, ldc (in floats). C must not alias A or B.
 void minplus_update(float* C, std::size_t ldc, const float* A, std::size_t lda, const float* B, std::size_t ldb,
                     std::size_t m, std::size_t n, std::size_t depth, Isa isa);
-inline void minplus_update(float* C, std::size_t ldc, const float* A, std::size_t lda, const float* B,
-                           std::size_t ldb, std::size_t m, std::size_t n, std::size_t depth) {
+inline void minplus_update(float* C, std::size_t ldc, const float* A, std::size_t lda, const float* B, std::size_t ldb,
+                           std::size_t m, std::size_t n, std::size_t depth) {
   minplus_update(C, ldc, A, lda, B, ldb, m, n, depth, best_isa());
 }
 
@@ -41,7 +41,9 @@ inline void minplus_vector(float* y, const float* x, const float* M, std::size_t
 // leading dimension ld >= n; +inf for no edge, 0 on the diagonal). Blocked
 // Floyd–Warshall, parallel over blocks (TBB).
 void floyd_warshall(float* D, std::size_t n, std::size_t ld, Isa isa);
-inline void floyd_warshall(float* D, std::size_t n, std::size_t ld) { floyd_warshall(D, n, ld, best_isa()); }
+inline void floyd_warshall(float* D, std::size_t n, std::size_t ld) {
+  floyd_warshall(D, n, ld, best_isa());
+}
 // The same, stopping soon after `stop` says so (asked between block steps and
 // tasks; a run of minutes stops within a fraction of a second). Returns false
 // when it stopped early, D then being partly updated.

@@ -27,9 +27,9 @@ struct ScoreRegion {
   RegionKind kind = RegionKind::disc;
   std::uint32_t open = 0;  // boundary excluded (round regions)
   double cx = 0.0, cy = 0.0;
-  double inner = 0.0, outer = 0.0;       // closed test and distance (a disc: 0, radius)
-  double inner_sq = -1.0, outer_sq = 0.0;  // open test: inner_sq = -1 when there is no inner bound
-  double ux = 1.0, uy = 0.0, cos_half = -2.0;  // sector: unit vector of the bearing, cos(arclen / 2)
+  double inner = 0.0, outer = 0.0;               // closed test and distance (a disc: 0, radius)
+  double inner_sq = -1.0, outer_sq = 0.0;        // open test: inner_sq = -1 when there is no inner bound
+  double ux = 1.0, uy = 0.0, cos_half = -2.0;    // sector: unit vector of the bearing, cos(arclen / 2)
   std::uint32_t first_edge = 0, edge_count = 0;  // polygon: edges in ScoreProgram::edges
 };
 
@@ -58,8 +58,8 @@ struct ScoreFunction {
   float inside = 1.0f, outside = 0.0f;  // values; gaussian / normal_dip: outside; epsilon: 1 - epsilon, 1
   double px = 0.0, py = 0.0;            // gaussian / normal_dip: centre
   double mean = 0.0;
-  double k = 0.0;     // -0.5 / std_dev²
-  double peak = 0.0;  // normal_dip: 1 / (std_dev sqrt(2 pi))
+  double k = 0.0;        // -0.5 / std_dev²
+  double peak = 0.0;     // normal_dip: 1 / (std_dev sqrt(2 pi))
   double epsilon = 0.0;  // smooth
 };
 
@@ -120,9 +120,15 @@ namespace rules {
 inline constexpr double kRingHalfWidthSigmas = 2.0;
 inline constexpr double kPi = 3.14159265358979323846;
 
-TAWS_HD double maximum(double a, double b) { return a < b ? b : a; }
-TAWS_HD double minimum(double a, double b) { return b < a ? b : a; }
-TAWS_HD double clamp(double v, double lo, double hi) { return v < lo ? lo : (hi < v ? hi : v); }
+TAWS_HD double maximum(double a, double b) {
+  return a < b ? b : a;
+}
+TAWS_HD double minimum(double a, double b) {
+  return b < a ? b : a;
+}
+TAWS_HD double clamp(double v, double lo, double hi) {
+  return v < lo ? lo : (hi < v ? hi : v);
+}
 
 // Round regions (disc, annulus, sector) at one configuration, dx, dy from
 // the centre: open (boundary excluded, on squared distances) or closed, with
@@ -210,12 +216,16 @@ TAWS_HD float function_value(const ScoreProgram& p, const ScoreFunction& f, doub
     return smooth_value(f, region_distance(p.regions[f.first_region], p.edges, px, py));
   }
   bool in = true;
-  for (std::uint32_t k = 0; k < f.region_count && in; ++k) in = region_inside(p.regions[f.first_region + k], p.edges, px, py);
+  for (std::uint32_t k = 0; k < f.region_count && in; ++k)
+    in = region_inside(p.regions[f.first_region + k], p.edges, px, py);
   if (!in) return f.outside;
   switch (f.profile) {
-    case ProfileKind::gaussian: return gaussian_value(f, px, py);
-    case ProfileKind::normal_dip: return normal_dip_value(f, px, py);
-    default: return f.inside;
+    case ProfileKind::gaussian:
+      return gaussian_value(f, px, py);
+    case ProfileKind::normal_dip:
+      return normal_dip_value(f, px, py);
+    default:
+      return f.inside;
   }
 }
 

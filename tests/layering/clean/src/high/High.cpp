@@ -2,4 +2,6 @@
 
 #include "taws/low/Low.h"
 
-int high_value() { return low_value() + 1; }
+int high_value() {
+  return low_value() + 1;
+}

@@ -1,3 +1,5 @@
 #include "taws/low/Low.h"
 
-int low_value() { return 1; }
+int low_value() {
+  return 1;
+}

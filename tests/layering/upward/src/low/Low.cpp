@@ -2,4 +2,6 @@
 
 #include "taws/high/High.h"  // the upward edge the check must refuse
 
-int low_value() { return 1; }
+int low_value() {
+  return 1;
+}
