@@ -8,7 +8,7 @@ packages=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-graph-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
-  clang libclang-rt-14-dev librsvg2-bin
+  clang clang-format clang-tidy libclang-rt-14-dev librsvg2-bin
 )
 missing=()
 for p in "${packages[@]}"; do
