@@ -61,8 +61,37 @@ void BM_LargeBatchRoadmap(benchmark::State& state) {
   state.counters["wall_primitives"] = double(l.checker->wall_count());
 }
 
-BENCHMARK(BM_LargeBatchRoadmap)->ArgName("nodes")->Arg(1000)->Arg(3000)->Arg(10000)->Arg(30000)->Arg(100000)->Unit(benchmark::kMillisecond)
-    ->UseRealTime()->Iterations(3);
+BENCHMARK(BM_LargeBatchRoadmap)
+    ->ArgName("nodes")
+    ->Arg(1000)
+    ->Arg(3000)
+    ->Arg(10000)
+    ->Arg(30000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+
+// Generating a 500 m x 500 m factory (10 000 x 10 000 cells, one connected free
+// space, > 1 000 machines): the target is a few seconds, cold, one thread.
+void BM_GenerateFactory500m(benchmark::State& state) {
+  MapGeneratorParams p;
+  p.style = MapStyle::factory;
+  p.width_m = 500.0;
+  p.height_m = 500.0;
+  p.seed = 1;
+  std::size_t machines = 0, cells = 0;
+  for (auto _ : state) {
+    const GeneratedMap m = generate_map(p);
+    machines = m.machines.size();
+    cells = m.grid.cell_count();
+    benchmark::DoNotOptimize(m.grid.states().data());
+  }
+  state.counters["machines"] = double(machines);
+  state.counters["cells_per_s"] = benchmark::Counter(double(cells), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+BENCHMARK(BM_GenerateFactory500m)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 

@@ -7,10 +7,9 @@
 #include <queue>
 #include <set>
 
-#include "taws/core/Error.h"
-#include "taws/core/Stopwatch.h"
-#include "taws/map/MapIO.h"
 #include "support/TestSupport.h"
+#include "taws/core/Error.h"
+#include "taws/map/MapIO.h"
 
 namespace taws {
 namespace {
@@ -59,7 +58,9 @@ CellState state_at(const OccupancyGrid& g, double x, double y) {
   return g.state(cx, cy);
 }
 
-bool overlaps(const RectM& a, const RectM& b) { return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1; }
+bool overlaps(const RectM& a, const RectM& b) {
+  return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+}
 
 double gap_between(const RectM& a, const RectM& b) {
   const double dx = std::max({a.x0 - b.x1, b.x0 - a.x1, 0.0});
@@ -214,7 +215,7 @@ TEST(MapGenerator, DoorsAreFreeCellsInAWallLine) {
       const double res = p.resolution, t = p.wall_thickness;
       for (const Door& d : m.doors) {
         const double ax = d.along_x() ? 1.0 : 0.0, ay = 1.0 - ax;  // along the wall
-        const double nx = ay, ny = ax;                              // across it
+        const double nx = ay, ny = ax;                             // across it
         const double beside = 0.5 * d.width + 2.0 * res;
         const double front = 0.5 * t + 2.0 * res;
         EXPECT_EQ(state_at(m.grid, d.centre.x, d.centre.y), CellState::free);
@@ -375,8 +376,14 @@ TEST(MapGenerator, BadParametersThrowNamingTheParameter) {
 TEST(MapGenerator, ConnectFreeSpaceCarvesAPassageIntoAWalledOffPocket) {
   // A 30 x 20 room with a closed 8 x 6 box inside it.
   OccupancyGrid g = test::make_grid(30, 20, 0.1,
-                                    {{0, 0, 30, 1}, {0, 19, 30, 20}, {0, 0, 1, 20}, {29, 0, 30, 20},
-                                     {10, 5, 18, 6}, {10, 11, 18, 12}, {10, 5, 11, 12}, {17, 5, 18, 12}});
+                                    {{0, 0, 30, 1},
+                                     {0, 19, 30, 20},
+                                     {0, 0, 1, 20},
+                                     {29, 0, 30, 20},
+                                     {10, 5, 18, 6},
+                                     {10, 11, 18, 12},
+                                     {10, 5, 11, 12},
+                                     {17, 5, 18, 12}});
   ASSERT_EQ(count_free_components(g), 2u);
   EXPECT_EQ(connect_free_space(g), 1u);
   EXPECT_EQ(count_free_components(g), 1u);
@@ -388,17 +395,14 @@ TEST(MapGenerator, ConnectFreeSpaceCarvesAPassageIntoAWalledOffPocket) {
   EXPECT_EQ(count_free_components(u), 2u);
 }
 
-TEST(MapGenerator, A500By500MetreFactoryGeneratesInSeconds) {
+// Its speed is measured by perf/bench_large (BM_GenerateFactory500m).
+TEST(MapGenerator, A500By500MetreFactoryIsOneConnectedFreeSpace) {
   auto p = params_for(MapStyle::factory, 500, 500, 1);  // 10 000 x 10 000 cells
-  const Stopwatch clock;
   const GeneratedMap m = generate_map(p);
-  const double seconds = clock.seconds();
   EXPECT_EQ(m.grid.width(), 10000u);
   EXPECT_EQ(m.grid.height(), 10000u);
   EXPECT_EQ(count_free_components(m.grid), 1u);
   EXPECT_GT(m.machines.size(), 1000u);
-  RecordProperty("seconds", std::to_string(seconds));
-  EXPECT_LT(seconds, 10.0);
 }
 
 }  // namespace

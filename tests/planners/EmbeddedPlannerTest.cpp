@@ -508,7 +508,9 @@ TEST(EmbeddedPlanner, HonoursTheDeadlineOnALargeModel) {
   for (const Objective objective : {Objective::duration, Objective::penalty_then_duration}) {
     spec.objective = objective;
     const TaskModel m = geometric_model(99, spec);
-    constexpr double kBudget = 0.2;
+    // The greedy construction alone takes up to about 20 ms here (several times
+    // that in an instrumented build): the budget scales with the build's speed.
+    constexpr double kBudget = 0.2 * test::kTimeScale;
     Stopwatch clock;
     const PlannerResult r = EmbeddedPlanner().solve(m, StopToken::after(kBudget));
     const double seconds = clock.seconds();
