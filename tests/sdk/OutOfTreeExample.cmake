@@ -10,33 +10,12 @@
 # GENERATOR C_COMPILER, and NM (optional: checks the exported symbols).
 cmake_minimum_required(VERSION 3.25)
 
-foreach(var BUILD_DIR EXAMPLE_DIR WORK_DIR LIBDIR BINDIR INCLUDEDIR GENERATOR C_COMPILER)
-  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
-    message(FATAL_ERROR "OutOfTreeExample.cmake: -D${var}=... is required")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/../support/ScriptSteps.cmake)
+taws_script_require(OutOfTreeExample.cmake BUILD_DIR EXAMPLE_DIR WORK_DIR LIBDIR BINDIR INCLUDEDIR GENERATOR C_COMPILER)
 
 set(prefix ${WORK_DIR}/prefix)
 set(example_build ${WORK_DIR}/build)
-file(REMOVE_RECURSE ${WORK_DIR})
-file(MAKE_DIRECTORY ${WORK_DIR})
-
-# Runs a command; fails the test with its output when it fails. The output
-# is left in `step_output`.
-function(step what)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (exit ${rc}):\n${ARGN}\n--- stdout\n${out}\n--- stderr\n${err}")
-  endif()
-  set(step_output "${out}" PARENT_SCOPE)
-endfunction()
-
-function(expect_in text fragment what)
-  string(FIND "${text}" "${fragment}" at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "${what}: expected '${fragment}' in:\n${text}")
-  endif()
-endfunction()
+taws_script_work_dir(${WORK_DIR})
 
 string(TIMESTAMP started "%s")
 
