@@ -44,25 +44,6 @@ class BenchTest : public ::testing::Test {
     return out;
   }
 
-  // The report's tables without their wall-clock rows (times differ between any two sweeps).
-  static std::string timeless_tables(const std::filesystem::path& db) {
-    const Tables t = build_tables({load_sweep(db)}, {});
-    std::string out;
-    for (const std::string* csv : {&t.table1_csv, &t.table2_csv, &t.gap_csv}) {
-      std::istringstream in(*csv);
-      for (std::string line; std::getline(in, line);) {
-        if (line.find(",time,") != std::string::npos || line.find(",time_first,") != std::string::npos ||
-            line.find(",time_best,") != std::string::npos)
-          continue;
-        // The gap table names its database; the tables must not differ otherwise.
-        const std::string name = db.filename().string();
-        if (line.rfind(name + ",", 0) == 0) line = "DB" + line.substr(name.size());
-        out += line + "\n";
-      }
-    }
-    return out;
-  }
-
   static std::size_t finished_runs(const std::filesystem::path& db) {
     try {
       std::size_t n = 0;
@@ -156,7 +137,7 @@ TEST_F(BenchTest, AKilledSweepResumesWhereItStoppedAndEndsWithIdenticalTables) {
     EXPECT_EQ(row.attempt, 1);
   }
   EXPECT_EQ(outcomes(resumed), outcomes(full));
-  EXPECT_EQ(timeless_tables(resumed), timeless_tables(full));
+  EXPECT_EQ(test::timeless_tables(resumed), test::timeless_tables(full));
 }
 
 TEST_F(BenchTest, TheUnionOfShardsEqualsTheFullSweep) {
@@ -176,7 +157,7 @@ TEST_F(BenchTest, TheUnionOfShardsEqualsTheFullSweep) {
                                    " " + s2.string() + " --out " + merged.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(outcomes(merged), outcomes(full));
-  EXPECT_EQ(timeless_tables(merged), timeless_tables(full));
+  EXPECT_EQ(test::timeless_tables(merged), test::timeless_tables(full));
 }
 
 TEST(BenchShards, EveryShardGetsALikeShareOfEveryApproach) {

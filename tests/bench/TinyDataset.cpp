@@ -1,10 +1,12 @@
 #include "bench/TinyDataset.h"
 
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "support/TestSupport.h"
+#include "taws/bench/BenchReport.h"
 
 namespace taws::test {
 
@@ -90,6 +92,23 @@ void write_tiny_dataset(const std::filesystem::path& dir) {
              "soft_prefs:\n- name: desk\n  radius: 0.5\n  std_dev: 0.35\n  type: doughnut\n  x: 7.5\n  y: 2.8\n");
   write_text(dir / "prefs" / "prefs_test_hard.yaml",
              "hard_prefs:\n- name: first_aid\n  radius: 0.3\n  std_dev: 0.25\n  type: doughnut\n  x: 2.0\n  y: 3.3\n");
+}
+
+std::string timeless_tables(const std::filesystem::path& db) {
+  const Tables t = build_tables({load_sweep(db)}, {});
+  const std::string name = db.filename().string();
+  std::string out;
+  for (const std::string* csv : {&t.table1_csv, &t.table2_csv, &t.gap_csv}) {
+    std::istringstream in(*csv);
+    for (std::string line; std::getline(in, line);) {
+      if (line.find(",time,") != std::string::npos || line.find(",time_first,") != std::string::npos ||
+          line.find(",time_best,") != std::string::npos)
+        continue;
+      if (line.rfind(name + ",", 0) == 0) line = "DB" + line.substr(name.size());
+      out += line + "\n";
+    }
+  }
+  return out;
 }
 
 }  // namespace taws::test

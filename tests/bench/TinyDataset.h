@@ -5,6 +5,7 @@
 // a preference file with a hard region over part of a doughnut's ring and a
 // soft one. Laid out like data/robis, so `taws bench --dataset` reads it.
 #include <filesystem>
+#include <string>
 
 namespace taws::test {
 
@@ -12,5 +13,10 @@ inline constexpr int kTinyVariants = 2;
 
 // Writes the dataset into `dir` (maps/, object_config/, pddl_problems/, prefs/).
 void write_tiny_dataset(const std::filesystem::path& dir);
+
+// The report's tables (Table 1, Table 2, the optimality gap) of the sweep in
+// `db` without their wall-clock rows, and with the database's file name as
+// "DB": equal for any two sweeps of the same runs.
+std::string timeless_tables(const std::filesystem::path& db);
 
 }  // namespace taws::test

@@ -205,20 +205,7 @@ TEST(Golden, BenchOutcomesAndTimelessTablesAreAsRecorded) {
              << row.hard_violations << " " << (row.roadmap_nodes ? std::to_string(*row.roadmap_nodes) : "-") << "\n";
   }
   expect_golden("bench/outcomes.txt", outcomes.str());
-  const Tables t = build_tables({load_sweep(db)}, {});
-  std::string tables;
-  for (const std::string* csv : {&t.table1_csv, &t.table2_csv, &t.gap_csv}) {
-    std::istringstream in(*csv);
-    for (std::string line; std::getline(in, line);) {
-      if (line.find(",time,") != std::string::npos || line.find(",time_first,") != std::string::npos ||
-          line.find(",time_best,") != std::string::npos)
-        continue;
-      const std::string name = db.filename().string();
-      if (line.rfind(name + ",", 0) == 0) line = "DB" + line.substr(name.size());
-      tables += line + "\n";
-    }
-  }
-  expect_golden("bench/tables.csv", tables);
+  expect_golden("bench/tables.csv", test::timeless_tables(db));
 }
 
 }  // namespace
