@@ -119,8 +119,8 @@ std::filesystem::path problem_file(const std::filesystem::path& dataset, const P
 }
 
 std::string clock_text(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const auto s = static_cast<long long>(seconds + 0.5);
+  if (!(seconds >= 0 && seconds < 1e12)) return "?";
+  const long long s = std::llround(seconds);
   char buf[32];
   if (s >= 3600)
     std::snprintf(buf, sizeof buf, "%lldh%02lldm", s / 3600, (s / 60) % 60);
