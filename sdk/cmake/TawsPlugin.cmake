@@ -1,7 +1,8 @@
 # taws_add_plugin(<target> SOURCES <files...> [OUTPUT_DIRECTORY <dir>] [INSTALL_DESTINATION <dir>])
 #
 # Builds a taws plugin: a shared module compiled against the SDK headers only,
-# with hidden visibility so that it exports nothing but taws_plugin_entry.
+# with hidden visibility so that it exports nothing but taws_plugin_entry,
+# linked with the C maths library (libm) on systems that have one apart.
 # The built-in plugins use this exactly as a third party does after
 # find_package(taws).
 set(_TAWS_PLUGIN_CMAKE_DIR "${CMAKE_CURRENT_LIST_DIR}" CACHE INTERNAL "Where TawsPlugin.cmake and its export map live")
@@ -25,8 +26,10 @@ function(taws_add_plugin target)
   # A plugin may be plain C (a project with LANGUAGES C has no C++ compiler).
   get_property(languages GLOBAL PROPERTY ENABLED_LANGUAGES)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" OR CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-    # Refuse undefined symbols at link time (a plugin may only use the host API
-    # table), and export taws_plugin_entry alone.
+    # Refuse undefined symbols at link time: a plugin calls into taws only
+    # through the host API table, and may use the C and C++ runtimes and the
+    # libraries it links itself (target_link_libraries). Export
+    # taws_plugin_entry alone.
     set(map "${_TAWS_PLUGIN_CMAKE_DIR}/taws-plugin-exports.map")
     target_link_options(${target} PRIVATE "LINKER:--version-script=${map}")
     # Sanitizer and fuzzing builds leave their runtime's symbols to the executable.
@@ -34,6 +37,11 @@ function(taws_add_plugin target)
       target_link_options(${target} PRIVATE "LINKER:--no-undefined")
     endif()
     set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${map})
+  endif()
+  # The C maths library (sqrt, exp, atan2, ...): a C++ plugin gets it with
+  # the C++ runtime, a C plugin would otherwise fail --no-undefined.
+  if(UNIX AND NOT APPLE)
+    target_link_libraries(${target} PRIVATE m)
   endif()
   if("CXX" IN_LIST languages)
     target_compile_features(${target} PRIVATE cxx_std_20)

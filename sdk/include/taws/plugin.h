@@ -10,9 +10,10 @@
  *                      duration) and evaluates omega_a(m) in [0, 1], the
  *                      probability of succeeding at activity a from
  *                      configuration m, for batches of configurations;
- *   preference         yields preference functions f(m) >= 0 (1 = neutral,
- *                      0 = forbidden), each declared hard or soft, evaluated
- *                      for batches;
+ *   preference         yields preference functions f(m), each declared hard
+ *                      (f is 0 = forbidden or 1 = allowed) or soft (f in
+ *                      [0, 1]: 1 = neutral, stopping costs 1 - f per second),
+ *                      evaluated for batches;
  *   collision back end validity of batches of configurations and of straight
  *                      motions in an n-D configuration space, so that the
  *                      engine's roadmap builders work in any C-space.
@@ -36,13 +37,30 @@
  *    returning.
  *  - Plugins are trusted code that runs inside the engine's process.
  *
+ * Lifetimes and threads
+ *  - The taws_host_api table handed to taws_plugin_entry and create() stays
+ *    valid until the library is unloaded; keep it.
+ *  - The `host` and `options` handles of taws_create_args stay valid from
+ *    create() until destroy() of that instance has returned: an instance
+ *    keeps them and uses them in any later callback (taws_evaluate_args
+ *    carries neither). The strings, arrays and grids the host hands out
+ *    through them (option values, map_info bounds, read_grid) live as long.
+ *  - Every host query (option and record getters, option_get, map_info,
+ *    segments_clear, read_grid, log, status_name) may be called from any
+ *    thread, concurrently, from concurrent evaluate calls of one or several
+ *    instances: the host serialises what it must itself. set_error writes
+ *    only the error handle passed to it, which belongs to the one call that
+ *    received it.
+ *  - A handle must not be used after the instance it came with is destroyed.
+ *
  * Versioning: TAWS_ABI_VERSION is the major version of this contract. The
  * host passes its version to taws_plugin_entry; a plugin built for another
  * major version must refuse with TAWS_STATUS_ABI_MISMATCH, and the host also
  * refuses a library whose declared version differs from its own. Additions
  * within a major version only append fields and table entries. Optional
  * capabilities carry a version of their own inside their struct (the
- * host-evaluated score primitives: TAWS_SCORE_PRIMITIVES_VERSION).
+ * host-evaluated score primitives: TAWS_SCORE_PRIMITIVES_VERSION; drawable
+ * shapes: TAWS_SHAPES_VERSION).
  */
 #ifndef TAWS_PLUGIN_H
 #define TAWS_PLUGIN_H
@@ -104,7 +122,8 @@ typedef enum taws_option_type {
   TAWS_OPTION_REAL = 2,
   TAWS_OPTION_STRING = 3,
   TAWS_OPTION_PATH = 4,      /* a file; relative values are resolved against the scenario file */
-  TAWS_OPTION_REAL_LIST = 5, /* numbers; nested lists ([[x, y], ...]) are flattened row by row */
+  TAWS_OPTION_REAL_LIST = 5, /* numbers; nested lists ([[x, y], ...]) are flattened row by row, and
+                                every row must have the shape of the first (ragged lists are refused) */
   TAWS_OPTION_RECORDS = 6    /* a list of records with declared fields (see taws_field_decl) */
 } taws_option_type;
 
@@ -185,15 +204,50 @@ typedef enum taws_segment_layer {
 
 /* Flags of taws_segment_query. */
 #define TAWS_SEGMENT_EXEMPT_TARGET_CELL 1u /* the cell holding `to` does not block (SIGHT layer) */
+/* One-to-many: `to` holds one configuration (count 1), the target of every
+ * segment from[i] -> to[0]; `clear` has from->count entries. Understood by
+ * hosts whose taws_host_api covers `status_name` (TAWS_HAS_FIELD); older
+ * hosts answer TAWS_STATUS_INVALID_ARGUMENT, as for batches of two sizes. */
+#define TAWS_SEGMENT_BROADCAST_TO 2u
 
 typedef struct taws_segment_query {
   uint32_t struct_size;
   uint32_t layer; /* taws_segment_layer */
   uint32_t flags;
-  const taws_batch* from; /* same dimension and count as `to` */
+  const taws_batch* from; /* same dimension as `to`; same count unless TAWS_SEGMENT_BROADCAST_TO */
   const taws_batch* to;
-  uint8_t* clear; /* out: count entries, 1 = nothing blocks the segment */
+  uint8_t* clear; /* out: from->count entries, 1 = nothing blocks the segment */
 } taws_segment_query;
+
+/* -------------------------------------------------------- option queries -- */
+
+/*
+ * One option value or record field, read through taws_host_api.option_get.
+ * Unlike the older getters, a failed query describes itself through `error`
+ * (when not NULL): the option or field does not exist (the declared names are
+ * listed), it has another type than asked, or the record index is out of
+ * range. The caller sets struct_size, type, name and, for a field of a
+ * RECORDS option, field and index; the host fills the value member of the
+ * type (bool_value for BOOL, ...; list_values/list_count for REAL_LIST;
+ * string_value for STRING and PATH) and, for a RECORDS option asked with
+ * field NULL and type RECORDS, list_count = the number of records. Values
+ * live as long as the options handle.
+ */
+typedef struct taws_option_query {
+  uint32_t struct_size;
+  uint32_t type;     /* taws_option_type expected */
+  const char* name;  /* the option */
+  const char* field; /* a field of a RECORDS option, or NULL */
+  uint64_t index;    /* the record, when field is set */
+  /* out */
+  int32_t bool_value;
+  int64_t int_value;
+  double real_value;
+  const char* string_value;
+  const double* list_values;
+  uint64_t list_count;
+  taws_error* error; /* where a failure is described; may be NULL */
+} taws_option_query;
 
 /* ------------------------------------------------------------ host API -- */
 
@@ -235,6 +289,13 @@ typedef struct taws_host_api {
   /* Reads a ROS map_server YAML + PGM pair (path relative to the scenario);
    * the grid stays valid while the host handle does. */
   taws_status (*read_grid)(const taws_host* host, const char* path, taws_grid* out, taws_error* error);
+
+  /* Appended entries: present when struct_size covers them (TAWS_HAS_FIELD). */
+  /* Any option or record field, with a message on failure (taws_option_query). */
+  taws_status (*option_get)(const taws_options* options, taws_option_query* query);
+  /* "TAWS_STATUS_INVALID_ARGUMENT" and so on; "unknown status" for others. A
+   * host with this entry also understands TAWS_SEGMENT_BROADCAST_TO. */
+  const char* (*status_name)(taws_status status);
 } taws_host_api;
 
 /* --------------------------------------- host-evaluated score primitives -- */
@@ -283,8 +344,9 @@ typedef struct taws_host_api {
  *            value from the configuration's place relative to the region.
  *            Without one the value is 1 inside the region and 0 outside;
  *   gates    LINE_OF_SIGHT, applied after the profile in the order given.
- * Values must stay in range: [0, 1] for activities, finite and >= 0 for
- * preferences (the host refuses parameters that leave it).
+ * Values must stay in range: [0, 1] for activities and soft preferences, 0
+ * or 1 for hard preferences (the host refuses parameters that leave it: a
+ * hard preference's function takes no profile but VALUES).
  *
  * Arithmetic (what the host computes, and what "bit for bit" means). X and Y
  * are coordinates 0 and 1 of a configuration; other coordinates are ignored,
@@ -443,6 +505,63 @@ typedef struct taws_score_primitives {
 /* The entry of the templates: see above. */
 typedef taws_status (*taws_score_primitives_fn)(void* instance, const taws_score_primitives** out, taws_error* error);
 
+/* ------------------------------------------------------- drawable shapes -- */
+
+/*
+ * An optional capability of activity and preference templates, version
+ * TAWS_SHAPES_VERSION: an instance hands the host the geometry behind its
+ * functions (a shelf as a segment, a keep-out area as a polygon, a label),
+ * which the host draws in the plan SVG (`taws plan --svg`) under the
+ * roadmap's scores, and may draw elsewhere later (e.g. ROS markers). Shapes
+ * are for people: they never change a value.
+ *
+ * The templates' `shapes` entry (appended after score_primitives; read only
+ * when struct_size covers it and it is set) is called once per instance,
+ * after score_primitives:
+ *
+ *   taws_status shapes(void* instance, const taws_shapes** out, taws_error* error);
+ *
+ * It sets *out to a table that stays valid while the host reads it, during
+ * the call's return (the host copies it at once), or to NULL for none. World
+ * coordinates (metres, the map frame); x and y only. Checked at once: a
+ * known kind, finite coordinates, radius > 0, polygons of 3 to 2^16
+ * vertices, labels with text, at most 2^16 shapes, `function` below the
+ * instance's number of functions or TAWS_SHAPE_NO_FUNCTION; a malformed
+ * table is refused with one line naming the plugin, instance, library and
+ * shape. Arrays are read with the stride of the first element's struct_size.
+ */
+#define TAWS_SHAPES_VERSION 1u
+#define TAWS_SHAPE_NO_FUNCTION 0xffffffffu
+
+typedef enum taws_shape_kind {
+  TAWS_SHAPE_POINT = 1,   /* (x0, y0) */
+  TAWS_SHAPE_SEGMENT = 2, /* (x0, y0) to (x1, y1) */
+  TAWS_SHAPE_POLYGON = 3, /* points[2k], points[2k + 1], k < point_count */
+  TAWS_SHAPE_DISC = 4,    /* centre (x0, y0), radius */
+  TAWS_SHAPE_LABEL = 5    /* text at (x0, y0) */
+} taws_shape_kind;
+
+typedef struct taws_shape {
+  uint32_t struct_size;
+  uint32_t kind;        /* taws_shape_kind */
+  uint32_t function;    /* the activity / preference it shows, or TAWS_SHAPE_NO_FUNCTION */
+  uint32_t point_count; /* POLYGON */
+  double x0, y0, x1, y1;
+  double radius;        /* DISC, metres */
+  const double* points; /* POLYGON */
+  const char* text;     /* LABEL */
+  uint32_t rgba;        /* 0xRRGGBBAA; 0: the host's colour for the function's family */
+} taws_shape;
+
+typedef struct taws_shapes {
+  uint32_t struct_size;
+  uint32_t version; /* TAWS_SHAPES_VERSION the table was written for */
+  uint64_t shape_count;
+  const taws_shape* shapes;
+} taws_shapes;
+
+typedef taws_status (*taws_shapes_fn)(void* instance, const taws_shapes** out, taws_error* error);
+
 /* ----------------------------------------------------- plugin instances -- */
 
 /* Arguments of create(): the instance's validated options and the host. */
@@ -476,8 +595,10 @@ typedef struct taws_evaluate_args {
   uint64_t first; /* evaluate functions first .. first + count - 1 */
   uint64_t count;
   /* out[j * out_stride + i]: function first + j at configuration i. Values:
-   * activities in [0, 1], preferences >= 0; anything else (NaN included) is
-   * refused by the host as an error of the plugin. */
+   * activities in [0, 1]; preferences as their kind says (hard: 0 or 1,
+   * soft: [0, 1]); anything else (NaN included) is refused by the host as an
+   * error of the plugin, naming the plugin, the instance, the library, the
+   * function, its kind and the configuration. */
   float* out;
   uint64_t out_stride;
   taws_error* error;
@@ -498,11 +619,15 @@ typedef struct taws_activity_template {
   taws_status (*evaluate)(const taws_evaluate_args* args);
   /* Optional (NULL: none): the instance's functions as host-evaluated primitives. */
   taws_score_primitives_fn score_primitives;
+  /* Optional (NULL: none): drawable shapes of the instance (see above). */
+  taws_shapes_fn shapes;
 } taws_activity_template;
 
+/* The value range of each kind, checked by the host on every value evaluate
+ * returns and on the values declared as score primitives. */
 typedef enum taws_preference_kind {
-  TAWS_PREFERENCE_HARD = 0, /* f = 0 where forbidden, 1 elsewhere: never stop there */
-  TAWS_PREFERENCE_SOFT = 1  /* f in [0, 1]: stopping there costs (1 - f) per second */
+  TAWS_PREFERENCE_HARD = 0, /* f is exactly 0 where forbidden (never stop there) or 1 elsewhere */
+  TAWS_PREFERENCE_SOFT = 1  /* f in [0, 1]: 1 is neutral, stopping there costs (1 - f) per second */
 } taws_preference_kind;
 
 typedef struct taws_preference_info {
@@ -527,6 +652,8 @@ typedef struct taws_preference_template {
   taws_status (*evaluate)(const taws_evaluate_args* args);
   /* Optional (NULL: none): the instance's functions as host-evaluated primitives. */
   taws_score_primitives_fn score_primitives;
+  /* Optional (NULL: none): drawable shapes of the instance (see above). */
+  taws_shapes_fn shapes;
 } taws_preference_template;
 
 /* Arguments of the collision queries. */

@@ -228,8 +228,8 @@ taws_status guarded(const taws_host_api* api, taws_error* error, const char* whe
  * and every entry within them is set. `needed` is usually
  * TAWS_SDK_SIZE_THROUGH(taws_host_api, <the last entry the plugin calls>). */
 inline bool api_provides(const taws_host_api* api, std::size_t needed) noexcept {
-  // The list below names every entry; read_grid must still be the last one.
-  static_assert(TAWS_SDK_SIZE_THROUGH(taws_host_api, read_grid) == sizeof(taws_host_api),
+  // The list below names every entry; status_name must still be the last one.
+  static_assert(TAWS_SDK_SIZE_THROUGH(taws_host_api, status_name) == sizeof(taws_host_api),
                 "taws_host_api grew: list its new entries in taws::sdk::api_provides()");
   if (!api || api->struct_size < needed) return false;
 #define TAWS_SDK_ENTRY_SET_(entry) (offsetof(taws_host_api, entry) >= needed || api->entry != nullptr)
@@ -238,7 +238,8 @@ inline bool api_provides(const taws_host_api* api, std::size_t needed) noexcept 
          TAWS_SDK_ENTRY_SET_(option_real_list) && TAWS_SDK_ENTRY_SET_(record_count) &&
          TAWS_SDK_ENTRY_SET_(record_bool) && TAWS_SDK_ENTRY_SET_(record_int) && TAWS_SDK_ENTRY_SET_(record_real) &&
          TAWS_SDK_ENTRY_SET_(record_string) && TAWS_SDK_ENTRY_SET_(record_real_list) && TAWS_SDK_ENTRY_SET_(map_info) &&
-         TAWS_SDK_ENTRY_SET_(segments_clear) && TAWS_SDK_ENTRY_SET_(read_grid);
+         TAWS_SDK_ENTRY_SET_(segments_clear) && TAWS_SDK_ENTRY_SET_(read_grid) && TAWS_SDK_ENTRY_SET_(option_get) &&
+         TAWS_SDK_ENTRY_SET_(status_name);
 #undef TAWS_SDK_ENTRY_SET_
 }
 
