@@ -73,8 +73,8 @@ Scene load_scene(const RunOptions& o, DeviceKind device) {
     PluginRegistry registry({o.plugins.paths, o.plugins.use_environment, o.plugins.use_builtin});
     const PluginSpec& spec = *o.collision;
     scene.checker = std::make_shared<PluginCollisionChecker>(
-        registry.find(PluginKind::collision, spec.plugin, spec.library), spec.instance_name(), spec.options, o.base_dir,
-        spec.where, o.plugins.calls);
+        registry.find(PluginKind::collision, spec.plugin, spec.library, spec.where), spec.instance_name(), spec.options,
+        o.base_dir, spec.where, o.plugins.calls);
   } else {
     if (o.map.empty()) fail(o.origin, "map", "missing, expected a ROS map YAML (or a collision plugin)");
     auto map = std::make_shared<RosMap>(load_ros_map(o.map));
@@ -146,13 +146,13 @@ PluginSet::PluginSet(const RunOptions& o, const CollisionChecker& checker)
   }
   for (const PluginSpec& spec : o.activities) {
     activities_.push_back(
-        std::make_unique<ActivityPlugin>(registry_->find(PluginKind::activity, spec.plugin, spec.library),
+        std::make_unique<ActivityPlugin>(registry_->find(PluginKind::activity, spec.plugin, spec.library, spec.where),
                                          spec.instance_name(), spec.options, *host_, spec.where));
   }
   for (const PluginSpec& spec : o.preferences) {
-    preferences_.push_back(
-        std::make_unique<PreferencePlugin>(registry_->find(PluginKind::preference, spec.plugin, spec.library),
-                                           spec.instance_name(), spec.options, *host_, spec.where));
+    preferences_.push_back(std::make_unique<PreferencePlugin>(
+        registry_->find(PluginKind::preference, spec.plugin, spec.library, spec.where), spec.instance_name(),
+        spec.options, *host_, spec.where));
   }
 }
 

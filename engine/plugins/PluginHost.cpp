@@ -189,10 +189,18 @@ struct HostApiImpl {
     const PluginHost* host = PluginHost::from_handle(h);
     const taws_batch& a = *q->from;
     const taws_batch& b = *q->to;
-    if (a.count != b.count || a.dimension != b.dimension || (a.count && (!a.axes || !b.axes))) {
+    // One-to-many: every segment ends at to[0].
+    const bool broadcast = (q->flags & TAWS_SEGMENT_BROADCAST_TO) != 0;
+    if (broadcast && b.count != 1) {
+      set_error(error, "segments_clear: TAWS_SEGMENT_BROADCAST_TO needs one configuration in `to`, got %llu",
+                static_cast<unsigned long long>(b.count));
+      return TAWS_STATUS_INVALID_ARGUMENT;
+    }
+    if ((!broadcast && a.count != b.count) || a.dimension != b.dimension || (a.count && (!a.axes || !b.axes))) {
       set_error(error, "segments_clear: `from` and `to` differ in size or dimension");
       return TAWS_STATUS_INVALID_ARGUMENT;
     }
+    const auto target = [broadcast](std::uint64_t i) { return broadcast ? std::uint64_t(0) : i; };
     const GridCollisionChecker* g = host->grid_;
     if (q->layer == TAWS_LAYER_SIGHT) {
       if (!g || a.dimension != 2) {
@@ -201,7 +209,8 @@ struct HostApiImpl {
       }
       const bool exempt = (q->flags & TAWS_SEGMENT_EXEMPT_TARGET_CELL) != 0;
       for (std::uint64_t i = 0; i < a.count; ++i) {
-        q->clear[i] = host->sight_clear(a.axes[0][i], a.axes[1][i], b.axes[0][i], b.axes[1][i], exempt) ? 1 : 0;
+        const std::uint64_t j = target(i);
+        q->clear[i] = host->sight_clear(a.axes[0][i], a.axes[1][i], b.axes[0][j], b.axes[1][j], exempt) ? 1 : 0;
       }
       return TAWS_STATUS_OK;
     }
@@ -219,9 +228,94 @@ struct HostApiImpl {
     for (std::uint64_t i = 0; i < a.count; ++i)
       for (std::size_t d = 0; d < dim; ++d) {
         from[i * dim + d] = a.axes[d][i];
-        to[i * dim + d] = b.axes[d][i];
+        to[i * dim + d] = b.axes[d][target(i)];
       }
     cc->check_motions(from, to, {q->clear, a.count});
+    return TAWS_STATUS_OK;
+  }
+
+  static const char* status_name(taws_status status) { return to_string(status); }
+
+  // option_get: any option or record field, every failure described.
+  static taws_status option_get(const taws_options* o, taws_option_query* q) {
+    if (!q || q->struct_size < offsetof(taws_option_query, error) + sizeof(taws_error*)) {
+      return TAWS_STATUS_INVALID_ARGUMENT;  // no error handle to write to
+    }
+    taws_error* e = q->error;
+    if (!o || !q->name) {
+      set_error(e, "option_get: no options handle or no option name");
+      return TAWS_STATUS_INVALID_ARGUMENT;
+    }
+    const PluginOptions& options = *PluginOptions::from_handle(o);
+    const std::string name = q->name;
+    const OptionValue* v = options.find(name);
+    if (!v) {
+      std::string names;
+      for (const auto& [n, value] : options.values()) names += (names.empty() ? "" : ", ") + n;
+      set_error(e, "option '%s': the plugin declares no such option (declared: %s)", q->name,
+                names.empty() ? "none" : names.c_str());
+      return TAWS_STATUS_INVALID_ARGUMENT;
+    }
+    const auto wrong_type = [&](const std::string& what, taws_option_type actual) {
+      set_error(e, "%s is a %s option, asked for as %s", what.c_str(), to_string(actual),
+                to_string(static_cast<taws_option_type>(q->type)));
+      return TAWS_STATUS_INVALID_ARGUMENT;
+    };
+    const std::string where = "option '" + name + "'";
+    const OptionScalar* scalar = &v->scalar;
+    taws_option_type actual = v->type;
+    std::string what = where;
+    if (q->field) {
+      if (v->type != TAWS_OPTION_RECORDS) {
+        set_error(e, "%s is a %s option, not records (asked for field '%s')", where.c_str(), to_string(v->type),
+                  q->field);
+        return TAWS_STATUS_INVALID_ARGUMENT;
+      }
+      if (q->index >= v->records.size()) {
+        set_error(e, "%s: record %llu does not exist (%zu records)", where.c_str(),
+                  static_cast<unsigned long long>(q->index), v->records.size());
+        return TAWS_STATUS_INVALID_ARGUMENT;
+      }
+      const auto& fields = v->records[q->index].fields;
+      const auto it = fields.find(q->field);
+      if (it == fields.end()) {
+        std::string names;
+        for (const auto& [n, value] : fields) names += (names.empty() ? "" : ", ") + n;
+        set_error(e, "%s: records have no field '%s' (fields: %s)", where.c_str(), q->field, names.c_str());
+        return TAWS_STATUS_INVALID_ARGUMENT;
+      }
+      scalar = &it->second;
+      what = where + ": record " + std::to_string(q->index) + ": field '" + q->field + "'";
+      constexpr taws_option_type kByIndex[] = {TAWS_OPTION_BOOL, TAWS_OPTION_INT, TAWS_OPTION_REAL, TAWS_OPTION_STRING,
+                                               TAWS_OPTION_REAL_LIST};
+      actual = kByIndex[scalar->index()];
+    }
+    const bool as_string = q->type == TAWS_OPTION_STRING && actual == TAWS_OPTION_PATH;
+    if (q->type != std::uint32_t(actual) && !as_string) return wrong_type(what, actual);
+    switch (actual) {
+      case TAWS_OPTION_BOOL:
+        q->bool_value = std::get<bool>(*scalar) ? 1 : 0;
+        break;
+      case TAWS_OPTION_INT:
+        q->int_value = std::get<std::int64_t>(*scalar);
+        break;
+      case TAWS_OPTION_REAL:
+        q->real_value = std::get<double>(*scalar);
+        break;
+      case TAWS_OPTION_STRING:
+      case TAWS_OPTION_PATH:
+        q->string_value = std::get<std::string>(*scalar).c_str();
+        break;
+      case TAWS_OPTION_REAL_LIST: {
+        const auto& list = std::get<std::vector<double>>(*scalar);
+        q->list_values = list.data();
+        q->list_count = list.size();
+        break;
+      }
+      case TAWS_OPTION_RECORDS:
+        q->list_count = v->records.size();
+        break;
+    }
     return TAWS_STATUS_OK;
   }
 
@@ -283,6 +377,8 @@ const taws_host_api* PluginHost::api() {
     t.map_info = &HostApiImpl::map_info;
     t.segments_clear = &HostApiImpl::segments_clear;
     t.read_grid = &HostApiImpl::read_grid;
+    t.option_get = &HostApiImpl::option_get;
+    t.status_name = &HostApiImpl::status_name;
     return t;
   }();
   return &table;
@@ -414,10 +510,11 @@ void ScoringPlugin::create(const PluginHost& host) {
     }
     watch.check();
   }
-  if (status != TAWS_STATUS_OK || !instance_) {
+  if (status != TAWS_STATUS_OK) {
     instance_ = nullptr;
-    throw Error(context() + ": " + (error.message().empty() ? std::string("create failed") : error.message()));
+    throw Error(context() + ": " + (error.message().empty() ? call_failure("create", status, "") : error.message()));
   }
+  if (!instance_) throw Error(context() + ": create returned TAWS_STATUS_OK but no instance");
 }
 
 bool ScoringPlugin::has_evaluate_callback() const {
@@ -488,19 +585,23 @@ void ScoringPlugin::evaluate_callback(std::span<const double> configs, std::size
   }
   evaluate_ns_ += static_cast<std::uint64_t>(clock.seconds() * 1e9);
   if (status != TAWS_STATUS_OK) {
-    throw Error(context() + ": evaluate failed" + (error.message().empty() ? "" : ": " + error.message()));
+    throw Error(context() + ": " + call_failure("evaluate", status, error.message()));
   }
+  // One range per family and kind (plugin.h): activities and soft
+  // preferences [0, 1], hard preferences exactly 0 or 1.
   for (std::size_t j = 0; j < count; ++j) {
+    const bool hard = !activity_ && static_cast<const PreferencePlugin*>(this)->preferences()[first + j].hard;
     for (std::size_t i = 0; i < n; ++i) {
       const float v = out[j * stride + i];
-      const bool ok = activity_ ? (v >= 0.0f && v <= 1.0f) : (v >= 0.0f && std::isfinite(v));
+      const bool ok = hard ? (v == 0.0f || v == 1.0f) : (v >= 0.0f && v <= 1.0f);
       if (!ok) {
         const std::string what =
             activity_ ? "activity '" + static_cast<const ActivityPlugin*>(this)->activities()[first + j].id + "'"
-                      : "preference '" + static_cast<const PreferencePlugin*>(this)->preferences()[first + j].id + "'";
+                      : std::string(hard ? "hard" : "soft") + " preference '" +
+                            static_cast<const PreferencePlugin*>(this)->preferences()[first + j].id + "'";
         const std::string value = std::isnan(v) ? std::string("NaN (or no value)") : format_double(v);
         throw Error(context() + ": returned " + value + " for " + what + " at " + config_text(configs, dim, i) +
-                    (activity_ ? ", expected a value in [0, 1]" : ", expected a finite value >= 0"));
+                    (hard ? ", expected 0 (forbidden) or 1 (allowed)" : ", expected a value in [0, 1]"));
       }
     }
   }
@@ -553,19 +654,21 @@ void read_entries(const Context& context, const std::string& noun, const std::st
                   void* instance, Count&& count, InfoAt&& info_at, Check&& check, Take&& take) {
   PluginError error;
   std::uint64_t n = 0;
-  if (owned_call(context, (noun + "_count").c_str(), destroy, instance, [&] { return count(&n, error.handle()); }) !=
-      TAWS_STATUS_OK) {
+  if (const taws_status status =
+          owned_call(context, (noun + "_count").c_str(), destroy, instance, [&] { return count(&n, error.handle()); });
+      status != TAWS_STATUS_OK) {
     destroy_quietly(destroy, instance, context);
-    throw Error(context() + ": " + noun + "_count failed: " + error.message());
+    throw Error(context() + ": " + call_failure(noun + "_count", status, error.message()));
   }
   std::set<std::string> ids;
   for (std::uint64_t i = 0; i < n; ++i) {
     Info info{};
     info.struct_size = sizeof info;
-    if (owned_call(context, (noun + "_info").c_str(), destroy, instance,
-                   [&] { return info_at(i, &info, error.handle()); }) != TAWS_STATUS_OK) {
+    if (const taws_status status = owned_call(context, (noun + "_info").c_str(), destroy, instance,
+                                              [&] { return info_at(i, &info, error.handle()); });
+        status != TAWS_STATUS_OK) {
       destroy_quietly(destroy, instance, context);
-      throw Error(context() + ": " + noun + "_info(" + std::to_string(i) + ") failed: " + error.message());
+      throw Error(context() + ": " + call_failure(noun + "_info(" + std::to_string(i) + ")", status, error.message()));
     }
     try {
       check_text(info.id, noun + " " + std::to_string(i) + " id", context());
@@ -583,7 +686,7 @@ void read_entries(const Context& context, const std::string& noun, const std::st
 }  // namespace
 
 void ScoringPlugin::read_primitives(const PluginHost& host, taws_score_primitives_fn declare, void (*destroy)(void*),
-                                    std::vector<std::string> ids) {
+                                    std::vector<std::string> ids, std::vector<bool> hard) {
   const auto ctx = [this] { return context(); };
   if (!declare) return;
   PluginError error;
@@ -594,9 +697,118 @@ void ScoringPlugin::read_primitives(const PluginHost& host, taws_score_primitive
   try {
     watch.check();
     if (status != TAWS_STATUS_OK) {
-      throw Error(context() + ": score_primitives failed" + (error.message().empty() ? "" : ": " + error.message()));
+      throw Error(context() + ": " + call_failure("score_primitives", status, error.message()));
     }
-    if (table) primitives_ = std::make_unique<ScorePrimitives>(*table, ids, activity_, host, context());
+    if (table)
+      primitives_ = std::make_unique<ScorePrimitives>(*table, ids, activity_, host, context(), std::move(hard));
+  } catch (...) {
+    destroy_quietly(destroy, instance_, ctx);
+    instance_ = nullptr;
+    throw;
+  }
+}
+
+namespace {
+constexpr std::uint64_t kMaxShapes = std::uint64_t(1) << 16;
+constexpr std::uint32_t kMaxShapeVertices = std::uint32_t(1) << 16;
+constexpr std::size_t kShapeV1 = offsetof(taws_shape, rgba) + sizeof(std::uint32_t);
+constexpr std::size_t kShapesV1 = offsetof(taws_shapes, shapes) + sizeof(void*);
+
+const char* shape_kind_name(std::uint32_t kind) {
+  switch (kind) {
+    case TAWS_SHAPE_POINT:
+      return "point";
+    case TAWS_SHAPE_SEGMENT:
+      return "segment";
+    case TAWS_SHAPE_POLYGON:
+      return "polygon";
+    case TAWS_SHAPE_DISC:
+      return "disc";
+    case TAWS_SHAPE_LABEL:
+      return "label";
+  }
+  return nullptr;
+}
+
+// Copies and checks one table of shapes; `fail(message)` throws.
+template <class Fail>
+std::vector<PluginShape> read_shape_table(const taws_shapes& table, std::size_t functions, const Fail& fail) {
+  if (table.struct_size < kShapesV1)
+    fail("the table is truncated (struct_size " + std::to_string(table.struct_size) + ")");
+  if (table.version == 0 || table.version > TAWS_SHAPES_VERSION) {
+    fail("version " + std::to_string(table.version) + " is not supported (this taws reads version 1)");
+  }
+  if (table.shape_count > kMaxShapes) {
+    fail(std::to_string(table.shape_count) + " shapes, at most " + std::to_string(kMaxShapes));
+  }
+  std::vector<PluginShape> out;
+  if (table.shape_count == 0) return out;
+  if (!table.shapes) fail("no shape list");
+  const std::size_t stride = table.shapes[0].struct_size;
+  if (stride < kShapeV1) fail("shape 0 is truncated (struct_size " + std::to_string(stride) + ")");
+  for (std::uint64_t k = 0; k < table.shape_count; ++k) {
+    const auto& s =
+        *reinterpret_cast<const taws_shape*>(reinterpret_cast<const unsigned char*>(table.shapes) + k * stride);
+    const char* name = shape_kind_name(s.kind);
+    const std::string where = "shape " + std::to_string(k) + (name ? std::string(" (") + name + ")" : "");
+    if (!name) fail(where + ": unknown kind " + std::to_string(s.kind));
+    if (s.struct_size != stride) fail(where + ": struct_size differs from shape 0's");
+    if (s.function != TAWS_SHAPE_NO_FUNCTION && s.function >= functions) {
+      fail(where + ": function " + std::to_string(s.function) + ", the instance has " + std::to_string(functions));
+    }
+    PluginShape shape;
+    shape.kind = static_cast<taws_shape_kind>(s.kind);
+    shape.function = s.function == TAWS_SHAPE_NO_FUNCTION ? PluginShape::kNoFunction : s.function;
+    shape.rgba = s.rgba;
+    switch (s.kind) {
+      case TAWS_SHAPE_SEGMENT:
+        shape.points = {s.x0, s.y0, s.x1, s.y1};
+        break;
+      case TAWS_SHAPE_POLYGON:
+        if (s.point_count < 3 || s.point_count > kMaxShapeVertices || !s.points) {
+          fail(where + ": expected 3 to " + std::to_string(kMaxShapeVertices) + " vertices, got " +
+               std::to_string(s.points ? s.point_count : 0));
+        }
+        shape.points.assign(s.points, s.points + 2 * std::size_t(s.point_count));
+        break;
+      case TAWS_SHAPE_DISC:
+        if (!(std::isfinite(s.radius) && s.radius > 0))
+          fail(where + ": radius must be > 0, got " + format_double(s.radius));
+        shape.radius = s.radius;
+        shape.points = {s.x0, s.y0};
+        break;
+      case TAWS_SHAPE_LABEL:
+        if (!s.text || !*s.text) fail(where + ": a label needs text");
+        shape.text = s.text;
+        shape.points = {s.x0, s.y0};
+        break;
+      default:
+        shape.points = {s.x0, s.y0};
+        break;
+    }
+    for (double v : shape.points)
+      if (!std::isfinite(v)) fail(where + ": coordinates must be finite, got " + format_double(v));
+    out.push_back(std::move(shape));
+  }
+  return out;
+}
+}  // namespace
+
+void ScoringPlugin::read_shapes(taws_shapes_fn declare, void (*destroy)(void*)) {
+  if (!declare) return;
+  const auto ctx = [this] { return context(); };
+  PluginError error;
+  const taws_shapes* table = nullptr;
+  const PluginCallWatch watch(watchdog(), "shapes", ctx);
+  const taws_status status =
+      owned_call(ctx, "shapes", destroy, instance_, [&] { return declare(instance_, &table, error.handle()); });
+  try {
+    watch.check();
+    if (status != TAWS_STATUS_OK) throw Error(context() + ": " + call_failure("shapes", status, error.message()));
+    if (table) {
+      shapes_ = read_shape_table(*table, functions_,
+                                 [this](const std::string& m) { throw Error(context() + ": shapes: " + m); });
+    }
   } catch (...) {
     destroy_quietly(destroy, instance_, ctx);
     instance_ = nullptr;
@@ -638,6 +850,7 @@ ActivityPlugin::ActivityPlugin(PluginTemplateRef ref, const std::string& instanc
   for (const ActivityInstance& a : activities_) ids.push_back(a.id);
   read_primitives(host, TAWS_HAS_FIELD(t, taws_activity_template, score_primitives) ? t->score_primitives : nullptr,
                   t->destroy, std::move(ids));
+  read_shapes(TAWS_HAS_FIELD(t, taws_activity_template, shapes) ? t->shapes : nullptr, t->destroy);
   if (!primitives_ && !t->evaluate) {
     destroy_quietly(t->destroy, instance_, [this] { return context(); });
     instance_ = nullptr;
@@ -677,9 +890,14 @@ PreferencePlugin::PreferencePlugin(PluginTemplateRef ref, const std::string& ins
       });
   functions_ = preferences_.size();
   std::vector<std::string> ids;
-  for (const PreferenceInstance& f : preferences_) ids.push_back(f.id);
+  std::vector<bool> hard;
+  for (const PreferenceInstance& f : preferences_) {
+    ids.push_back(f.id);
+    hard.push_back(f.hard);
+  }
   read_primitives(host, TAWS_HAS_FIELD(t, taws_preference_template, score_primitives) ? t->score_primitives : nullptr,
-                  t->destroy, std::move(ids));
+                  t->destroy, std::move(ids), std::move(hard));
+  read_shapes(TAWS_HAS_FIELD(t, taws_preference_template, shapes) ? t->shapes : nullptr, t->destroy);
   if (!primitives_ && !t->evaluate) {
     destroy_quietly(t->destroy, instance_, [this] { return context(); });
     instance_ = nullptr;
@@ -728,18 +946,22 @@ PluginCollisionChecker::PluginCollisionChecker(PluginTemplateRef ref, const std:
     }
     watch.check();
   }
-  if (status != TAWS_STATUS_OK || !instance_) {
+  if (status != TAWS_STATUS_OK) {
     instance_ = nullptr;
-    throw Error(context() + ": " + (error.message().empty() ? std::string("create failed") : error.message()));
+    throw Error(context() + ": " + (error.message().empty() ? call_failure("create", status, "") : error.message()));
   }
+  if (!instance_) throw Error(context() + ": create returned TAWS_STATUS_OK but no instance");
   taws_space_info info{};
   info.struct_size = sizeof info;
   const auto ctx = [this] { return context(); };
-  if (owned_call(ctx, "space_info", t->destroy, instance_,
-                 [&] { return t->space_info(instance_, &info, error.handle()); }) != TAWS_STATUS_OK ||
-      info.dimension == 0 || !info.lower || !info.upper) {
+  const taws_status space_status = owned_call(ctx, "space_info", t->destroy, instance_,
+                                              [&] { return t->space_info(instance_, &info, error.handle()); });
+  const bool status_ok = space_status == TAWS_STATUS_OK;
+  if (!status_ok || info.dimension == 0 || !info.lower || !info.upper) {
     destroy_quietly(t->destroy, instance_, ctx);
-    throw Error(context() + ": space_info failed" + (error.message().empty() ? "" : ": " + error.message()));
+    throw Error(context() + ": " +
+                (status_ok ? std::string("space_info failed: no dimension or no bounds")
+                           : call_failure("space_info", space_status, error.message())));
   }
   bounds_.lower.assign(info.lower, info.lower + info.dimension);
   bounds_.upper.assign(info.upper, info.upper + info.dimension);
@@ -788,7 +1010,7 @@ void PluginCollisionChecker::run_validity(const char* callback, std::span<std::u
       }
       watch.check();
     }
-    if (status != TAWS_STATUS_OK) throw Error(context() + ": " + callback + " failed: " + error.message());
+    if (status != TAWS_STATUS_OK) throw Error(context() + ": " + call_failure(callback, status, error.message()));
     for (std::size_t i = b; i < e; ++i)
       if (valid[i] > 1) throw Error(context() + ": " + callback + " returned a value other than 0 or 1");
   };
@@ -851,7 +1073,7 @@ void PluginCollisionChecker::call_distances(const taws_batch& from, const taws_b
     }
     watch.check();
   }
-  if (status != TAWS_STATUS_OK) throw Error(context() + ": distances failed: " + error.message());
+  if (status != TAWS_STATUS_OK) throw Error(context() + ": " + call_failure("distances", status, error.message()));
   for (std::uint64_t i = 0; i < from.count; ++i) {
     if (!std::isfinite(out[i]) || out[i] < 0) throw Error(context() + ": distances returned " + format_double(out[i]));
   }

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "taws/core/Error.h"
+#include "taws/core/Log.h"
 #include "taws/plugins/PluginHost.h"
 
 namespace taws {
@@ -39,6 +40,32 @@ bool evaluates(const Template* t) {
 }
 
 }  // namespace
+
+const char* to_string(taws_status status) {
+  switch (status) {
+    case TAWS_STATUS_OK:
+      return "TAWS_STATUS_OK";
+    case TAWS_STATUS_ERROR:
+      return "TAWS_STATUS_ERROR";
+    case TAWS_STATUS_INVALID_ARGUMENT:
+      return "TAWS_STATUS_INVALID_ARGUMENT";
+    case TAWS_STATUS_UNSUPPORTED:
+      return "TAWS_STATUS_UNSUPPORTED";
+    case TAWS_STATUS_ABI_MISMATCH:
+      return "TAWS_STATUS_ABI_MISMATCH";
+    case TAWS_STATUS_OUT_OF_MEMORY:
+      return "TAWS_STATUS_OUT_OF_MEMORY";
+  }
+  return "unknown status";
+}
+
+std::string call_failure(const std::string& callback, taws_status status, const std::string& message) {
+  if (!message.empty()) return callback + " failed: " + message;
+  std::string text = callback;
+  text.append(" failed (").append(to_string(status));
+  if (std::strcmp(to_string(status), "unknown status") == 0) text.append(" ").append(std::to_string(int(status)));
+  return text.append(", and the plugin gave no message)");
+}
 
 const char* to_string(PluginKind kind) {
   switch (kind) {
@@ -93,7 +120,7 @@ std::shared_ptr<PluginLibrary> PluginLibrary::open(const std::filesystem::path& 
              (error.message().empty() ? "" : " (" + error.message() + ")"));
   }
   if (status != TAWS_STATUS_OK) {
-    fail(name, "", "plugin initialisation failed" + (error.message().empty() ? "" : ": " + error.message()));
+    fail(name, "", "plugin " + call_failure("initialisation", status, error.message()));
   }
   if (!covers(table, kLibraryV1)) fail(name, "", "plugin returned no library table or a truncated one");
   if (table->abi_version != TAWS_ABI_VERSION) {
@@ -304,6 +331,38 @@ PluginTemplateRef lookup(const std::shared_ptr<PluginLibrary>& lib, PluginKind k
 }
 }  // namespace
 
+std::vector<PluginNameClash> name_clashes(const std::vector<std::shared_ptr<PluginLibrary>>& libraries) {
+  std::vector<PluginNameClash> out;
+  const auto note = [&](PluginKind kind, const char* name, const std::shared_ptr<PluginLibrary>& lib) {
+    for (PluginNameClash& c : out) {
+      if (c.kind == kind && c.name == str(name)) {
+        c.libraries.push_back(lib->path());
+        return;
+      }
+    }
+    out.push_back({kind, str(name), {lib->path()}});
+  };
+  for (const auto& lib : libraries) {
+    const taws_plugin_library& t = lib->table();
+    for (std::uint32_t i = 0; i < t.activity_template_count; ++i)
+      note(PluginKind::activity, t.activity_templates[i]->name, lib);
+    for (std::uint32_t i = 0; i < t.preference_template_count; ++i)
+      note(PluginKind::preference, t.preference_templates[i]->name, lib);
+    for (std::uint32_t i = 0; i < t.collision_backend_count; ++i)
+      note(PluginKind::collision, t.collision_backends[i]->name, lib);
+  }
+  std::erase_if(out, [](const PluginNameClash& c) { return c.libraries.size() < 2; });
+  return out;
+}
+
+std::string describe(const PluginNameClash& clash) {
+  std::string s = std::string(to_string(clash.kind)) + " '" + clash.name + "' is offered by ";
+  for (std::size_t i = 0; i < clash.libraries.size(); ++i) {
+    s += (i == 0 ? "" : " and by ") + clash.libraries[i].string() + (i == 0 ? " (used)" : "");
+  }
+  return s;
+}
+
 std::vector<std::shared_ptr<PluginLibrary>> PluginRegistry::discover(std::vector<std::string>* errors) {
   std::vector<std::shared_ptr<PluginLibrary>> out;
   for (const auto& entry : search_) {
@@ -319,20 +378,43 @@ std::vector<std::shared_ptr<PluginLibrary>> PluginRegistry::discover(std::vector
   return out;
 }
 
-PluginTemplateRef PluginRegistry::find(PluginKind kind, const std::string& name, const std::filesystem::path& library) {
+PluginTemplateRef PluginRegistry::find(PluginKind kind, const std::string& name, const std::filesystem::path& library,
+                                       const std::string& where) {
+  const auto prefixed = [&where](const std::string& message) {
+    return where.empty() ? message : format_location(where, "", message);
+  };
   if (!library.empty()) {
-    auto lib = load(library);
+    std::shared_ptr<PluginLibrary> lib;
+    try {
+      lib = load(library);
+    } catch (const Error& e) {
+      throw Error(prefixed(e.what()));
+    }
     PluginTemplateRef ref = lookup(lib, kind, name);
     if (!ref.table) {
-      fail(library.string(), "", "provides no " + std::string(to_string(kind)) + " plugin named '" + name + "'");
+      throw Error(prefixed(format_location(
+          library.string(), "", "provides no " + std::string(to_string(kind)) + " plugin named '" + name + "'")));
     }
     return ref;
   }
   // One library at a time, in search order, up to the first that provides
-  // the name: the libraries after it are never opened.
+  // the name: the libraries after it are not opened. Those already open that
+  // offer the name too are a clash, and said so.
   std::vector<std::string> errors;
+  PluginTemplateRef found;
+  std::vector<std::filesystem::path> shadowed;
   for (const auto& entry : search_) {
     for (const auto& file : libraries_in(entry)) {
+      if (found.table) {
+        std::error_code ec;
+        const auto absolute = std::filesystem::absolute(file, ec);
+        for (const auto& lib : loaded_) {
+          if (lib->path() == absolute && lib != found.library && lookup(lib, kind, name).table) {
+            shadowed.push_back(lib->path());
+          }
+        }
+        continue;
+      }
       std::shared_ptr<PluginLibrary> lib;
       try {
         lib = load(file);
@@ -340,19 +422,32 @@ PluginTemplateRef PluginRegistry::find(PluginKind kind, const std::string& name,
         errors.push_back(e.what());
         continue;
       }
-      PluginTemplateRef ref = lookup(lib, kind, name);
-      if (ref.table) return ref;
+      found = lookup(lib, kind, name);
     }
   }
-  std::string where;
-  for (const auto& s : search_) where += (where.empty() ? "" : ", ") + s.string();
+  if (found.table) {
+    if (!shadowed.empty()) {
+      PluginNameClash clash{kind, name, {found.library->path()}};
+      clash.libraries.insert(clash.libraries.end(), shadowed.begin(), shadowed.end());
+      log_warning(prefixed("plugin name clash: " + describe(clash) + "; give the instance a `library` to choose"));
+    }
+    return found;
+  }
+  // The search path as resolved: absolute folders, and which are missing.
+  std::string searched;
+  for (const auto& s : search_) {
+    std::error_code ec;
+    const std::filesystem::path resolved = std::filesystem::weakly_canonical(std::filesystem::absolute(s, ec), ec);
+    searched += (searched.empty() ? "" : ", ") + (resolved.empty() ? s : resolved).string();
+    if (!std::filesystem::exists(resolved, ec)) searched += " (missing)";
+  }
   std::string msg = "no " + std::string(to_string(kind)) + " plugin named '" + name + "' in " +
-                    (where.empty() ? std::string("an empty search path") : where) +
+                    (searched.empty() ? std::string("an empty search path") : searched) +
                     " (give its library, or add its folder to TAWS_PLUGIN_PATH)";
   if (!errors.empty())
     msg += "; libraries that failed to load: " + errors.front() +
            (errors.size() > 1 ? " (and " + std::to_string(errors.size() - 1) + " more)" : "");
-  throw Error(msg);
+  throw Error(prefixed(msg));
 }
 
 }  // namespace taws

@@ -83,9 +83,37 @@ void check_range(double v, double lo, double hi, const Context& c) {
   }
 }
 
-void flatten(const Value& n, std::vector<double>& out, const Context& c) {
+// The shape of a nested list: the length at each level ({} for a number).
+std::vector<std::size_t> shape_of(const Value& n) {
+  if (!n.is_list()) return {};
+  std::vector<std::size_t> s{n.size()};
+  if (n.size() > 0) {
+    const std::vector<std::size_t> inner = shape_of(n[0]);
+    s.insert(s.end(), inner.begin(), inner.end());
+  }
+  return s;
+}
+
+std::string shape_text(const std::vector<std::size_t>& shape) {
+  if (shape.empty()) return "a number";
+  std::string s = "a list of " + std::to_string(shape[0]);
+  for (std::size_t k = 1; k < shape.size(); ++k) s += (k == 1 ? " lists of " : " of ") + std::to_string(shape[k]);
+  return s;
+}
+
+// Row by row; every row of a nested list has the shape of the first (a
+// ragged list like [[1, 2], [3]] is refused, not flattened).
+void flatten(const Value& n, std::vector<double>& out, const Context& c, const std::string& path = "") {
   if (n.is_list()) {
-    for (const Value& e : n.items()) flatten(e, out, c);
+    const std::vector<std::size_t> first = n.size() ? shape_of(n[0]) : std::vector<std::size_t>{};
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string here = path + "[" + std::to_string(i) + "]";
+      if (i > 0 && shape_of(n[i]) != first) {
+        c.fail("a ragged nested list: element " + here + " is " + shape_text(shape_of(n[i])) + ", element " + path +
+               "[0] is " + shape_text(first) + " (every row must have the same length)");
+      }
+      flatten(n[i], out, c, here);
+    }
   } else {
     out.push_back(parse_real(n, c));
   }
@@ -311,7 +339,12 @@ std::string describe_option(const taws_option_decl& d) {
     for (std::uint32_t f = 0; f < d.field_count; ++f) {
       const taws_field_decl& fd = d.fields[f];
       s += std::string(f ? ", " : " ") + str(fd.name) + " (" + to_string(fd.type) +
-           (fd.default_value ? ", default " + str(fd.default_value) : std::string(", required")) + ")";
+           (fd.default_value ? ", default " + str(fd.default_value) : std::string(", required"));
+      if (bounded(fd.min_value, fd.max_value)) {
+        s += std::string(fd.type == TAWS_OPTION_REAL_LIST ? ", length " : ", range ") + "[" +
+             format_double(fd.min_value) + ", " + format_double(fd.max_value) + "]";
+      }
+      s += ")";
     }
     if (d.default_key) s += "; from a file: {file: PATH, key: " + str(d.default_key) + "}";
   }

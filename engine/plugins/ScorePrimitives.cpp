@@ -73,8 +73,9 @@ const T& element(const T* array, std::size_t stride, std::size_t k) {
 // Checks one declaration and writes its program; every failure is one line.
 class Reader {
  public:
-  Reader(std::span<const std::string> ids, bool activity, const PluginHost& host, const std::string& context)
-      : ids_(ids), activity_(activity), host_(host), context_(context) {}
+  Reader(std::span<const std::string> ids, bool activity, const PluginHost& host, const std::string& context,
+         std::vector<bool> hard)
+      : ids_(ids), activity_(activity), hard_(std::move(hard)), host_(host), context_(context) {}
 
   void read(const taws_score_primitives& table, kernels::ScoreProgramData& data) {
     if (table.struct_size < kTableV1)
@@ -126,11 +127,16 @@ class Reader {
     if (!(v >= 0.0 && v <= 1.0))
       fail_here(std::string("field '") + field + "' must be in [0, 1], got " + format_double(v));
   }
-  // A value the function may take: [0, 1] for activities, finite >= 0 for preferences.
+  bool hard() const { return !activity_ && function_ < hard_.size() && hard_[function_]; }
+  // A value the function may take: [0, 1] for activities and soft
+  // preferences, 0 or 1 for hard preferences (plugin.h, taws_preference_kind).
   void value(const char* field, float v) const {
-    const bool ok = activity_ ? (v >= 0.0f && v <= 1.0f) : (std::isfinite(v) && v >= 0.0f);
+    const bool ok = hard() ? (v == 0.0f || v == 1.0f) : (v >= 0.0f && v <= 1.0f);
     if (!ok) {
-      fail_here(std::string("field '") + field + "' must be " + (activity_ ? "in [0, 1]" : "a finite number >= 0") +
+      fail_here(std::string("field '") + field + "' must be " +
+                (hard()      ? "0 or 1 (a hard preference)"
+                 : activity_ ? "in [0, 1]"
+                             : "in [0, 1] (a soft preference)") +
                 " (the function's value), got " + format_double(v));
     }
   }
@@ -168,6 +174,9 @@ class Reader {
       }
       if (p.flags & ~allowed_flags(p.kind)) fail_here("flags " + std::to_string(p.flags) + " are not defined for it");
       check(p);
+      if (is_profile(p.kind) && p.kind != TAWS_PRIMITIVE_VALUES && hard()) {
+        fail_here("a hard preference takes 0 or 1 only: its profile can be VALUES alone");
+      }
       if (is_profile(p.kind)) {
         if (profile) fail_here("a second profile (the first is primitive " + std::to_string(profile_index) + ")");
         profile = &p;
@@ -313,6 +322,7 @@ class Reader {
   static constexpr std::uint32_t kNone = ~0u;
   std::span<const std::string> ids_;
   bool activity_;
+  std::vector<bool> hard_;
   const PluginHost& host_;
   const std::string& context_;
   std::size_t function_ = 0;
@@ -335,9 +345,9 @@ class HostSight final : public kernels::SightTest {
 }  // namespace
 
 ScorePrimitives::ScorePrimitives(const taws_score_primitives& table, std::span<const std::string> ids, bool activity,
-                                 const PluginHost& host, const std::string& context)
+                                 const PluginHost& host, const std::string& context, std::vector<bool> hard)
     : host_(&host) {
-  Reader(ids, activity, host, context).read(table, data_);
+  Reader(ids, activity, host, context, std::move(hard)).read(table, data_);
 }
 
 void ScorePrimitives::evaluate(const double* x, const double* y, std::size_t n, std::size_t first, std::size_t count,

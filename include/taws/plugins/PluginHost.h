@@ -114,6 +114,18 @@ struct PreferenceInstance {
   bool hard = false;
 };
 
+// A shape an instance handed over for drawing (plugin.h, taws_shape), as the host keeps it.
+struct PluginShape {
+  static constexpr std::size_t kNoFunction = static_cast<std::size_t>(-1);
+  taws_shape_kind kind = TAWS_SHAPE_POINT;
+  std::size_t function = kNoFunction;  // the activity / preference it shows
+  // x, y pairs: POINT, LABEL and DISC one, SEGMENT two, POLYGON its vertices.
+  std::vector<double> points;
+  double radius = 0.0;     // DISC
+  std::string text;        // LABEL
+  std::uint32_t rgba = 0;  // 0xRRGGBBAA; 0 = the host's colour
+};
+
 // Shared parts of an activity or preference plugin instance.
 class ScoringPlugin {
  public:
@@ -143,6 +155,8 @@ class ScoringPlugin {
   const ScorePrimitives* primitives() const { return primitives_.get(); }
   // Seconds spent evaluating this instance's functions so far (all threads).
   double evaluate_seconds() const;
+  // What the instance handed over to draw (plugin.h, taws_shapes); empty when nothing.
+  const std::vector<PluginShape>& shapes() const { return shapes_; }
 
  protected:
   ScoringPlugin(PluginTemplateRef ref, std::string instance_name, PluginOptions options);
@@ -152,7 +166,10 @@ class ScoringPlugin {
   // template has the entry. On failure the instance is destroyed and Error
   // names the plugin.
   void read_primitives(const PluginHost& host, taws_score_primitives_fn declare, void (*destroy)(void*),
-                       std::vector<std::string> ids);
+                       std::vector<std::string> ids, std::vector<bool> hard = {});
+  // After read_primitives: the instance's shapes, if the template has the
+  // entry. On failure the instance is destroyed and Error names the plugin.
+  void read_shapes(taws_shapes_fn declare, void (*destroy)(void*));
   std::string context() const;  // "plugin 'ring' (instance 'doughnuts', /path/libtaws_ring.so)"
 
   PluginTemplateRef ref_;
@@ -166,6 +183,7 @@ class ScoringPlugin {
   mutable std::mutex serial_;  // held around evaluate when the plugin sets TAWS_FLAG_SERIAL
   mutable std::atomic<std::uint64_t> evaluate_ns_{0};
   std::unique_ptr<ScorePrimitives> primitives_;
+  std::vector<PluginShape> shapes_;
 };
 
 class ActivityPlugin final : public ScoringPlugin {

@@ -38,6 +38,13 @@ class PluginLibrary {
   const taws_plugin_library* table_ = nullptr;
 };
 
+// "TAWS_STATUS_INVALID_ARGUMENT" and so on ("unknown status" for other values).
+const char* to_string(taws_status status);
+// What the host says of a failed call when the plugin wrote no message:
+// "<callback> failed (TAWS_STATUS_ERROR, and the plugin gave no message)",
+// else "<callback> failed: <message>".
+std::string call_failure(const std::string& callback, taws_status status, const std::string& message);
+
 enum class PluginKind { activity, preference, collision };
 const char* to_string(PluginKind kind);
 
@@ -59,6 +66,18 @@ struct PluginSearchOptions {
   bool use_builtin = true;                   // the folder of the built-in plugins
 };
 
+// A template name that more than one library offers for one kind: the
+// libraries in search order; the first is the one a lookup by name uses.
+struct PluginNameClash {
+  PluginKind kind = PluginKind::activity;
+  std::string name;
+  std::vector<std::filesystem::path> libraries;
+};
+// The clashes among `libraries` (given in search order).
+std::vector<PluginNameClash> name_clashes(const std::vector<std::shared_ptr<PluginLibrary>>& libraries);
+// "preference 'quiet_zone' is offered by A (used) and by B"
+std::string describe(const PluginNameClash& clash);
+
 class PluginRegistry {
  public:
   explicit PluginRegistry(PluginSearchOptions options = {});
@@ -73,8 +92,13 @@ class PluginRegistry {
   // The first library on the search path providing a template of that kind and
   // name, opening libraries one at a time in search order and stopping there;
   // throws Error listing what was searched (and what failed to load) when none
-  // does. With `library`, only that file is consulted.
-  PluginTemplateRef find(PluginKind kind, const std::string& name, const std::filesystem::path& library = {});
+  // does, the search path resolved (absolute folders, missing ones marked).
+  // When a library further along the path that is already open offers the
+  // same name, a warning names both (the later ones are not opened for it).
+  // With `library`, only that file is consulted. `where` (e.g.
+  // "scenario.yaml: preferences[0]") prefixes every message.
+  PluginTemplateRef find(PluginKind kind, const std::string& name, const std::filesystem::path& library = {},
+                         const std::string& where = {});
   // Every library on the search path (failures are reported in `errors`).
   std::vector<std::shared_ptr<PluginLibrary>> discover(std::vector<std::string>* errors = nullptr);
   // The libraries opened so far, in the order they were opened.

@@ -6,6 +6,7 @@
 // the host knows no plugin by name.
 #include <span>
 #include <string>
+#include <vector>
 
 #include "taws/kernels/Device.h"
 #include "taws/kernels/ScorePrimitives.h"
@@ -18,11 +19,12 @@ class PluginHost;
 class ScorePrimitives {
  public:
   // Reads `table` for an instance whose functions have the ids `ids`
-  // (activities when `activity`, else preferences) in the scene of `host`,
-  // which must outlive this object. A malformed table throws Error
+  // (activities when `activity`, else preferences; `hard[j]` for a hard
+  // preference, whose values must be 0 or 1) in the scene of `host`, which
+  // must outlive this object. A malformed table throws Error
   // "<context>: score_primitives: ..." naming the function and the primitive.
   ScorePrimitives(const taws_score_primitives& table, std::span<const std::string> ids, bool activity,
-                  const PluginHost& host, const std::string& context);
+                  const PluginHost& host, const std::string& context, std::vector<bool> hard = {});
 
   std::size_t function_count() const { return data_.functions.size(); }
   kernels::ScoreProgram program() const { return data_.view(); }
