@@ -44,7 +44,8 @@ taws_add_room(sampling
   USES core roadmap)
 
 taws_add_room(plugins
-  SOURCES PluginHost.cpp PluginLoader.cpp PluginOptions.cpp PluginWatchdog.cpp RoadmapScores.cpp ScorePrimitives.cpp
+  SOURCES PluginCheck.cpp PluginHost.cpp PluginLoader.cpp PluginOptions.cpp PluginWatchdog.cpp RoadmapScores.cpp
+    ScorePrimitives.cpp
   USES core map collision roadmap kernels
   PUBLIC taws::sdk
   PRIVATE ${CMAKE_DL_LIBS})

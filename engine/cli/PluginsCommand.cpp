@@ -3,9 +3,17 @@
 // directory) with its templates, their kinds and options, and the libraries
 // that fail to load with their error. `taws plugins describe LIB.so` does the
 // same for one file. Text by default, --json for machines.
+//
+// For plugin authors: `taws plugins check LIB.so [--options FILE] [--map M]`
+// runs the conformance checks on every template of a library (exit status 1
+// when one fails), and `taws plugins eval LIB.so TEMPLATE (--at X,Y | --grid)`
+// prints an instance's values at configurations or over a grid of the map,
+// or draws them (--svg FILE).
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -14,9 +22,20 @@
 #include <vector>
 
 #include "cli/Commands.h"
+#include "taws/collision/GridCollisionChecker.h"
+#include "taws/core/AtomicFile.h"
 #include "taws/core/Error.h"
+#include "taws/core/Format.h"
+#include "taws/core/Parse.h"
+#include "taws/core/Yaml.h"
+#include "taws/map/MapIO.h"
+#include "taws/map/OccupancyGrid.h"
+#include "taws/plugins/PluginCheck.h"
+#include "taws/plugins/PluginHost.h"
 #include "taws/plugins/PluginLoader.h"
 #include "taws/plugins/PluginOptions.h"
+#include "taws/report/MapDrawing.h"
+#include "taws/report/Svg.h"
 
 namespace taws::cli {
 
@@ -33,7 +52,25 @@ struct PluginsOptions {
   bool json = false;
   std::string describe_file;
   bool describe_json = false;
+  // check and eval
+  std::string library;
+  std::string options_file;  // YAML: {TEMPLATE: {options}}
+  std::string map;           // ROS map YAML; default: the built-in check scene
+  bool check_json = false;
+  std::string template_name;
+  std::vector<std::string> at;  // "x,y"
+  bool grid = false;
+  double step = 0.0;  // metres; 0: 60 cells across the map
+  std::string function;
+  std::string svg;
 };
+
+// The scene of checks and probes without --map: 10 m x 10 m at 5 cm with a
+// wall at x in [6, 6.2), y in [2, 8) that blocks some lines of sight.
+constexpr std::uint32_t kCheckCells = 200;
+constexpr double kCheckResolution = 0.05;
+constexpr std::uint32_t kWallX0 = 120, kWallX1 = 124, kWallY0 = 40, kWallY1 = 160;
+constexpr double kGridCellsAcross = 60.0;
 
 std::string str(const char* s) {
   return s ? std::string(s) : std::string();
@@ -193,12 +230,20 @@ int run_list(const PluginsOptions& o) {
     }
   }
 
+  // The same template name in several libraries: the first on the path is used.
+  const std::vector<PluginNameClash> clashes = name_clashes(libraries);
   if (o.json) {
-    json path = json::array(), libs = json::array(), failed = json::array();
+    json path = json::array(), libs = json::array(), failed = json::array(), clashed = json::array();
     for (const SearchEntry& e : entries) path.push_back({{"path", e.path.string()}, {"source", e.source}});
     for (const auto& lib : libraries) libs.push_back(library_json(lib));
     for (const auto& [file, error] : failures) failed.push_back({{"path", file.string()}, {"error", error}});
-    std::cout << json{{"search_path", path}, {"libraries", libs}, {"failures", failed}}.dump(2) << std::endl;
+    for (const PluginNameClash& c : clashes) {
+      json files = json::array();
+      for (const fs::path& f : c.libraries) files.push_back(f.string());
+      clashed.push_back({{"kind", to_string(c.kind)}, {"name", c.name}, {"libraries", files}});
+    }
+    std::cout << json{{"search_path", path}, {"libraries", libs}, {"failures", failed}, {"clashes", clashed}}.dump(2)
+              << std::endl;
     return kExitOk;
   }
   std::cout << "Search path (explicit --path, TAWS_PLUGIN_PATH, built-in; never the current "
@@ -208,6 +253,10 @@ int run_list(const PluginsOptions& o) {
   for (const auto& lib : libraries) {
     std::cout << "\n";
     print_library(std::cout, lib);
+  }
+  if (!clashes.empty()) {
+    std::cout << "\nTemplate names offered by more than one library (the first on the search path is used):\n";
+    for (const PluginNameClash& c : clashes) std::cout << kIndent << describe(c) << "\n";
   }
   if (!failures.empty()) {
     std::cout << "\nLibraries that failed to load:\n";
@@ -229,6 +278,178 @@ int run_describe(const PluginsOptions& o) {
   return kExitOk;
 }
 
+// The map of the scene, owned here because the checker keeps a reference.
+struct Scene {
+  OccupancyGrid grid;
+  std::unique_ptr<GridCollisionChecker> checker;
+  std::unique_ptr<PluginHost> host;
+};
+
+std::unique_ptr<Scene> make_scene(const PluginsOptions& o) {
+  auto scene = std::make_unique<Scene>();
+  fs::path base = fs::current_path();
+  if (!o.map.empty()) {
+    scene->grid = load_ros_map(o.map).grid;
+  } else {
+    scene->grid = OccupancyGrid(kCheckCells, kCheckCells, kCheckResolution, {});
+    for (std::uint32_t y = 0; y < kCheckCells; ++y)
+      for (std::uint32_t x = 0; x < kCheckCells; ++x) {
+        const bool wall = x >= kWallX0 && x < kWallX1 && y >= kWallY0 && y < kWallY1;
+        scene->grid.set(x, y, wall ? CellState::occupied : CellState::free);
+      }
+  }
+  if (!o.options_file.empty()) base = fs::absolute(o.options_file).parent_path();
+  scene->checker = std::make_unique<GridCollisionChecker>(scene->grid);
+  scene->host = std::make_unique<PluginHost>(scene->checker.get(), base);
+  return scene;
+}
+
+// {TEMPLATE: {options}} from --options (null without one).
+Value read_options_file(const std::string& file) {
+  if (file.empty()) return Value();
+  YAML::Node doc;
+  try {
+    doc = YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    fail(file, "", "cannot read the options file");
+  } catch (const YAML::Exception& e) {
+    fail(file, "", "invalid YAML: " + e.msg);
+  }
+  Value v = value_from_yaml(doc);
+  if (!v.is_null() && !v.is_map()) fail(file, "", "expected a mapping of template names to their options");
+  return v;
+}
+
+int run_check(const PluginsOptions& o) {
+  PluginRegistry registry(PluginSearchOptions{{}, false, false});
+  const auto lib = registry.load(o.library);
+  const auto scene = make_scene(o);
+  PluginCheckOptions options;
+  options.options = read_options_file(o.options_file);
+  options.where = o.options_file.empty() ? std::string("defaults") : o.options_file;
+  const std::vector<PluginCheckResult> results = check_plugin_library(lib, *scene->host, options);
+  std::size_t failed = 0;
+  for (const PluginCheckResult& r : results) failed += r.outcome == PluginCheckResult::Outcome::failed ? 1 : 0;
+  if (o.check_json) {
+    json checks = json::array();
+    for (const PluginCheckResult& r : results) {
+      checks.push_back(
+          {{"subject", r.subject}, {"check", r.check}, {"outcome", to_string(r.outcome)}, {"detail", r.detail}});
+    }
+    std::cout << json{{"library", lib->path().string()}, {"checks", checks}, {"failed", failed}}.dump(2) << std::endl;
+  } else {
+    std::cout << lib->path().string() << ": " << lib->name() << (lib->version().empty() ? "" : " " + lib->version())
+              << "\n";
+    std::string subject;
+    for (const PluginCheckResult& r : results) {
+      if (r.subject != subject) std::cout << kIndent << (subject = r.subject) << "\n";
+      std::string outcome = to_string(r.outcome);
+      outcome.resize(8, ' ');
+      std::cout << kIndent << kIndent << outcome << r.check << (r.detail.empty() ? "" : ": " + r.detail) << "\n";
+    }
+    std::cout << results.size() << " checks, " << failed << " failed\n";
+  }
+  return failed ? kExitFailure : kExitOk;
+}
+
+std::pair<double, double> parse_point(const std::string& text) {
+  const std::size_t comma = text.find(',');
+  if (comma == std::string::npos) fail("--at", "", "expected X,Y, got '" + text + "'");
+  const auto x = parse_finite(text.substr(0, comma)), y = parse_finite(text.substr(comma + 1));
+  if (!x || !y) fail("--at", "", "expected two numbers X,Y, got '" + text + "'");
+  return {*x, *y};
+}
+
+// White (0) to dark green (1), as #rrggbb.
+std::string value_colour(float v) {
+  const double t = std::isfinite(v) ? std::clamp(double(v), 0.0, 1.0) : 0.0;
+  const auto channel = [t](double from, double to) { return int(std::lround(from + (to - from) * t)); };
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", channel(255, 0), channel(255, 109), channel(255, 44));
+  return buf;
+}
+
+int run_eval(const PluginsOptions& o) {
+  if (o.at.empty() == !o.grid) fail("taws plugins eval", "", "give --at X,Y (repeatable) or --grid");
+  if (!o.svg.empty() && !o.grid) fail("taws plugins eval", "--svg", "draws a --grid");
+  PluginRegistry registry(PluginSearchOptions{{}, false, false});
+  const auto lib = registry.load(o.library);
+  const bool activity = lib->find_activity_template(o.template_name) != nullptr;
+  if (!activity && !lib->find_preference_template(o.template_name)) {
+    fail(o.library, "", "provides no activity or preference template named '" + o.template_name + "'");
+  }
+  const auto scene = make_scene(o);
+  const Value all = read_options_file(o.options_file);
+  const Value* given = all.is_map() ? all.find(o.template_name) : nullptr;
+  const Value options = given ? *given : Value();
+  const std::string where =
+      (o.options_file.empty() ? std::string("defaults") : o.options_file) + ": " + o.template_name;
+  const PluginTemplateRef ref =
+      registry.find(activity ? PluginKind::activity : PluginKind::preference, o.template_name, o.library);
+  std::unique_ptr<ScoringPlugin> plugin;
+  std::vector<std::string> ids;
+  if (activity) {
+    auto a = std::make_unique<ActivityPlugin>(ref, o.template_name, options, *scene->host, where);
+    for (const auto& i : a->activities()) ids.push_back(i.id);
+    plugin = std::move(a);
+  } else {
+    auto p = std::make_unique<PreferencePlugin>(ref, o.template_name, options, *scene->host, where);
+    for (const auto& i : p->preferences()) ids.push_back(i.id);
+    plugin = std::move(p);
+  }
+  const OccupancyGrid& g = scene->grid;
+  std::vector<double> q;
+  double step = o.step;
+  const double x0 = g.origin().x, y0 = g.origin().y;
+  const double w = g.width() * g.resolution(), h = g.height() * g.resolution();
+  std::size_t columns = 0, rows = 0;
+  if (o.grid) {
+    if (step <= 0) step = std::max(w, h) / kGridCellsAcross;
+    columns = std::size_t(std::ceil(w / step));
+    rows = std::size_t(std::ceil(h / step));
+    for (std::size_t r = 0; r < rows; ++r)
+      for (std::size_t c = 0; c < columns; ++c) q.insert(q.end(), {x0 + (c + 0.5) * step, y0 + (r + 0.5) * step});
+  } else {
+    for (const std::string& text : o.at) {
+      const auto [x, y] = parse_point(text);
+      q.insert(q.end(), {x, y});
+    }
+  }
+  const std::size_t n = q.size() / 2, f = plugin->function_count();
+  std::vector<float> values(f * n);
+  plugin->evaluate(q, 2, 0, f, values.data(), n);
+  std::size_t shown = 0;
+  if (!o.function.empty()) {
+    const auto it = std::find(ids.begin(), ids.end(), o.function);
+    if (it == ids.end()) fail("--function", "", "the instance has no function '" + o.function + "'");
+    shown = std::size_t(it - ids.begin());
+  }
+  if (!o.svg.empty()) {
+    Svg svg = make_map_canvas(g);
+    draw_map(svg, g, nullptr);
+    svg.begin_group("values");
+    for (std::size_t i = 0; i < n; ++i) {
+      const double cx = q[2 * i], cy = q[2 * i + 1];
+      svg.rect(cx - step / 2, cy - step / 2, cx + step / 2, cy + step / 2, value_colour(values[shown * n + i]), 0.7);
+    }
+    svg.end_group();
+    svg.text(x0 + 0.02 * w, y0 + 0.97 * h, o.template_name + ": " + ids[shown] + " (white 0, green 1)", 14.0,
+             "#000000");
+    write_file_atomic(o.svg, svg.str());
+    std::cout << "wrote " << o.svg << " (" << ids[shown] << ", " << n << " cells of " << format_double(step) << " m)\n";
+    return kExitOk;
+  }
+  std::cout << "x\ty";
+  for (const std::string& id : ids) std::cout << "\t" << id;
+  std::cout << "\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    std::cout << format_double(q[2 * i]) << "\t" << format_double(q[2 * i + 1]);
+    for (std::size_t j = 0; j < f; ++j) std::cout << "\t" << format_double(values[j * n + i]);
+    std::cout << "\n";
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 Command add_plugins_command(CLI::App& app) {
@@ -242,7 +463,30 @@ Command add_plugins_command(CLI::App& app) {
   CLI::App* describe = sub->add_subcommand("describe", "Describe one plugin library file");
   describe->add_option("library", o->describe_file, "The plugin library (.so)")->required();
   describe->add_flag("--json", o->describe_json, "Print JSON instead of text");
-  return {sub, [o, describe] { return describe->parsed() ? run_describe(*o) : run_list(*o); }};
+
+  CLI::App* check = sub->add_subcommand(
+      "check", "Run the conformance checks on every template of a plugin library (exit status 1 when one fails)");
+  check->add_option("library", o->library, "The plugin library (.so)")->required();
+  check->add_option("--options", o->options_file, "YAML file: {TEMPLATE: {option: value, ...}, ...}");
+  check->add_option("--map", o->map, "ROS map YAML of the scene (default: 10 m x 10 m with a wall)");
+  check->add_flag("--json", o->check_json, "Print JSON instead of text");
+
+  CLI::App* eval = sub->add_subcommand("eval", "Evaluate an activity or preference template at configurations");
+  eval->add_option("library", o->library, "The plugin library (.so)")->required();
+  eval->add_option("template", o->template_name, "The template")->required();
+  eval->add_option("--options", o->options_file, "YAML file: {TEMPLATE: {option: value, ...}, ...}");
+  eval->add_option("--map", o->map, "ROS map YAML of the scene (default: 10 m x 10 m with a wall)");
+  eval->add_option("--at", o->at, "A configuration X,Y (repeatable)");
+  eval->add_flag("--grid", o->grid, "Every cell of a grid over the map");
+  eval->add_option("--step", o->step, "Grid cell size, metres (default: 60 cells across)");
+  eval->add_option("--function", o->function, "The function drawn by --svg (default: the first)");
+  eval->add_option("--svg", o->svg, "Draw the --grid values over the map into this SVG file");
+  return {sub, [o, describe, check, eval] {
+            if (describe->parsed()) return run_describe(*o);
+            if (check->parsed()) return run_check(*o);
+            if (eval->parsed()) return run_eval(*o);
+            return run_list(*o);
+          }};
 }
 
 }  // namespace taws::cli
