@@ -3,13 +3,67 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "taws/collision/GridCollisionChecker.h"
+#include "taws/plugins/PluginHost.h"
 #include "taws/report/MapDrawing.h"
 
 namespace taws {
 
 namespace {
+
+constexpr const char* kActivityShapeColour = "#1f6fc0";
+constexpr const char* kPreferenceShapeColour = "#c0501f";
+constexpr double kShapeFillOpacity = 0.2;
+constexpr double kShapeLinePx = 2.0;
+constexpr double kShapePointPx = 3.5;
+constexpr double kShapeLabelPx = 10.0;
+constexpr int kDiscSides = 48;
+
+// 0xRRGGBBAA as an SVG colour and opacity; 0 = the family's colour.
+std::pair<std::string, double> shape_colour(std::uint32_t rgba, bool activity) {
+  if (rgba == 0) return {activity ? kActivityShapeColour : kPreferenceShapeColour, 1.0};
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%06x", unsigned(rgba >> 8));
+  return {buf, double(rgba & 0xffu) / 255.0};
+}
+
+// The shapes plugin instances handed over (plugin.h, taws_shapes): outlines
+// and labels of what their functions are about.
+void draw_plugin_shapes(Svg& svg, const ScoringPlugin& plugin, bool activity) {
+  for (const PluginShape& shape : plugin.shapes()) {
+    const auto [colour, opacity] = shape_colour(shape.rgba, activity);
+    const std::vector<double>& p = shape.points;
+    switch (shape.kind) {
+      case TAWS_SHAPE_POINT:
+        svg.circle(p[0], p[1], kShapePointPx, colour, "white", 1.0, opacity);
+        break;
+      case TAWS_SHAPE_SEGMENT:
+        svg.line(p[0], p[1], p[2], p[3], colour, kShapeLinePx, opacity);
+        break;
+      case TAWS_SHAPE_POLYGON:
+      case TAWS_SHAPE_DISC: {
+        std::vector<std::pair<double, double>> outline;
+        if (shape.kind == TAWS_SHAPE_POLYGON) {
+          for (std::size_t k = 0; k + 1 < p.size(); k += 2) outline.emplace_back(p[k], p[k + 1]);
+        } else {
+          for (int k = 0; k < kDiscSides; ++k) {
+            const double a = 2.0 * std::numbers::pi * k / kDiscSides;
+            outline.emplace_back(p[0] + shape.radius * std::cos(a), p[1] + shape.radius * std::sin(a));
+          }
+        }
+        svg.polygon(outline, colour, kShapeFillOpacity * opacity);
+        outline.push_back(outline.front());
+        svg.polyline(outline, colour, kShapeLinePx / 2, opacity);
+        break;
+      }
+      case TAWS_SHAPE_LABEL:
+        svg.text(p[0], p[1], shape.text, kShapeLabelPx, colour);
+        break;
+    }
+  }
+}
 
 std::string wp(std::size_t i) {
   return "wp" + std::to_string(i);
@@ -224,6 +278,18 @@ std::string plan_svg(const Workspace& ws, const AnytimeResult& r) {
     svg.circle(x(i), y(i), 3.5, fill, "#a04040", 0.5);
   }
   svg.end_group();
+  // What the plugins handed over to draw (only when some did).
+  const auto activities = ws.plugins().activity_views();
+  const auto preferences = ws.plugins().preference_views();
+  const bool any_shapes =
+      std::any_of(activities.begin(), activities.end(), [](const auto* p) { return !p->shapes().empty(); }) ||
+      std::any_of(preferences.begin(), preferences.end(), [](const auto* p) { return !p->shapes().empty(); });
+  if (any_shapes) {
+    svg.begin_group("plugin-shapes");
+    for (const PreferencePlugin* p : preferences) draw_plugin_shapes(svg, *p, false);
+    for (const ActivityPlugin* a : activities) draw_plugin_shapes(svg, *a, true);
+    svg.end_group();
+  }
   // Activity anchors (e.g. the objects to inspect).
   svg.begin_group("activities");
   for (std::size_t a : ws.task().relevant) {
