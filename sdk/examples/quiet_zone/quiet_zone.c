@@ -14,9 +14,19 @@
  *         epsilon: 0.3
  *         zones: [{name: nursery, x: 2.0, y: 3.5, radius: 1.2}]
  *
+ * With `heard_from: [x, y]` a zone costs only where that point (a listener)
+ * is in line of sight: evaluate asks the host with one broadcast
+ * segments_clear query per batch (TAWS_SEGMENT_BROADCAST_TO: every
+ * configuration against the one listener), through the host handle kept from
+ * create(), which stays valid until destroy() and may be queried from
+ * concurrent evaluate calls (plugin.h, "Lifetimes and threads").
+ *
  * It also declares each circle as host-evaluated primitives (plugin.h: an open
- * disc and the epsilon profile), so that the host scores them itself, in
- * batches and on the GPU too; its evaluate computes the same values. Built
+ * disc, the epsilon profile and, with a listener, a line-of-sight gate), so
+ * that the host scores them itself, in batches and on the GPU too; its
+ * evaluate computes the same values. And it hands the host its circles, their
+ * names and the listener as drawable shapes (plugin.h: TAWS_SHAPES_VERSION),
+ * which `taws plan --svg` draws. Built
  * against a plugin.h older than the capability (no
  * TAWS_SCORE_PRIMITIVES_VERSION), it compiles without the declaration and
  * the host calls evaluate. The template is written with designated
@@ -34,6 +44,7 @@
 #define QZ_TEMPLATE "quiet_zone"
 #define QZ_ZONES "zones"
 #define QZ_EPSILON "epsilon"
+#define QZ_HEARD_FROM "heard_from"
 #define QZ_MAX_COORDINATE 1e6 /* metres */
 #define QZ_MAX_RADIUS 1e4     /* metres */
 #define QZ_MAX_ZONES 1e5
@@ -56,6 +67,8 @@ static const taws_option_decl options[] = {
      sizeof zone_fields / sizeof zone_fields[0], "quiet_zones"},
     {sizeof(taws_option_decl), QZ_EPSILON, TAWS_OPTION_REAL, "0.2", 0, 1, NULL,
      "cost per second of stopping inside a zone: f = 1 - epsilon there", NULL, 0, NULL},
+    {sizeof(taws_option_decl), QZ_HEARD_FROM, TAWS_OPTION_REAL_LIST, "[]", 0, 2, NULL,
+     "[x, y] of a listener: a zone costs only where it is in line of sight (2-D maps); [] = everywhere", NULL, 0, NULL},
 };
 
 typedef struct Zone {
@@ -65,6 +78,9 @@ typedef struct Zone {
 
 typedef struct QuietZones {
   const taws_host_api* api;
+  const taws_host* host; /* valid until destroy(); queried from evaluate */
+  int has_listener;
+  double listener[2];
   double epsilon;
   float inside; /* 1 - epsilon */
   uint64_t count;
@@ -75,6 +91,11 @@ typedef struct QuietZones {
   taws_score_function* functions;
   taws_score_primitives table;
 #endif
+#ifdef TAWS_SHAPES_VERSION
+  /* For drawing: per zone a disc and its name; the listener as a point. */
+  taws_shape* shapes;
+  taws_shapes shape_table;
+#endif
 } QuietZones;
 
 static void destroy(void* instance) {
@@ -83,6 +104,9 @@ static void destroy(void* instance) {
 #ifdef TAWS_SCORE_PRIMITIVES_VERSION
   free(self->primitives);
   free(self->functions);
+#endif
+#ifdef TAWS_SHAPES_VERSION
+  free(self->shapes);
 #endif
   free(self->zones);
   free(self);
@@ -128,11 +152,11 @@ static taws_status read_zone(const taws_create_args* a, QuietZones* self, uint64
  * with f = (float)(1 - epsilon) there and 1 elsewhere (the epsilon profile). */
 static taws_status declare(QuietZones* self) {
   const uint64_t n = self->count ? self->count : 1;
-  self->primitives = (taws_primitive*)calloc(2 * n, sizeof(taws_primitive));
+  self->primitives = (taws_primitive*)calloc(3 * n, sizeof(taws_primitive));
   self->functions = (taws_score_function*)calloc(n, sizeof(taws_score_function));
   if (!self->primitives || !self->functions) return TAWS_STATUS_OUT_OF_MEMORY;
   for (uint64_t i = 0; i < self->count; ++i) {
-    taws_primitive* p = self->primitives + 2 * i;
+    taws_primitive* p = self->primitives + 3 * i;
     p[0].struct_size = sizeof(taws_primitive);
     p[0].kind = TAWS_PRIMITIVE_DISC;
     p[0].flags = TAWS_PRIMITIVE_OPEN;
@@ -142,8 +166,14 @@ static taws_status declare(QuietZones* self) {
     p[1].struct_size = sizeof(taws_primitive);
     p[1].kind = TAWS_PRIMITIVE_EPSILON;
     p[1].epsilon = self->epsilon;
+    /* Where the listener is out of sight the value becomes 1 (no cost). */
+    p[2].struct_size = sizeof(taws_primitive);
+    p[2].kind = TAWS_PRIMITIVE_LINE_OF_SIGHT;
+    p[2].x = self->listener[0];
+    p[2].y = self->listener[1];
+    p[2].outside = 1.0f;
     self->functions[i].struct_size = sizeof(taws_score_function);
-    self->functions[i].primitive_count = 2;
+    self->functions[i].primitive_count = self->has_listener ? 3 : 2;
     self->functions[i].primitives = p;
   }
   self->table.struct_size = sizeof self->table;
@@ -157,6 +187,50 @@ static taws_status score_primitives(void* instance, const taws_score_primitives*
   (void)error;
   if (!instance || !out) return TAWS_STATUS_INVALID_ARGUMENT;
   *out = &((const QuietZones*)instance)->table;
+  return TAWS_STATUS_OK;
+}
+#endif
+
+#ifdef TAWS_SHAPES_VERSION
+static taws_status declare_shapes(QuietZones* self) {
+  self->shapes = (taws_shape*)calloc(2 * self->count + 1, sizeof(taws_shape));
+  if (!self->shapes) return TAWS_STATUS_OUT_OF_MEMORY;
+  uint64_t n = 0;
+  for (uint64_t i = 0; i < self->count; ++i) {
+    taws_shape* disc = &self->shapes[n++];
+    disc->struct_size = sizeof(taws_shape);
+    disc->kind = TAWS_SHAPE_DISC;
+    disc->function = (uint32_t)i;
+    disc->x0 = self->zones[i].x;
+    disc->y0 = self->zones[i].y;
+    disc->radius = self->zones[i].radius;
+    taws_shape* label = &self->shapes[n++];
+    label->struct_size = sizeof(taws_shape);
+    label->kind = TAWS_SHAPE_LABEL;
+    label->function = (uint32_t)i;
+    label->x0 = self->zones[i].x;
+    label->y0 = self->zones[i].y;
+    label->text = self->zones[i].id;
+  }
+  if (self->has_listener) {
+    taws_shape* p = &self->shapes[n++];
+    p->struct_size = sizeof(taws_shape);
+    p->kind = TAWS_SHAPE_POINT;
+    p->function = TAWS_SHAPE_NO_FUNCTION;
+    p->x0 = self->listener[0];
+    p->y0 = self->listener[1];
+  }
+  self->shape_table.struct_size = sizeof self->shape_table;
+  self->shape_table.version = TAWS_SHAPES_VERSION;
+  self->shape_table.shape_count = n;
+  self->shape_table.shapes = self->shapes;
+  return TAWS_STATUS_OK;
+}
+
+static taws_status shapes(void* instance, const taws_shapes** out, taws_error* error) {
+  (void)error;
+  if (!instance || !out) return TAWS_STATUS_INVALID_ARGUMENT;
+  *out = &((const QuietZones*)instance)->shape_table;
   return TAWS_STATUS_OK;
 }
 #endif
@@ -188,6 +262,31 @@ static taws_status create(const taws_create_args* a, void** instance) {
   }
   self->epsilon = epsilon;
   self->inside = (float)(1.0 - epsilon);
+  self->host = a->host;
+  const double* listener = NULL;
+  uint64_t listener_count = 0;
+  if (api->option_real_list(a->options, QZ_HEARD_FROM, &listener, &listener_count) != TAWS_STATUS_OK ||
+      (listener_count != 0 && listener_count != 2)) {
+    api->set_error(a->error, "option '%s': expected [] or [x, y]", QZ_HEARD_FROM);
+    destroy(self);
+    return TAWS_STATUS_INVALID_ARGUMENT;
+  }
+  if (listener_count == 2) {
+#ifdef TAWS_SEGMENT_BROADCAST_TO
+    const int broadcast = TAWS_HAS_FIELD(api, taws_host_api, status_name) && api->status_name != NULL;
+#else
+    const int broadcast = 0;
+#endif
+    if (!broadcast || !map.has_grid) {
+      api->set_error(a->error, "option '%s': needs a 2-D map and a host with broadcast line-of-sight queries",
+                     QZ_HEARD_FROM);
+      destroy(self);
+      return TAWS_STATUS_UNSUPPORTED;
+    }
+    self->has_listener = 1;
+    self->listener[0] = listener[0];
+    self->listener[1] = listener[1];
+  }
   self->zones = (Zone*)calloc(self->count ? self->count : 1, sizeof(Zone));
   if (!self->zones) {
     destroy(self);
@@ -202,6 +301,13 @@ static taws_status create(const taws_create_args* a, void** instance) {
   }
 #ifdef TAWS_SCORE_PRIMITIVES_VERSION
   s = declare(self);
+  if (s != TAWS_STATUS_OK) {
+    destroy(self);
+    return s;
+  }
+#endif
+#ifdef TAWS_SHAPES_VERSION
+  s = declare_shapes(self);
   if (s != TAWS_STATUS_OK) {
     destroy(self);
     return s;
@@ -232,7 +338,8 @@ static taws_status preference_info(void* instance, uint64_t index, taws_preferen
   return TAWS_STATUS_OK;
 }
 
-/* Thread-safe: reads the instance only. */
+/* Thread-safe: reads the instance, and queries the host, which may be
+ * called from concurrent evaluate calls. */
 static taws_status evaluate(const taws_evaluate_args* a) {
   if (!a || a->struct_size < sizeof *a || !a->instance) return TAWS_STATUS_INVALID_ARGUMENT;
   const QuietZones* self = (const QuietZones*)a->instance;
@@ -248,14 +355,40 @@ static taws_status evaluate(const taws_evaluate_args* a) {
   }
   const double* x = b->axes[0];
   const double* y = b->axes[1];
+  /* With a listener: one query for the whole batch, every configuration
+   * against the one listener point (a `to` batch of one). */
+  uint8_t* heard = NULL;
+#ifdef TAWS_SEGMENT_BROADCAST_TO
+  if (self->has_listener) {
+    heard = (uint8_t*)malloc(b->count);
+    if (!heard) return TAWS_STATUS_OUT_OF_MEMORY;
+    const double* listener_axes[2] = {&self->listener[0], &self->listener[1]};
+    const taws_batch to = {sizeof(taws_batch), 2, 1, listener_axes};
+    const taws_batch from = {sizeof(taws_batch), 2, b->count, b->axes};
+    taws_segment_query q;
+    memset(&q, 0, sizeof q);
+    q.struct_size = sizeof q;
+    q.layer = TAWS_LAYER_SIGHT;
+    q.flags = TAWS_SEGMENT_BROADCAST_TO;
+    q.from = &from;
+    q.to = &to;
+    q.clear = heard;
+    const taws_status s = self->api->segments_clear(self->host, &q, a->error);
+    if (s != TAWS_STATUS_OK) {
+      free(heard);
+      return s; /* the host described the failure */
+    }
+  }
+#endif
   for (uint64_t j = 0; j < a->count; ++j) {
     const Zone* z = &self->zones[a->first + j];
     float* out = a->out + j * a->out_stride;
     for (uint64_t i = 0; i < b->count; ++i) {
       const double dx = x[i] - z->x, dy = y[i] - z->y;
-      out[i] = dx * dx + dy * dy < z->radius_sq ? self->inside : 1.0f;
+      out[i] = dx * dx + dy * dy < z->radius_sq && (!heard || heard[i]) ? self->inside : 1.0f;
     }
   }
+  free(heard);
   return TAWS_STATUS_OK;
 }
 
@@ -273,6 +406,9 @@ static const taws_preference_template quiet_zone = {
     .evaluate = evaluate,
 #ifdef TAWS_SCORE_PRIMITIVES_VERSION
     .score_primitives = score_primitives,
+#endif
+#ifdef TAWS_SHAPES_VERSION
+    .shapes = shapes,
 #endif
 };
 
