@@ -76,6 +76,8 @@ add_subdirectory(plugins/bad)
 # plugins built against the frozen version-1 header.
 add_subdirectory(plugins/shapes)
 add_subdirectory(plugins/abi_v1)
+# What an outside plugin author writes (libm, the kept host handle, a name clash).
+add_subdirectory(plugins/authors)
 # The SDK example, also built in-tree so that the conformance suite covers it
 # (into tests/, not the built-in plugin folder).
 taws_add_plugin(taws_example_quiet_zone
@@ -83,14 +85,15 @@ taws_add_plugin(taws_example_quiet_zone
   OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins/example)
 target_link_libraries(taws_example_quiet_zone PRIVATE taws_warnings)
 target_sources(test_plugins PRIVATE plugins/LoaderTest.cpp plugins/ConformanceTest.cpp plugins/PluginsCommandTest.cpp
-  plugins/WatchdogTest.cpp plugins/PrimitivesTest.cpp)
+  plugins/WatchdogTest.cpp plugins/PrimitivesTest.cpp plugins/AuthorsTest.cpp)
 target_compile_definitions(test_plugins PRIVATE
   TAWS_BAD_PLUGIN_DIR="${TAWS_BAD_PLUGIN_DIR}"
   TAWS_SLEEPY_PLUGIN_DIR="${TAWS_SLEEPY_PLUGIN_DIR}"
   TAWS_EXAMPLE_PLUGIN="$<TARGET_FILE:taws_example_quiet_zone>"
   TAWS_SHAPES_PLUGIN="$<TARGET_FILE:taws_test_shapes>"
-  TAWS_ABI_V1_PLUGIN_DIR="${TAWS_ABI_V1_PLUGIN_DIR}")
-add_dependencies(test_plugins taws taws_example_quiet_zone taws_test_shapes ${TAWS_BAD_PLUGIN_TARGETS}
+  TAWS_ABI_V1_PLUGIN_DIR="${TAWS_ABI_V1_PLUGIN_DIR}"
+  TAWS_AUTHORS_PLUGIN_DIR="${TAWS_AUTHORS_PLUGIN_DIR}")
+add_dependencies(test_plugins taws taws_example_quiet_zone taws_test_shapes taws_test_authors ${TAWS_BAD_PLUGIN_TARGETS}
   ${TAWS_ABI_V1_PLUGIN_TARGETS})
 
 # The out-of-tree example against an installed taws: install into a fresh

@@ -73,7 +73,8 @@ const BrokenLibrary kBrokenLibraries[] = {
      "this taws speaks version 1"},
     {"AFailingInitWithAMessage", "bad_init_fails",
      "plugin initialisation failed: licence file /etc/bad-entry.lic not found"},
-    {"AFailingInitWithoutAMessage", "bad_init_fails_silently", "plugin initialisation failed"},
+    {"AFailingInitWithoutAMessage", "bad_init_fails_silently",
+     "plugin initialisation failed (TAWS_STATUS_UNSUPPORTED, and the plugin gave no message)"},
     {"AnEntryPointThatThrows", "bad_throwing_entry", "plugin entry point threw an exception across the C boundary"},
     // the library table
     {"NoLibraryTable", "bad_no_table", "plugin returned no library table or a truncated one"},
@@ -160,6 +161,28 @@ TEST(PluginLoaderFailure, FindReportsWhatWasSearchedAndWhatFailed) {
   EXPECT_EQ(wrong_kind, expected(bad_plugin("faulty"), "provides no collision plugin named 'faulty_activity'"));
 }
 
+TEST(PluginLoaderFailure, AnUnknownNameIsReportedWhereTheScenarioAsksForItWithTheSearchPathResolved) {
+  // A relative entry is shown absolute, a missing one marked.
+  test::TempDir dir;
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir.path());
+  PluginRegistry registry(PluginSearchOptions{{"plugins", TAWS_BAD_PLUGIN_DIR}, false, false});
+  const std::string msg =
+      error_of([&] { registry.find(PluginKind::preference, "crowd", {}, "scene.yaml: preferences[0]"); });
+  fs::current_path(cwd);
+  const std::string resolved = fs::weakly_canonical(dir.path()).string() + "/plugins (missing), ";
+  EXPECT_EQ(msg.rfind("scene.yaml: preferences[0]: no preference plugin named 'crowd' in " + resolved +
+                          std::string(TAWS_BAD_PLUGIN_DIR) + " (give its library",
+                      0),
+            0u)
+      << msg;
+  // With an explicit library too.
+  EXPECT_EQ(
+      error_of(
+          [&] { registry.find(PluginKind::preference, "crowd", bad_plugin("faulty"), "scene.yaml: preferences[0]"); }),
+      "scene.yaml: preferences[0]: " + expected(bad_plugin("faulty"), "provides no preference plugin named 'crowd'"));
+}
+
 // ------------------------------------------------- misbehaving instances --
 
 // A free 10 m x 10 m map for the faulty activities and preferences.
@@ -242,8 +265,12 @@ TEST_F(FaultyInstance, CreateFailsWithAMessage) {
 }
 
 TEST_F(FaultyInstance, CreateFailsSilentlyOrMakesNoInstance) {
-  EXPECT_EQ(error_of([&] { activity("create_fails_silently"); }), activity_context() + "create failed");
-  EXPECT_EQ(error_of([&] { activity("create_no_instance"); }), activity_context() + "create failed");
+  EXPECT_EQ(error_of([&] { activity("create_fails_silently"); }),
+            activity_context() + "create failed (TAWS_STATUS_ERROR, and the plugin gave no message)");
+  EXPECT_EQ(error_of([&] { activity("create_fails_odd_status"); }),
+            activity_context() + "create failed (unknown status 42, and the plugin gave no message)");
+  EXPECT_EQ(error_of([&] { activity("create_no_instance"); }),
+            activity_context() + "create returned TAWS_STATUS_OK but no instance");
 }
 
 TEST_F(FaultyInstance, CreateThrows) {
@@ -305,6 +332,17 @@ TEST_F(FaultyInstance, EvaluateFails) {
   EXPECT_EQ(error_of([&] { evaluate(*a); }), activity_context() + "evaluate failed: lookup table missing");
 }
 
+TEST_F(FaultyInstance, BareFailuresNameTheStatus) {
+  // A failure status without a message: the host names the callback and the status.
+  EXPECT_EQ(error_of([&] { evaluate(*activity("evaluate_fails_silently")); }),
+            activity_context() + "evaluate failed (TAWS_STATUS_OUT_OF_MEMORY, and the plugin gave no message)");
+  EXPECT_EQ(error_of([&] { activity("count_fails_silently"); }),
+            activity_context() + "activity_count failed (TAWS_STATUS_UNSUPPORTED, and the plugin gave no message)");
+  EXPECT_STREQ(to_string(TAWS_STATUS_INVALID_ARGUMENT), "TAWS_STATUS_INVALID_ARGUMENT");
+  EXPECT_STREQ(PluginHost::api()->status_name(TAWS_STATUS_ABI_MISMATCH), "TAWS_STATUS_ABI_MISMATCH");
+  EXPECT_STREQ(PluginHost::api()->status_name(static_cast<taws_status>(99)), "unknown status");
+}
+
 TEST_F(FaultyInstance, EvaluateThrows) {
   const auto a = activity("evaluate_throws");
   EXPECT_EQ(error_of([&] { evaluate(*a); }), activity_context() + "evaluate threw an exception across the C boundary");
@@ -344,27 +382,46 @@ TEST_F(FaultyInstance, ActivityValueUnwritten) {
 TEST_F(FaultyInstance, PreferenceValueNegative) {
   const auto p = preference("negative");
   EXPECT_EQ(error_of([&] { evaluate(*p); }),
-            preference_context() + "returned -0.5 for preference 'f1' at (3, 4), expected a finite value >= 0");
+            preference_context() + "returned -0.5 for soft preference 'f1' at (3, 4), expected a value in [0, 1]");
 }
 
 TEST_F(FaultyInstance, PreferenceValueNaNInfiniteOrUnwritten) {
   for (const char* fault : {"nan", "unwritten"}) {
     const auto p = preference(fault);
     EXPECT_EQ(error_of([&] { evaluate(*p); }), preference_context() +
-                                                   "returned NaN (or no value) for preference 'f1' "
-                                                   "at (3, 4), expected a finite value >= 0")
+                                                   "returned NaN (or no value) for soft preference 'f1' "
+                                                   "at (3, 4), expected a value in [0, 1]")
         << fault;
   }
   const auto p = preference("infinite");
   EXPECT_EQ(error_of([&] { evaluate(*p); }),
-            preference_context() + "returned inf for preference 'f1' at (3, 4), expected a finite value >= 0");
+            preference_context() + "returned inf for soft preference 'f1' at (3, 4), expected a value in [0, 1]");
+}
+
+TEST_F(FaultyInstance, ASoftPreferenceAboveOneIsRefusedWhereItIsReturned) {
+  // Soft: [0, 1] (1 neutral); 1.5 would make a negative stopping cost later.
+  const auto p = preference("soft_above_one");
+  EXPECT_EQ(error_of([&] { evaluate(*p); }),
+            preference_context() + "returned 1.5 for soft preference 'f1' at (3, 4), expected a value in [0, 1]");
+}
+
+TEST_F(FaultyInstance, AHardPreferenceIsZeroOrOne) {
+  const auto half = preference("hard_half");
+  EXPECT_TRUE(half->preferences()[1].hard);
+  EXPECT_EQ(
+      error_of([&] { evaluate(*half); }),
+      preference_context() + "returned 0.5 for hard preference 'f1' at (3, 4), expected 0 (forbidden) or 1 (allowed)");
+  const auto none = preference("hard_none");
+  EXPECT_EQ(error_of([&] { evaluate(*none); }), "");
 }
 
 TEST_F(FaultyInstance, CollisionSpaceInfoFails) {
   EXPECT_EQ(error_of([&] { backend("space_fails"); }),
             backend_context() + "space_info failed: the robot model is missing");
-  EXPECT_EQ(error_of([&] { backend("zero_dimension"); }), backend_context() + "space_info failed");
-  EXPECT_EQ(error_of([&] { backend("no_bounds"); }), backend_context() + "space_info failed");
+  EXPECT_EQ(error_of([&] { backend("zero_dimension"); }),
+            backend_context() + "space_info failed: no dimension or no bounds");
+  EXPECT_EQ(error_of([&] { backend("no_bounds"); }),
+            backend_context() + "space_info failed: no dimension or no bounds");
 }
 
 TEST_F(FaultyInstance, CollisionBadBounds) {

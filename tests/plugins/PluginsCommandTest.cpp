@@ -150,6 +150,88 @@ TEST(PluginsCommand, DescribesOneFile) {
   EXPECT_EQ(epsilon["bounds"], json::array({0.0, 1.0}));
 }
 
+TEST(PluginsCommand, DescribeTextShowsTheBoundsOfRecordFields) {
+  const auto r = test::run_command(taws("describe " + example().string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("x (real, required, range [-1e+06, 1e+06])"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("radius (real, required, range [0, 10000])"), std::string::npos) << r.out;
+}
+
+TEST(PluginsCommand, ListsTemplateNamesThatTwoLibrariesOffer) {
+  // The SDK example and the plugin-author test library both offer 'quiet_zone'.
+  const std::string args =
+      "--path " + example().parent_path().string() + " --path " + std::string(TAWS_AUTHORS_PLUGIN_DIR);
+  const auto r = test::run_command(taws(args + " --json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j["clashes"].size(), 1u) << r.out;
+  EXPECT_EQ(j["clashes"][0]["kind"], "preference");
+  EXPECT_EQ(j["clashes"][0]["name"], "quiet_zone");
+  const fs::path authors = fs::path(TAWS_AUTHORS_PLUGIN_DIR) / "taws_test_authors.so";
+  EXPECT_EQ(j["clashes"][0]["libraries"], json::array({fs::absolute(example()).string(), authors.string()}));
+  const auto text = test::run_command(taws(args));
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("preference 'quiet_zone' is offered by " + fs::absolute(example()).string() +
+                          " (used) and by " + authors.string()),
+            std::string::npos)
+      << text.out;
+}
+
+TEST(PluginsCommand, CheckRunsTheConformanceChecksOnAnyLibrary) {
+  test::TempDir dir;
+  test::write_text(dir / "options.yaml",
+                   "quiet_zone: {epsilon: 0.3, heard_from: [2, 5],\n"
+                   "  zones: [{name: nursery, x: 7, y: 5, radius: 2}, {name: hall, x: 2, y: 2, radius: 1}]}\n");
+  const auto r =
+      test::run_command(taws("check " + example().string() + " --options " + (dir / "options.yaml").string()));
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  for (const char* check :
+       {"ok      creates with the given options", "ok      values in range: 2 functions at 2181 configurations",
+        "ok      batch equals one at a time", "ok      concurrent evaluation equals serial",
+        "ok      deterministic across calls and instances", "ok      NaN configurations",
+        "ok      declared primitives equal evaluate"}) {
+    EXPECT_NE(r.out.find(check), std::string::npos) << check << "\n" << r.out;
+  }
+  EXPECT_NE(r.out.find("7 checks, 0 failed"), std::string::npos) << r.out;
+
+  // A library whose preference breaks the range of its kind: exit status 1, the check names it.
+  test::write_text(dir / "faulty.yaml", "faulty_preference: {fault: hard_half}\nfaulty_backend: {}\n");
+  const auto bad = test::run_command(taws("check " + std::string(TAWS_BAD_PLUGIN_DIR) + "/faulty.so --options " +
+                                          (dir / "faulty.yaml").string() + " --json"));
+  EXPECT_EQ(bad.status, 1) << bad.out << bad.err;
+  const json j = json::parse(bad.out);
+  bool found = false;
+  for (const auto& c : j["checks"]) {
+    if (c["subject"] == "preference 'faulty_preference'" && c["check"] == "values in range") {
+      found = true;
+      EXPECT_EQ(c["outcome"], "FAILED");
+      EXPECT_NE(c["detail"].get<std::string>().find("for hard preference 'f1'"), std::string::npos) << c;
+    }
+    if (c["subject"] == "collision 'faulty_backend'") {
+      EXPECT_EQ(c["outcome"], "ok") << c;
+    }
+  }
+  EXPECT_TRUE(found) << bad.out;
+}
+
+TEST(PluginsCommand, EvalPrintsValuesAtConfigurationsAndDrawsAGrid) {
+  test::TempDir dir;
+  test::write_text(dir / "options.yaml",
+                   "quiet_zone: {epsilon: 0.25, zones: [{name: nursery, x: 2, y: 2, radius: 1}]}\n");
+  const std::string base = "eval " + example().string() + " quiet_zone --options " + (dir / "options.yaml").string();
+  const auto r = test::run_command(taws(base + " --at 2,2.5 --at 5,5"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "x\ty\tnursery\n2\t2.5\t0.75\n5\t5\t1\n");
+  const auto svg = test::run_command(taws(base + " --grid --svg " + (dir / "values.svg").string()));
+  ASSERT_EQ(svg.status, 0) << svg.err;
+  const std::string drawn = test::read_text(dir / "values.svg");
+  EXPECT_NE(drawn.find("<svg"), std::string::npos) << drawn.substr(0, 80);
+  EXPECT_NE(drawn.find("quiet_zone: nursery"), std::string::npos);
+  const auto neither = test::run_command(taws(base));
+  EXPECT_EQ(neither.status, 2);
+  EXPECT_NE(neither.err.find("give --at X,Y (repeatable) or --grid"), std::string::npos) << neither.err;
+}
+
 TEST(PluginsCommand, DescribeOfABadFileFailsWithItsError) {
   test::TempDir dir;
   test::write_text(dir / "text.so", "not a library\n");

@@ -283,7 +283,12 @@ std::vector<Shape> random_shapes(Rng& rng, std::size_t count, bool activity) {
     s.mean = rng.uniform(0.0, 2.0);
     s.std_dev = rng.uniform(0.05, 1.0);
     s.sight = j % 2 == 1;
-    (void)activity;
+    // A hard preference takes 0 or 1 only (plugin.h): the default or the values profile.
+    if (!activity && s.kind == "hard") {
+      s.profile = j % 2 ? "values" : "default";
+      s.inside = 0.0;
+      s.outside = 1.0;
+    }
     out.push_back(s);
   }
   return out;
@@ -391,6 +396,39 @@ TEST_P(MalformedDeclaration, IsRefusedAtLoadWithOneLineNamingPluginInstanceAndLi
 
 INSTANTIATE_TEST_SUITE_P(ScorePrimitives, MalformedDeclaration, ::testing::ValuesIn(kMalformed),
                          [](const ::testing::TestParamInfo<Malformed>& test) { return std::string(test.param.fault); });
+
+TEST(ScorePrimitives, DeclaredValuesKeepToTheRangeOfThePreferenceKind) {
+  // Soft: [0, 1]; hard: 0 or 1, so no profile but values.
+  const std::string context =
+      "preference plugin 'shape_preferences' (instance 'bad', " + kShapes.string() + "): score_primitives: ";
+  EXPECT_EQ(error_of([&] {
+              make(PluginKind::preference, kShapes, "shape_preferences",
+                   "{fault: value_above_one, shapes: [{name: a, kind: soft, shape: disc, x: 1, y: 1}]}", "bad");
+            }),
+            context +
+                "function 0 ('a'), primitive 1 (values): field 'inside' must be in [0, 1] (a soft preference) "
+                "(the function's value), got 1.5");
+  EXPECT_EQ(error_of([&] {
+              make(PluginKind::preference, kShapes, "shape_preferences",
+                   "{shapes: [{name: a, kind: hard, shape: disc, x: 1, y: 1, profile: values, inside: 0.5}]}", "bad");
+            }),
+            context +
+                "function 0 ('a'), primitive 1 (values): field 'inside' must be 0 or 1 (a hard preference) "
+                "(the function's value), got 0.5");
+  EXPECT_EQ(error_of([&] {
+              make(PluginKind::preference, kShapes, "shape_preferences",
+                   "{shapes: [{name: a, kind: hard, shape: disc, x: 1, y: 1, profile: epsilon, epsilon: 0.5}]}", "bad");
+            }),
+            context +
+                "function 0 ('a'), primitive 1 (epsilon): a hard preference takes 0 or 1 only: its profile can "
+                "be VALUES alone");
+  EXPECT_EQ(error_of([&] {
+              make(PluginKind::preference, kShapes, "shape_preferences",
+                   "{shapes: [{name: a, kind: hard, shape: disc, x: 1, y: 1, profile: values, inside: 0, outside: 1}]}",
+                   "ok");
+            }),
+            "");
+}
 
 TEST(ScorePrimitives, AFailingDeclarationCallIsRefusedWithThePluginsMessage) {
   EXPECT_EQ(error_of([&] {

@@ -28,10 +28,11 @@ constexpr float kPreferenceValue = 1.0f;
 constexpr const char* kActivityFaults =
     "none|create_fails|create_fails_silently|create_no_instance|create_throws|count_fails|"
     "count_throws|info_fails|info_throws|null_id|duplicate_ids|bad_duration|evaluate_fails|"
-    "evaluate_throws|evaluate_throws_unknown|nan|above_one|negative|unwritten|destroy_throws";
+    "evaluate_throws|evaluate_throws_unknown|nan|above_one|negative|unwritten|destroy_throws|"
+    "evaluate_fails_silently|count_fails_silently|create_fails_odd_status";
 constexpr const char* kPreferenceFaults =
     "none|create_fails|count_throws|info_throws|evaluate_throws|nan|negative|infinite|unwritten|"
-    "neither_kind";
+    "neither_kind|soft_above_one|hard_half|hard_none";
 constexpr const char* kBackendFaults =
     "none|create_fails|create_throws|space_fails|zero_dimension|no_bounds|inverted_bounds|"
     "space_throws|nan_bounds|points_non_binary|motions_non_binary|points_fail|points_throw|"
@@ -70,6 +71,7 @@ taws_status create(const taws_create_args* args, void** instance) {
     return TAWS_STATUS_INVALID_ARGUMENT;
   }
   if (made->is("create_fails_silently")) return TAWS_STATUS_ERROR;
+  if (made->is("create_fails_odd_status")) return static_cast<taws_status>(42);
   if (made->is("create_no_instance")) return TAWS_STATUS_OK;
   if (made->is("create_throws")) throw std::runtime_error("thrown from create");
   made->lower.assign(kDimension, 0.0);
@@ -90,6 +92,7 @@ taws_status function_count(void* instance, std::uint64_t* count, taws_error* err
     return TAWS_STATUS_ERROR;
   }
   if (f.is("count_throws")) throw std::runtime_error("thrown from the function count");
+  if (f.is("count_fails_silently")) return TAWS_STATUS_UNSUPPORTED;
   *count = kFunctions;
   return TAWS_STATUS_OK;
 }
@@ -116,7 +119,8 @@ taws_status preference_info(void* instance, std::uint64_t index, taws_preference
   if (f.is("info_throws")) throw std::runtime_error("thrown from preference_info");
   out->id = kIds[index];
   out->name = kIds[index];
-  out->kind = f.is("neither_kind") ? 7u : std::uint32_t(TAWS_PREFERENCE_SOFT);
+  const bool hard = f.is("hard_half") || f.is("hard_none");
+  out->kind = f.is("neither_kind") ? 7u : std::uint32_t(hard ? TAWS_PREFERENCE_HARD : TAWS_PREFERENCE_SOFT);
   return TAWS_STATUS_OK;
 }
 
@@ -128,6 +132,7 @@ taws_status evaluate(const taws_evaluate_args* args, float good) {
     f.api->set_error(args->error, "lookup table missing");
     return TAWS_STATUS_ERROR;
   }
+  if (f.is("evaluate_fails_silently")) return TAWS_STATUS_OUT_OF_MEMORY;
   if (f.is("evaluate_throws")) throw std::runtime_error("thrown from evaluate");
   if (f.is("evaluate_throws_unknown")) throw 42;
   const std::uint64_t n = args->batch->count;
@@ -144,6 +149,9 @@ taws_status evaluate(const taws_evaluate_args* args, float good) {
     if (f.is("above_one")) bad = 1.5f;
     if (f.is("negative")) bad = -0.5f;
     if (f.is("infinite")) bad = std::numeric_limits<float>::infinity();
+    if (f.is("soft_above_one")) bad = 1.5f;
+    if (f.is("hard_half")) bad = 0.5f;
+    if (f.is("hard_none")) bad = 0.0f;  // in range: a hard preference forbids there
   }
   return TAWS_STATUS_OK;
 }

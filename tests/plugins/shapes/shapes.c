@@ -68,7 +68,8 @@ static const taws_field_decl shape_fields[] = {
      "require a clear line of sight to (x, y), its cell exempt"},
 };
 
-#define SH_FAULTS "none|nan_radius|empty_polygon|unknown_kind|wrong_version|function_count|two_profiles|declare_fails"
+#define SH_FAULTS \
+  "none|nan_radius|empty_polygon|unknown_kind|wrong_version|function_count|two_profiles|declare_fails|value_above_one"
 
 static const taws_option_decl options[] = {
     {sizeof(taws_option_decl), SH_SHAPES, TAWS_OPTION_RECORDS, NULL, 0, SH_MAX_RECORDS, NULL, "one function per record",
@@ -222,6 +223,10 @@ static void break_declaration(Shapes* s, const char* fault) {
     first->point_count = 0;
   }
   if (is(fault, "unknown_kind")) first->kind = 99;
+  if (is(fault, "value_above_one")) {
+    for (uint32_t k = 0; k < s->functions[0].primitive_count; ++k)
+      if (first[k].kind == TAWS_PRIMITIVE_VALUES) first[k].inside = 1.5f;
+  }
   if (is(fault, "two_profiles")) {
     taws_primitive v = {.struct_size = sizeof(taws_primitive), .kind = TAWS_PRIMITIVE_VALUES};
     v.inside = 1.0f;
