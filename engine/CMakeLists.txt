@@ -11,7 +11,7 @@ find_package(SQLite3 REQUIRED)
 taws_declare_room(kernels)
 
 taws_add_room(core
-  SOURCES AtomicFile.cpp Checksum.cpp Device.cpp Error.cpp LargeArray.cpp Log.cpp MemoryBudget.cpp Parse.cpp
+  SOURCES AtomicFile.cpp Checksum.cpp Device.cpp Error.cpp Files.cpp LargeArray.cpp Log.cpp MemoryBudget.cpp Parse.cpp
           StopToken.cpp Value.cpp Yaml.cpp
   USES kernels
   PUBLIC taws::kernels yaml-cpp TBB::tbb TBB::tbbmalloc Threads::Threads

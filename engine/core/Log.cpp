@@ -18,11 +18,29 @@ double now_seconds() {
 }
 
 void emit(std::string_view prefix, std::string_view message) {
+  const std::string safe = printable(message);
   std::lock_guard lock(stderr_mutex);
   std::fprintf(stderr, "taws: %.*s%.*s\n", static_cast<int>(prefix.size()), prefix.data(),
-               static_cast<int>(message.size()), message.data());
+               static_cast<int>(safe.size()), safe.data());
 }
 }  // namespace
+
+std::string printable(std::string_view text) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c < 0x20 && c != '\n' && c != '\t') || c == 0x7f) {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
 
 void set_log_level(LogLevel l) {
   level.store(static_cast<int>(l));

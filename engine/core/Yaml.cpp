@@ -1,6 +1,36 @@
 #include "taws/core/Yaml.h"
 
+#include <set>
+
 namespace taws {
+
+namespace {
+
+// Visits at most `budget` nodes (aliases may share subtrees; a bounded walk keeps that linear).
+void check_unique_keys(const YAML::Node& n, std::size_t& budget) {
+  if (budget == 0) return;
+  --budget;
+  if (n.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      if (kv.first.IsScalar() && !seen.insert(kv.first.Scalar()).second) {
+        throw YAML::ParserException(kv.first.Mark(), "duplicate key '" + kv.first.Scalar() + "'");
+      }
+      check_unique_keys(kv.second, budget);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& item : n) check_unique_keys(item, budget);
+  }
+}
+
+}  // namespace
+
+YAML::Node load_yaml_text(const std::string& text) {
+  YAML::Node root = YAML::Load(text);
+  std::size_t budget = std::size_t(1) << 22;
+  check_unique_keys(root, budget);
+  return root;
+}
 
 Value value_from_yaml(const YAML::Node& n) {
   if (!n || n.IsNull()) return Value();

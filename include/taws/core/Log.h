@@ -14,6 +14,12 @@ void log_warning(std::string_view message);
 void log_info(std::string_view message);
 void log_debug(std::string_view message);
 
+// `text` safe to print on a terminal: control bytes (escape sequences,
+// carriage returns, backspaces, DEL; not newlines and tabs) as \xNN, so that a file name or a
+// planner's output quoted in a message cannot drive the terminal. Every log
+// line and every error the command line prints passes through it.
+std::string printable(std::string_view text);
+
 // A single-line progress bar with rate and ETA, redrawn at most ten times a second.
 class Progress {
  public:

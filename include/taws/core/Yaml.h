@@ -20,6 +20,11 @@ inline YAML::Node yaml_child(const YAML::Node& map, const std::string& key) {
   return YAML::Node(YAML::NodeType::Undefined);
 }
 
+// YAML::Load that also refuses a mapping giving one key twice (yaml-cpp keeps
+// the first silently): throws YAML::ParserException "duplicate key 'K'" at the
+// repeat's line, so every reader reports it as the invalid YAML it is.
+YAML::Node load_yaml_text(const std::string& text);
+
 // A node as a Value: null (undefined, ~, empty) -> null; a quoted scalar ->
 // text; a plain scalar -> typed by its text (Value::plain); sequences -> lists;
 // mappings -> maps in file order (keys by their text).
