@@ -10,6 +10,7 @@
 #include "taws/core/AtomicFile.h"
 #include "taws/core/Error.h"
 #include "taws/core/Format.h"
+#include "taws/core/Log.h"
 #include "taws/core/Yaml.h"
 #include "taws/pddl/PddlProblem.h"
 
@@ -43,14 +44,14 @@ std::string quoted(const std::string& s) {
 
 YAML::Node parse_yaml(const std::string& text, const std::string& name) {
   try {
-    return YAML::Load(text);
+    return load_yaml_text(text);
   } catch (const YAML::Exception& e) {
     fail(name, "", "invalid YAML: " + e.msg + " at line " + std::to_string(e.mark.line + 1));
   }
 }
 
 YAML::Node load_yaml(const std::filesystem::path& p) {
-  return parse_yaml(read_file(p), p.string());
+  return parse_yaml(read_file(p, input_limit::yaml), p.string());
 }
 
 std::vector<std::string> record_names(const YAML::Node& list, const std::string& file, const std::string& key) {
@@ -103,7 +104,13 @@ std::vector<RobisGroup> robis_task_groups(const PddlProblem& problem, const std:
     if (!known.count(f.args[0])) {
       fail(problem_file, "part_of", "object '" + f.args[0] + "' is not in " + objects_file);
     }
-    members[f.args[1]].push_back(f.args[0]);
+    std::vector<std::string>& in_order = members[f.args[1]];
+    if (std::find(in_order.begin(), in_order.end(), f.args[0]) != in_order.end()) {
+      log_warning(problem_file + ": part_of: (part_of " + f.args[0] + " " + f.args[1] +
+                  ") is given more than once; the repeat is ignored");
+      continue;
+    }
+    in_order.push_back(f.args[0]);
   }
   std::vector<RobisGroup> groups;
   std::vector<const Sexpr*> conjuncts;
@@ -142,7 +149,7 @@ std::vector<RobisGroup> robis_task_groups(const PddlProblem& problem, const std:
 std::string convert_robis(const RobisInputs& in, const std::filesystem::path& dir) {
   // Validate every input before writing anything.
   const std::string objects_file = in.objects.string();
-  const RobisObjects objects = parse_robis_objects(read_file(in.objects), objects_file);
+  const RobisObjects objects = parse_robis_objects(read_file(in.objects, input_limit::yaml), objects_file);
   const std::vector<std::string>& bananas = objects.bananas;
   const std::string problem_file = in.problem.string();
   const PddlProblem problem = load_pddl_problem(problem_file);
@@ -150,7 +157,7 @@ std::string convert_robis(const RobisInputs& in, const std::filesystem::path& di
   const YAML::Node map_check = load_yaml(in.map);
   if (!map_check.IsMap() || !yaml_child(map_check, "image")) fail(in.map.string(), "image", "not a ROS map YAML");
   RobisPrefs prefs;
-  if (!in.prefs.empty()) prefs = parse_robis_prefs(read_file(in.prefs), in.prefs.string());
+  if (!in.prefs.empty()) prefs = parse_robis_prefs(read_file(in.prefs, input_limit::yaml), in.prefs.string());
   if (in.start.size() != 2) fail("", "--start", "expected X,Y");
 
   std::ostringstream y;

@@ -8,6 +8,36 @@
 
 namespace taws {
 
+namespace {
+
+// Kahn's algorithm over the precedence pairs: what is left over lies on a cycle.
+void check_acyclic(const std::vector<std::pair<std::size_t, std::size_t>>& pairs, const std::vector<ActivityName>& acts,
+                   const std::string& origin) {
+  std::vector<std::size_t> indegree(acts.size(), 0);
+  std::vector<std::vector<std::size_t>> next(acts.size());
+  for (const auto& [b, a] : pairs) {
+    next[b].push_back(a);
+    ++indegree[a];
+  }
+  std::vector<std::size_t> ready;
+  for (std::size_t a = 0; a < acts.size(); ++a)
+    if (indegree[a] == 0) ready.push_back(a);
+  while (!ready.empty()) {
+    const std::size_t a = ready.back();
+    ready.pop_back();
+    for (std::size_t n : next[a])
+      if (--indegree[n] == 0) ready.push_back(n);
+  }
+  for (std::size_t a = 0; a < acts.size(); ++a) {
+    if (indegree[a] > 0) {
+      fail(origin, "task.precedence",
+           "the pairs form a cycle through activity '" + acts[a].qualified_id + "' (no order can satisfy them)");
+    }
+  }
+}
+
+}  // namespace
+
 ResolvedTask resolve_task(const TaskSpec& spec, const std::vector<ActivityName>& acts, const std::string& origin) {
   std::map<std::string, std::vector<std::size_t>> by_id;
   std::map<std::string, std::size_t> by_qualified;
@@ -51,13 +81,16 @@ ResolvedTask resolve_task(const TaskSpec& spec, const std::vector<ActivityName>&
     group.name = sg.name;
     for (const std::string& ref : sg.activities) {
       const std::size_t a = lookup(ref, field);
-      if (owner[a] >= 0) {
-        fail(origin, field,
-             "activity '" + ref + "' already belongs to group '" + task.groups[std::size_t(owner[a])].name +
-                 "' (groups must be disjoint)");
+      // The group being built is not in task.groups yet: a repeat within it is caught first.
+      if (owner[a] == static_cast<int>(g)) {
+        std::string group_name = "'";  // built by appending: GCC 12 warns falsely on "'" + string (-Wrestrict)
+        group_name.append(sg.name.empty() ? std::to_string(g) : sg.name).append("'");
+        fail(origin, field, "activity '" + ref + "' is listed twice in group " + group_name);
       }
-      if (std::find(group.activities.begin(), group.activities.end(), a) != group.activities.end()) {
-        fail(origin, field, "activity '" + ref + "' is listed twice");
+      if (owner[a] >= 0) {
+        const std::string& other = task.groups.at(std::size_t(owner[a])).name;
+        fail(origin, field,
+             "activity '" + ref + "' already belongs to group '" + other + "' (groups must be disjoint)");
       }
       owner[a] = static_cast<int>(g);
       group.activities.push_back(a);
@@ -85,6 +118,17 @@ ResolvedTask resolve_task(const TaskSpec& spec, const std::vector<ActivityName>&
       if (relevant[after] && !relevant[before]) relevant[before] = changed = true;
     }
   }
+  for (std::size_t i = 0; i < task.precedence.size(); ++i) {
+    const auto& [before, after] = task.precedence[i];
+    const std::string field = "task.precedence[" + std::to_string(i) + "]";
+    if (before == after) fail(origin, field, "activity '" + spec.precedence[i].first + "' cannot precede itself");
+    if (!relevant[after]) {
+      fail(origin, field,
+           "activity '" + spec.precedence[i].second +
+               "' is in no task group (a pair orders activities of the groups, or ones that precede them)");
+    }
+  }
+  check_acyclic(task.precedence, acts, origin);
   for (std::size_t a = 0; a < acts.size(); ++a)
     if (relevant[a]) task.relevant.push_back(a);
   return task;
