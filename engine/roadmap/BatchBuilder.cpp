@@ -100,8 +100,9 @@ namespace {
 void check_batch_params(const CollisionChecker& checker, std::span<const double> start, const BatchParams& p) {
   const std::size_t dim = checker.dimension();
   if (p.nodes == 0) throw Error("nodes: expected at least 1");
-  if (const std::string why =
-          roadmap_size_problem(p.nodes, dim, p.connect == ConnectRule::k_nearest ? p.k : kRadiusDegreeEstimate);
+  if (const std::string why = roadmap_size_problem(
+          p.nodes, dim,
+          p.connect == ConnectRule::k_nearest ? std::min<std::uint64_t>(p.k, p.nodes) : kRadiusDegreeEstimate);
       !why.empty()) {
     throw Error("nodes: " + why);
   }
@@ -200,7 +201,8 @@ CandidateLists candidate_lists(const StaticNeighbors& index, std::size_t n, cons
   CandidateLists c;
   c.list_size.resize(n);
   if (p.connect == ConnectRule::k_nearest) {
-    c.stride = p.k;
+    // No point has more than n - 1 neighbours: a k above that must not size n x k lists.
+    c.stride = std::max<std::size_t>(1, std::min<std::size_t>(p.k, n > 0 ? n - 1 : 0));
     c.lists.resize(n * c.stride, std::numeric_limits<NodeId>::max());
     index.all_nearest(c.stride, c.lists.data(), c.list_size.data(), stop);  // throws once stopped
   } else {
@@ -377,7 +379,8 @@ Roadmap build_batch_roadmap(const CollisionChecker& checker, std::span<const dou
   // 2. Candidate edges {a < b}: k nearest (symmetrised, each pair once) or all
   // within a radius, grouped by the node that lists them. The heavy stages are
   // parallel over nodes or pairs; each leaves the same result for any thread count.
-  StaticNeighbors index(dim, coords, p.connect == ConnectRule::k_nearest ? p.k : 10);
+  StaticNeighbors index(dim, coords,
+                        p.connect == ConnectRule::k_nearest ? std::min<std::size_t>(p.k, coords.size() / dim) : 10);
   ScratchVector<std::pair<NodeId, NodeId>> pairs;
   {
     const CandidateLists lists = candidate_lists(index, n, p, stop);

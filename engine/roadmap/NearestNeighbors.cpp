@@ -15,6 +15,15 @@ namespace taws {
 
 namespace {
 
+// floor(v) clamped to [0, last], in floating point before the conversion: a
+// huge radius or coordinate (1e19) must give the last cell, not an
+// out-of-range conversion (undefined; in practice INT64_MIN, clamped to 0).
+std::int64_t cell_floor(double v, std::int64_t last) {
+  if (!(v > 0.0)) return 0;  // NaN too
+  if (v >= static_cast<double>(last)) return last;
+  return std::min<std::int64_t>(static_cast<std::int64_t>(std::floor(v)), last);
+}
+
 // Adaptor letting nanoflann read the configuration-major array in place.
 struct CoordsAdaptor {
   const std::vector<double>* coords;
@@ -90,10 +99,8 @@ class IncrementalNeighbors::Impl {
   void for_each_near(const double* q, double r, Fn&& fn) const {
     std::int64_t lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
     for (std::size_t d = 0; d < dim_; ++d) {
-      lo[d] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((q[d] - r - lo_[d]) * inv_cell_)), 0,
-                                       n_[d] - 1);
-      hi[d] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((q[d] + r - lo_[d]) * inv_cell_)), 0,
-                                       n_[d] - 1);
+      lo[d] = cell_floor((q[d] - r - lo_[d]) * inv_cell_, n_[d] - 1);
+      hi[d] = cell_floor((q[d] + r - lo_[d]) * inv_cell_, n_[d] - 1);
     }
     for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
       for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
@@ -153,8 +160,7 @@ class IncrementalNeighbors::Impl {
   std::size_t cell_of(const double* q) const {
     std::size_t c = 0, stride = 1;
     for (std::size_t d = 0; d < dim_; ++d) {
-      const auto i =
-          std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((q[d] - lo_[d]) * inv_cell_)), 0, n_[d] - 1);
+      const auto i = cell_floor((q[d] - lo_[d]) * inv_cell_, n_[d] - 1);
       c += static_cast<std::size_t>(i) * stride;
       stride *= static_cast<std::size_t>(n_[d]);
     }
@@ -311,9 +317,7 @@ class StaticNeighbors::Impl {
     }
   }
 
-  std::int64_t cell_index(double v, std::size_t d) const {
-    return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((v - lo_[d]) * inv_cell_)), 0, cells_[d] - 1);
-  }
+  std::int64_t cell_index(double v, std::size_t d) const { return cell_floor((v - lo_[d]) * inv_cell_, cells_[d] - 1); }
   std::size_t cell_of(std::int64_t x, std::int64_t y, std::int64_t z) const {
     return static_cast<std::size_t>(x + cells_[0] * (y + cells_[1] * z));
   }
