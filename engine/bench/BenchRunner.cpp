@@ -20,10 +20,12 @@
 
 #include "taws/anytime/Baselines.h"
 #include "taws/core/Error.h"
+#include "taws/core/Files.h"
 #include "taws/core/Format.h"
 #include "taws/core/Log.h"
 #include "taws/core/Parse.h"
 #include "taws/core/Stopwatch.h"
+#include "taws/core/Yaml.h"
 #include "taws/pddl/PddlExport.h"
 #include "taws/pipeline/Approach.h"
 #include "taws/pipeline/Workspace.h"
@@ -191,7 +193,7 @@ class SweepProgress {
 // The scenario text with `roadmap:` keys replaced ("key=value,key=value");
 // parse_scenario then checks them like any scenario field.
 std::string with_roadmap_overrides(const std::string& text, const std::string& overrides) {
-  YAML::Node root = YAML::Load(text);
+  YAML::Node root = load_yaml_text(text);
   for (const std::string& item : split(overrides, ',')) {
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == item.size()) {
@@ -355,7 +357,7 @@ std::string prefs_kind(const std::filesystem::path& prefs) {
   if (prefs.empty()) return "none";
   YAML::Node y;
   try {
-    y = YAML::LoadFile(prefs.string());
+    y = load_yaml_text(read_file(prefs, input_limit::yaml));
   } catch (const YAML::Exception& e) {
     fail(prefs.string(), "", "invalid YAML: " + e.msg);
   }

@@ -460,7 +460,7 @@ TriangleMesh load_mesh(const std::filesystem::path& path) {
   if (ext != ".obj" && ext != ".ply") {
     fail(file, "", "unknown mesh format " + quote_text(ext) + " (expected a .obj or .ply file)");
   }
-  const std::string text = read_file(path);
+  const std::string text = read_file(path, input_limit::mesh);
   return ext == ".obj" ? parse_obj(text, file) : parse_ply(text, file);
 }
 

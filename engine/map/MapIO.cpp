@@ -77,7 +77,7 @@ const char* to_string(MapMode mode) {
 }
 
 GrayImage read_pgm(const std::filesystem::path& path) {
-  return parse_pgm(read_file(path), path.string());
+  return parse_pgm(read_file(path, input_limit::map_image), path.string());
 }
 
 GrayImage parse_pgm(const std::string& data, const std::string& file) {
@@ -141,7 +141,7 @@ GrayImage parse_pgm(const std::string& data, const std::string& file) {
 }
 
 RosMap load_ros_map(const std::filesystem::path& yaml_path) {
-  RosMap map = parse_ros_map_yaml(read_file(yaml_path), yaml_path);
+  RosMap map = parse_ros_map_yaml(read_file(yaml_path, input_limit::yaml), yaml_path);
   apply_map_image(map, read_pgm(map.image_path));
   return map;
 }
@@ -150,7 +150,7 @@ RosMap parse_ros_map_yaml(const std::string& text, const std::filesystem::path& 
   const std::string file = yaml_path.string();
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    root = load_yaml_text(text);
   } catch (const YAML::Exception& e) {
     fail(file, "", std::string("invalid YAML: ") + e.msg + " at line " + std::to_string(e.mark.line + 1));
   }

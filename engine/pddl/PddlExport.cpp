@@ -126,6 +126,19 @@ TaskModel task_model_from_json(const nlohmann::json& j, const std::string& where
   return m;
 }
 
+std::vector<std::string> task_export_file_names() {
+  std::vector<std::string> names;
+  for (PddlFlavour f : {PddlFlavour::temporal, PddlFlavour::classical, PddlFlavour::numeric}) {
+    std::string suffix;
+    if (f != PddlFlavour::temporal) suffix.append("_").append(to_string(f));
+    names.push_back("domain" + suffix + ".pddl");
+    names.push_back("problem" + suffix + ".pddl");
+  }
+  names.push_back("waypoints.yaml");
+  names.push_back(kModelFile);
+  return names;
+}
+
 std::vector<std::pair<std::string, std::uintmax_t>> write_task_export(const std::filesystem::path& dir,
                                                                       const TaskExport& task) {
   std::error_code ec;

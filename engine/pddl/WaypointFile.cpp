@@ -9,6 +9,7 @@
 #include "taws/core/Error.h"
 #include "taws/core/Format.h"
 #include "taws/core/Parse.h"
+#include "taws/core/Yaml.h"
 
 namespace taws {
 
@@ -100,7 +101,7 @@ WaypointFile parse_waypoint_file(const std::string& text, const std::string& nam
 
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    root = load_yaml_text(text);
   } catch (const YAML::Exception& e) {
     fail(name, "", "invalid YAML: " + e.msg + " at line " + std::to_string(e.mark.line + 1));
   }
@@ -130,7 +131,7 @@ WaypointFile parse_waypoint_file(const std::string& text, const std::string& nam
 }
 
 WaypointFile load_waypoint_file(const std::filesystem::path& path) {
-  return parse_waypoint_file(read_file(path), path.string());
+  return parse_waypoint_file(read_file(path, input_limit::yaml), path.string());
 }
 
 std::string write_waypoint_file(const WaypointFile& file, WaypointFormat format) {

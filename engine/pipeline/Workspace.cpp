@@ -6,6 +6,7 @@
 #include "taws/collision/GridCollisionChecker.h"
 #include "taws/core/EnumNames.h"
 #include "taws/core/Error.h"
+#include "taws/core/Files.h"
 #include "taws/core/Log.h"
 #include "taws/core/Random.h"
 #include "taws/pddl/WaypointFile.h"
@@ -107,6 +108,13 @@ Roadmap load_or_build_roadmap(const CollisionChecker& checker, const RunOptions&
   const std::string params = describe(o.roadmap);
   const std::string source = roadmap_source(checker, o.robot.start);
   const std::filesystem::path& cache = o.roadmap_cache;
+  if (use_cache && !cache.empty() && is_stream_output(cache)) {
+    // A device, a FIFO or a standard stream is never a cache: neither read nor written.
+    std::string why = "'";  // built by appending: GCC 12 warns falsely on "'" + string (-Wrestrict)
+    why.append(cache.string()).append("' is not a regular file; the roadmap is not cached");
+    log_warning(format_location(o.origin, "roadmap.cache", why));
+    use_cache = false;
+  }
   if (use_cache && !cache.empty() && std::filesystem::exists(cache)) {
     try {
       Roadmap cached = load_roadmap(cache);

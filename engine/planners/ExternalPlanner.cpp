@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cctype>
@@ -40,9 +41,18 @@ constexpr int kTimeoutCommandExpired = 124;
 class PrivateDir {
  public:
   PrivateDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "taws-planner-XXXXXX").string();
+    // TMPDIR, else /tmp; a TMPDIR that names no directory is said so (not a bare filesystem_error).
+    std::error_code ec;
+    const std::filesystem::path base = std::filesystem::temp_directory_path(ec);
+    if (ec) {
+      const char* env = std::getenv("TMPDIR");
+      throw Error("external planner: TMPDIR: '" + std::string(env ? env : "") +
+                  "' is not a directory (set it to a writable folder, or unset it for /tmp)");
+    }
+    std::string pattern = (base / "taws-planner-XXXXXX").string();
     if (!::mkdtemp(pattern.data()))
-      throw Error("external planner: cannot create a temporary directory: " + std::string(strerror(errno)));
+      throw Error("external planner: cannot create a temporary directory in " + base.string() + ": " +
+                  std::string(strerror(errno)));
     path_ = pattern;
   }
   ~PrivateDir() {
@@ -58,6 +68,9 @@ class PrivateDir {
 };
 
 std::string read_bounded(const std::filesystem::path& p, std::uint64_t limit) {
+  // The planner wrote this file: a FIFO or a device planted there is refused without blocking.
+  struct stat st {};
+  if (::stat(p.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return {};
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(p, ec);
   std::ifstream in(p, std::ios::binary);

@@ -57,6 +57,9 @@ std::shared_ptr<PluginLibrary> PluginLibrary::open(const std::filesystem::path& 
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) fail(name, "", "plugin library not found");
   if (std::filesystem::is_directory(file, ec)) fail(name, "", "is a directory, expected a plugin library (.so)");
+  // dlopen() of a FIFO would wait for a writer forever; of a device, read it.
+  if (!std::filesystem::is_regular_file(file, ec))
+    fail(name, "", "is not a regular file, expected a plugin library (.so)");
   // Never rely on the loader's search: a bare name would search LD_LIBRARY_PATH
   // and the current directory.
   const std::filesystem::path absolute = std::filesystem::absolute(file, ec);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "taws/core/Error.h"
+#include "taws/core/Files.h"
 #include "taws/core/Format.h"
 #include "taws/core/Yaml.h"
 
@@ -45,7 +46,7 @@ std::string describe_node(const Value& n) {
 
 // A default as the plugin declares it: YAML text ("0.5", "[1, 2]", "name").
 Value parse_default(const char* text) {
-  return value_from_yaml(YAML::Load(text));
+  return value_from_yaml(load_yaml_text(text));
 }
 
 bool parse_bool(const Value& n, const Context& c) {
@@ -166,11 +167,15 @@ std::vector<OptionRecord> parse_records(const taws_option_decl& d, const Value& 
       c.fail("records file " + path.string() + " has " + std::to_string(bytes) + " bytes, more than the limit of " +
              std::to_string(kMaxRecordsFileBytes));
     }
+    std::string text;
+    try {
+      text = read_file(path, kMaxRecordsFileBytes);  // a regular file only, read once and bounded
+    } catch (const Error& e) {
+      c.fail(std::string("records file: ") + e.what());
+    }
     YAML::Node doc;
     try {
-      doc = YAML::LoadFile(path.string());
-    } catch (const YAML::BadFile&) {
-      c.fail("cannot read records file " + path.string());
+      doc = load_yaml_text(text);
     } catch (const YAML::Exception& e) {
       c.fail(path.string() + ": invalid YAML: " + e.msg);
     }

@@ -174,7 +174,7 @@ Roadmap parse_roadmap(const std::string& bytes, const std::string& name) {
 }
 
 Roadmap load_roadmap(const std::filesystem::path& path) {
-  return parse_roadmap(read_file(path), path.string());
+  return parse_roadmap(read_file(path, input_limit::roadmap), path.string());
 }
 
 void write_graphml(const Roadmap& r, const std::filesystem::path& path) {

@@ -10,6 +10,7 @@
 #include "taws/core/MemoryBudget.h"
 #include "taws/core/Parse.h"
 #include "taws/core/Yaml.h"
+#include "taws/map/MapIO.h"
 
 namespace taws {
 
@@ -367,7 +368,7 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   const std::string name = file.string();
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    root = load_yaml_text(text);
   } catch (const YAML::Exception& e) {
     fail(name, "", "invalid YAML: " + e.msg + " at line " + std::to_string(e.mark.line + 1));
   }
@@ -395,7 +396,7 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
 }
 
 Scenario load_scenario(const std::filesystem::path& file) {
-  return parse_scenario(read_file(file), file);
+  return parse_scenario(read_file(file, input_limit::yaml), file);
 }
 
 namespace {
@@ -592,6 +593,47 @@ std::string scenario_yaml(const Scenario& sc) {
   }
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
+}
+
+namespace {
+
+// Every string in a plugin's options that names an existing regular file (relative to the scenario).
+void add_option_files(const Value& v, const std::filesystem::path& base, const std::string& role, RunFiles& files) {
+  if (v.is_scalar()) {
+    if (v.text().empty() || v.text().size() > 4096) return;
+    std::filesystem::path p = v.text();
+    if (p.is_relative()) p = base / p;
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(p, ec)) files.add_input(p, role);
+    return;
+  }
+  for (const Value& item : v.items()) add_option_files(item, base, role, files);
+  for (const auto& [key, item] : v.entries()) add_option_files(item, base, role + "." + key, files);
+}
+
+void add_plugin_inputs(const PluginSpec& spec, const std::filesystem::path& base, RunFiles& files) {
+  const std::string role = spec.instance_name() + ".options";
+  if (!spec.library.empty()) files.add_input(spec.library, spec.instance_name() + ".library");
+  add_option_files(spec.options, base, role, files);
+}
+
+}  // namespace
+
+void add_scenario_inputs(const Scenario& sc, RunFiles& files) {
+  files.add_input(sc.file, "scenario");
+  if (!sc.run.map.empty()) {
+    files.add_input(sc.run.map, "map");
+    try {
+      // The image the map names; a map that does not parse is reported when it is loaded.
+      const RosMap map = parse_ros_map_yaml(read_file(sc.run.map, input_limit::yaml), sc.run.map);
+      files.add_input(map.image_path, "map image");
+    } catch (const Error&) {
+    }
+  }
+  files.add_input(sc.run.waypoints.file, "waypoints.file");
+  if (sc.run.collision) add_plugin_inputs(*sc.run.collision, sc.base_dir, files);
+  for (const PluginSpec& p : sc.run.activities) add_plugin_inputs(p, sc.base_dir, files);
+  for (const PluginSpec& p : sc.run.preferences) add_plugin_inputs(p, sc.base_dir, files);
 }
 
 }  // namespace taws

@@ -39,6 +39,8 @@ struct TaskExport {
 inline constexpr const char* kModelFile = "model.json";
 
 // Writes every file into `dir` (created when missing); returns (file name, bytes) in writing order.
+// The names of the files write_task_export writes into its folder.
+std::vector<std::string> task_export_file_names();
 std::vector<std::pair<std::string, std::uintmax_t>> write_task_export(const std::filesystem::path& dir,
                                                                       const TaskExport& task);
 

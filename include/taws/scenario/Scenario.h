@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include "taws/core/Files.h"
 #include "taws/pipeline/RunOptions.h"
 
 namespace taws {
@@ -25,6 +26,13 @@ struct Scenario {
 // Throws Error("FILE: FIELD: expected ...") on any problem.
 Scenario load_scenario(const std::filesystem::path& file);
 Scenario parse_scenario(const std::string& text, const std::filesystem::path& file);
+
+// Registers every file the scenario reads with `files`: the scenario itself,
+// the map YAML and its image, the waypoint file, plugin libraries, and every
+// existing file a plugin's options name. Its outputs are the caller's to add
+// (output.*, roadmap.cache), so that one written over an input is refused
+// before any work.
+void add_scenario_inputs(const Scenario& scenario, RunFiles& files);
 
 // The scenario as YAML with every option resolved (defaults written out,
 // paths absolute or as given): what `taws plan --print-scenario` shows. It
