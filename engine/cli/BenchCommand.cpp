@@ -10,6 +10,7 @@
 #include "cli/Signals.h"
 #include "taws/bench/BenchRunner.h"
 #include "taws/core/Error.h"
+#include "taws/core/Files.h"
 #include "taws/core/Log.h"
 
 namespace taws::cli {
@@ -30,6 +31,12 @@ struct BenchOptions {
 int run_merge(const BenchOptions& o) {
   if (o.out.empty()) throw Error("--out: expected the database to merge into");
   require_output_dir(o.out, "--out");
+  {
+    // A database merged into itself would wait on its own lock; the same shard twice is a mistake too.
+    RunFiles files;
+    files.add_output(o.out, "--out");
+    for (const std::string& f : o.merge) files.add_output(f, "--merge");
+  }
   ResultsDb out(o.out);
   std::size_t copied = 0;
   for (const std::string& f : o.merge) copied += out.merge_from(f);
@@ -68,6 +75,12 @@ int run_bench(const BenchOptions& o) {
   c.seed = o.seed;
   c.roadmap = o.roadmap;
   c.out = std::filesystem::absolute(o.out);
+  {
+    RunFiles files;
+    files.add_input(c.prefs, "--prefs");
+    if (binary_path) files.add_input(c.planner_command, "--planner-command");
+    files.add_output(c.out, "--out");
+  }
   c.retry_failed = o.retry_failed;
   c.verbose = log_level() >= LogLevel::info;
   c.progress = !o.no_progress;

@@ -17,6 +17,7 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;        // the run worked but found no answer (no plan, ...)
 inline constexpr int kExitBadInput = 2;       // bad input or usage; nothing was written
 inline constexpr int kExitPluginOverrun = 3;  // a plugin callback ran past plugins.call_limit
+inline constexpr int kExitOutputLost = 4;     // standard output could not be written (full disk, closed)
 inline constexpr int kExitInterrupted = 130;  // SIGINT / SIGTERM; the best result so far was kept
 
 Command add_roadmap_command(CLI::App& app);

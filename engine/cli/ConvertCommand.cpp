@@ -5,6 +5,7 @@
 #include "cli/Commands.h"
 #include "taws/core/AtomicFile.h"
 #include "taws/core/Error.h"
+#include "taws/map/MapIO.h"
 #include "taws/scenario/RobisConverter.h"
 #include "taws/scenario/Scenario.h"
 
@@ -26,6 +27,18 @@ Command add_convert_command(CLI::App& app) {
   robis->add_option("-o,--output", o->out, "Scenario YAML to write")->required();
   return {convert, [o] {
             require_output_dir(o->out, "--output");
+            RunFiles files;
+            files.add_input(o->map, "--map");
+            try {
+              files.add_input(parse_ros_map_yaml(read_file(o->map, input_limit::yaml), o->map).image_path,
+                              "the map image");
+            } catch (const Error&) {
+              // A map that does not parse is reported when it is read.
+            }
+            files.add_input(o->objects, "--objects");
+            files.add_input(o->problem, "--problem");
+            files.add_input(o->prefs, "--prefs");
+            files.add_output(o->out, "--output");
             RobisInputs in;
             in.map = o->map;
             in.objects = o->objects;

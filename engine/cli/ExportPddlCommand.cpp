@@ -35,6 +35,13 @@ int run_export(const ExportOptions& o) {
   if (o.seed_given) sc.run.sampler.seed = o.seed;
   sc.run.plugins.calls = exiting_call_policy(sc.run.plugins.calls.call_limit);
   if (o.out.empty()) throw Error("-o: expected the output directory");
+  {
+    RunFiles files;
+    add_scenario_inputs(sc, files);
+    for (const std::string& name : task_export_file_names())
+      files.add_output(std::filesystem::path(o.out) / name, "-o");
+    if (!o.no_cache) files.add_output(sc.run.roadmap_cache, "roadmap.cache");
+  }
   const Workspace ws(sc.run, {}, WorkspaceOptions{!o.no_cache});
   const TaskSpace& space = ws.space();
   if (const std::string why = space.infeasibility(); !why.empty())

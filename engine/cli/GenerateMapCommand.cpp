@@ -75,6 +75,14 @@ int run_generate_map(const GenerateMapOptions& o, const CLI::App& sub) {
       throw Error("--scenario: expected a .yaml file name, got '" + o.scenario + "'");
   }
 
+  {
+    // -o names three files; --scenario must be none of them.
+    RunFiles files;
+    files.add_output(yaml_path, "-o");
+    files.add_output(image_path, "-o (the image)");
+    files.add_output(features_path, "-o (the features)");
+    files.add_output(o.scenario, "--scenario");
+  }
   const Stopwatch clock;
   const GeneratedMap map = generate_map(p);
   const double generate_seconds = clock.seconds();

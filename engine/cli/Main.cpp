@@ -1,7 +1,13 @@
 // taws: the command-line program, a thin layer over the engine library.
+#include <fcntl.h>
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <iostream>
 #include <memory>
 
 #include <tbb/global_control.h>
@@ -13,6 +19,8 @@
 #include "taws/core/Parse.h"
 #include "taws/core/StopToken.h"
 #include "taws/version.h"
+
+int taws_main(int argc, char** argv);
 
 namespace taws::cli {
 
@@ -51,9 +59,50 @@ void require_output_dir(const std::string& path, const std::string& option) {
   }
 }
 
+namespace {
+
+// A closed standard descriptor is reopened on /dev/null for reading before
+// anything else opens a file: an output file must never land on fd 1, and
+// writing to a closed stdout still fails (EBADF) and is reported.
+void guard_standard_fds() {
+  for (int fd = 0; fd <= 2; ++fd) {
+    if (::fcntl(fd, F_GETFD) >= 0 || errno != EBADF) continue;
+    const int opened = ::open("/dev/null", O_RDONLY | O_NOCTTY);
+    if (opened >= 0 && opened != fd) {
+      ::dup2(opened, fd);
+      ::close(opened);
+    }
+  }
+}
+
+// coreutils' close_stdout: what was printed must have reached stdout, else
+// the run did not succeed, whatever it computed.
+int close_stdout(int status) {
+  std::cout.flush();
+  errno = 0;
+  bool ok = std::cout.good();
+  ok = std::fflush(stdout) == 0 && ok;
+  ok = !std::ferror(stdout) && ok;
+  const int saved = errno;
+  ok = std::fclose(stdout) == 0 && ok;
+  if (ok) return status;
+  const int err = saved ? saved : errno;
+  std::fprintf(stderr, "taws: error: write error on standard output%s%s\n", err ? ": " : "",
+               err ? std::strerror(err) : "");
+  return status == kExitOk || status == kExitFailure ? kExitOutputLost : status;
+}
+
+}  // namespace
+
 }  // namespace taws::cli
 
 int main(int argc, char** argv) {
+  taws::cli::guard_standard_fds();
+  const int status = taws_main(argc, argv);
+  return taws::cli::close_stdout(status);
+}
+
+int taws_main(int argc, char** argv) {
   using namespace taws;
   CLI::App app{"taws: task-aware waypoint sampling for robot planning"};
   app.require_subcommand(1);
@@ -76,7 +125,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "taws: error: %s (see taws --help)\n", e.what());
+    std::fprintf(stderr, "taws: error: %s (see taws --help)\n", printable(e.what()).c_str());
     return cli::kExitBadInput;
   }
   set_log_level(quiet ? LogLevel::quiet : verbose ? LogLevel::info : LogLevel::warning);
@@ -88,13 +137,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "taws: interrupted\n");
     return cli::kExitInterrupted;
   } catch (const Error& e) {
-    std::fprintf(stderr, "taws: error: %s\n", e.what());
+    std::fprintf(stderr, "taws: error: %s\n", printable(e.what()).c_str());
     return cli::kExitBadInput;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "taws: error: out of memory\n");
     return cli::kExitFailure;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "taws: error: %s\n", e.what());
+    std::fprintf(stderr, "taws: error: %s\n", printable(e.what()).c_str());
     return cli::kExitFailure;
   }
   return cli::kExitBadInput;

@@ -79,6 +79,15 @@ Scenario scenario_for(const PlanOptions& o, const CLI::App& sub) {
   require_output_dir(sc.output.svg.string(), "output.svg");
   require_output_dir(sc.output.plan.string(), "output.plan");
   apply_planner_options(o, sc);
+  if (!o.print_scenario) {
+    // No output may be written over an input of this run, nor over another output.
+    RunFiles files;
+    add_scenario_inputs(sc, files);
+    files.add_output(sc.output.json, o.json.empty() ? "output.json" : "--json");
+    files.add_output(sc.output.plan, o.plan.empty() ? "output.plan" : "--plan");
+    files.add_output(sc.output.svg, o.svg.empty() ? "output.svg" : "--svg");
+    if (!o.no_cache) files.add_output(sc.run.roadmap_cache, "roadmap.cache");
+  }
   // A plugin call over plugins.call_limit ends the process (it cannot be stopped otherwise).
   sc.run.plugins.calls = exiting_call_policy(sc.run.plugins.calls.call_limit);
   return sc;
@@ -144,7 +153,7 @@ int run_plan(PlanOptions o, const CLI::App& sub) {
     return kExitInterrupted;
   }
   if (result.status == PlanStatus::error) {
-    std::fprintf(stderr, "taws: error: %s\n", result.message.c_str());
+    std::fprintf(stderr, "taws: error: %s\n", printable(result.message).c_str());
     return kExitBadInput;
   }
   return result.status == PlanStatus::solved ? kExitOk : kExitFailure;

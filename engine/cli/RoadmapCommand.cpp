@@ -142,6 +142,21 @@ int run_roadmap(const RoadmapOptions& o, const CLI::App& sub) {
        {std::pair{o.out, "--out"}, {o.graphml, "--graphml"}, {o.json, "--json"}, {o.svg, "--svg"}}) {
     require_output_dir(path, option);
   }
+  {
+    // No output may be written over an input of this run, nor over another output.
+    RunFiles files;
+    files.add_input(o.map, "--map");
+    try {
+      files.add_input(parse_ros_map_yaml(read_file(o.map, input_limit::yaml), o.map).image_path, "the map image");
+    } catch (const Error&) {
+      // A map that does not parse is reported when it is loaded.
+    }
+    files.add_input(o.load, "--load");
+    for (const auto& [path, option] :
+         {std::pair{o.out, "--out"}, {o.graphml, "--graphml"}, {o.json, "--json"}, {o.svg, "--svg"}}) {
+      files.add_output(path, option);
+    }
+  }
   const DeviceKind device = resolve_device(o.device, "--device");
   if (o.load.empty()) {
     // Refuse a roadmap that cannot fit before reading the map.

@@ -20,8 +20,8 @@ struct ValidateOptions {
 };
 
 int run_validate(const ValidateOptions& o) {
+  const std::string text = read_file(o.plan);  // a regular file of at most input_limit::text bytes
   const LoadedTask task = load_task_export(o.dir, o.domain, o.problem);
-  const std::string text = read_file(o.plan);
   // A clean plan file, else console output (progress lines, several plans: the last).
   const PlannerOutput printed = parse_planner_output(text);
   // Output without a plan says why (e.g. ";; Problem unsolvable!") better than a parse error.
