@@ -18,7 +18,8 @@ function(taws_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
-taws_add_test(test_core core/MemoryBudgetTest.cpp core/LargeArrayTest.cpp core/StopTokenTest.cpp core/ValueTest.cpp)
+taws_add_test(test_core core/MemoryBudgetTest.cpp core/LargeArrayTest.cpp core/StopTokenTest.cpp core/ValueTest.cpp
+  core/FilesTest.cpp)
 taws_add_test(test_map map/OccupancyGridTest.cpp map/MapIOTest.cpp map/InflationTest.cpp map/MapGeneratorTest.cpp)
 taws_add_test(test_collision collision/GridCollisionTest.cpp collision/MeshCollisionTest.cpp)
 taws_add_test(test_roadmap roadmap/RoadmapBuilderTest.cpp roadmap/RoadmapIOTest.cpp roadmap/NearestNeighborsTest.cpp)
@@ -38,7 +39,7 @@ add_dependencies(test_pipeline taws_ring taws_zone)
 taws_add_test(test_plugins plugins/ExtraPluginsTest.cpp plugins/BuiltinPluginsTest.cpp)
 add_dependencies(test_plugins taws_grid_layer taws_rcll_machine taws_planar_arm taws_ring taws_zone)
 taws_add_test(test_cli cli/RoadmapCliTest.cpp cli/PlanCliTest.cpp cli/InterruptTest.cpp cli/DeterminismTest.cpp
-  cli/LimitsTest.cpp)
+  cli/LimitsTest.cpp cli/HostileFilesTest.cpp)
 add_dependencies(test_cli taws taws_ring taws_zone taws_rcll_machine)
 taws_add_test(test_planner planners/EmbeddedPlannerTest.cpp task/PlanValidatorTest.cpp)
 taws_add_test(test_pddl pddl/PddlExportTest.cpp pddl/PlanParserTest.cpp pddl/WaypointFileTest.cpp pddl/PddlCliTest.cpp planners/ExternalPlannerTest.cpp)

@@ -167,5 +167,20 @@ TEST(StaticNeighbors, AllNearestStopsOnAnInterruptAndWorksAfterwards) {
   }
 }
 
+TEST(StaticNeighbors, AHugeRadiusReachesEveryPointNotNone) {
+  // 1e19 (and infinity's neighbours) once became an out-of-range integer cell index: no neighbour at all.
+  Rng rng(5);
+  for (std::size_t dim : {std::size_t(1), std::size_t(2), std::size_t(3)}) {
+    std::vector<double> c(300 * dim);
+    for (double& v : c) v = rng.uniform(0, 10);
+    const StaticNeighbors index(dim, c);
+    for (double r : {1e19, 1e300, 1e6}) {
+      std::vector<NodeId> out;
+      index.within(NodeId(7), r, out);
+      EXPECT_EQ(out.size(), 299u) << "dim " << dim << " r " << r;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace taws

@@ -2,8 +2,10 @@
 
 #include "support/TestSupport.h"
 #include "taws/core/Error.h"
+#include "taws/pddl/PddlProblem.h"
 #include "taws/scenario/RobisConverter.h"
 #include "taws/scenario/Scenario.h"
+#include "taws/task/TaskSpec.h"
 
 namespace taws {
 namespace {
@@ -187,6 +189,91 @@ TEST(ConvertRobis, RefusesInconsistentInputs) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("unsupported goal"), std::string::npos) << e.what();
   }
+}
+
+TEST(TaskResolution, AnActivityListedTwiceInOneGroupNamesTheGroupAndTheActivity) {
+  const std::vector<ActivityName> acts = {{"output", "C-BS.output", "C-BS output", 1.0},
+                                          {"input", "C-DS.input", "C-DS input", 1.0}};
+  for (const std::vector<std::string>& listed :
+       {std::vector<std::string>{"C-BS.output", "C-BS.output"}, std::vector<std::string>{"C-BS.output", "output"}}) {
+    TaskSpec spec;
+    spec.groups.push_back({"delivery", listed, std::nullopt});
+    try {
+      resolve_task(spec, acts, "s.yaml");
+      FAIL() << "a repeated activity was accepted";
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("s.yaml: task.groups[0].activities: activity '"), std::string::npos) << m;
+      EXPECT_NE(m.find("is listed twice in group 'delivery'"), std::string::npos) << m;
+    }
+  }
+  // Across groups it is still the disjointness error, naming the other group.
+  TaskSpec spec;
+  spec.groups.push_back({"a", {"C-BS.output"}, std::nullopt});
+  spec.groups.push_back({"b", {"C-BS.output"}, std::nullopt});
+  try {
+    resolve_task(spec, acts, "s.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("already belongs to group 'a'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ConvertRobis, ARepeatedPartOfFactIsIgnored) {
+  const RobisObjects objects = parse_robis_objects(
+      "doughnuts:\n  - {name: dougnut_1, x: 1, y: 1}\n  - {name: dougnut_2, x: 2, y: 1}\n", "objects.yaml");
+  const PddlProblem problem = parse_pddl_problem(
+      "(define (problem t) (:domain d) (:objects order_0 - order)"
+      " (:init (part_of dougnut_1 order_0) (part_of dougnut_1 order_0) (part_of dougnut_2 order_0))"
+      " (:goal (>= (order_complete order_0) 2)))",
+      "problem.pddl");
+  const std::vector<RobisGroup> groups = robis_task_groups(problem, "problem.pddl", objects, "objects.yaml");
+  ASSERT_EQ(groups.size(), 1u);
+  EXPECT_EQ(groups[0].activities, (std::vector<std::string>{"dougnut_1", "dougnut_2"}));
+  EXPECT_EQ(groups[0].at_least, 2u);
+}
+
+TEST(ScenarioFile, ADuplicateKeyIsRefusedNotFirstWins) {
+  for (const std::string& text : {std::string("map: a.yaml\nrobot: {start: [1, 1]}\nmap: b.yaml\n"),
+                                  std::string("map: a.yaml\nrobot: {start: [1, 1], start: [2, 2]}\n")}) {
+    try {
+      parse_scenario(text, "dup.yaml");
+      FAIL() << text;
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("dup.yaml: invalid YAML: duplicate key '"), std::string::npos) << m;
+    }
+  }
+}
+
+TEST(TaskResolution, PrecedenceIsValidatedUpFront) {
+  const std::vector<ActivityName> acts = {
+      {"a", "m:a", "a", 1.0}, {"b", "m:b", "b", 1.0}, {"c", "m:c", "c", 1.0}, {"x", "m:x", "x", 1.0}};
+  struct Case {
+    std::vector<std::pair<std::string, std::string>> pairs;
+    std::string needle;
+  };
+  const std::vector<Case> cases = {
+      {{{"a", "a"}}, "task.precedence[0]: activity 'a' cannot precede itself"},
+      {{{"a", "b"}, {"b", "c"}, {"c", "a"}}, "task.precedence: the pairs form a cycle through activity 'm:"},
+      {{{"a", "x"}}, "task.precedence[0]: activity 'x' is in no task group"},
+  };
+  for (const Case& c : cases) {
+    TaskSpec spec;
+    spec.groups.push_back({"g", {"a", "b", "c"}, std::nullopt});
+    spec.precedence = c.pairs;
+    try {
+      resolve_task(spec, acts, "s.yaml");
+      FAIL() << c.needle;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(c.needle), std::string::npos) << e.what();
+    }
+  }
+  // A predecessor outside the groups is fine: it joins the task.
+  TaskSpec spec;
+  spec.groups.push_back({"g", {"a"}, std::nullopt});
+  spec.precedence = {{"x", "a"}};
+  EXPECT_EQ(resolve_task(spec, acts, "s.yaml").relevant.size(), 2u);
 }
 
 }  // namespace
