@@ -2,7 +2,7 @@
 # -DTAWS_FUZZ=ON and clang; fuzz/run.sh does it all). The engine itself is
 # compiled with -fsanitize=fuzzer-no-link (top-level CMakeLists.txt) so that
 # the fuzzer sees coverage inside the readers, not just in these files.
-set(TAWS_FUZZ_TARGETS map scenario robis pddl_problem pddl_domain plan roadmap waypoints)
+set(TAWS_FUZZ_TARGETS map scenario robis pddl_problem pddl_domain plan roadmap waypoints mesh)
 set(_fuzz_all "")
 foreach(reader IN LISTS TAWS_FUZZ_TARGETS)
   add_executable(fuzz_${reader} fuzz_${reader}.cpp)

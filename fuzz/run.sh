@@ -17,7 +17,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 build=${TAWS_FUZZ_BUILD_DIR:-build-asan}
 jobs=${TAWS_FUZZ_JOBS:-$(nproc)}
-targets=${TAWS_FUZZ_TARGETS:-"map scenario robis pddl_problem pddl_domain plan roadmap waypoints"}
+targets=${TAWS_FUZZ_TARGETS:-"map scenario robis pddl_problem pddl_domain plan roadmap waypoints mesh"}
 # A single input taking longer than this, or more memory, is a finding.
 per_input_timeout=10
 rss_limit_mb=2048

@@ -57,7 +57,7 @@ target_compile_definitions(test_bench PRIVATE TAWS_TEST_PDDL_PLANNER="$<TARGET_F
 # The fuzz targets' seeds and past findings, replayed through the fuzzers' own
 # code (fuzz/fuzz_<reader>.cpp with its entry point renamed) in every build.
 set(_fuzz_replay_sources "")
-foreach(reader IN ITEMS map scenario robis pddl_problem pddl_domain plan roadmap waypoints)
+foreach(reader IN ITEMS map scenario robis pddl_problem pddl_domain plan roadmap waypoints mesh)
   set(_src ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${reader}.cpp)
   set_source_files_properties(${_src} PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=taws_fuzz_${reader})
   list(APPEND _fuzz_replay_sources ${_src})

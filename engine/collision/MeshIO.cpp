@@ -460,8 +460,13 @@ TriangleMesh load_mesh(const std::filesystem::path& path) {
   if (ext != ".obj" && ext != ".ply") {
     fail(file, "", "unknown mesh format " + quote_text(ext) + " (expected a .obj or .ply file)");
   }
-  const std::string text = read_file(path, input_limit::mesh);
-  return ext == ".obj" ? parse_obj(text, file) : parse_ply(text, file);
+  return parse_mesh(read_file(path, input_limit::mesh), ext, file);
+}
+
+TriangleMesh parse_mesh(const std::string& data, const std::string& extension, const std::string& file) {
+  if (extension == ".obj") return parse_obj(data, file);
+  if (extension == ".ply") return parse_ply(data, file);
+  fail(file, "", "unknown mesh format " + quote_text(extension) + " (expected a .obj or .ply file)");
 }
 
 void save_obj(const TriangleMesh& mesh, const std::filesystem::path& path) {

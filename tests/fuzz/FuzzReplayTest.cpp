@@ -25,6 +25,7 @@ int taws_fuzz_pddl_domain(const std::uint8_t* data, std::size_t size);
 int taws_fuzz_plan(const std::uint8_t* data, std::size_t size);
 int taws_fuzz_roadmap(const std::uint8_t* data, std::size_t size);
 int taws_fuzz_waypoints(const std::uint8_t* data, std::size_t size);
+int taws_fuzz_mesh(const std::uint8_t* data, std::size_t size);
 }
 
 namespace taws {
@@ -90,6 +91,9 @@ TEST(FuzzReplay, TheRoadmapLoaderSurvivesItsSeedsAndPastFindings) {
 }
 TEST(FuzzReplay, TheWaypointFileReaderSurvivesItsSeedsAndPastFindings) {
   EXPECT_GT(replay("waypoints", taws_fuzz_waypoints), 0u);
+}
+TEST(FuzzReplay, TheMeshReadersSurviveTheirSeedsAndPastFindings) {
+  EXPECT_GT(replay("mesh", taws_fuzz_mesh), 0u);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace taws {
@@ -25,6 +26,10 @@ struct TriangleMesh {
 // what was wrong on any malformed input (bad index, truncated data, unknown
 // format, non-finite coordinate, missing element, no faces).
 TriangleMesh load_mesh(const std::filesystem::path& path);
+
+// The same from bytes already read: `extension` ".obj" or ".ply" picks the
+// reader, `file` names the input in messages.
+TriangleMesh parse_mesh(const std::string& data, const std::string& extension, const std::string& file);
 
 // Writes `v` and `f` records (shortest round-tripping floats), atomically.
 void save_obj(const TriangleMesh& mesh, const std::filesystem::path& path);
