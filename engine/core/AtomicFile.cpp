@@ -1,11 +1,13 @@
 #include "taws/core/AtomicFile.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 
 #include "taws/core/Error.h"
@@ -14,6 +16,24 @@ namespace taws {
 
 namespace {
 std::atomic<unsigned> temp_counter{0};
+
+// Temporary files of this target left by a process that no longer exists (a
+// SIGKILL during a write): ".NAME.tmp.PID.N" beside it, removed before the next write.
+void remove_stale_temps(const std::filesystem::path& dir, const std::string& prefix) {
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::size_t dot = name.find('.', prefix.size());
+    if (dot == std::string::npos) continue;
+    long pid = 0;
+    const auto [end_pid, perr] = std::from_chars(name.data() + prefix.size(), name.data() + dot, pid);
+    if (perr != std::errc() || end_pid != name.data() + dot || pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    std::error_code rm;
+    std::filesystem::remove(it->path(), rm);
+  }
+}
 
 [[noreturn]] void fail_errno(const std::filesystem::path& target, const char* what) {
   fail(target.string(), "", std::string(what) + std::strerror(errno));
@@ -57,6 +77,7 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
   std::string name = ".";  // built by appending: GCC 12 warns falsely on "." + string (-Wrestrict)
   name.append(final_.filename().string());
   name.append(".tmp.");
+  remove_stale_temps(dir, name);
   name.append(std::to_string(::getpid()));
   name.append(".");
   name.append(std::to_string(temp_counter.fetch_add(1)));

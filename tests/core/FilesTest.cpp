@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <functional>
@@ -164,6 +165,23 @@ TEST(RunFiles, AnOutputOnAnInputIsRefusedByIdentity) {
 TEST(Messages, ControlBytesAreEscapedBeforeTheyReachATerminal) {
   EXPECT_EQ(printable("map\x1b[2J\r.yaml\x7f"), "map\\x1b[2J\\x0d.yaml\\x7f");
   EXPECT_EQ(printable("two\tcolumns\nand lines, caf\xc3\xa9"), "two\tcolumns\nand lines, caf\xc3\xa9");
+}
+
+TEST(OutputFiles, TemporariesOfADeadWriterAreRemovedOnTheNextWrite) {
+  TempDir dir;
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);  // a writer that is gone (SIGKILLed mid-write, say)
+  const auto stale = dir / (".run.json.tmp." + std::to_string(child) + ".0");
+  const auto live = dir / (".run.json.tmp." + std::to_string(::getppid()) + ".0");  // a writer still running
+  const auto other = dir / (".other.json.tmp." + std::to_string(child) + ".0");     // another target's
+  for (const auto& p : {stale, live, other}) test::write_text(p, "half");
+  write_file_atomic(dir / "run.json", "whole");
+  EXPECT_FALSE(std::filesystem::exists(stale));
+  EXPECT_TRUE(std::filesystem::exists(live));
+  EXPECT_TRUE(std::filesystem::exists(other));
+  EXPECT_EQ(read_file(dir / "run.json"), "whole");
 }
 
 }  // namespace
