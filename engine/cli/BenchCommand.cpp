@@ -37,6 +37,7 @@ int run_merge(const BenchOptions& o) {
     files.add_output(o.out, "--out");
     for (const std::string& f : o.merge) files.add_output(f, "--merge");
   }
+  const ExclusiveLock lock(o.out, "--out");  // one writer per database, refused at once
   ResultsDb out(o.out);
   std::size_t copied = 0;
   for (const std::string& f : o.merge) copied += out.merge_from(f);
@@ -108,6 +109,8 @@ int run_bench(const BenchOptions& o) {
         "run the whole sweep");
 #endif
   }
+  // A second `taws bench` on this database would run every job again: refused at once.
+  const ExclusiveLock lock(c.out, "--out");
   const SweepSummary s = run_sweep(c, shard_jobs(all_jobs(c), c.shard_index, c.shard_count), stop);
   std::cout << nlohmann::json{{"out", c.out.string()}, {"jobs", s.jobs},
                               {"skipped", s.skipped},  {"done", s.done},

@@ -78,15 +78,19 @@ void guard_standard_fds() {
 // coreutils' close_stdout: what was printed must have reached stdout, else
 // the run did not succeed, whatever it computed.
 int close_stdout(int status) {
-  std::cout.flush();
   errno = 0;
+  std::cout.flush();
   bool ok = std::cout.good();
   ok = std::fflush(stdout) == 0 && ok;
   ok = !std::ferror(stdout) && ok;
-  const int saved = errno;
-  ok = std::fclose(stdout) == 0 && ok;
+  int err = errno;
+  // Closing the descriptor reports what a deferred write left (NFS, ...); the
+  // FILE stays open for the library's exit-time flush, which has nothing left to write.
+  if (::close(STDOUT_FILENO) != 0 && errno != EINTR) {
+    ok = false;
+    if (!err) err = errno;
+  }
   if (ok) return status;
-  const int err = saved ? saved : errno;
   std::fprintf(stderr, "taws: error: write error on standard output%s%s\n", err ? ": " : "",
                err ? std::strerror(err) : "");
   return status == kExitOk || status == kExitFailure ? kExitOutputLost : status;

@@ -1,6 +1,7 @@
 #include "taws/core/Files.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -149,6 +150,33 @@ void RunFiles::add_output(const std::filesystem::path& path, std::string role) {
                 "; refusing to overwrite it (give another file)");
   }
   entries_.push_back(std::move(e));
+}
+
+ExclusiveLock::ExclusiveLock(const std::filesystem::path& file, const std::string& role) {
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOCTTY | O_NONBLOCK, 0644);
+  if (fd_ < 0) fail(role, "", "cannot open '" + file.string() + "': " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    fd_ = -1;
+    fail(role, "", "'" + file.string() + "' is not a regular file");
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK) {
+      fail(role, "",
+           "'" + file.string() +
+               "' is in use by another taws process (one writer at a time; wait for it or use "
+               "another file)");
+    }
+    fail(role, "", "cannot lock '" + file.string() + "': " + std::strerror(err));
+  }
+}
+
+ExclusiveLock::~ExclusiveLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the lock
 }
 
 }  // namespace taws

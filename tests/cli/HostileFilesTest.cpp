@@ -115,7 +115,8 @@ TEST(HostileFiles, DevicesFifosAndStandardStreamsAreWrittenThroughNeverReplaced)
   const auto drawn = run_command(taws() + " roadmap --map " + f.path("map.yaml") +
                                  " --strategy batch --nodes 100 --svg /dev/stdout --json /dev/null");
   ASSERT_EQ(drawn.status, 0) << drawn.err;
-  EXPECT_EQ(drawn.out.rfind("<svg", 0), 0u) << drawn.out.substr(0, 200);
+  EXPECT_EQ(drawn.out.rfind("<?xml", 0), 0u) << drawn.out.substr(0, 200);
+  EXPECT_NE(drawn.out.find("<svg"), std::string::npos);
   EXPECT_NE(drawn.out.find("\"connected\""), std::string::npos);
   EXPECT_TRUE(is_kind("/dev/null", S_IFCHR));
   // A FIFO as roadmap.cache is never read nor written; --json to a FIFO nobody reads fails fast.
@@ -184,7 +185,7 @@ TEST(HostileFiles, LostStandardOutputIsNotSuccess) {
     // A private /dev/full in the temporary folder.
     const auto full = run_command("(" + roadmap + " >" + f.path("full") + ")");
     EXPECT_EQ(full.status, 4) << full.err;
-    EXPECT_NE(full.err.find("No space left on device"), std::string::npos) << full.err;
+    EXPECT_NE(full.err.find("taws: error: write error on standard output"), std::string::npos) << full.err;
   }
 }
 

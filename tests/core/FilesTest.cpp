@@ -184,5 +184,17 @@ TEST(OutputFiles, TemporariesOfADeadWriterAreRemovedOnTheNextWrite) {
   EXPECT_EQ(read_file(dir / "run.json"), "whole");
 }
 
+TEST(ExclusiveLock, ASecondWriterIsRefusedAtOnceAndTheLockEndsWithItsHolder) {
+  TempDir dir;
+  const auto db = dir / "results.db";
+  {
+    const ExclusiveLock first(db, "--out");
+    const std::string e = error_of([&] { ExclusiveLock second(db, "--out"); });
+    EXPECT_NE(e.find("--out: '" + db.string() + "' is in use by another taws process"), std::string::npos) << e;
+  }
+  const ExclusiveLock again(db, "--out");  // released with its holder
+  EXPECT_NE(error_of([&] { ExclusiveLock dir_lock(dir.path(), "--out"); }), "");
+}
+
 }  // namespace
 }  // namespace taws

@@ -72,4 +72,19 @@ class RunFiles {
   std::vector<Entry> entries_;
 };
 
+// An exclusive advisory lock (flock) on `file`, created when missing, held
+// until destruction: one writer at a time for a file several processes could
+// update (a results database). Throws Error naming `role` at once, without
+// waiting, when another process holds it.
+class ExclusiveLock {
+ public:
+  ExclusiveLock(const std::filesystem::path& file, const std::string& role);
+  ~ExclusiveLock();
+  ExclusiveLock(const ExclusiveLock&) = delete;
+  ExclusiveLock& operator=(const ExclusiveLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace taws
