@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 
 #include <cerrno>
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -75,6 +77,34 @@ void guard_standard_fds() {
   }
 }
 
+// Integer options read exactly: CLI11 saturates an unsigned value out of range
+// (18446744073709551616 becomes 2^64 - 1) and wraps a negative one (-1 too).
+void strict_integers(CLI::App& app) {
+  for (CLI::Option* opt : app.get_options()) {
+    const std::string type = opt->get_type_name();
+    if (type != "UINT" && type != "INT") continue;
+    const bool is_unsigned = type == "UINT";
+    opt->check(CLI::Validator(
+        [is_unsigned](std::string& text) -> std::string {
+          const char* first = text.data();
+          const char* last = text.data() + text.size();
+          if (is_unsigned) {
+            if (!text.empty() && text[0] == '-') return "expected a non-negative integer, got " + text;
+            std::uint64_t v = 0;
+            if (std::from_chars(first, last, v).ec == std::errc::result_out_of_range)
+              return "out of range (at most 18446744073709551615): " + text;
+          } else {
+            std::int64_t v = 0;
+            if (std::from_chars(first, last, v).ec == std::errc::result_out_of_range)
+              return "out of range for a 64-bit integer: " + text;
+          }
+          return "";
+        },
+        ""));
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) strict_integers(*sub);
+}
+
 // coreutils' close_stdout: what was printed must have reached stdout, else
 // the run did not succeed, whatever it computed.
 int close_stdout(int status) {
@@ -120,6 +150,7 @@ int taws_main(int argc, char** argv) {
       cli::add_validate_command(app), cli::add_bench_command(app),        cli::add_report_command(app),
       cli::add_roadmap_command(app),  cli::add_generate_map_command(app), cli::add_plugins_command(app),
   };
+  cli::strict_integers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "taws/core/Error.h"
+#include "taws/core/MemoryBudget.h"
 
 namespace taws {
 
@@ -69,6 +70,10 @@ std::string read_file(const std::filesystem::path& path, std::uint64_t max_bytes
   const std::uint64_t size = static_cast<std::uint64_t>(st.st_size);
   if (size > max_bytes) {
     fail(name, "", "is " + bytes_text(size) + ", above the limit of " + bytes_text(max_bytes) + " for this input");
+  }
+  // The limits of the larger kinds can exceed a small machine: the file must fit as well.
+  if (size > input_limit::text) {
+    if (const std::string why = memory_shortfall(double(size), "reading it"); !why.empty()) fail(name, "", why);
   }
   const int flags = ::fcntl(f.fd, F_GETFL);
   if (flags >= 0) ::fcntl(f.fd, F_SETFL, flags & ~O_NONBLOCK);
@@ -153,13 +158,15 @@ void RunFiles::add_output(const std::filesystem::path& path, std::string role) {
 }
 
 ExclusiveLock::ExclusiveLock(const std::filesystem::path& file, const std::string& role) {
+  std::string quoted = "'";  // built by appending: GCC 12 warns falsely on "'" + string (-Wrestrict)
+  quoted.append(file.string()).append("'");
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOCTTY | O_NONBLOCK, 0644);
   if (fd_ < 0) fail(role, "", "cannot open '" + file.string() + "': " + std::strerror(errno));
   struct stat st {};
   if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd_);
     fd_ = -1;
-    fail(role, "", "'" + file.string() + "' is not a regular file");
+    fail(role, "", quoted + " is not a regular file");
   }
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
@@ -167,9 +174,7 @@ ExclusiveLock::ExclusiveLock(const std::filesystem::path& file, const std::strin
     fd_ = -1;
     if (err == EWOULDBLOCK) {
       fail(role, "",
-           "'" + file.string() +
-               "' is in use by another taws process (one writer at a time; wait for it or use "
-               "another file)");
+           quoted + " is in use by another taws process (one writer at a time; wait for it or use another file)");
     }
     fail(role, "", "cannot lock '" + file.string() + "': " + std::strerror(err));
   }

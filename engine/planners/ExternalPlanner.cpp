@@ -42,12 +42,12 @@ class PrivateDir {
  public:
   PrivateDir() {
     // TMPDIR, else /tmp; a TMPDIR that names no directory is said so (not a bare filesystem_error).
+    const char* env = std::getenv("TMPDIR");
+    const std::filesystem::path base = env && *env ? std::filesystem::path(env) : std::filesystem::path("/tmp");
     std::error_code ec;
-    const std::filesystem::path base = std::filesystem::temp_directory_path(ec);
-    if (ec) {
-      const char* env = std::getenv("TMPDIR");
-      throw Error("external planner: TMPDIR: '" + std::string(env ? env : "") +
-                  "' is not a directory (set it to a writable folder, or unset it for /tmp)");
+    if (!std::filesystem::is_directory(base, ec)) {
+      throw Error("external planner: " + std::string(env && *env ? "TMPDIR: '" : "'") + base.string() +
+                  "' is not a directory (set TMPDIR to a writable folder)");
     }
     std::string pattern = (base / "taws-planner-XXXXXX").string();
     if (!::mkdtemp(pattern.data()))

@@ -213,5 +213,36 @@ TEST(HostileNumbers, HugeRadiusOrNeighbourCountGiveTheFullGraphNotOneNodeOrGigab
   }
 }
 
+TEST(HostileNumbers, IntegersOutOfRangeAreRefusedNotSaturatedOrWrapped) {
+  Fixture f;
+  struct Case {
+    std::string args, needle;
+  };
+  const std::vector<Case> cases = {
+      {" plan " + f.path("s.yaml") + " --seed 18446744073709551616", "out of range"},
+      {" plan " + f.path("s.yaml") + " --seed -1", "expected a non-negative integer"},
+      {" roadmap --map " + f.path("map.yaml") + " --nodes -5", "expected a non-negative integer"},
+      {" roadmap --map " + f.path("map.yaml") + " --threads 99999999999999999999", "out of range"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    const auto r = run_command(taws() + c.args);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
+  }
+  const auto r = run_command(taws() + " plan " + f.path("s.yaml") + " --seed 18446744073709551615 --print-scenario");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("seed: 18446744073709551615"), std::string::npos);
+}
+
+TEST(HostileEnvironment, ATmpdirThatIsNoDirectoryIsNamed) {
+  Fixture f;
+  const auto r = run_command("TMPDIR=" + f.path("missing") + " " + taws() + " plan " + f.path("s.yaml") +
+                             " --planner popf --planner-command /bin/true");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("TMPDIR: '" + f.path("missing") + "' is not a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("filesystem error"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace taws
