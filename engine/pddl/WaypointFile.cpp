@@ -9,7 +9,6 @@
 #include "taws/core/Error.h"
 #include "taws/core/Format.h"
 #include "taws/core/Parse.h"
-#include "taws/core/Yaml.h"
 
 namespace taws {
 
@@ -101,7 +100,7 @@ WaypointFile parse_waypoint_file(const std::string& text, const std::string& nam
 
   YAML::Node root;
   try {
-    root = load_yaml_text(text);
+    root = YAML::Load(text);  // a repeated waypoint is refused below, by name ("waypoint listed twice")
   } catch (const YAML::Exception& e) {
     fail(name, "", "invalid YAML: " + e.msg + " at line " + std::to_string(e.mark.line + 1));
   }
