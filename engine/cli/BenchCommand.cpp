@@ -85,6 +85,9 @@ int run_bench(const BenchOptions& o) {
   c.retry_failed = o.retry_failed;
   c.verbose = log_level() >= LogLevel::info;
   c.progress = !o.no_progress;
+  if (o.threads > kMaxThreads)
+    throw Error("--threads: expected at most " + std::to_string(kMaxThreads) + " worker threads per run, got " +
+                std::to_string(o.threads));
   c.threads = o.threads;
   c.overrun_margin = o.overrun_margin;
   if (!o.shard.empty()) {

@@ -34,7 +34,10 @@ Command add_plugins_command(CLI::App& app);
 std::vector<double> parse_point(const std::string& text, const std::string& field);
 // Throws Error unless the directory that will receive `path` exists.
 void require_output_dir(const std::string& path, const std::string& option);
-// Applies --threads (0 = all cores) for the rest of the process.
+// The most worker threads --threads accepts: each costs a stack, and more than
+// this is a typo, not a machine.
+inline constexpr std::size_t kMaxThreads = 4096;
+// Applies --threads (0 = all cores) for the rest of the process; throws Error above kMaxThreads.
 void set_thread_limit(std::size_t threads);
 
 }  // namespace taws::cli

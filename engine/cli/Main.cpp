@@ -31,6 +31,10 @@ std::unique_ptr<tbb::global_control> thread_limit;
 }
 
 void set_thread_limit(std::size_t threads) {
+  if (threads > kMaxThreads) {
+    throw Error("--threads: expected at most " + std::to_string(kMaxThreads) + " worker threads (0 = all cores), got " +
+                std::to_string(threads));
+  }
   if (threads > 0) {
     thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
   }

@@ -223,6 +223,8 @@ TEST(HostileNumbers, IntegersOutOfRangeAreRefusedNotSaturatedOrWrapped) {
       {" plan " + f.path("s.yaml") + " --seed -1", "expected a non-negative integer"},
       {" roadmap --map " + f.path("map.yaml") + " --nodes -5", "expected a non-negative integer"},
       {" roadmap --map " + f.path("map.yaml") + " --threads 99999999999999999999", "out of range"},
+      {" roadmap --map " + f.path("map.yaml") + " --threads 100000000", "--threads: expected at most 4096"},
+      {" plan " + f.path("s.yaml") + " --threads 100000000", "--threads: expected at most 4096"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.args);
