@@ -10,6 +10,7 @@
 #include "cli/Signals.h"
 #include "taws/bench/BenchRunner.h"
 #include "taws/core/Error.h"
+#include "taws/core/Files.h"
 #include "taws/core/Log.h"
 
 namespace taws::cli {
@@ -30,6 +31,13 @@ struct BenchOptions {
 int run_merge(const BenchOptions& o) {
   if (o.out.empty()) throw Error("--out: expected the database to merge into");
   require_output_dir(o.out, "--out");
+  {
+    // A database merged into itself would wait on its own lock; the same shard twice is a mistake too.
+    RunFiles files;
+    files.add_output(o.out, "--out");
+    for (const std::string& f : o.merge) files.add_output(f, "--merge");
+  }
+  const ExclusiveLock lock(o.out, "--out");  // one writer per database, refused at once
   ResultsDb out(o.out);
   std::size_t copied = 0;
   for (const std::string& f : o.merge) copied += out.merge_from(f);
@@ -68,9 +76,18 @@ int run_bench(const BenchOptions& o) {
   c.seed = o.seed;
   c.roadmap = o.roadmap;
   c.out = std::filesystem::absolute(o.out);
+  {
+    RunFiles files;
+    files.add_input(c.prefs, "--prefs");
+    if (binary_path) files.add_input(c.planner_command, "--planner-command");
+    files.add_output(c.out, "--out");
+  }
   c.retry_failed = o.retry_failed;
   c.verbose = log_level() >= LogLevel::info;
   c.progress = !o.no_progress;
+  if (o.threads > kMaxThreads)
+    throw Error("--threads: expected at most " + std::to_string(kMaxThreads) + " worker threads per run, got " +
+                std::to_string(o.threads));
   c.threads = o.threads;
   c.overrun_margin = o.overrun_margin;
   if (!o.shard.empty()) {
@@ -95,6 +112,8 @@ int run_bench(const BenchOptions& o) {
         "run the whole sweep");
 #endif
   }
+  // A second `taws bench` on this database would run every job again: refused at once.
+  const ExclusiveLock lock(c.out, "--out");
   const SweepSummary s = run_sweep(c, shard_jobs(all_jobs(c), c.shard_index, c.shard_count), stop);
   std::cout << nlohmann::json{{"out", c.out.string()}, {"jobs", s.jobs},
                               {"skipped", s.skipped},  {"done", s.done},

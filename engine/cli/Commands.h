@@ -17,6 +17,7 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;        // the run worked but found no answer (no plan, ...)
 inline constexpr int kExitBadInput = 2;       // bad input or usage; nothing was written
 inline constexpr int kExitPluginOverrun = 3;  // a plugin callback ran past plugins.call_limit
+inline constexpr int kExitOutputLost = 4;     // standard output could not be written (full disk, closed)
 inline constexpr int kExitInterrupted = 130;  // SIGINT / SIGTERM; the best result so far was kept
 
 Command add_roadmap_command(CLI::App& app);
@@ -33,7 +34,10 @@ Command add_plugins_command(CLI::App& app);
 std::vector<double> parse_point(const std::string& text, const std::string& field);
 // Throws Error unless the directory that will receive `path` exists.
 void require_output_dir(const std::string& path, const std::string& option);
-// Applies --threads (0 = all cores) for the rest of the process.
+// The most worker threads --threads accepts: each costs a stack, and more than
+// this is a typo, not a machine.
+inline constexpr std::size_t kMaxThreads = 4096;
+// Applies --threads (0 = all cores) for the rest of the process; throws Error above kMaxThreads.
 void set_thread_limit(std::size_t threads);
 
 }  // namespace taws::cli
