@@ -4,7 +4,7 @@
 # exercise the engine's own code.
 #
 #   scripts/sanitize.sh address   # ASan + UBSan (the same tree also builds the fuzzers)
-#   scripts/sanitize.sh thread    # TSan: roadmap builds and plugins (watchdog,
+#   scripts/sanitize.sh thread    # TSan: travel costs, pipeline and plugins (watchdog,
 #                                 # thread-safety checks, serialised plugins); reports
 #                                 # inside TBB are dropped (scripts/tsan.supp says why)
 #   scripts/sanitize.sh --configure address   # only configure the tree
@@ -33,8 +33,9 @@ case $mode in
   thread)
     build=${TAWS_SANITIZE_BUILD_DIR:-build-tsan}
     extra=()
-    # The programs with std::thread concurrency TSan can see (TBB's is suppressed).
-    tests=(test_roadmap test_paths test_plugins test_pipeline)
+    # The programs with std::thread concurrency TSan can see (TBB's is
+    # suppressed, so test_roadmap, whose parallelism is all TBB, is left out).
+    tests=(test_paths test_plugins test_pipeline)
     ;;
   *)
     echo "usage: scripts/sanitize.sh [--configure] address|thread [ctest arguments]" >&2
