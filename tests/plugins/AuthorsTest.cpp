@@ -24,17 +24,9 @@
 namespace taws {
 namespace {
 
-namespace fs = std::filesystem;
+using test::error_of;
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return {};
-}
+namespace fs = std::filesystem;
 
 fs::path authors_plugin() {
   return fs::path(TAWS_AUTHORS_PLUGIN_DIR) / "taws_test_authors.so";

@@ -26,6 +26,8 @@
 namespace taws {
 namespace {
 
+using test::error_of;
+
 constexpr double kPi = std::numbers::pi;
 
 std::filesystem::path plugin_dir() {
@@ -39,17 +41,6 @@ PluginRegistry& registry() {
 
 PluginTemplateRef find(PluginKind kind, const std::string& name, const std::string& library) {
   return registry().find(kind, name, plugin_dir() / (library + ".so"));
-}
-
-// The message of the Error thrown by `f`, or "" when none is thrown.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return {};
 }
 
 // How often `what` occurs in `text`: the host's prefix names the instance, the

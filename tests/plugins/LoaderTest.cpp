@@ -22,25 +22,12 @@
 namespace taws {
 namespace {
 
+using test::error_of;
+
 namespace fs = std::filesystem;
 
 fs::path bad_plugin(const std::string& module) {
   return fs::path(TAWS_BAD_PLUGIN_DIR) / (module + ".so");
-}
-
-// The message of the Error thrown by `f` ("" when it throws none; any other
-// exception fails the test, as the host must only ever throw Error).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a " << typeid(e).name() << " instead of taws::Error: " << e.what();
-    return e.what();
-  }
-  return {};
 }
 
 std::string open_error(const fs::path& file) {

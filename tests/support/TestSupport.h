@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <string>
+#include <typeinfo>
 #include <vector>
 
+#include "taws/core/Error.h"
 #include "taws/core/Value.h"
 #include "taws/map/OccupancyGrid.h"
 
@@ -24,6 +26,21 @@ inline constexpr double kTimeScale = 1.0;
 #else
 inline constexpr double kTimeScale = 1.0;
 #endif
+
+// The message of the taws::Error thrown by `f` ("" when it throws none; any
+// other exception fails the test, as the engine only ever throws Error).
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "threw a " << typeid(e).name() << " instead of taws::Error: " << e.what();
+    return e.what();
+  }
+  return {};
+}
 
 // A fresh directory under the system temp dir, removed by the destructor.
 class TempDir {
