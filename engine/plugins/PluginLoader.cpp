@@ -55,6 +55,9 @@ const char* to_string(taws_status status) {
       return "TAWS_STATUS_ABI_MISMATCH";
     case TAWS_STATUS_OUT_OF_MEMORY:
       return "TAWS_STATUS_OUT_OF_MEMORY";
+    case TAWS_STATUS_RANGE_MIN_:
+    case TAWS_STATUS_RANGE_MAX_:
+      break;
   }
   return "unknown status";
 }

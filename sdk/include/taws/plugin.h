@@ -91,7 +91,11 @@ typedef enum taws_status {
   TAWS_STATUS_INVALID_ARGUMENT = 2, /* a bad option value or query */
   TAWS_STATUS_UNSUPPORTED = 3,      /* the host or plugin cannot do this */
   TAWS_STATUS_ABI_MISMATCH = 4,     /* built for another TAWS_ABI_VERSION */
-  TAWS_STATUS_OUT_OF_MEMORY = 5
+  TAWS_STATUS_OUT_OF_MEMORY = 5,
+  /* Not statuses: they make every 32-bit value a valid taws_status in C++ too,
+   * so a host can read, and refuse, whatever a plugin returns. */
+  TAWS_STATUS_RANGE_MIN_ = -2147483647 - 1,
+  TAWS_STATUS_RANGE_MAX_ = 2147483647
 } taws_status;
 
 typedef enum taws_log_level { TAWS_LOG_DEBUG = 0, TAWS_LOG_INFO = 1, TAWS_LOG_WARNING = 2 } taws_log_level;
